@@ -1,0 +1,221 @@
+//! Errors and warnings.
+//!
+//! The parser sees only bytes, so [`ReadError`] has no I/O variant and every malformed-input
+//! error carries the byte offset where the reader found the problem. Opening a path adds the path
+//! ([`OpenError`]). Warnings are values handed to the caller; the library never prints.
+
+use std::path::PathBuf;
+
+/// Why a C3D file could not be read.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ReadError {
+    /// The bytes break the format at `offset`.
+    #[error("{kind} at byte {offset}")]
+    Malformed {
+        /// Absolute byte offset in the file.
+        offset: u64,
+        /// What was expected there.
+        kind: Malformed,
+    },
+    /// A size read from the file exceeds a [`Limits`](crate::Limits) bound.
+    #[error("{what} needs {requested}, over the limit of {limit}")]
+    LimitExceeded {
+        /// What was being sized.
+        what: &'static str,
+        /// What the file asked for.
+        requested: u64,
+        /// The configured limit.
+        limit: u64,
+    },
+}
+
+impl ReadError {
+    /// Shorthand for a [`ReadError::Malformed`].
+    pub(crate) fn at(offset: usize, kind: Malformed) -> ReadError {
+        ReadError::Malformed {
+            offset: offset as u64,
+            kind,
+        }
+    }
+
+    /// The byte offset of a malformed-input error.
+    pub fn offset(&self) -> Option<u64> {
+        match self {
+            ReadError::Malformed { offset, .. } => Some(*offset),
+            ReadError::LimitExceeded { .. } => None,
+        }
+    }
+}
+
+/// What a malformed file broke; each message says what the reader expected.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Malformed {
+    /// The file ends before a structure that must be there.
+    #[error("expected {what} ({needed} bytes), but the file ends")]
+    UnexpectedEof {
+        /// The structure being read.
+        what: &'static str,
+        /// How many bytes it needs.
+        needed: u64,
+    },
+    /// Header byte 1 is not the C3D key.
+    #[error("expected the C3D key 0x50 in header byte 1, found {found:#04x} (not a C3D file?)")]
+    BadKey {
+        /// The byte found.
+        found: u8,
+    },
+    /// A block pointer is zero; blocks are numbered from 1.
+    #[error("expected a block number of 1 or more for {what}, found 0")]
+    ZeroBlock {
+        /// Which pointer.
+        what: &'static str,
+    },
+    /// Parameter-section byte 3 is not a known processor.
+    #[error("expected processor type 84 (Intel), 85 (DEC) or 86 (MIPS), found {found}")]
+    UnknownProcessor {
+        /// The byte found.
+        found: u8,
+    },
+    /// A parameter record's data type is not -1, 1, 2 or 4.
+    #[error("expected parameter data type -1, 1, 2 or 4, found {found}")]
+    BadDataType {
+        /// The type code found.
+        found: i8,
+    },
+    /// A parameter record runs past the end of the file.
+    #[error("parameter record {name:?} runs past the end of the file")]
+    RecordTruncated {
+        /// The record's name, as far as it could be read.
+        name: String,
+    },
+    /// A record's next-record offset points backwards or at itself.
+    #[error("expected the next-record offset to move forward, found {next} (a loop or corrupt section)")]
+    OffsetNotForward {
+        /// The offset found.
+        next: i16,
+    },
+    /// The data section does not hold even one frame's worth of bytes where it should start.
+    #[error("expected the data section to start inside the file (block {block})")]
+    DataStartPastEnd {
+        /// The DATA_START block number.
+        block: u32,
+    },
+    /// The data section overlaps the header or parameter section.
+    #[error("expected the data section (block {block}) after the parameter section (block {parameters})")]
+    DataStartOverlaps {
+        /// The DATA_START block number.
+        block: u32,
+        /// The parameter section's block number.
+        parameters: u32,
+    },
+    /// POINT:SCALE is not a finite number.
+    #[error("expected a finite POINT:SCALE, found {value}")]
+    BadScale {
+        /// The value found.
+        value: f32,
+    },
+    /// The analog words per frame are not a multiple of the channel count.
+    #[error("expected analog words per frame ({words}) to be a multiple of ANALOG:USED ({used})")]
+    AnalogNotMultiple {
+        /// Header word 3.
+        words: u32,
+        /// ANALOG:USED.
+        used: u32,
+    },
+}
+
+/// Why a C3D file at a path could not be opened or read.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum OpenError {
+    /// The file could not be opened or mapped.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The path given.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file's bytes are not a readable C3D file.
+    #[error("{}: {source}", path.display())]
+    Read {
+        /// The path given.
+        path: PathBuf,
+        /// What is wrong with the bytes.
+        #[source]
+        source: ReadError,
+    },
+}
+
+/// A recoverable problem: the file was read, but something in it is off.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Warning {
+    /// What kind of problem, stable for matching.
+    pub code: WarningCode,
+    /// A sentence for people.
+    pub message: String,
+    /// Where in the file, when it is one place.
+    pub offset: Option<u64>,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.offset {
+            Some(o) => write!(f, "{} (at byte {o})", self.message),
+            None => f.write_str(&self.message),
+        }
+    }
+}
+
+macro_rules! warning_codes {
+    ($($(#[$doc:meta])* $name:ident => $text:literal,)*) => {
+        /// The kinds of [`Warning`].
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        #[non_exhaustive]
+        pub enum WarningCode {
+            $($(#[$doc])* $name,)*
+        }
+        impl WarningCode {
+            /// A stable kebab-case name, as used in JSON reports.
+            pub fn as_str(self) -> &'static str {
+                match self { $(WarningCode::$name => $text,)* }
+            }
+        }
+    };
+}
+
+warning_codes! {
+    /// Parameter-section byte 1 is not 0x50 (harmless; many writers leave it zero).
+    ParameterKey => "parameter-key",
+    /// Parameter records continue past the block count declared in the section's byte 2.
+    ParametersPastBlockCount => "parameters-past-block-count",
+    /// The parameter list ends without a terminating record, at the end of the section.
+    ParametersUnterminated => "parameters-unterminated",
+    /// A parameter record is damaged; the list was read up to it.
+    ParameterCorrupt => "parameter-corrupt",
+    /// A record's description length is missing or runs into the next record.
+    DescriptionTruncated => "description-truncated",
+    /// A group or parameter appears more than once.
+    Duplicate => "duplicate",
+    /// A parameter names a group that does not exist.
+    OrphanParameter => "orphan-parameter",
+    /// A parameter has an unexpected type or shape, and was interpreted leniently.
+    ParameterType => "parameter-type",
+    /// Header and parameters disagree on a value.
+    HeaderMismatch => "header-mismatch",
+    /// The frame count claimed differs from what the data section holds.
+    FrameCount => "frame-count",
+    /// The data section start was taken from an alternative source.
+    DataStart => "data-start",
+    /// Fewer labels, scales or offsets than channels or points.
+    MissingLabels => "missing-labels",
+    /// Analog layout problems (rates, channel counts).
+    Analog => "analog",
+    /// A float that is a DEC reserved operand or not finite where a number is needed.
+    BadFloat => "bad-float",
+    /// Event information that could not be fully interpreted.
+    Event => "event",
+}

@@ -1,0 +1,763 @@
+//! [`C3dFile`]: a parsed, borrowed view of a whole C3D file.
+
+use crate::encoding::{Processor, Storage};
+use crate::error::{Malformed, ReadError, Warning, WarningCode};
+use crate::events::{self, Event};
+use crate::frames::{Decoder, Frame, Frames};
+use crate::header::Header;
+use crate::limits::Limits;
+use crate::params::{self, Parameters};
+use crate::spec;
+
+/// A C3D file parsed from bytes it borrows.
+///
+/// Parsing reads the header and the parameter section and works out the data layout, checked
+/// against the file's length; the data section is neither copied nor decoded until a frame is
+/// asked for.
+#[derive(Clone, Debug)]
+pub struct C3dFile<'a> {
+    data: &'a [u8],
+    header: Header,
+    parameters: Parameters<'a>,
+    layout: Layout,
+    points: PointInfo,
+    analog: AnalogInfo,
+    events: Vec<Event>,
+    rotation: Option<RotationInfo>,
+    decoder: Decoder,
+    warnings: Vec<Warning>,
+}
+
+/// Where the frames are and how big each is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layout {
+    /// The processor encoding of every number.
+    pub processor: Processor,
+    /// int16 or float32 samples.
+    pub storage: Storage,
+    /// The data section's first block (1-based).
+    pub data_start_block: u32,
+    /// Absolute offset of the first frame.
+    pub data_offset: usize,
+    /// Bytes per frame: 3-D points, then analog samples.
+    pub frame_size: usize,
+    /// The first frame's number, as the file numbers it.
+    pub first_frame: u32,
+    /// Frames read: what the file claims, or fewer when the data section holds fewer.
+    pub frame_count: usize,
+    /// Frames the file claims (header, POINT:FRAMES, LONG_FRAMES or TRIAL).
+    pub claimed_frame_count: usize,
+    /// Whole frames the data section holds.
+    pub frames_in_data: usize,
+}
+
+/// What the 3-D points are.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointInfo {
+    /// Points per frame (header word 2).
+    pub count: usize,
+    /// POINT:SCALE (or header words 7–8): multiplies int16 coordinates; its magnitude is the
+    /// residual unit.
+    pub scale: f32,
+    /// Frames per second (POINT:RATE, or header words 11–12).
+    pub rate: f64,
+    /// POINT:LABELS, LABELS2 … for the `count` points, trailing spaces trimmed.
+    pub labels: Vec<String>,
+    /// POINT:DESCRIPTIONS, DESCRIPTIONS2 …, one per point (empty where missing).
+    pub descriptions: Vec<String>,
+    /// POINT:UNITS, e.g. `mm`.
+    pub units: String,
+}
+
+/// What the analog channels are and how to scale them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AnalogInfo {
+    /// Channels (ANALOG:USED).
+    pub channels: usize,
+    /// Samples per channel per 3-D frame.
+    pub samples_per_frame: usize,
+    /// Samples per second per channel (ANALOG:RATE, or point rate × samples per frame).
+    pub rate: f64,
+    /// ANALOG:LABELS, LABELS2 …, one per channel.
+    pub labels: Vec<String>,
+    /// ANALOG:DESCRIPTIONS, one per channel.
+    pub descriptions: Vec<String>,
+    /// ANALOG:UNITS, one per channel.
+    pub units: Vec<String>,
+    /// ANALOG:SCALE (SCALE2 …) per channel.
+    pub scales: Vec<f64>,
+    /// ANALOG:OFFSET (OFFSET2 …) per channel, already read signed or unsigned per FORMAT.
+    pub offsets: Vec<f64>,
+    /// ANALOG:GEN_SCALE.
+    pub gen_scale: f64,
+    /// ANALOG:FORMAT is `UNSIGNED`: int16 samples and offsets are read as 0–65535.
+    pub unsigned: bool,
+}
+
+/// Where the ROTATION group's data lives (C-Motion's 4×4 matrices), as reported, not decoded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RotationInfo {
+    /// ROTATION:DATA_START, the first block of the rotation data.
+    pub data_start_block: u32,
+    /// Absolute offset of that block.
+    pub data_offset: usize,
+    /// ROTATION:USED, the number of rotations.
+    pub used: usize,
+    /// ROTATION:RATE in Hz.
+    pub rate: f64,
+    /// ROTATION:RATIO, rotation samples per 3-D frame.
+    pub ratio: usize,
+}
+
+fn warn(warnings: &mut Vec<Warning>, code: WarningCode, message: String, offset: Option<usize>) {
+    warnings.push(Warning {
+        code,
+        message,
+        offset: offset.map(|o| o as u64),
+    });
+}
+
+impl<'a> C3dFile<'a> {
+    /// Parses a whole file held in memory, with the default [`Limits`].
+    ///
+    /// # Errors
+    /// A [`ReadError`] naming the byte offset and what was expected, when the header or
+    /// parameter section is unreadable or the layout cannot fit the file.
+    pub fn parse(data: &'a [u8]) -> Result<C3dFile<'a>, ReadError> {
+        C3dFile::parse_with(data, &Limits::default())
+    }
+
+    /// Parses with explicit limits.
+    ///
+    /// # Errors
+    /// As [`C3dFile::parse`], and [`ReadError::LimitExceeded`] when a size passes `limits`.
+    pub fn parse_with(data: &'a [u8], limits: &Limits) -> Result<C3dFile<'a>, ReadError> {
+        let mut warnings = Vec::new();
+        let block: &[u8; spec::HEADER_SIZE] = data
+            .get(..spec::HEADER_SIZE)
+            .and_then(|b| b.try_into().ok())
+            .ok_or_else(|| {
+                ReadError::at(
+                    data.len(),
+                    Malformed::UnexpectedEof {
+                        what: "the 512-byte header",
+                        needed: spec::HEADER_SIZE as u64,
+                    },
+                )
+            })?;
+        if block[1] != spec::KEY {
+            return Err(ReadError::at(1, Malformed::BadKey { found: block[1] }));
+        }
+        let param_block = block[0];
+        if param_block == 0 {
+            return Err(ReadError::at(
+                0,
+                Malformed::ZeroBlock {
+                    what: "the parameter section (header byte 0)",
+                },
+            ));
+        }
+        let param_offset = (usize::from(param_block) - 1) * spec::BLOCK_SIZE;
+        // The header's data start bounds the parameter list; its value is decoded properly
+        // below, but either byte order gives a block past the parameters in a sound file.
+        let data_start_hint = match data.get(param_offset + 3).copied().and_then(Processor::from_code) {
+            Some(proc_) => usize::from(proc_.u16([block[16], block[17]])),
+            None => 0,
+        };
+        let data_hint = (data_start_hint > usize::from(param_block))
+            .then(|| (data_start_hint - 1) * spec::BLOCK_SIZE);
+        let parameters = params::parse(data, param_offset, data_hint, limits, &mut warnings)?;
+        let processor = parameters.processor;
+        let header = Header::decode(block, processor);
+        let p = &parameters;
+
+        // Scale and storage: the sign of POINT:SCALE (the header copy when it is missing).
+        let param_scale = p.get("POINT", "SCALE").and_then(|q| q.first_number());
+        let scale = match param_scale {
+            Some(s) => {
+                let s = s as f32;
+                if s != header.scale && header.scale.is_finite() {
+                    warn(
+                        &mut warnings,
+                        WarningCode::HeaderMismatch,
+                        format!("POINT:SCALE is {s} but the header says {}; using POINT:SCALE", header.scale),
+                        Some(spec::header::SCALE),
+                    );
+                }
+                s
+            }
+            None => header.scale,
+        };
+        if !scale.is_finite() {
+            return Err(ReadError::at(spec::header::SCALE, Malformed::BadScale { value: scale }));
+        }
+        let storage = if scale < 0.0 {
+            Storage::Float32
+        } else {
+            Storage::Int16
+        };
+
+        // Points.
+        let point_count = usize::from(header.point_count);
+        if point_count > limits.max_points {
+            return Err(ReadError::LimitExceeded {
+                what: "3-D points per frame",
+                requested: point_count as u64,
+                limit: limits.max_points as u64,
+            });
+        }
+        if let Some(used) = p.get("POINT", "USED").and_then(|q| q.first_count()) {
+            if used as usize != point_count {
+                warn(
+                    &mut warnings,
+                    WarningCode::HeaderMismatch,
+                    format!("POINT:USED is {used} but the header says {point_count} points; the header sets the data layout"),
+                    Some(spec::header::POINT_COUNT),
+                );
+            }
+        }
+        let point_rate = match p.get("POINT", "RATE").and_then(|q| q.first_number()) {
+            Some(r) if r.is_finite() && r > 0.0 => r,
+            _ => f64::from(header.frame_rate),
+        };
+
+        // Analog layout.
+        let analog_words = usize::from(header.analog_per_frame);
+        let used_param = p.get("ANALOG", "USED").and_then(|q| q.first_count());
+        let (channels, samples_per_frame) = match used_param {
+            Some(used) if used > 0 => {
+                let used = used as usize;
+                if analog_words % used != 0 {
+                    return Err(ReadError::at(
+                        spec::header::ANALOG_PER_FRAME,
+                        Malformed::AnalogNotMultiple {
+                            words: analog_words as u32,
+                            used: used as u32,
+                        },
+                    ));
+                }
+                (used, analog_words / used)
+            }
+            _ if analog_words == 0 => (0, 0),
+            _ => {
+                let spf = usize::from(header.analog_samples_per_frame).max(1);
+                let ch = analog_words / spf;
+                warn(
+                    &mut warnings,
+                    WarningCode::Analog,
+                    format!("ANALOG:USED is missing or 0 but the header has {analog_words} analog words per frame; reading {ch} channels"),
+                    Some(spec::header::ANALOG_PER_FRAME),
+                );
+                (ch, if ch == 0 { 0 } else { analog_words / ch })
+            }
+        };
+        if channels > limits.max_analog_channels {
+            return Err(ReadError::LimitExceeded {
+                what: "analog channels",
+                requested: channels as u64,
+                limit: limits.max_analog_channels as u64,
+            });
+        }
+        if channels > 0
+            && header.analog_samples_per_frame != 0
+            && usize::from(header.analog_samples_per_frame) != samples_per_frame
+        {
+            warn(
+                &mut warnings,
+                WarningCode::HeaderMismatch,
+                format!(
+                    "header word 10 says {} analog samples per frame, words per frame / ANALOG:USED gives {samples_per_frame}",
+                    header.analog_samples_per_frame
+                ),
+                Some(spec::header::ANALOG_SAMPLES_PER_FRAME),
+            );
+        }
+        let analog_rate = match p.get("ANALOG", "RATE").and_then(|q| q.first_number()) {
+            Some(r) if r.is_finite() && r > 0.0 => {
+                let expect = point_rate * samples_per_frame as f64;
+                if channels > 0 && (r - expect).abs() > 1e-3 * expect.max(1.0) {
+                    warn(
+                        &mut warnings,
+                        WarningCode::Analog,
+                        format!("ANALOG:RATE is {r} Hz but point rate × samples per frame is {expect} Hz"),
+                        None,
+                    );
+                }
+                r
+            }
+            _ => point_rate * samples_per_frame as f64,
+        };
+
+        // Data section.
+        let header_start = u32::from(header.data_start);
+        let param_start = p.get("POINT", "DATA_START").and_then(|q| q.first_count());
+        let data_start_block = if header_start > 0 {
+            if let Some(ps) = param_start {
+                if ps != header_start && ps != 0 {
+                    warn(
+                        &mut warnings,
+                        WarningCode::DataStart,
+                        format!("POINT:DATA_START is {ps} but header word 9 says {header_start}; using the header"),
+                        Some(spec::header::DATA_START),
+                    );
+                }
+            }
+            header_start
+        } else if let Some(ps) = param_start.filter(|&s| s > 0) {
+            warn(
+                &mut warnings,
+                WarningCode::DataStart,
+                format!("header word 9 is 0; using POINT:DATA_START = {ps}"),
+                Some(spec::header::DATA_START),
+            );
+            ps
+        } else {
+            return Err(ReadError::at(
+                spec::header::DATA_START,
+                Malformed::ZeroBlock {
+                    what: "the data section (header word 9 and POINT:DATA_START)",
+                },
+            ));
+        };
+        if data_start_block <= u32::from(param_block) {
+            return Err(ReadError::at(
+                spec::header::DATA_START,
+                Malformed::DataStartOverlaps {
+                    block: data_start_block,
+                    parameters: u32::from(param_block),
+                },
+            ));
+        }
+        let data_offset = (data_start_block as usize - 1) * spec::BLOCK_SIZE;
+        if parameters.end > data_offset {
+            warn(
+                &mut warnings,
+                WarningCode::ParameterCorrupt,
+                format!(
+                    "the parameter records run {} bytes into the data section",
+                    parameters.end - data_offset
+                ),
+                Some(data_offset),
+            );
+        }
+        let word = storage.word_size();
+        let frame_words = point_count * 4 + analog_words;
+        let frame_size = frame_words * word;
+        let available_bytes = data.len().saturating_sub(data_offset);
+        if data_offset > data.len() {
+            return Err(ReadError::at(
+                spec::header::DATA_START,
+                Malformed::DataStartPastEnd {
+                    block: data_start_block,
+                },
+            ));
+        }
+        let frames_in_data = available_bytes.checked_div(frame_size).unwrap_or(0);
+
+        // Frame count and first frame.
+        let (first_frame, claimed) = frame_range(&header, p, &mut warnings);
+        let frame_count = if frame_size == 0 {
+            0
+        } else if claimed > frames_in_data {
+            warn(
+                &mut warnings,
+                WarningCode::FrameCount,
+                format!("the file claims {claimed} frames but the data section holds {frames_in_data}; reading {frames_in_data}"),
+                Some(data_offset),
+            );
+            frames_in_data
+        } else {
+            if frames_in_data > claimed {
+                let extra_bytes = available_bytes - claimed * frame_size;
+                // Padding to the next block is normal; more than that is worth saying.
+                if extra_bytes >= spec::BLOCK_SIZE.max(frame_size) {
+                    warn(
+                        &mut warnings,
+                        WarningCode::FrameCount,
+                        format!("the data section holds {frames_in_data} whole frames, {} more than the {claimed} claimed; reading {claimed}", frames_in_data - claimed),
+                        None,
+                    );
+                }
+            }
+            claimed
+        };
+
+        // Labels.
+        let labels_for = |group: &str, name: &str, n: usize, what: &str, w: &mut Vec<Warning>| {
+            let mut v = p.strings_continued(group, name).unwrap_or_default();
+            if v.len() < n {
+                if n > 0 {
+                    warn(
+                        w,
+                        WarningCode::MissingLabels,
+                        format!("{group}:{name} has {} entries for {n} {what}; the rest are numbered", v.len()),
+                        None,
+                    );
+                }
+                let start = v.len();
+                v.extend((start..n).map(|i| format!("{}{}", if group == "POINT" { "uname*" } else { "channel" }, i + 1)));
+            }
+            v.truncate(n);
+            v
+        };
+        let plain = |group: &str, name: &str, n: usize| {
+            let mut v = p.strings_continued(group, name).unwrap_or_default();
+            v.resize(n, String::new());
+            v
+        };
+        let point_labels = labels_for("POINT", "LABELS", point_count, "points", &mut warnings);
+        let points = PointInfo {
+            count: point_count,
+            scale,
+            rate: point_rate,
+            labels: point_labels,
+            descriptions: plain("POINT", "DESCRIPTIONS", point_count),
+            units: p
+                .get("POINT", "UNITS")
+                .and_then(|q| q.string())
+                .unwrap_or_default(),
+        };
+
+        let unsigned = p
+            .get("ANALOG", "FORMAT")
+            .and_then(|q| q.string())
+            .is_some_and(|f| f.trim().eq_ignore_ascii_case("UNSIGNED"));
+        let mut scales = p.numbers_continued("ANALOG", "SCALE").unwrap_or_default();
+        if channels > 0 && scales.len() < channels {
+            warn(
+                &mut warnings,
+                WarningCode::MissingLabels,
+                format!("ANALOG:SCALE has {} entries for {channels} channels; the rest are 1", scales.len()),
+                None,
+            );
+        }
+        scales.resize(channels, 1.0);
+        let offsets_param = p.get("ANALOG", "OFFSET");
+        if offsets_param.is_some_and(|q| q.data_type == params::DataType::Float) {
+            warn(
+                &mut warnings,
+                WarningCode::ParameterType,
+                "ANALOG:OFFSET is stored as float, not int16; using its values".into(),
+                offsets_param.map(|q| q.span.start),
+            );
+        }
+        let mut offsets: Vec<f64> = Vec::new();
+        if let Some(first) = offsets_param {
+            let mut all = vec![first];
+            for n in 2.. {
+                match p.get("ANALOG", &format!("OFFSET{n}")) {
+                    Some(q) => all.push(q),
+                    None => break,
+                }
+            }
+            for q in all {
+                match (q.data_type, unsigned) {
+                    (params::DataType::Int16, true) => offsets.extend(q.u16s().unwrap_or_default().into_iter().map(f64::from)),
+                    _ => offsets.extend(q.numbers().unwrap_or_default()),
+                }
+            }
+        }
+        if channels > 0 && offsets.len() < channels {
+            warn(
+                &mut warnings,
+                WarningCode::MissingLabels,
+                format!("ANALOG:OFFSET has {} entries for {channels} channels; the rest are 0", offsets.len()),
+                None,
+            );
+        }
+        offsets.resize(channels, 0.0);
+        let gen_scale = match p.get("ANALOG", "GEN_SCALE").and_then(|q| q.first_number()) {
+            Some(g) if g != 0.0 && g.is_finite() => g,
+            Some(g) => {
+                warn(
+                    &mut warnings,
+                    WarningCode::Analog,
+                    format!("ANALOG:GEN_SCALE is {g}; using 1"),
+                    None,
+                );
+                1.0
+            }
+            None => 1.0,
+        };
+        let analog = AnalogInfo {
+            channels,
+            samples_per_frame,
+            rate: analog_rate,
+            labels: labels_for("ANALOG", "LABELS", channels, "channels", &mut warnings),
+            descriptions: plain("ANALOG", "DESCRIPTIONS", channels),
+            units: plain("ANALOG", "UNITS", channels),
+            scales,
+            offsets,
+            gen_scale,
+            unsigned,
+        };
+
+        let events = events::collect(&header, p, point_rate, &mut warnings);
+        let rotation = rotation_info(p);
+        let layout = Layout {
+            processor,
+            storage,
+            data_start_block,
+            data_offset,
+            frame_size,
+            first_frame,
+            frame_count,
+            claimed_frame_count: claimed,
+            frames_in_data,
+        };
+        let decoder = Decoder::new(&layout, &points, &analog);
+        Ok(C3dFile {
+            data,
+            header,
+            parameters,
+            layout,
+            points,
+            analog,
+            events,
+            rotation,
+            decoder,
+            warnings,
+        })
+    }
+
+    /// The bytes the file was parsed from.
+    pub fn bytes(&self) -> &'a [u8] {
+        self.data
+    }
+
+    /// The decoded header.
+    pub fn header(&self) -> &Header {
+        &self.header
+    }
+
+    /// The parameter section.
+    pub fn parameters(&self) -> &Parameters<'a> {
+        &self.parameters
+    }
+
+    /// Where the frames are.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// The processor encoding.
+    pub fn processor(&self) -> Processor {
+        self.layout.processor
+    }
+
+    /// int16 or float32 storage.
+    pub fn storage(&self) -> Storage {
+        self.layout.storage
+    }
+
+    /// The 3-D points' description.
+    pub fn points(&self) -> &PointInfo {
+        &self.points
+    }
+
+    /// The analog channels' description.
+    pub fn analog(&self) -> &AnalogInfo {
+        &self.analog
+    }
+
+    /// Header and EVENT-group events, header ones first.
+    pub fn events(&self) -> &[Event] {
+        &self.events
+    }
+
+    /// The ROTATION group's data location, when the group is present.
+    pub fn rotation(&self) -> Option<&RotationInfo> {
+        self.rotation.as_ref()
+    }
+
+    /// Everything recoverable that was off, in the order found.
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+
+    /// The number of the first frame, as the file numbers it.
+    pub fn first_frame(&self) -> u32 {
+        self.layout.first_frame
+    }
+
+    /// The number of the last frame read (the first when there are none).
+    pub fn last_frame(&self) -> u32 {
+        let n = u32::try_from(self.layout.frame_count).unwrap_or(u32::MAX);
+        self.layout
+            .first_frame
+            .saturating_add(n.saturating_sub(1))
+    }
+
+    /// Frames that can be read.
+    pub fn frame_count(&self) -> usize {
+        self.layout.frame_count
+    }
+
+    /// Frame `index` (0-based), or `None` past the end.
+    pub fn frame(&self, index: usize) -> Option<Frame<'_>> {
+        if index >= self.layout.frame_count {
+            return None;
+        }
+        let start = self.layout.data_offset + index * self.layout.frame_size;
+        let bytes = self.data.get(start..start + self.layout.frame_size)?;
+        Some(Frame::new(bytes, index, &self.decoder))
+    }
+
+    /// Every frame in order.
+    pub fn frames(&self) -> Frames<'_> {
+        Frames::new(self.frame_data(), self.layout.frame_size, &self.decoder)
+    }
+
+    /// The bytes of all frames read (the data section up to the last frame).
+    pub fn frame_data(&self) -> &'a [u8] {
+        let start = self.layout.data_offset;
+        let len = self.layout.frame_count * self.layout.frame_size;
+        self.data.get(start..start + len).unwrap_or(&[])
+    }
+
+    /// The index of a point by label: exact first, then ignoring ASCII case, then ignoring a
+    /// `Subject:` prefix on either side.
+    pub fn point_index(&self, label: &str) -> Option<usize> {
+        find_label(&self.points.labels, label)
+    }
+
+    /// The index of an analog channel by label, matched as [`C3dFile::point_index`] does.
+    pub fn analog_index(&self, label: &str) -> Option<usize> {
+        find_label(&self.analog.labels, label)
+    }
+
+    /// One point's position in every frame, decoding nothing else; `None` where the point is
+    /// invalid. Empty when `point` is out of range.
+    pub fn trajectory(&self, point: usize) -> Vec<Option<[f32; 3]>> {
+        let mut out = Vec::new();
+        self.trajectory_into(point, &mut out);
+        out
+    }
+
+    /// [`C3dFile::trajectory`] into a caller's buffer (cleared first).
+    pub fn trajectory_into(&self, point: usize, out: &mut Vec<Option<[f32; 3]>>) {
+        out.clear();
+        if point >= self.points.count {
+            return;
+        }
+        self.decoder
+            .trajectory(self.frame_data(), self.layout.frame_size, point, out);
+    }
+
+    /// One analog channel across every frame and sample, scaled. Empty when out of range.
+    pub fn analog_channel(&self, channel: usize) -> Vec<f64> {
+        if channel >= self.analog.channels {
+            return Vec::new();
+        }
+        let mut out = Vec::with_capacity(self.frame_count() * self.analog.samples_per_frame);
+        for f in self.frames() {
+            for s in 0..self.analog.samples_per_frame {
+                out.push(f.analog(s, channel).unwrap_or(f64::NAN));
+            }
+        }
+        out
+    }
+}
+
+/// Finds a label: exact, then ASCII case-insensitive, then with a `Subject:` prefix ignored.
+pub(crate) fn find_label(labels: &[String], want: &str) -> Option<usize> {
+    if let Some(i) = labels.iter().position(|l| l == want) {
+        return Some(i);
+    }
+    if let Some(i) = labels.iter().position(|l| l.eq_ignore_ascii_case(want)) {
+        return Some(i);
+    }
+    let strip = |s: &str| s.rsplit_once(':').map_or(s, |(_, b)| b).to_string();
+    let w = strip(want);
+    labels.iter().position(|l| strip(l).eq_ignore_ascii_case(&w))
+}
+
+/// Works out the first frame and the claimed frame count from the header, POINT:FRAMES,
+/// POINT:LONG_FRAMES and TRIAL:ACTUAL_START_FIELD / ACTUAL_END_FIELD.
+fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Vec<Warning>) -> (u32, usize) {
+    let first = u32::from(header.first_frame);
+    let last = u32::from(header.last_frame);
+    let header_count = (last >= first && last > 0).then(|| (last - first + 1) as usize);
+    let frames_param = p.get("POINT", "FRAMES").and_then(|q| match q.data_type {
+        params::DataType::Float => q
+            .first_number()
+            .filter(|v| v.is_finite() && *v >= 0.0)
+            .map(|v| v as usize),
+        _ => q.first_count().map(|v| v as usize),
+    });
+    let long_frames = p
+        .get("POINT", "LONG_FRAMES")
+        .and_then(|q| q.first_number())
+        .filter(|v| v.is_finite() && *v >= 0.0)
+        .map(|v| v as usize);
+    let trial_field = |name: &str| {
+        let v = p.get("TRIAL", name)?.u16s()?;
+        let lo = u32::from(*v.first()?);
+        let hi = u32::from(v.get(1).copied().unwrap_or(0));
+        Some(hi << 16 | lo)
+    };
+    let trial = match (trial_field("ACTUAL_START_FIELD"), trial_field("ACTUAL_END_FIELD")) {
+        (Some(s), Some(e)) if e >= s && s > 0 => Some((s, (e - s + 1) as usize)),
+        _ => None,
+    };
+    let capped = last == 0xFFFF
+        || frames_param.is_some_and(|f| f >= 0xFFFF)
+        || long_frames.is_some_and(|f| f > 0xFFFF)
+        || trial.is_some_and(|(_, n)| n > 0xFFFF);
+    if capped {
+        // Beyond 65535 frames the header cannot count: TRIAL (two words of one 32-bit value),
+        // then LONG_FRAMES, then a float POINT:FRAMES carry the true count.
+        if let Some((s, n)) = trial {
+            return (s, n);
+        }
+        if let Some(n) = long_frames {
+            return (first, n);
+        }
+        if let Some(n) = frames_param.filter(|&n| n != 0xFFFF) {
+            return (first, n);
+        }
+    }
+    match (header_count, frames_param) {
+        (Some(h), Some(f)) if h != f => {
+            warn(
+                warnings,
+                WarningCode::HeaderMismatch,
+                format!("POINT:FRAMES is {f} but the header's frame range {first}..{last} holds {h}; using the header"),
+                Some(spec::header::LAST_FRAME),
+            );
+            (first, h)
+        }
+        (Some(h), _) => (first, h),
+        (None, Some(f)) => {
+            warn(
+                warnings,
+                WarningCode::HeaderMismatch,
+                format!("the header's frame range {first}..{last} is empty; using POINT:FRAMES = {f}"),
+                Some(spec::header::LAST_FRAME),
+            );
+            (first, f)
+        }
+        (None, None) => (first, 0),
+    }
+}
+
+fn rotation_info(p: &Parameters<'_>) -> Option<RotationInfo> {
+    p.group("ROTATION")?;
+    let block = p.get("ROTATION", "DATA_START")?.first_count()?;
+    Some(RotationInfo {
+        data_start_block: block,
+        data_offset: (block as usize).saturating_sub(1) * spec::BLOCK_SIZE,
+        used: p
+            .get("ROTATION", "USED")
+            .and_then(|q| q.first_count())
+            .unwrap_or(0) as usize,
+        rate: p
+            .get("ROTATION", "RATE")
+            .and_then(|q| q.first_number())
+            .unwrap_or(0.0),
+        ratio: p
+            .get("ROTATION", "RATIO")
+            .and_then(|q| q.first_count())
+            .unwrap_or(1) as usize,
+    })
+}

@@ -1,0 +1,360 @@
+//! Frames: lazy, borrowed views of one frame's bytes that decode on access.
+
+use crate::encoding::{Encoding, EncodingFn, Processor, Storage};
+use crate::file::{AnalogInfo, Layout, PointInfo};
+
+/// A 3-D point sample as stored: coordinates in file units, and the fourth word decoded per the
+/// specification (high byte: camera mask; low byte: residual in units of |POINT:SCALE|).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Point {
+    /// X in file units (POINT:UNITS).
+    pub x: f32,
+    /// Y in file units.
+    pub y: f32,
+    /// Z in file units.
+    pub z: f32,
+    /// The residual in file units; negative (−1) when the point is invalid, 0 when it was
+    /// interpolated or otherwise modified.
+    pub residual: f32,
+    /// Which of 7 cameras saw the point (bit 0 = camera 1).
+    pub cameras: u8,
+}
+
+impl Point {
+    /// Valid: the fourth word is not negative.
+    pub fn is_valid(&self) -> bool {
+        self.residual >= 0.0
+    }
+
+    /// The coordinates, or `None` when the point is invalid.
+    pub fn position(&self) -> Option<[f32; 3]> {
+        self.is_valid().then_some([self.x, self.y, self.z])
+    }
+}
+
+/// Everything needed to decode a frame, worked out once per file.
+#[derive(Clone, Debug)]
+pub(crate) struct Decoder {
+    processor: Processor,
+    storage: Storage,
+    points: usize,
+    scale: f32,
+    residual_unit: f32,
+    channels: usize,
+    samples_per_frame: usize,
+    first_frame: u32,
+    /// SCALE × GEN_SCALE per channel.
+    gains: Vec<f64>,
+    offsets: Vec<f64>,
+    unsigned: bool,
+}
+
+impl Decoder {
+    pub(crate) fn new(layout: &Layout, points: &PointInfo, analog: &AnalogInfo) -> Decoder {
+        Decoder {
+            processor: layout.processor,
+            storage: layout.storage,
+            points: points.count,
+            scale: points.scale,
+            residual_unit: points.scale.abs(),
+            channels: analog.channels,
+            samples_per_frame: analog.samples_per_frame,
+            first_frame: layout.first_frame,
+            gains: analog.scales.iter().map(|s| s * analog.gen_scale).collect(),
+            offsets: analog.offsets.clone(),
+            unsigned: analog.unsigned,
+        }
+    }
+
+    fn point_bytes(&self) -> usize {
+        self.points * 4 * self.storage.word_size()
+    }
+
+    #[inline]
+    fn decode_point<E: Encoding>(&self, b: &[u8]) -> Point {
+        match self.storage {
+            Storage::Int16 => {
+                let w = |i: usize| E::i16([b[2 * i], b[2 * i + 1]]);
+                let fourth = w(3);
+                self.finish(
+                    f32::from(w(0)) * self.scale,
+                    f32::from(w(1)) * self.scale,
+                    f32::from(w(2)) * self.scale,
+                    i32::from(fourth),
+                )
+            }
+            Storage::Float32 => {
+                let f = |i: usize| E::f32([b[4 * i], b[4 * i + 1], b[4 * i + 2], b[4 * i + 3]]);
+                let fourth = f(3);
+                // The fourth float holds the integer word as a number (spec: convert to a
+                // signed integer first). Not-a-number cannot be valid.
+                let word = if fourth.is_finite() { fourth as i32 } else { -1 };
+                self.finish(f(0), f(1), f(2), word)
+            }
+        }
+    }
+
+    #[inline]
+    fn finish(&self, x: f32, y: f32, z: f32, word: i32) -> Point {
+        let valid = word >= 0 && x.is_finite() && y.is_finite() && z.is_finite();
+        Point {
+            x,
+            y,
+            z,
+            residual: if valid {
+                (word & 0xff) as f32 * self.residual_unit
+            } else {
+                -1.0
+            },
+            cameras: ((word >> 8) & 0x7f) as u8,
+        }
+    }
+
+    fn point_at(&self, frame: &[u8], j: usize) -> Option<Point> {
+        if j >= self.points {
+            return None;
+        }
+        let size = 4 * self.storage.word_size();
+        let b = frame.get(j * size..(j + 1) * size)?;
+        Some(match self.processor {
+            Processor::Intel => self.decode_point::<crate::encoding::Intel>(b),
+            Processor::Dec => self.decode_point::<crate::encoding::Dec>(b),
+            Processor::Mips => self.decode_point::<crate::encoding::Mips>(b),
+        })
+    }
+
+    fn points_into(&self, frame: &[u8], out: &mut [Point]) -> usize {
+        struct F<'d, 'o> {
+            d: &'d Decoder,
+            frame: &'d [u8],
+            out: &'o mut [Point],
+        }
+        impl EncodingFn<usize> for F<'_, '_> {
+            fn call<E: Encoding>(self) -> usize {
+                let size = 4 * self.d.storage.word_size();
+                let mut n = 0;
+                for (o, b) in self.out.iter_mut().zip(self.frame.chunks_exact(size).take(self.d.points)) {
+                    *o = self.d.decode_point::<E>(b);
+                    n += 1;
+                }
+                n
+            }
+        }
+        self.processor.dispatch(F {
+            d: self,
+            frame,
+            out,
+        })
+    }
+
+    #[inline]
+    fn analog_raw<E: Encoding>(&self, b: &[u8]) -> f64 {
+        match self.storage {
+            Storage::Int16 => {
+                let raw = [b[0], b[1]];
+                if self.unsigned {
+                    f64::from(E::u16(raw))
+                } else {
+                    f64::from(E::i16(raw))
+                }
+            }
+            Storage::Float32 => f64::from(E::f32([b[0], b[1], b[2], b[3]])),
+        }
+    }
+
+    fn analog_at(&self, frame: &[u8], sample: usize, channel: usize) -> Option<f64> {
+        if sample >= self.samples_per_frame || channel >= self.channels {
+            return None;
+        }
+        let word = self.storage.word_size();
+        let at = self.point_bytes() + (sample * self.channels + channel) * word;
+        let b = frame.get(at..at + word)?;
+        let raw = match self.processor {
+            Processor::Intel => self.analog_raw::<crate::encoding::Intel>(b),
+            Processor::Dec => self.analog_raw::<crate::encoding::Dec>(b),
+            Processor::Mips => self.analog_raw::<crate::encoding::Mips>(b),
+        };
+        Some((raw - self.offsets[channel]) * self.gains[channel])
+    }
+
+    fn analog_into(&self, frame: &[u8], out: &mut [f64]) -> usize {
+        struct F<'d, 'o> {
+            d: &'d Decoder,
+            frame: &'d [u8],
+            out: &'o mut [f64],
+        }
+        impl EncodingFn<usize> for F<'_, '_> {
+            fn call<E: Encoding>(self) -> usize {
+                let d = self.d;
+                let word = d.storage.word_size();
+                let words = self.frame.get(d.point_bytes()..).unwrap_or(&[]);
+                let mut n = 0;
+                let total = d.channels * d.samples_per_frame;
+                for (i, (o, b)) in self.out.iter_mut().zip(words.chunks_exact(word).take(total)).enumerate() {
+                    let c = i % d.channels;
+                    *o = (d.analog_raw::<E>(b) - d.offsets[c]) * d.gains[c];
+                    n += 1;
+                }
+                n
+            }
+        }
+        if self.channels == 0 {
+            return 0;
+        }
+        self.processor.dispatch(F {
+            d: self,
+            frame,
+            out,
+        })
+    }
+
+    pub(crate) fn trajectory(
+        &self,
+        frames: &[u8],
+        frame_size: usize,
+        j: usize,
+        out: &mut Vec<Option<[f32; 3]>>,
+    ) {
+        struct F<'d, 'o> {
+            d: &'d Decoder,
+            frames: &'d [u8],
+            frame_size: usize,
+            j: usize,
+            out: &'o mut Vec<Option<[f32; 3]>>,
+        }
+        impl EncodingFn<()> for F<'_, '_> {
+            fn call<E: Encoding>(self) {
+                let size = 4 * self.d.storage.word_size();
+                let at = self.j * size;
+                self.out.reserve(self.frames.len() / self.frame_size.max(1));
+                for frame in self.frames.chunks_exact(self.frame_size) {
+                    if let Some(b) = frame.get(at..at + size) {
+                        self.out.push(self.d.decode_point::<E>(b).position());
+                    }
+                }
+            }
+        }
+        if frame_size == 0 {
+            return;
+        }
+        self.processor.dispatch(F {
+            d: self,
+            frames,
+            frame_size,
+            j,
+            out,
+        });
+    }
+}
+
+/// One frame: its bytes in the file, decoded on access.
+#[derive(Clone, Copy, Debug)]
+pub struct Frame<'f> {
+    bytes: &'f [u8],
+    index: usize,
+    decoder: &'f Decoder,
+}
+
+impl<'f> Frame<'f> {
+    pub(crate) fn new(bytes: &'f [u8], index: usize, decoder: &'f Decoder) -> Frame<'f> {
+        Frame {
+            bytes,
+            index,
+            decoder,
+        }
+    }
+
+    /// The frame's position among the frames read, from 0.
+    pub fn index(&self) -> usize {
+        self.index
+    }
+
+    /// The frame number as the file numbers it (first frame + index).
+    pub fn number(&self) -> u64 {
+        u64::from(self.decoder.first_frame) + self.index as u64
+    }
+
+    /// The frame's raw bytes: points, then analog samples.
+    pub fn raw(&self) -> &'f [u8] {
+        self.bytes
+    }
+
+    /// Point `j`, or `None` when `j` is out of range.
+    pub fn point(&self, j: usize) -> Option<Point> {
+        self.decoder.point_at(self.bytes, j)
+    }
+
+    /// Decodes every point into `out`, as many as fit; returns how many were written.
+    pub fn points_into(&self, out: &mut [Point]) -> usize {
+        self.decoder.points_into(self.bytes, out)
+    }
+
+    /// Every point, in a new vector.
+    pub fn points(&self) -> Vec<Point> {
+        let mut v = vec![Point::default(); self.decoder.points];
+        let n = self.points_into(&mut v);
+        v.truncate(n);
+        v
+    }
+
+    /// One analog value, scaled: (raw − OFFSET) × SCALE × GEN_SCALE.
+    pub fn analog(&self, sample: usize, channel: usize) -> Option<f64> {
+        self.decoder.analog_at(self.bytes, sample, channel)
+    }
+
+    /// Every analog value of the frame, scaled, sample by sample (all channels of sample 0,
+    /// then of sample 1 …), into `out`; returns how many were written.
+    pub fn analog_into(&self, out: &mut [f64]) -> usize {
+        self.decoder.analog_into(self.bytes, out)
+    }
+}
+
+/// An iterator over frames.
+#[derive(Clone, Debug)]
+pub struct Frames<'f> {
+    chunks: std::slice::ChunksExact<'f, u8>,
+    next_index: usize,
+    back_index: usize,
+    decoder: &'f Decoder,
+}
+
+impl<'f> Frames<'f> {
+    pub(crate) fn new(data: &'f [u8], frame_size: usize, decoder: &'f Decoder) -> Frames<'f> {
+        let chunks = data.chunks_exact(frame_size.max(1));
+        let n = if frame_size == 0 { 0 } else { chunks.len() };
+        let chunks = if frame_size == 0 {
+            [].chunks_exact(1)
+        } else {
+            chunks
+        };
+        Frames {
+            chunks,
+            next_index: 0,
+            back_index: n,
+            decoder,
+        }
+    }
+}
+
+impl<'f> Iterator for Frames<'f> {
+    type Item = Frame<'f>;
+    fn next(&mut self) -> Option<Frame<'f>> {
+        let b = self.chunks.next()?;
+        let f = Frame::new(b, self.next_index, self.decoder);
+        self.next_index += 1;
+        Some(f)
+    }
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        self.chunks.size_hint()
+    }
+}
+
+impl DoubleEndedIterator for Frames<'_> {
+    fn next_back(&mut self) -> Option<Self::Item> {
+        let b = self.chunks.next_back()?;
+        self.back_index -= 1;
+        Some(Frame::new(b, self.back_index, self.decoder))
+    }
+}
+
+impl ExactSizeIterator for Frames<'_> {}

@@ -1,0 +1,692 @@
+//! The parameter section: groups and parameters, borrowed from the file's bytes.
+//!
+//! Records are kept in file order, duplicates included, each with the byte span it occupies, so
+//! that the writer can reproduce untouched records byte for byte.
+
+use std::borrow::Cow;
+
+use crate::encoding::Processor;
+use crate::error::{Malformed, ReadError, Warning, WarningCode};
+use crate::limits::Limits;
+use crate::spec;
+
+/// A parameter's data type (the record's type byte).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum DataType {
+    /// Characters, one byte each (type -1).
+    Char,
+    /// Bytes (type 1).
+    Byte,
+    /// 16-bit integers in the file's byte order (type 2).
+    Int16,
+    /// 32-bit floats in the file's encoding (type 4).
+    Float,
+}
+
+impl DataType {
+    /// Decodes the type byte.
+    pub fn from_code(code: i8) -> Option<DataType> {
+        match code {
+            spec::TYPE_CHAR => Some(DataType::Char),
+            spec::TYPE_BYTE => Some(DataType::Byte),
+            spec::TYPE_INT16 => Some(DataType::Int16),
+            spec::TYPE_FLOAT => Some(DataType::Float),
+            _ => None,
+        }
+    }
+
+    /// The type byte as written in the file.
+    pub fn code(self) -> i8 {
+        match self {
+            DataType::Char => spec::TYPE_CHAR,
+            DataType::Byte => spec::TYPE_BYTE,
+            DataType::Int16 => spec::TYPE_INT16,
+            DataType::Float => spec::TYPE_FLOAT,
+        }
+    }
+
+    /// Bytes per element: 1, 1, 2 or 4.
+    pub fn size(self) -> usize {
+        self.code().unsigned_abs() as usize
+    }
+
+    /// The name used in reports: `char`, `byte`, `int16` or `float`.
+    pub fn name(self) -> &'static str {
+        match self {
+            DataType::Char => "char",
+            DataType::Byte => "byte",
+            DataType::Int16 => "int16",
+            DataType::Float => "float",
+        }
+    }
+}
+
+/// The placement of one record in the file, shared by groups and parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Span {
+    /// Absolute offset of the record's first byte (its name length).
+    pub start: usize,
+    /// Absolute offset of the next record, or the end of what this record's fields occupy when it
+    /// is the last.
+    pub end: usize,
+}
+
+/// A parameter group.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Group<'a> {
+    /// Where the record sits.
+    pub span: Span,
+    /// The group number (1–127) its parameters refer to.
+    pub id: u8,
+    /// The name as stored (upper case by convention).
+    pub name: &'a [u8],
+    /// Locked: the name length was stored negative.
+    pub locked: bool,
+    /// The description as stored.
+    pub description: &'a [u8],
+}
+
+impl Group<'_> {
+    /// The name as text.
+    pub fn name_lossy(&self) -> String {
+        trim_text(self.name)
+    }
+
+    /// The description as text, trailing spaces trimmed.
+    pub fn description_lossy(&self) -> String {
+        trim_text(self.description)
+    }
+}
+
+/// A parameter: a typed array of up to 7 dimensions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameter<'a> {
+    /// Where the record sits.
+    pub span: Span,
+    /// The number of the group it belongs to.
+    pub group_id: u8,
+    /// The name as stored.
+    pub name: &'a [u8],
+    /// Locked: the name length was stored negative.
+    pub locked: bool,
+    /// The element type.
+    pub data_type: DataType,
+    /// The dimensions, first varying fastest; empty for a scalar.
+    pub dims: &'a [u8],
+    /// The data bytes, in the file's encoding.
+    pub data: &'a [u8],
+    /// The description as stored.
+    pub description: &'a [u8],
+    /// Absolute offset of the first data byte.
+    pub data_offset: usize,
+    processor: Processor,
+}
+
+impl<'a> Parameter<'a> {
+    /// The name as text.
+    pub fn name_lossy(&self) -> String {
+        trim_text(self.name)
+    }
+
+    /// The description as text, trailing spaces trimmed.
+    pub fn description_lossy(&self) -> String {
+        trim_text(self.description)
+    }
+
+    /// The processor whose encoding the data uses.
+    pub fn processor(&self) -> Processor {
+        self.processor
+    }
+
+    /// The dimensions as numbers.
+    pub fn dimensions(&self) -> Vec<usize> {
+        self.dims.iter().map(|&d| usize::from(d)).collect()
+    }
+
+    /// The number of elements (the product of the dimensions; 1 for a scalar).
+    pub fn element_count(&self) -> usize {
+        self.data.len() / self.data_type.size()
+    }
+
+    /// The values as 16-bit integers, when the type is int16.
+    pub fn i16s(&self) -> Option<Vec<i16>> {
+        (self.data_type == DataType::Int16).then(|| {
+            self.data
+                .chunks_exact(2)
+                .map(|c| self.processor.i16([c[0], c[1]]))
+                .collect()
+        })
+    }
+
+    /// The values as unsigned 16-bit integers, when the type is int16 (for counts that exceed
+    /// 32767, such as POINT:FRAMES or POINT:DATA_START).
+    pub fn u16s(&self) -> Option<Vec<u16>> {
+        (self.data_type == DataType::Int16).then(|| {
+            self.data
+                .chunks_exact(2)
+                .map(|c| self.processor.u16([c[0], c[1]]))
+                .collect()
+        })
+    }
+
+    /// The values as floats, when the type is float (a DEC reserved operand becomes NaN).
+    pub fn f32s(&self) -> Option<Vec<f32>> {
+        (self.data_type == DataType::Float).then(|| {
+            self.data
+                .chunks_exact(4)
+                .map(|c| self.processor.f32([c[0], c[1], c[2], c[3]]))
+                .collect()
+        })
+    }
+
+    /// Any numeric type as `f64`: bytes unsigned, int16 signed, floats as stored. `None` for
+    /// characters.
+    pub fn numbers(&self) -> Option<Vec<f64>> {
+        match self.data_type {
+            DataType::Char => None,
+            DataType::Byte => Some(self.data.iter().map(|&b| f64::from(b)).collect()),
+            DataType::Int16 => self
+                .i16s()
+                .map(|v| v.into_iter().map(f64::from).collect()),
+            DataType::Float => self
+                .f32s()
+                .map(|v| v.into_iter().map(f64::from).collect()),
+        }
+    }
+
+    /// The first numeric value.
+    pub fn first_number(&self) -> Option<f64> {
+        self.numbers().and_then(|v| v.first().copied())
+    }
+
+    /// A count stored as int16 read unsigned (so 40000 is not -25536), or as byte or float.
+    pub fn first_count(&self) -> Option<u32> {
+        match self.data_type {
+            DataType::Int16 => self.u16s()?.first().map(|&v| u32::from(v)),
+            _ => {
+                let v = self.first_number()?;
+                (v.is_finite() && v >= 0.0 && v <= f64::from(u32::MAX)).then_some(v as u32)
+            }
+        }
+    }
+
+    /// The strings of a character array: the first dimension is the length of each, the rest
+    /// count them. Trailing spaces and NULs are trimmed. `None` unless the type is char.
+    pub fn strings(&self) -> Option<Vec<String>> {
+        if self.data_type != DataType::Char {
+            return None;
+        }
+        let len = self.dims.first().map_or(self.data.len(), |&d| usize::from(d));
+        if len == 0 {
+            let count: usize = self.dims.iter().skip(1).map(|&d| usize::from(d)).product();
+            return Some(vec![String::new(); if self.dims.len() > 1 { count } else { 0 }]);
+        }
+        if self.dims.len() <= 1 {
+            return Some(vec![trim_text(self.data)]);
+        }
+        Some(self.data.chunks(len).map(trim_text).collect())
+    }
+
+    /// A 0- or 1-dimensional character parameter as one string.
+    pub fn string(&self) -> Option<String> {
+        (self.data_type == DataType::Char).then(|| trim_text(self.data))
+    }
+}
+
+/// A record of the parameter section, in file order.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Record<'a> {
+    /// A group record (negative group number byte).
+    Group(Group<'a>),
+    /// A parameter record (positive group number byte).
+    Parameter(Parameter<'a>),
+}
+
+impl Record<'_> {
+    /// Where the record sits.
+    pub fn span(&self) -> Span {
+        match self {
+            Record::Group(g) => g.span,
+            Record::Parameter(p) => p.span,
+        }
+    }
+}
+
+/// The parsed parameter section.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameters<'a> {
+    /// Absolute offset of the section (its block's first byte).
+    pub offset: usize,
+    /// The four bytes that open the section: two reserved (byte 1 is usually 0x50), the block
+    /// count, and the processor code.
+    pub prefix: [u8; 4],
+    /// Every record, in file order.
+    pub records: Vec<Record<'a>>,
+    /// Absolute offset just past the last record's span.
+    pub end: usize,
+    /// The processor the section declares.
+    pub processor: Processor,
+}
+
+impl<'a> Parameters<'a> {
+    /// The block count declared in the section's byte 2.
+    pub fn block_count(&self) -> u8 {
+        self.prefix[2]
+    }
+
+    /// Every group, in file order.
+    pub fn groups(&self) -> impl Iterator<Item = &Group<'a>> {
+        self.records.iter().filter_map(|r| match r {
+            Record::Group(g) => Some(g),
+            Record::Parameter(_) => None,
+        })
+    }
+
+    /// Every parameter, in file order.
+    pub fn parameters(&self) -> impl Iterator<Item = &Parameter<'a>> {
+        self.records.iter().filter_map(|r| match r {
+            Record::Parameter(p) => Some(p),
+            Record::Group(_) => None,
+        })
+    }
+
+    /// The first group of that name (ASCII case ignored).
+    pub fn group(&self, name: &str) -> Option<&Group<'a>> {
+        self.groups().find(|g| name_eq(g.name, name))
+    }
+
+    /// The parameters of group number `id`, in file order.
+    pub fn parameters_of(&self, id: u8) -> impl Iterator<Item = &Parameter<'a>> {
+        self.parameters().filter(move |p| p.group_id == id)
+    }
+
+    /// The first parameter `group:name` (ASCII case ignored), looking through every group of
+    /// that name.
+    pub fn get(&self, group: &str, name: &str) -> Option<&Parameter<'a>> {
+        self.groups()
+            .filter(|g| name_eq(g.name, group))
+            .find_map(|g| self.parameters_of(g.id).find(|p| name_eq(p.name, name)))
+    }
+
+    /// The name of group number `id`.
+    pub fn group_name(&self, id: u8) -> Option<&'a [u8]> {
+        self.groups().find(|g| g.id == id).map(|g| g.name)
+    }
+
+    /// `get(group, name)` as strings, with continuation parameters (`NAME2`, `NAME3` …)
+    /// appended, as POINT:LABELS2 continues POINT:LABELS past 255 entries.
+    pub fn strings_continued(&self, group: &str, name: &str) -> Option<Vec<String>> {
+        let mut out = self.get(group, name)?.strings()?;
+        for n in 2.. {
+            match self.get(group, &format!("{name}{n}")).and_then(|p| p.strings()) {
+                Some(more) => out.extend(more),
+                None => break,
+            }
+        }
+        Some(out)
+    }
+
+    /// `get(group, name)` as numbers, with continuation parameters appended.
+    pub fn numbers_continued(&self, group: &str, name: &str) -> Option<Vec<f64>> {
+        let mut out = self.get(group, name)?.numbers()?;
+        for n in 2.. {
+            match self.get(group, &format!("{name}{n}")).and_then(|p| p.numbers()) {
+                Some(more) => out.extend(more),
+                None => break,
+            }
+        }
+        Some(out)
+    }
+}
+
+/// Whether a stored name equals `want`, ignoring ASCII case and trailing spaces.
+pub(crate) fn name_eq(stored: &[u8], want: &str) -> bool {
+    trim_bytes(stored).eq_ignore_ascii_case(want.as_bytes())
+}
+
+/// Strips trailing spaces and NULs.
+pub(crate) fn trim_bytes(b: &[u8]) -> &[u8] {
+    let n = b
+        .iter()
+        .rposition(|&c| c != b' ' && c != 0)
+        .map_or(0, |i| i + 1);
+    &b[..n]
+}
+
+/// Text of a stored string: UTF-8 when it is valid, otherwise Latin-1 (the usual encoding of old
+/// files), trailing spaces and NULs trimmed.
+pub(crate) fn trim_text(b: &[u8]) -> String {
+    let t = trim_bytes(b);
+    match std::str::from_utf8(t) {
+        Ok(s) => s.to_owned(),
+        Err(_) => t.iter().map(|&c| char::from(c)).collect(),
+    }
+}
+
+/// Text of a stored name, borrowed when it is ASCII.
+pub fn name_text(b: &[u8]) -> Cow<'_, str> {
+    let t = trim_bytes(b);
+    match std::str::from_utf8(t) {
+        Ok(s) => Cow::Borrowed(s),
+        Err(_) => Cow::Owned(t.iter().map(|&c| char::from(c)).collect()),
+    }
+}
+
+/// A bounds-checked view of the file for parsing records.
+struct Cursor<'a> {
+    data: &'a [u8],
+}
+
+impl<'a> Cursor<'a> {
+    fn byte(&self, at: usize) -> Option<u8> {
+        self.data.get(at).copied()
+    }
+    fn bytes(&self, at: usize, len: usize) -> Option<&'a [u8]> {
+        self.data.get(at..at.checked_add(len)?)
+    }
+}
+
+/// Parses the parameter section at `offset` (the start of its block). The list ends at a zero
+/// name length or group number, at a zero next-record offset, or where the next record would
+/// start inside the data section at `data_offset` (a corrupt last offset, seen in real files).
+pub(crate) fn parse<'a>(
+    data: &'a [u8],
+    offset: usize,
+    data_offset: Option<usize>,
+    limits: &Limits,
+    warnings: &mut Vec<Warning>,
+) -> Result<Parameters<'a>, ReadError> {
+    let cur = Cursor { data };
+    let prefix: [u8; 4] = cur
+        .bytes(offset, 4)
+        .and_then(|b| b.try_into().ok())
+        .ok_or_else(|| {
+            ReadError::at(
+                offset,
+                Malformed::UnexpectedEof {
+                    what: "the parameter section's 4-byte prefix",
+                    needed: 4,
+                },
+            )
+        })?;
+    let processor = Processor::from_code(prefix[3]).ok_or_else(|| {
+        ReadError::at(offset + 3, Malformed::UnknownProcessor { found: prefix[3] })
+    })?;
+    if prefix[1] != spec::KEY && prefix[1] != 0 {
+        warnings.push(Warning {
+            code: WarningCode::ParameterKey,
+            message: format!(
+                "parameter section byte 1 is {:#04x}, expected 0x50",
+                prefix[1]
+            ),
+            offset: Some(offset as u64 + 1),
+        });
+    }
+    let declared_end = offset + usize::from(prefix[2]).max(1) * spec::BLOCK_SIZE;
+    let mut records: Vec<Record<'a>> = Vec::new();
+    let mut pos = offset + 4;
+    let mut end = pos;
+    let mut warned_past = false;
+    loop {
+        let (Some(len_byte), Some(id_byte)) = (cur.byte(pos), cur.byte(pos + 1)) else {
+            warnings.push(Warning {
+                code: WarningCode::ParametersUnterminated,
+                message: "the parameter list runs to the end of the file without a last record"
+                    .into(),
+                offset: Some(pos as u64),
+            });
+            break;
+        };
+        let name_len = len_byte as i8;
+        let id = id_byte as i8;
+        if name_len == 0 || id == 0 {
+            // A zero name length or group number ends the list.
+            break;
+        }
+        if records.len() >= limits.max_parameter_records {
+            return Err(ReadError::LimitExceeded {
+                what: "parameter records",
+                requested: records.len() as u64 + 1,
+                limit: limits.max_parameter_records as u64,
+            });
+        }
+        if pos >= declared_end && !warned_past {
+            warned_past = true;
+            warnings.push(Warning {
+                code: WarningCode::ParametersPastBlockCount,
+                message: format!(
+                    "parameter records continue past the {} block(s) the section declares",
+                    prefix[2]
+                ),
+                offset: Some(pos as u64),
+            });
+        }
+        let n = usize::from(name_len.unsigned_abs());
+        let truncated = |name: &[u8]| {
+            ReadError::at(
+                pos,
+                Malformed::RecordTruncated {
+                    name: trim_text(name),
+                },
+            )
+        };
+        let name = cur.bytes(pos + 2, n).ok_or_else(|| truncated(b""))?;
+        let off_at = pos + 2 + n;
+        let next = cur
+            .bytes(off_at, 2)
+            .map(|b| processor.i16([b[0], b[1]]))
+            .ok_or_else(|| truncated(name))?;
+        let body = off_at + 2;
+        let next_pos = if next == 0 {
+            None
+        } else {
+            let np = off_at as i64 + i64::from(next);
+            if np < body as i64 {
+                return Err(ReadError::at(off_at, Malformed::OffsetNotForward { next }));
+            }
+            Some(np as usize)
+        };
+        let locked = name_len < 0;
+        let (record, fields_end) = if id < 0 {
+            let (description, fe) =
+                read_description(&cur, body, next_pos, name, warnings).ok_or_else(|| truncated(name))?;
+            let g = Group {
+                span: Span { start: pos, end: 0 },
+                id: id.unsigned_abs(),
+                name,
+                locked,
+                description,
+            };
+            (Record::Group(g), fe)
+        } else {
+            let type_byte = cur.byte(body).ok_or_else(|| truncated(name))? as i8;
+            let data_type = DataType::from_code(type_byte)
+                .ok_or_else(|| ReadError::at(body, Malformed::BadDataType { found: type_byte }))?;
+            let ndims = usize::from(cur.byte(body + 1).ok_or_else(|| truncated(name))?);
+            let dims = cur.bytes(body + 2, ndims).ok_or_else(|| truncated(name))?;
+            let count = dims
+                .iter()
+                .try_fold(1usize, |acc, &d| acc.checked_mul(usize::from(d)))
+                .ok_or_else(|| truncated(name))?;
+            let size = count
+                .checked_mul(data_type.size())
+                .ok_or_else(|| truncated(name))?;
+            let data_offset = body + 2 + ndims;
+            let pdata = cur.bytes(data_offset, size).ok_or_else(|| truncated(name))?;
+            let after = data_offset + size;
+            if let Some(np) = next_pos {
+                if after > np {
+                    warnings.push(Warning {
+                        code: WarningCode::ParameterCorrupt,
+                        message: format!(
+                            "parameter {:?} holds {} data bytes, running {} bytes into the next record",
+                            trim_text(name),
+                            size,
+                            after - np
+                        ),
+                        offset: Some(pos as u64),
+                    });
+                }
+            }
+            let (description, fe) = read_description(&cur, after, next_pos, name, warnings)
+                .ok_or_else(|| truncated(name))?;
+            let p = Parameter {
+                span: Span { start: pos, end: 0 },
+                group_id: id as u8,
+                name,
+                locked,
+                data_type,
+                dims,
+                data: pdata,
+                description,
+                data_offset,
+                processor,
+            };
+            (Record::Parameter(p), fe)
+        };
+        let span_end = next_pos.unwrap_or(fields_end).min(data.len());
+        let mut record = record;
+        match &mut record {
+            Record::Group(g) => g.span.end = span_end,
+            Record::Parameter(p) => p.span.end = span_end,
+        }
+        records.push(record);
+        end = span_end;
+        match next_pos {
+            Some(np) if data_offset.is_some_and(|d| np >= d && pos < d) => {
+                warnings.push(Warning {
+                    code: WarningCode::ParameterCorrupt,
+                    message: format!(
+                        "the record {:?} points to a next record at byte {np}, inside the data section; the parameter list ends there",
+                        trim_text(name)
+                    ),
+                    offset: Some(off_at as u64),
+                });
+                let fields_end = fields_end.min(data.len());
+                if let Some(last) = records.last_mut() {
+                    match last {
+                        Record::Group(g) => g.span.end = fields_end,
+                        Record::Parameter(p) => p.span.end = fields_end,
+                    }
+                }
+                end = fields_end;
+                break;
+            }
+            Some(np) => pos = np,
+            None => break,
+        }
+    }
+    check_duplicates(&records, warnings);
+    Ok(Parameters {
+        offset,
+        prefix,
+        records,
+        end: end.max(offset + 4),
+        processor,
+    })
+}
+
+/// Reads a description (length byte, then text) at `at`; tolerates a missing length byte when
+/// the next record starts there (a known OptiTrack fault). Returns the text and the end of the
+/// record's fields.
+fn read_description<'a>(
+    cur: &Cursor<'a>,
+    at: usize,
+    next_pos: Option<usize>,
+    name: &[u8],
+    warnings: &mut Vec<Warning>,
+) -> Option<(&'a [u8], usize)> {
+    if next_pos.is_some_and(|np| at >= np) {
+        warnings.push(Warning {
+            code: WarningCode::DescriptionTruncated,
+            message: format!(
+                "record {:?} has no description length byte before the next record",
+                trim_text(name)
+            ),
+            offset: Some(at as u64),
+        });
+        return Some((&[], at));
+    }
+    let len = usize::from(cur.byte(at)?);
+    let mut len = len;
+    if let Some(np) = next_pos {
+        if at + 1 + len > np {
+            warnings.push(Warning {
+                code: WarningCode::DescriptionTruncated,
+                message: format!(
+                    "the description of {:?} runs into the next record; cut at it",
+                    trim_text(name)
+                ),
+                offset: Some(at as u64),
+            });
+            len = np - at - 1;
+        }
+    }
+    let text = match cur.bytes(at + 1, len) {
+        Some(t) => t,
+        None => {
+            warnings.push(Warning {
+                code: WarningCode::DescriptionTruncated,
+                message: format!("the description of {:?} runs past the end of the file", trim_text(name)),
+                offset: Some(at as u64),
+            });
+            cur.data.get(at + 1..).unwrap_or(&[])
+        }
+    };
+    Some((text, at + 1 + text.len()))
+}
+
+fn check_duplicates(records: &[Record<'_>], warnings: &mut Vec<Warning>) {
+    use std::collections::HashMap;
+    let mut groups: HashMap<Vec<u8>, usize> = HashMap::new();
+    let mut params: HashMap<(u8, Vec<u8>), usize> = HashMap::new();
+    let mut group_ids: HashMap<u8, usize> = HashMap::new();
+    for r in records {
+        match r {
+            Record::Group(g) => {
+                *groups.entry(trim_bytes(g.name).to_ascii_uppercase()).or_default() += 1;
+                *group_ids.entry(g.id).or_default() += 1;
+            }
+            Record::Parameter(p) => {
+                *params
+                    .entry((p.group_id, trim_bytes(p.name).to_ascii_uppercase()))
+                    .or_default() += 1;
+            }
+        }
+    }
+    let dup_groups = groups.values().filter(|&&n| n > 1).count();
+    let dup_params: usize = params.values().filter(|&&n| n > 1).map(|n| n - 1).sum();
+    if dup_groups > 0 {
+        let mut names: Vec<String> = groups
+            .iter()
+            .filter(|(_, &n)| n > 1)
+            .map(|(k, _)| trim_text(k))
+            .collect();
+        names.sort();
+        warnings.push(Warning {
+            code: WarningCode::Duplicate,
+            message: format!(
+                "{dup_groups} group name(s) appear more than once ({}); all are kept, the first is used",
+                names.join(", ")
+            ),
+            offset: None,
+        });
+    }
+    if dup_params > 0 {
+        warnings.push(Warning {
+            code: WarningCode::Duplicate,
+            message: format!(
+                "{dup_params} duplicate parameter record(s); all are kept in file order, the first is used"
+            ),
+            offset: None,
+        });
+    }
+    let orphans = params.keys().filter(|(id, _)| !group_ids.contains_key(id)).count();
+    if orphans > 0 {
+        warnings.push(Warning {
+            code: WarningCode::OrphanParameter,
+            message: format!("{orphans} parameter(s) belong to no group"),
+            offset: None,
+        });
+    }
+}
