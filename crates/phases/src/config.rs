@@ -1,0 +1,199 @@
+//! What the caller can choose: method, boundary kind and the robust options.
+
+use serde::Serialize;
+
+use crate::Error;
+
+/// Which detector runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// The paper's method, exactly: global midline, crossings, one extreme per
+    /// run. Kept as the reference, so it has no tuning knobs.
+    Paper,
+    /// Gap-aware, spike-proof, hysteresis and a local threshold; the default
+    /// because real recordings break the paper's method.
+    #[default]
+    Robust,
+}
+
+/// Which extreme marks a boundary between phases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Boundary {
+    /// Cut at minima (the paper: the catch is the hand nearest the post).
+    #[default]
+    Min,
+    /// Cut at maxima, for signals whose event of interest is a peak
+    /// (e.g. heel strike as the heel's most forward position).
+    Max,
+}
+
+impl Boundary {
+    /// +1 for minima, -1 for maxima: detection runs on `sign * d`, so the
+    /// maxima case is the minima case of the negated signal.
+    pub(crate) fn sign(self) -> f64 {
+        match self {
+            Boundary::Min => 1.0,
+            Boundary::Max => -1.0,
+        }
+    }
+}
+
+/// Options of [`Method::Robust`]. Every duration is in seconds, so one
+/// setting works at any sample rate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RobustOptions {
+    /// Interior gaps up to this long are linearly interpolated for detection
+    /// (and flagged). Longer gaps hold the detector's state and flag the
+    /// phase that holds them. Default 0.25 s.
+    pub max_gap_s: f64,
+    /// Half-width of the hysteresis band as a fraction of the local robust
+    /// range: the signal must go below `mid - h*range` and back above
+    /// `mid + h*range`. Default 0.15, in `[0, 0.5)`.
+    pub hysteresis: f64,
+    /// Minimum phase duration. `None` derives it from the estimated period
+    /// (`min_phase_periods * period`). Default `None`.
+    pub min_phase_s: Option<f64>,
+    /// Minimum phase duration as a fraction of the estimated period, used
+    /// when `min_phase_s` is `None`. Default 0.5.
+    pub min_phase_periods: f64,
+    /// The signal's period, if known; `None` estimates it by autocorrelation.
+    pub period_s: Option<f64>,
+    /// Longest period the estimator considers. Default 20 s.
+    pub max_period_s: f64,
+    /// Length of the local threshold window, in periods. Default 2.
+    pub window_periods: f64,
+    /// Fixed window length; overrides `window_periods` when set.
+    pub window_s: Option<f64>,
+    /// Robust extremes are these percentiles (`p` and `100 - p`) instead of
+    /// the raw min and max, so one outlier frame cannot move the midline.
+    /// Default 5, in `[0, 50)`.
+    pub percentile: f64,
+    /// A window whose local range is below this fraction of the whole
+    /// signal's robust range is a rest: it borrows its threshold from active
+    /// neighbours instead of chasing noise. Default 0.3, in `[0, 1]`.
+    pub rest_fraction: f64,
+    /// A sample further than this fraction of the robust range from the
+    /// median of its 5-sample neighbourhood is a spike and treated as
+    /// invalid. `None` disables it. Default `Some(0.5)`.
+    pub spike_fraction: Option<f64>,
+    /// Zero-phase Butterworth low-pass cutoff before detection, in Hz.
+    /// `None` (default) filters nothing.
+    pub lowpass_hz: Option<f64>,
+    /// Butterworth order of each pass (forward and backward), 1 to 8.
+    /// Default 2.
+    pub filter_order: usize,
+    /// Search radius on the unfiltered signal around a boundary found on the
+    /// filtered one. Default 0.05 s.
+    pub refine_s: f64,
+    /// Level (fraction of the local range above the extreme) up to which the
+    /// two-sided parabola is fitted to locate a noisy extreme. Default 0.2.
+    pub fit_level: f64,
+    /// A phase longer than this many times the median phase is flagged
+    /// (a rest, a lost boundary). Default 1.5.
+    pub long_phase_factor: f64,
+}
+
+impl Default for RobustOptions {
+    fn default() -> Self {
+        RobustOptions {
+            max_gap_s: 0.25,
+            hysteresis: 0.15,
+            min_phase_s: None,
+            min_phase_periods: 0.5,
+            period_s: None,
+            max_period_s: 20.0,
+            window_periods: 2.0,
+            window_s: None,
+            percentile: 5.0,
+            rest_fraction: 0.3,
+            spike_fraction: Some(0.5),
+            lowpass_hz: None,
+            filter_order: 2,
+            refine_s: 0.05,
+            fit_level: 0.2,
+            long_phase_factor: 1.5,
+        }
+    }
+}
+
+/// Everything [`detect`](crate::detect) needs besides the signal and its rate.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct Config {
+    /// Which detector runs (default robust).
+    pub method: Method,
+    /// Which extreme cuts the phases (default minima).
+    pub boundary: Boundary,
+    /// Options of the robust method; ignored by the paper method.
+    pub robust: RobustOptions,
+}
+
+impl Config {
+    /// The paper's method, for reproducing its Table 1.
+    pub fn paper() -> Self {
+        Config {
+            method: Method::Paper,
+            ..Config::default()
+        }
+    }
+
+    /// The robust method with its defaults.
+    pub fn robust() -> Self {
+        Config::default()
+    }
+
+    /// The same configuration cutting at `boundary`.
+    pub fn with_boundary(mut self, boundary: Boundary) -> Self {
+        self.boundary = boundary;
+        self
+    }
+}
+
+fn check(name: &'static str, value: f64, ok: bool, expected: &'static str) -> Result<(), Error> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            expected,
+        })
+    }
+}
+
+impl RobustOptions {
+    /// Rejects values that would make the detector meaningless, before any
+    /// work is done, with the option's name in the error.
+    pub fn validate(&self, rate_hz: f64) -> Result<(), Error> {
+        let o = self;
+        check("max_gap_s", o.max_gap_s, o.max_gap_s >= 0.0, ">= 0")?;
+        check("hysteresis", o.hysteresis, (0.0..0.5).contains(&o.hysteresis), "in [0, 0.5)")?;
+        if let Some(v) = o.min_phase_s {
+            check("min_phase_s", v, v >= 0.0, ">= 0")?;
+        }
+        check("min_phase_periods", o.min_phase_periods, o.min_phase_periods >= 0.0, ">= 0")?;
+        if let Some(v) = o.period_s {
+            check("period_s", v, v > 0.0, "> 0")?;
+        }
+        check("max_period_s", o.max_period_s, o.max_period_s > 0.0, "> 0")?;
+        check("window_periods", o.window_periods, o.window_periods > 0.0, "> 0")?;
+        if let Some(v) = o.window_s {
+            check("window_s", v, v > 0.0, "> 0")?;
+        }
+        check("percentile", o.percentile, (0.0..50.0).contains(&o.percentile), "in [0, 50)")?;
+        check("rest_fraction", o.rest_fraction, (0.0..=1.0).contains(&o.rest_fraction), "in [0, 1]")?;
+        if let Some(v) = o.spike_fraction {
+            check("spike_fraction", v, v > 0.0, "> 0")?;
+        }
+        if let Some(v) = o.lowpass_hz {
+            check("lowpass_hz", v, v > 0.0 && v < rate_hz / 2.0, "above 0 and below half the sample rate")?;
+        }
+        let order = o.filter_order as f64;
+        check("filter_order", order, (1..=8).contains(&o.filter_order), "1 to 8")?;
+        check("refine_s", o.refine_s, o.refine_s >= 0.0, ">= 0")?;
+        check("fit_level", o.fit_level, o.fit_level > 0.0 && o.fit_level < 1.0, "in (0, 1)")?;
+        check("long_phase_factor", o.long_phase_factor, o.long_phase_factor > 1.0, "> 1")?;
+        Ok(())
+    }
+}

@@ -1,0 +1,115 @@
+//! Period estimation by autocorrelation, for defaults that follow the
+//! signal (minimum phase duration, threshold window).
+
+/// Estimates the dominant period of `x` (all finite) in seconds.
+///
+/// The series is detrended (least-squares line), block-averaged so the work
+/// stays near 4e7 multiply-adds even for hours of data, and its biased
+/// autocorrelation is searched, after its first zero crossing, for the
+/// highest peak up to `max_period_s` (and a third of the series). The peak
+/// is refined by a parabola. `None` when no peak reaches 0.2, i.e. the
+/// signal is not periodic enough to trust.
+pub fn estimate_period(x: &[f64], rate_hz: f64, max_period_s: f64) -> Option<f64> {
+    let n = x.len();
+    if n < 8 || !(rate_hz > 0.0) || x.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let max_lag = ((max_period_s * rate_hz) as usize).min(n / 3);
+    if max_lag < 4 {
+        return None;
+    }
+    let work = n as f64 * max_lag as f64;
+    let k = ((work / 4e7).sqrt().ceil() as usize).max(1);
+    let y = detrend(x);
+    let z: Vec<f64> = y.chunks(k).map(|c| c.iter().sum::<f64>() / c.len() as f64).collect();
+    let max_lag = max_lag / k;
+    if max_lag < 4 {
+        return None;
+    }
+    let energy: f64 = z.iter().map(|v| v * v).sum();
+    let scale = x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    // A residue of rounding after detrending is no periodicity.
+    if !(energy > (1e-9 * scale).powi(2) * z.len() as f64) {
+        return None;
+    }
+    let acf: Vec<f64> = (0..=max_lag)
+        .map(|lag| {
+            z.iter()
+                .zip(z.iter().skip(lag))
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+                / energy
+        })
+        .collect();
+    let first_neg = acf.iter().position(|&r| r < 0.0)?;
+    let (best, &r) = acf
+        .iter()
+        .enumerate()
+        .skip(first_neg)
+        .max_by(|a, b| a.1.total_cmp(b.1))?;
+    if r < 0.2 || best + 1 >= acf.len() {
+        return None;
+    }
+    let (Some(&a), Some(&c)) = (acf.get(best - 1), acf.get(best + 1)) else {
+        return None;
+    };
+    let denom = a - 2.0 * r + c;
+    let shift = if denom < 0.0 {
+        (0.5 * (a - c) / denom).clamp(-0.5, 0.5)
+    } else {
+        0.0
+    };
+    Some((best as f64 + shift) * k as f64 / rate_hz)
+}
+
+fn detrend(x: &[f64]) -> Vec<f64> {
+    let n = x.len() as f64;
+    let mean_t = (n - 1.0) / 2.0;
+    let mean_x = x.iter().sum::<f64>() / n;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (i, v) in x.iter().enumerate() {
+        let t = i as f64 - mean_t;
+        sxy += t * (v - mean_x);
+        sxx += t * t;
+    }
+    let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    x.iter()
+        .enumerate()
+        .map(|(i, v)| v - mean_x - slope * (i as f64 - mean_t))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_a_sine_period_despite_drift() {
+        let rate = 100.0;
+        let x: Vec<f64> = (0..3000)
+            .map(|i| {
+                let t = i as f64 / rate;
+                (2.0 * std::f64::consts::PI * t / 1.55).sin() + 0.1 * t
+            })
+            .collect();
+        let p = estimate_period(&x, rate, 10.0).unwrap();
+        assert!((p - 1.55).abs() < 0.02, "{p}");
+    }
+
+    #[test]
+    fn long_series_are_decimated_but_still_right() {
+        let rate = 200.0;
+        let x: Vec<f64> = (0..720_000)
+            .map(|i| (2.0 * std::f64::consts::PI * i as f64 / rate / 2.3).cos())
+            .collect();
+        let p = estimate_period(&x, rate, 20.0).unwrap();
+        assert!((p - 2.3).abs() < 0.05, "{p}");
+    }
+
+    #[test]
+    fn no_period_in_a_ramp_or_tiny_input() {
+        let ramp: Vec<f64> = (0..1000).map(|i| i as f64).collect();
+        assert_eq!(estimate_period(&ramp, 100.0, 10.0), None);
+        assert_eq!(estimate_period(&[1.0, 2.0], 100.0, 10.0), None);
+    }
+}

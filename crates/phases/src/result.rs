@@ -1,0 +1,337 @@
+//! What a segmentation returns: phases, boundaries with reasons, warnings
+//! and every parameter used, all serializable for a CLI's JSON.
+
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::config::{Boundary, Method, RobustOptions};
+
+/// The outcome of [`detect`](crate::detect).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Segmentation {
+    /// The method that ran.
+    pub method: Method,
+    /// Whether phases are cut at minima or maxima.
+    pub boundary: Boundary,
+    /// Paper: `(max + min) / 2` of the valid samples. Robust: the same formula
+    /// over the robust (percentile) extremes; the threshold actually used
+    /// follows the signal locally, see [`Segmentation::threshold`].
+    pub midline: f64,
+    /// Robust method only: a summary of the local threshold.
+    pub threshold: Option<LocalThreshold>,
+    /// Number of samples in the input.
+    pub samples: usize,
+    /// Number of valid (finite) samples in the input.
+    pub valid_samples: usize,
+    /// The phases, sorted; neighbours share their boundary sample.
+    pub phases: Vec<Phase>,
+    /// The accepted boundaries, sorted, each with the reason it was accepted.
+    pub boundaries: Vec<BoundaryInfo>,
+    /// Candidate boundaries that were rejected, with the reason.
+    pub rejected: Vec<BoundaryInfo>,
+    /// Everything a user should look at before trusting the phases.
+    pub warnings: Vec<Warning>,
+    /// Every parameter used, including derived ones (period, window, ...).
+    pub params: Params,
+}
+
+/// How the robust method's local threshold came out, so a user can see what
+/// was compared against.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LocalThreshold {
+    /// Robust low extreme (percentile `p`) of the whole signal.
+    pub global_low: f64,
+    /// Robust high extreme (percentile `100 - p`) of the whole signal.
+    pub global_high: f64,
+    /// Smallest local midline.
+    pub midline_min: f64,
+    /// Largest local midline.
+    pub midline_max: f64,
+    /// Smallest hysteresis half-band.
+    pub band_min: f64,
+    /// Largest hysteresis half-band.
+    pub band_max: f64,
+    /// Number of threshold windows.
+    pub windows: usize,
+    /// Windows judged to be rests, which borrowed their neighbours' threshold.
+    pub rest_windows: usize,
+}
+
+/// One phase: the inclusive sample range `start..=end` between two
+/// consecutive boundaries, with the paper's statistics and more.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Phase {
+    /// Phase number, 1-based as in the paper's table.
+    pub phase: usize,
+    /// First sample (0-based index), a boundary.
+    pub start: usize,
+    /// Last sample (0-based index, inclusive), the next boundary.
+    pub end: usize,
+    /// Inclusive length `end - start + 1`, as the paper counts it.
+    pub frames: usize,
+    /// `(end - start) / rate`: the true period, one frame less than `frames`.
+    pub duration_s: f64,
+    /// Maximum of the valid samples in `start..=end`.
+    pub max: f64,
+    /// Minimum of the valid samples in `start..=end`.
+    pub min: f64,
+    /// Arithmetic mean of the valid samples in `start..=end`.
+    pub mean: f64,
+    /// `max - min` (e.g. handle travel in rowing).
+    pub range: f64,
+    /// Sample of the extreme opposite the boundary (the maximum when cutting
+    /// at minima): in rowing the finish between two catches.
+    pub opposite: usize,
+    /// Time from `start` to `opposite` (rowing: the drive).
+    pub drive_s: f64,
+    /// Time from `opposite` to `end` (rowing: the recovery).
+    pub recovery_s: f64,
+    /// `drive_s / recovery_s`, `None` when the recovery takes no time.
+    pub drive_recovery_ratio: Option<f64>,
+    /// Phases per minute at this phase's duration (rowing: stroke rate).
+    pub rate_per_min: Option<f64>,
+    /// Valid samples in `start..=end`; the statistics use only these.
+    pub valid_frames: usize,
+    /// Invalid samples in `start..=end`.
+    pub invalid_frames: usize,
+    /// Longest run of invalid samples in `start..=end`.
+    pub longest_gap_frames: usize,
+    /// What to double-check about this phase.
+    pub flags: Vec<PhaseFlag>,
+}
+
+/// Something unusual about one phase.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum PhaseFlag {
+    /// The phase holds a gap longer than the interpolation limit, so a
+    /// boundary may be hidden in it.
+    LongGap {
+        /// Length of the longest gap, in samples.
+        frames: usize,
+    },
+    /// The phase holds short gaps that were interpolated for detection.
+    InterpolatedGap {
+        /// Number of interpolated samples.
+        frames: usize,
+    },
+    /// The phase is much longer than the median phase (a rest, or a lost
+    /// boundary).
+    Long {
+        /// The median phase length, in samples.
+        median_frames: usize,
+    },
+}
+
+/// A boundary sample and why it was accepted or rejected.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoundaryInfo {
+    /// The sample (0-based index).
+    pub index: usize,
+    /// The signal's value there.
+    pub value: f64,
+    /// The threshold the run was compared with (paper: the midline; robust:
+    /// the local midline at this sample).
+    pub threshold: f64,
+    /// The boundary sits next to an invalid sample, so the true extreme may
+    /// have been hidden in the gap.
+    pub near_gap: bool,
+    /// Why it was accepted or rejected.
+    pub reason: Reason,
+}
+
+/// Why a candidate boundary was accepted or rejected.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Reason {
+    /// Accepted (paper): the extreme (first frame of a flat one) of a run
+    /// beyond the midline with a crossing on both sides.
+    RunExtreme {
+        /// First sample of the run.
+        run_start: usize,
+        /// Last sample of the run.
+        run_end: usize,
+    },
+    /// Accepted (robust): the extreme of an excursion that passed the far
+    /// hysteresis threshold and came back past the near one.
+    Excursion {
+        /// First sample past the entry threshold.
+        run_start: usize,
+        /// Last sample before the exit threshold.
+        run_end: usize,
+        /// How the extreme was located inside the excursion.
+        located: Located,
+    },
+    /// Rejected: the run touches the start or end of the signal, so it has
+    /// no crossing on that side (the paper drops it; so does the robust one).
+    EdgeRun {
+        /// First sample of the run.
+        run_start: usize,
+        /// Last sample of the run.
+        run_end: usize,
+    },
+    /// Rejected: closer than the minimum phase duration to a more extreme
+    /// boundary, which was kept.
+    TooClose {
+        /// The boundary kept instead.
+        kept: usize,
+        /// The minimum phase duration, in samples.
+        min_frames: usize,
+    },
+    /// Rejected: every sample of the excursion is invalid.
+    AllInvalid {
+        /// First sample of the run.
+        run_start: usize,
+        /// Last sample of the run.
+        run_end: usize,
+    },
+}
+
+/// How the robust method placed a boundary inside its excursion.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "by", rename_all = "snake_case")]
+pub enum Located {
+    /// The raw extreme (first frame of a flat one), as the paper does; a
+    /// parabola fit agreed with it within one sample, or could not be made.
+    RawExtreme,
+    /// A two-sided parabola fit around the extreme disagreed with the raw
+    /// extreme by more than one sample (noise or a plateau); its vertex,
+    /// rounded to a valid sample, is the boundary.
+    ParabolaFit {
+        /// The fitted vertex, in fractional samples.
+        vertex: f64,
+        /// Where the raw extreme was.
+        raw: usize,
+    },
+    /// Found on the low-pass filtered signal and refined to the raw extreme
+    /// within the refine radius.
+    Refined {
+        /// Where the filtered signal had its extreme.
+        filtered: usize,
+    },
+}
+
+/// Something in the input or the result a user should look at.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Warning {
+    /// Fewer than two boundaries were found, so there are no phases.
+    FewBoundaries {
+        /// Number of boundaries found.
+        found: usize,
+    },
+    /// Some samples are invalid (NaN or infinite).
+    InvalidSamples {
+        /// Number of invalid samples.
+        count: usize,
+    },
+    /// Short interior gaps were linearly interpolated for detection.
+    GapsInterpolated {
+        /// Number of gaps.
+        gaps: usize,
+        /// Number of interpolated samples.
+        samples: usize,
+    },
+    /// Gaps longer than the interpolation limit; no boundary is placed in
+    /// them and the phases holding them are flagged.
+    LongGaps {
+        /// Number of gaps.
+        gaps: usize,
+        /// Length of the longest, in samples.
+        longest: usize,
+    },
+    /// Samples far from their neighbours' median were treated as invalid.
+    SpikesRemoved {
+        /// Number of samples removed.
+        count: usize,
+        /// The first few of them (0-based indices).
+        first: Vec<usize>,
+    },
+    /// No period could be estimated: the threshold is global and there is
+    /// no minimum phase duration unless one was given.
+    NoPeriod,
+    /// Phases much longer than the median (see [`PhaseFlag::Long`]).
+    LongPhases {
+        /// The phase numbers (1-based).
+        phases: Vec<usize>,
+    },
+    /// Boundaries next to a gap: the true extreme may lie in the gap.
+    BoundariesNearGap {
+        /// The boundary samples.
+        indices: Vec<usize>,
+    },
+    /// Samples exactly on the paper's midline kept the previous state.
+    OnMidline {
+        /// Number of such samples.
+        count: usize,
+    },
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Warning::FewBoundaries { found } => {
+                write!(f, "found {found} boundaries; at least 2 are needed for a phase")
+            }
+            Warning::InvalidSamples { count } => write!(f, "{count} samples are invalid"),
+            Warning::GapsInterpolated { gaps, samples } => {
+                write!(f, "{gaps} short gaps ({samples} samples) interpolated for detection")
+            }
+            Warning::LongGaps { gaps, longest } => write!(
+                f,
+                "{gaps} gaps too long to interpolate (longest {longest} samples); phases holding them are flagged"
+            ),
+            Warning::SpikesRemoved { count, first } => {
+                write!(f, "{count} spike samples treated as invalid (first: {first:?})")
+            }
+            Warning::NoPeriod => write!(
+                f,
+                "no period found: global threshold and no minimum phase duration unless given"
+            ),
+            Warning::LongPhases { phases } => {
+                write!(f, "phases {phases:?} are much longer than the median phase")
+            }
+            Warning::BoundariesNearGap { indices } => {
+                write!(f, "boundaries {indices:?} sit next to a gap")
+            }
+            Warning::OnMidline { count } => {
+                write!(f, "{count} samples lie exactly on the midline and kept the previous state")
+            }
+        }
+    }
+}
+
+/// Every parameter the detection used, so a run can be reproduced.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Params {
+    /// The method that ran.
+    pub method: Method,
+    /// Minima or maxima.
+    pub boundary: Boundary,
+    /// Sample rate, in Hz.
+    pub rate_hz: f64,
+    /// The robust method's options and derived values; `None` for the paper.
+    pub robust: Option<RobustParams>,
+}
+
+/// The robust method's options as given plus the values derived from them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RobustParams {
+    /// The options as given.
+    pub options: RobustOptions,
+    /// The period used, in seconds, if any.
+    pub period_s: Option<f64>,
+    /// Where the period came from: `"given"`, `"estimated"` or `"none"`.
+    pub period_source: &'static str,
+    /// The minimum phase duration used, in seconds.
+    pub min_phase_s: f64,
+    /// The same, in samples.
+    pub min_phase_frames: usize,
+    /// The threshold window, in samples (the whole signal without a period).
+    pub window_frames: usize,
+    /// The longest interpolated gap, in samples.
+    pub max_gap_frames: usize,
+    /// The refine radius, in samples.
+    pub refine_frames: usize,
+}
