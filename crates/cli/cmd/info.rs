@@ -1,0 +1,195 @@
+//! `c3dcut info`: a summary per file.
+
+use std::io::Write;
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::cli::InfoArgs;
+use crate::output::{diag, CliError};
+
+/// The `--json` document for one file.
+#[derive(Debug, Serialize)]
+pub struct Info {
+    pub file: String,
+    pub processor: &'static str,
+    pub storage: &'static str,
+    pub first_frame: u32,
+    pub last_frame: u32,
+    pub frame_count: usize,
+    pub point_count: usize,
+    pub point_rate: f64,
+    pub point_units: String,
+    pub analog_channels: usize,
+    pub analog_rate: f64,
+    pub analog_samples_per_frame: usize,
+    pub point_labels: Vec<String>,
+    pub analog_labels: Vec<String>,
+    pub events: Vec<EventInfo>,
+    pub warnings: Vec<WarningInfo>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct EventInfo {
+    pub label: String,
+    pub context: String,
+    pub time_s: f64,
+    pub frame: i64,
+    pub source: &'static str,
+}
+
+#[derive(Debug, Serialize)]
+pub struct WarningInfo {
+    pub code: &'static str,
+    pub message: String,
+    pub offset: Option<u64>,
+}
+
+impl Info {
+    pub fn of(path: &Path, f: &c3d::C3dFile<'_>) -> Info {
+        Info {
+            file: path.display().to_string(),
+            processor: f.processor().name(),
+            storage: f.storage().name(),
+            first_frame: f.first_frame(),
+            last_frame: f.last_frame(),
+            frame_count: f.frame_count(),
+            point_count: f.points().count,
+            point_rate: f.points().rate,
+            point_units: f.points().units.clone(),
+            analog_channels: f.analog().channels,
+            analog_rate: f.analog().rate,
+            analog_samples_per_frame: f.analog().samples_per_frame,
+            point_labels: f.points().labels.clone(),
+            analog_labels: f.analog().labels.clone(),
+            events: f
+                .events()
+                .iter()
+                .map(|e| EventInfo {
+                    label: e.label.clone(),
+                    context: e.context.clone(),
+                    time_s: e.time_s,
+                    frame: e.frame,
+                    source: e.source.name(),
+                })
+                .collect(),
+            warnings: f
+                .warnings()
+                .iter()
+                .map(|w| WarningInfo {
+                    code: w.code.as_str(),
+                    message: w.message.clone(),
+                    offset: w.offset,
+                })
+                .collect(),
+        }
+    }
+}
+
+pub fn run(args: &InfoArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, CliError> {
+    let mut infos = Vec::new();
+    let mut failures = 0usize;
+    for path in &args.files {
+        let data = match c3d::FileData::open(path) {
+            Ok(d) => d,
+            Err(e) => {
+                diag(err, e);
+                failures += 1;
+                continue;
+            }
+        };
+        match data.parse() {
+            Ok(f) => {
+                if !args.json {
+                    super::print_warnings(err, path, &f);
+                    write_text(out, &Info::of(path, &f), &f)?;
+                } else {
+                    infos.push(Info::of(path, &f));
+                }
+            }
+            Err(e) => {
+                diag(err, e);
+                failures += 1;
+            }
+        }
+    }
+    if args.json {
+        if args.files.len() == 1 {
+            if let Some(i) = infos.first() {
+                serde_json::to_writer_pretty(&mut *out, i)?;
+                writeln!(out)?;
+            }
+        } else {
+            serde_json::to_writer_pretty(&mut *out, &infos)?;
+            writeln!(out)?;
+        }
+    }
+    if failures > 0 {
+        return Err(CliError::msg(format!(
+            "{failures} of {} file(s) could not be read",
+            args.files.len()
+        )));
+    }
+    Ok(0)
+}
+
+fn write_text(out: &mut dyn Write, i: &Info, f: &c3d::C3dFile<'_>) -> Result<(), CliError> {
+    writeln!(out, "{}", i.file)?;
+    writeln!(out, "  encoding   {} {}", i.processor, i.storage)?;
+    writeln!(
+        out,
+        "  frames     {}..{} ({} frames, {:.3} s at {} Hz)",
+        i.first_frame,
+        i.last_frame,
+        i.frame_count,
+        if i.point_rate > 0.0 { i.frame_count as f64 / i.point_rate } else { 0.0 },
+        i.point_rate
+    )?;
+    writeln!(
+        out,
+        "  points     {} ({}), scale {}",
+        i.point_count,
+        if i.point_units.is_empty() { "no units" } else { &i.point_units },
+        f.points().scale
+    )?;
+    writeln!(
+        out,
+        "  analog     {} channels × {} samples per frame at {} Hz{}",
+        i.analog_channels,
+        i.analog_samples_per_frame,
+        i.analog_rate,
+        if f.analog().unsigned { ", unsigned" } else { "" }
+    )?;
+    if !i.point_labels.is_empty() {
+        writeln!(out, "  markers    {}", i.point_labels.join(" "))?;
+    }
+    if !i.analog_labels.is_empty() {
+        writeln!(out, "  channels   {}", i.analog_labels.join(" "))?;
+    }
+    if !i.events.is_empty() {
+        writeln!(out, "  events     {}", i.events.len())?;
+        for e in &i.events {
+            writeln!(
+                out,
+                "    {:>9.4} s  frame {:>6}  {}{}{}  ({})",
+                e.time_s,
+                e.frame,
+                e.context,
+                if e.context.is_empty() { "" } else { " " },
+                e.label,
+                e.source
+            )?;
+        }
+    }
+    if let Some(r) = f.rotation() {
+        writeln!(
+            out,
+            "  rotation   {} rotations at {} Hz, data at block {} (byte {})",
+            r.used, r.rate, r.data_start_block, r.data_offset
+        )?;
+    }
+    if !i.warnings.is_empty() {
+        writeln!(out, "  warnings   {}", i.warnings.len())?;
+    }
+    Ok(())
+}
