@@ -88,7 +88,7 @@ pub struct RobustOptions {
     /// filtered one. Default 0.05 s.
     pub refine_s: f64,
     /// Level (fraction of the local range above the extreme) up to which the
-    /// two-sided parabola is fitted to locate a noisy extreme. Default 0.2.
+    /// two-sided parabola is fitted to locate a noisy extreme. Default 0.5.
     pub fit_level: f64,
     /// A phase longer than this many times the median phase is flagged
     /// (a rest, a lost boundary). Default 1.5.
@@ -112,7 +112,7 @@ impl Default for RobustOptions {
             lowpass_hz: None,
             filter_order: 2,
             refine_s: 0.05,
-            fit_level: 0.2,
+            fit_level: 0.5,
             long_phase_factor: 1.5,
         }
     }

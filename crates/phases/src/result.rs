@@ -192,23 +192,31 @@ pub enum Reason {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "by", rename_all = "snake_case")]
 pub enum Located {
-    /// The raw extreme (first frame of a flat one), as the paper does; a
-    /// parabola fit agreed with it within one sample, or could not be made.
-    RawExtreme,
-    /// A two-sided parabola fit around the extreme disagreed with the raw
-    /// extreme by more than one sample (noise or a plateau); its vertex,
-    /// rounded to a valid sample, is the boundary.
+    /// The raw extreme (first frame of a flat one), as the paper does: the
+    /// parabola fit around it found the signal clean (or could not be made).
+    RawExtreme {
+        /// Residual SD of the fit as a fraction of the local range.
+        noise: Option<f64>,
+    },
+    /// The signal is noisy around the extreme (fit residual above 0.5 % of
+    /// the local range), so the vertex of a two-sided parabola fitted to the
+    /// raw samples, rounded to a valid sample, is the boundary.
     ParabolaFit {
         /// The fitted vertex, in fractional samples.
         vertex: f64,
         /// Where the raw extreme was.
         raw: usize,
+        /// Residual SD of the fit as a fraction of the local range.
+        noise: f64,
     },
-    /// Found on the low-pass filtered signal and refined to the raw extreme
-    /// within the refine radius.
+    /// Found on the low-pass filtered signal, then refined on the raw one:
+    /// to the parabola vertex when the raw signal is noisy, otherwise to the
+    /// raw extreme within the refine radius.
     Refined {
         /// Where the filtered signal had its extreme.
         filtered: usize,
+        /// The fitted vertex on the raw signal, when used.
+        vertex: Option<f64>,
     },
 }
 

@@ -158,6 +158,17 @@ pub(crate) fn detect(
     let runs = schmitt_runs(&y, &th, o.hysteresis);
 
     // 6. One candidate per excursion.
+    let smooth = period_s.map_or(0.02 * rate_hz, |p| p * rate_hz / 40.0).round().max(1.0) as usize;
+    let locator = Locator {
+        x: &x,
+        valid: &valid,
+        y: &y,
+        range: &th.range,
+        filtered,
+        refine: refine_frames,
+        fit_level: o.fit_level,
+        smooth,
+    };
     let mut candidates = Vec::new();
     let mut rejected = Vec::new();
     for run in runs {
@@ -168,7 +179,7 @@ pub(crate) fn detect(
             near_gap: near_gap(&valid, index),
             reason,
         };
-        let located = locate(&x, &valid, &y, &th.range, run, filtered, refine_frames, o.fit_level);
+        let located = locator.locate(run);
         match (located, run.bounded) {
             (None, _) => {
                 let i = run.start;
@@ -479,44 +490,99 @@ fn schmitt_runs(y: &[f64], th: &Thresholds, h: f64) -> Vec<Run> {
     runs
 }
 
-/// Where inside `run` the boundary goes. `None` when the run holds no valid
-/// sample (it lies in a gap).
-#[allow(clippy::too_many_arguments)]
-fn locate(
-    x: &[f64],
-    valid: &[bool],
-    y: &[f64],
-    range: &[f64],
-    run: Run,
+/// How [`locate`] works: the extreme is searched on a smoothed copy (the
+/// filtered signal, or a short moving average), a two-sided parabola is fitted
+/// to the raw samples up to `fit_level` of the local range above it, and the
+/// fit's residual decides: a clean signal keeps the raw extreme (the paper's
+/// choice, first frame of a flat bottom), a noisy one takes the fit's vertex.
+struct Locator<'a> {
+    x: &'a [f64],
+    valid: &'a [bool],
+    y: &'a [f64],
+    range: &'a [f64],
     filtered: bool,
     refine: usize,
     fit_level: f64,
-) -> Option<(usize, Located)> {
-    let raw = first_extreme(x, valid, run.start, run.end, 1.0)?;
-    if filtered {
-        let f = first_extreme(y, valid, run.start, run.end, 1.0).unwrap_or(raw);
-        let lo = f.saturating_sub(refine).max(run.start);
-        let hi = (f + refine).min(run.end);
-        let refined = first_extreme(x, valid, lo, hi, 1.0).unwrap_or(f);
-        return Some((refined, Located::Refined { filtered: f }));
-    }
-    let base = x.get(raw).copied()?;
-    let level = base + fit_level * range.get(raw).copied().unwrap_or(0.0);
-    let above = |i: usize| valid.get(i) == Some(&true) && x.get(i).is_some_and(|&v| v > level);
-    let mut lo = raw;
-    while lo > run.start && !above(lo - 1) {
-        lo -= 1;
-    }
-    let mut hi = raw;
-    while hi < run.end && !above(hi + 1) {
-        hi += 1;
-    }
-    match fit_two_sided(x, valid, lo, hi) {
-        Some(vertex) if (vertex - raw as f64).abs() > 1.0 => {
-            let index = nearest_valid(valid, vertex, lo, hi).unwrap_or(raw);
-            Some((index, Located::ParabolaFit { vertex, raw }))
+    smooth: usize,
+}
+
+/// Residual standard deviation, as a fraction of the local range, below
+/// which a signal counts as clean.
+const CLEAN_NOISE: f64 = 0.005;
+
+impl Locator<'_> {
+    fn smoothed(&self, i: usize) -> f64 {
+        if self.filtered {
+            return self.y.get(i).copied().unwrap_or(f64::NAN);
         }
-        _ => Some((raw, Located::RawExtreme)),
+        let lo = i.saturating_sub(self.smooth);
+        let (mut sum, mut m) = (0.0, 0usize);
+        for v in self.y.iter().take(i + self.smooth + 1).skip(lo) {
+            if v.is_finite() {
+                sum += v;
+                m += 1;
+            }
+        }
+        if m == 0 {
+            f64::NAN
+        } else {
+            sum / m as f64
+        }
+    }
+
+    /// Where inside `run` the boundary goes; `None` when the run holds no
+    /// valid sample (it lies in a gap).
+    fn locate(&self, run: Run) -> Option<(usize, Located)> {
+        let raw = first_extreme(self.x, self.valid, run.start, run.end, 1.0)?;
+        // Coarse extreme on the smoothed signal, at a valid sample.
+        let mut coarse: Option<(usize, f64)> = None;
+        for i in run.start..=run.end {
+            let v = self.smoothed(i);
+            if self.valid.get(i) == Some(&true) && v.is_finite() && coarse.map_or(true, |(_, b)| v < b) {
+                coarse = Some((i, v));
+            }
+        }
+        let (c, cv) = coarse.unwrap_or((raw, self.x.get(raw).copied().unwrap_or(f64::NAN)));
+        let level = cv + self.fit_level * self.range.get(c).copied().unwrap_or(0.0);
+        let n = self.x.len();
+        let (mut lo, mut hi) = (c, c);
+        while lo > 0 && !(self.smoothed(lo - 1) > level) {
+            lo -= 1;
+        }
+        while hi + 1 < n && !(self.smoothed(hi + 1) > level) {
+            hi += 1;
+        }
+        let fit = fit_two_sided(self.x, self.valid, lo, hi);
+        let range = self.range.get(c).copied().unwrap_or(0.0);
+        let noise = fit.map(|(_, sigma)| sigma / range).filter(|s| s.is_finite());
+        let noisy = noise.is_some_and(|s| s > CLEAN_NOISE);
+        let raw_near = |at: usize| {
+            let a = at.saturating_sub(self.refine).max(run.start);
+            let b = (at + self.refine).min(run.end);
+            first_extreme(self.x, self.valid, a, b, 1.0).unwrap_or(at)
+        };
+        match (fit, noisy) {
+            (Some((vertex, _)), true) => {
+                let index = nearest_valid(self.valid, vertex, lo, hi).unwrap_or(raw);
+                let located = if self.filtered {
+                    Located::Refined {
+                        filtered: c,
+                        vertex: Some(vertex),
+                    }
+                } else {
+                    Located::ParabolaFit { vertex, raw, noise: noise.unwrap_or(0.0) }
+                };
+                Some((index, located))
+            }
+            _ if self.filtered => Some((
+                raw_near(c),
+                Located::Refined {
+                    filtered: c,
+                    vertex: None,
+                },
+            )),
+            _ => Some((raw, Located::RawExtreme { noise })),
+        }
     }
 }
 
@@ -535,7 +601,7 @@ fn nearest_valid(valid: &[bool], at: f64, lo: usize, hi: usize) -> Option<usize>
 /// samples of `lo..=hi`. Two curvatures because a catch is rarely symmetric
 /// (a slow recovery, a fast drive); one parabola would be pulled to the
 /// flatter side.
-fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<f64> {
+fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<(f64, f64)> {
     let pts: Vec<(f64, f64)> = (lo..=hi)
         .filter(|&i| valid.get(i) == Some(&true))
         .filter_map(|i| x.get(i).map(|&v| ((i - lo) as f64, v)))
@@ -599,5 +665,6 @@ fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<f64>
     for k in -20..=20 {
         consider(&mut best, coarse + k as f64 * 0.05);
     }
-    best.map(|(t0, _)| t0 + lo as f64)
+    let dof = pts.len().saturating_sub(4).max(1) as f64;
+    best.map(|(t0, e)| (t0 + lo as f64, (e.max(0.0) / dof).sqrt()))
 }
