@@ -102,14 +102,22 @@ pub fn compare(d: &[f64], phases: &[Phase], points: usize) -> Result<Comparison,
                 return 0.0;
             }
             let mu = mean.get(k).copied().unwrap_or(0.0);
-            let ss: f64 = curves.iter().filter_map(|(_, c)| c.get(k)).map(|v| (v - mu).powi(2)).sum();
+            let ss: f64 = curves
+                .iter()
+                .filter_map(|(_, c)| c.get(k))
+                .map(|v| (v - mu).powi(2))
+                .sum();
             (ss / (m - 1.0)).sqrt()
         })
         .collect();
     let mut out: Vec<PhaseComparison> = curves
         .into_iter()
         .map(|(phase, curve)| {
-            let rms = (curve.iter().zip(&mean).map(|(a, b)| (a - b).powi(2)).sum::<f64>()
+            let rms = (curve
+                .iter()
+                .zip(&mean)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
                 / points as f64)
                 .sqrt();
             PhaseComparison {
@@ -121,8 +129,14 @@ pub fn compare(d: &[f64], phases: &[Phase], points: usize) -> Result<Comparison,
         })
         .collect();
     out.sort_by_key(|c| c.phase);
-    let most_typical = out.iter().min_by(|a, b| a.rms.total_cmp(&b.rms)).map(|c| c.phase);
-    let least_typical = out.iter().max_by(|a, b| a.rms.total_cmp(&b.rms)).map(|c| c.phase);
+    let most_typical = out
+        .iter()
+        .min_by(|a, b| a.rms.total_cmp(&b.rms))
+        .map(|c| c.phase);
+    let least_typical = out
+        .iter()
+        .max_by(|a, b| a.rms.total_cmp(&b.rms))
+        .map(|c| c.phase);
     Ok(Comparison {
         points,
         mean,
@@ -157,7 +171,10 @@ mod tests {
         let c = normalize(&d, 0, 4, 9).unwrap();
         assert_eq!(c.first(), Some(&0.0));
         assert_eq!(c.last(), Some(&4.0));
-        assert!(c.iter().zip(0..).all(|(v, k)| (v - k as f64 * 0.5).abs() < 1e-12));
+        assert!(c
+            .iter()
+            .zip(0..)
+            .all(|(v, k)| (v - k as f64 * 0.5).abs() < 1e-12));
         assert_eq!(normalize(&d, 3, 9, 9), None);
         assert_eq!(normalize(&[f64::NAN; 3], 0, 2, 9), None);
     }

@@ -168,32 +168,77 @@ impl RobustOptions {
     pub fn validate(&self, rate_hz: f64) -> Result<(), Error> {
         let o = self;
         check("max_gap_s", o.max_gap_s, o.max_gap_s >= 0.0, ">= 0")?;
-        check("hysteresis", o.hysteresis, (0.0..0.5).contains(&o.hysteresis), "in [0, 0.5)")?;
+        check(
+            "hysteresis",
+            o.hysteresis,
+            (0.0..0.5).contains(&o.hysteresis),
+            "in [0, 0.5)",
+        )?;
         if let Some(v) = o.min_phase_s {
             check("min_phase_s", v, v >= 0.0, ">= 0")?;
         }
-        check("min_phase_periods", o.min_phase_periods, o.min_phase_periods >= 0.0, ">= 0")?;
+        check(
+            "min_phase_periods",
+            o.min_phase_periods,
+            o.min_phase_periods >= 0.0,
+            ">= 0",
+        )?;
         if let Some(v) = o.period_s {
             check("period_s", v, v > 0.0, "> 0")?;
         }
         check("max_period_s", o.max_period_s, o.max_period_s > 0.0, "> 0")?;
-        check("window_periods", o.window_periods, o.window_periods > 0.0, "> 0")?;
+        check(
+            "window_periods",
+            o.window_periods,
+            o.window_periods > 0.0,
+            "> 0",
+        )?;
         if let Some(v) = o.window_s {
             check("window_s", v, v > 0.0, "> 0")?;
         }
-        check("percentile", o.percentile, (0.0..50.0).contains(&o.percentile), "in [0, 50)")?;
-        check("rest_fraction", o.rest_fraction, (0.0..=1.0).contains(&o.rest_fraction), "in [0, 1]")?;
+        check(
+            "percentile",
+            o.percentile,
+            (0.0..50.0).contains(&o.percentile),
+            "in [0, 50)",
+        )?;
+        check(
+            "rest_fraction",
+            o.rest_fraction,
+            (0.0..=1.0).contains(&o.rest_fraction),
+            "in [0, 1]",
+        )?;
         if let Some(v) = o.spike_fraction {
             check("spike_fraction", v, v > 0.0, "> 0")?;
         }
         if let Some(v) = o.lowpass_hz {
-            check("lowpass_hz", v, v > 0.0 && v < rate_hz / 2.0, "above 0 and below half the sample rate")?;
+            check(
+                "lowpass_hz",
+                v,
+                v > 0.0 && v < rate_hz / 2.0,
+                "above 0 and below half the sample rate",
+            )?;
         }
         let order = o.filter_order as f64;
-        check("filter_order", order, (1..=8).contains(&o.filter_order), "1 to 8")?;
+        check(
+            "filter_order",
+            order,
+            (1..=8).contains(&o.filter_order),
+            "1 to 8",
+        )?;
         check("refine_s", o.refine_s, o.refine_s >= 0.0, ">= 0")?;
-        check("fit_level", o.fit_level, o.fit_level > 0.0 && o.fit_level < 1.0, "in (0, 1)")?;
-        check("long_phase_factor", o.long_phase_factor, o.long_phase_factor > 1.0, "> 1")?;
+        check(
+            "fit_level",
+            o.fit_level,
+            o.fit_level > 0.0 && o.fit_level < 1.0,
+            "in (0, 1)",
+        )?;
+        check(
+            "long_phase_factor",
+            o.long_phase_factor,
+            o.long_phase_factor > 1.0,
+            "> 1",
+        )?;
         Ok(())
     }
 }

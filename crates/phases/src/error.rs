@@ -58,13 +58,19 @@ impl fmt::Display for Error {
         match self {
             Error::Empty => write!(f, "signal is empty"),
             Error::NoValidSamples { len } => {
-                write!(f, "signal has no valid samples (all {len} are NaN or infinite)")
+                write!(
+                    f,
+                    "signal has no valid samples (all {len} are NaN or infinite)"
+                )
             }
             Error::Constant { value } => {
                 write!(f, "signal is constant at {value}, so it has no midline")
             }
             Error::InvalidRate { rate_hz } => {
-                write!(f, "sample rate must be finite and above 0 Hz, got {rate_hz}")
+                write!(
+                    f,
+                    "sample rate must be finite and above 0 Hz, got {rate_hz}"
+                )
             }
             Error::InvalidParameter {
                 name,
@@ -75,7 +81,10 @@ impl fmt::Display for Error {
                 write!(f, "series lengths differ: {left} vs {right} samples")
             }
             Error::PhaseOutOfBounds { end, len } => {
-                write!(f, "phase ends at sample {end} but the signal has {len} samples")
+                write!(
+                    f,
+                    "phase ends at sample {end} but the signal has {len} samples"
+                )
             }
         }
     }

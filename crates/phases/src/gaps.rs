@@ -95,9 +95,21 @@ mod tests {
         assert_eq!(
             gaps,
             vec![
-                Gap { start: 0, end: 0, interior: false },
-                Gap { start: 2, end: 3, interior: true },
-                Gap { start: 5, end: 5, interior: false },
+                Gap {
+                    start: 0,
+                    end: 0,
+                    interior: false
+                },
+                Gap {
+                    start: 2,
+                    end: 3,
+                    interior: true
+                },
+                Gap {
+                    start: 5,
+                    end: 5,
+                    interior: false
+                },
             ]
         );
         let filled = fill_all(&x, &gaps);

@@ -120,7 +120,11 @@ pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segm
     if on_midline > 0 {
         warnings.push(Warning::OnMidline { count: on_midline });
     }
-    let near: Vec<usize> = boundaries.iter().filter(|b| b.near_gap).map(|b| b.index).collect();
+    let near: Vec<usize> = boundaries
+        .iter()
+        .filter(|b| b.near_gap)
+        .map(|b| b.index)
+        .collect();
     if !near.is_empty() {
         warnings.push(Warning::BoundariesNearGap { indices: near });
     }
@@ -168,7 +172,12 @@ pub(crate) fn first_extreme(
     sign: f64,
 ) -> Option<usize> {
     let mut best: Option<(usize, f64)> = None;
-    for (k, (&v, &ok)) in d.get(start..=end)?.iter().zip(valid.get(start..=end)?).enumerate() {
+    for (k, (&v, &ok)) in d
+        .get(start..=end)?
+        .iter()
+        .zip(valid.get(start..=end)?)
+        .enumerate()
+    {
         if !ok || !v.is_finite() {
             continue;
         }

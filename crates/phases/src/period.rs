@@ -21,7 +21,10 @@ pub fn estimate_period(x: &[f64], rate_hz: f64, max_period_s: f64) -> Option<f64
     let work = n as f64 * max_lag as f64;
     let k = ((work / 4e7).sqrt().ceil() as usize).max(1);
     let y = detrend(x);
-    let z: Vec<f64> = y.chunks(k).map(|c| c.iter().sum::<f64>() / c.len() as f64).collect();
+    let z: Vec<f64> = y
+        .chunks(k)
+        .map(|c| c.iter().sum::<f64>() / c.len() as f64)
+        .collect();
     let max_lag = max_lag / k;
     if max_lag < 4 {
         return None;
@@ -50,7 +53,12 @@ pub fn estimate_period(x: &[f64], rate_hz: f64, max_period_s: f64) -> Option<f64
     if r < 0.2 || best + 1 >= acf.len() {
         return None;
     }
-    let (Some(&a), Some(&c)) = (acf.get(best - 1), acf.get(best + 1)) else {
+    // Refine on the unbiased autocorrelation: the biased one's (1 - lag/n)
+    // taper pulls the peak towards shorter lags.
+    let m = z.len() as f64;
+    let unbiased = |lag: usize| acf.get(lag).map(|&v| v * m / (m - lag as f64));
+    let (Some(a), Some(r), Some(c)) = (unbiased(best - 1), unbiased(best), unbiased(best + 1))
+    else {
         return None;
     };
     let denom = a - 2.0 * r + c;

@@ -41,7 +41,9 @@ pub(crate) fn detect(
         .collect();
     let (raw_lo, raw_hi) = stats::min_max(&x).ok_or(Error::NoValidSamples { len: n })?;
     if raw_lo >= raw_hi {
-        return Err(Error::Constant { value: sign * raw_lo });
+        return Err(Error::Constant {
+            value: sign * raw_lo,
+        });
     }
     let mut warnings = Vec::new();
     if n_valid < n {
@@ -106,18 +108,22 @@ pub(crate) fn detect(
         });
     }
     if long > 0 {
-        warnings.push(Warning::LongGaps { gaps: long, longest });
+        warnings.push(Warning::LongGaps {
+            gaps: long,
+            longest,
+        });
     }
     let y_valid: Vec<bool> = y.iter().map(|v| v.is_finite()).collect();
     let remaining = find_gaps(&y_valid);
 
     // 3. Optional zero-phase low-pass, through gaps filled for the filter only.
     let filtered = if let Some(fc) = o.lowpass_hz {
-        let f = Butterworth::lowpass(o.filter_order, fc, rate_hz).ok_or(Error::InvalidParameter {
-            name: "lowpass_hz",
-            value: fc,
-            expected: "above 0 and below half the sample rate",
-        })?;
+        let f =
+            Butterworth::lowpass(o.filter_order, fc, rate_hz).ok_or(Error::InvalidParameter {
+                name: "lowpass_hz",
+                value: fc,
+                expected: "above 0 and below half the sample rate",
+            })?;
         let z = f.filtfilt(&fill_all(&y, &remaining));
         y = z
             .into_iter()
@@ -154,11 +160,21 @@ pub(crate) fn detect(
     let refine_frames = (o.refine_s * rate_hz).round() as usize;
 
     // 5. Local threshold with hysteresis.
-    let th = local_thresholds(&y, window_frames, o.percentile, o.rest_fraction * grange, glo, ghi);
+    let th = local_thresholds(
+        &y,
+        window_frames,
+        o.percentile,
+        o.rest_fraction * grange,
+        glo,
+        ghi,
+    );
     let runs = schmitt_runs(&y, &th, o.hysteresis);
 
     // 6. One candidate per excursion.
-    let smooth = period_s.map_or(0.02 * rate_hz, |p| p * rate_hz / 40.0).round().max(1.0) as usize;
+    let smooth = period_s
+        .map_or(0.02 * rate_hz, |p| p * rate_hz / 40.0)
+        .round()
+        .max(1.0) as usize;
     let locator = Locator {
         x: &x,
         valid: &valid,
@@ -214,7 +230,7 @@ pub(crate) fn detect(
     let mut boundaries: Vec<BoundaryInfo> = Vec::new();
     for c in candidates {
         match boundaries.last_mut() {
-            Some(last) if c.index - last.index < min_phase_frames => {
+            Some(last) if c.index.saturating_sub(last.index) < min_phase_frames => {
                 let (winner, mut loser) = if sign * c.value < sign * last.value {
                     let old = std::mem::replace(last, c);
                     (last.index, old)
@@ -232,7 +248,11 @@ pub(crate) fn detect(
     }
     rejected.sort_by_key(|b| b.index);
 
-    let near: Vec<usize> = boundaries.iter().filter(|b| b.near_gap).map(|b| b.index).collect();
+    let near: Vec<usize> = boundaries
+        .iter()
+        .filter(|b| b.near_gap)
+        .map(|b| b.index)
+        .collect();
     if !near.is_empty() {
         warnings.push(Warning::BoundariesNearGap { indices: near });
     }
@@ -258,11 +278,7 @@ pub(crate) fn detect(
     );
 
     let mids = stats::min_max(&th.mid).unwrap_or((f64::NAN, f64::NAN));
-    let (mid_lo, mid_hi) = if sign > 0.0 {
-        mids
-    } else {
-        (-mids.1, -mids.0)
-    };
+    let (mid_lo, mid_hi) = if sign > 0.0 { mids } else { (-mids.1, -mids.0) };
     let bands = stats::min_max(&th.range).unwrap_or((f64::NAN, f64::NAN));
     let (global_low, global_high) = if sign > 0.0 { (glo, ghi) } else { (-ghi, -glo) };
     Ok(Segmentation {
@@ -372,7 +388,13 @@ fn local_thresholds(
         buf.clear();
         let lo = c.saturating_sub(half);
         let hi = (c + half).min(n - 1);
-        buf.extend(y.iter().take(hi + 1).skip(lo).copied().filter(|v| v.is_finite()));
+        buf.extend(
+            y.iter()
+                .take(hi + 1)
+                .skip(lo)
+                .copied()
+                .filter(|v| v.is_finite()),
+        );
         let enough = buf.len() >= 3.max((hi + 1 - lo) / 10);
         let block = if enough {
             let a = stats::percentile_in_place(&mut buf, p);
@@ -389,7 +411,9 @@ fn local_thresholds(
     let rest_windows = blocks.iter().filter(|b| b.is_none()).count();
     let global = ((glo + ghi) / 2.0, ghi - glo);
     // Fill rests from the nearest active windows (linear between them).
-    let active: Vec<usize> = (0..blocks.len()).filter(|&b| matches!(blocks.get(b), Some(Some(_)))).collect();
+    let active: Vec<usize> = (0..blocks.len())
+        .filter(|&b| matches!(blocks.get(b), Some(Some(_))))
+        .collect();
     let filled: Vec<(f64, f64)> = if active.is_empty() {
         vec![global; blocks.len()]
     } else {
@@ -538,7 +562,10 @@ impl Locator<'_> {
         let mut coarse: Option<(usize, f64)> = None;
         for i in run.start..=run.end {
             let v = self.smoothed(i);
-            if self.valid.get(i) == Some(&true) && v.is_finite() && coarse.map_or(true, |(_, b)| v < b) {
+            if self.valid.get(i) == Some(&true)
+                && v.is_finite()
+                && coarse.map_or(true, |(_, b)| v < b)
+            {
                 coarse = Some((i, v));
             }
         }
@@ -554,7 +581,9 @@ impl Locator<'_> {
         }
         let fit = fit_two_sided(self.x, self.valid, lo, hi);
         let range = self.range.get(c).copied().unwrap_or(0.0);
-        let noise = fit.map(|(_, sigma)| sigma / range).filter(|s| s.is_finite());
+        let noise = fit
+            .map(|(_, sigma)| sigma / range)
+            .filter(|s| s.is_finite());
         let noisy = noise.is_some_and(|s| s > CLEAN_NOISE);
         let raw_near = |at: usize| {
             let a = at.saturating_sub(self.refine).max(run.start);
@@ -563,14 +592,19 @@ impl Locator<'_> {
         };
         match (fit, noisy) {
             (Some((vertex, _)), true) => {
-                let index = nearest_valid(self.valid, vertex, lo, hi).unwrap_or(raw);
+                let index = nearest_valid(self.valid, vertex, lo.max(run.start), hi.min(run.end))
+                    .unwrap_or(raw);
                 let located = if self.filtered {
                     Located::Refined {
                         filtered: c,
                         vertex: Some(vertex),
                     }
                 } else {
-                    Located::ParabolaFit { vertex, raw, noise: noise.unwrap_or(0.0) }
+                    Located::ParabolaFit {
+                        vertex,
+                        raw,
+                        noise: noise.unwrap_or(0.0),
+                    }
                 };
                 Some((index, located))
             }
@@ -587,6 +621,9 @@ impl Locator<'_> {
 }
 
 fn nearest_valid(valid: &[bool], at: f64, lo: usize, hi: usize) -> Option<usize> {
+    if lo > hi || !at.is_finite() {
+        return None;
+    }
     let target = at.round().clamp(lo as f64, hi as f64) as usize;
     (0..=hi - lo).find_map(|k| {
         [target.checked_sub(k), target.checked_add(k)]

@@ -68,7 +68,11 @@ fn same_len<A, B>(a: &[A], b: &[B]) -> Result<(), Error> {
     }
 }
 
-fn pairwise(a: &[Point], b: &[Point], f: impl Fn([f64; 3], [f64; 3]) -> f64) -> Result<Vec<f64>, Error> {
+fn pairwise(
+    a: &[Point],
+    b: &[Point],
+    f: impl Fn([f64; 3], [f64; 3]) -> f64,
+) -> Result<Vec<f64>, Error> {
     same_len(a, b)?;
     Ok(a.iter()
         .zip(b)
@@ -128,7 +132,11 @@ pub fn distance_to_point(a: &[Point], fixed: [f64; 3]) -> Vec<f64> {
 pub fn coordinate(a: &[Point], axis: Axis) -> Vec<f64> {
     let k = axis.index();
     a.iter()
-        .map(|p| finite(p).and_then(|c| c.get(k).copied()).unwrap_or(f64::NAN))
+        .map(|p| {
+            finite(p)
+                .and_then(|c| c.get(k).copied())
+                .unwrap_or(f64::NAN)
+        })
         .collect()
 }
 
@@ -136,7 +144,9 @@ pub fn coordinate(a: &[Point], axis: Axis) -> Vec<f64> {
 /// the walking direction, Zeni's gait signal).
 pub fn coordinate_difference(a: &[Point], b: &[Point], axis: Axis) -> Result<Vec<f64>, Error> {
     let k = axis.index();
-    pairwise(a, b, move |p, q| p.get(k).zip(q.get(k)).map_or(f64::NAN, |(u, v)| u - v))
+    pairwise(a, b, move |p, q| {
+        p.get(k).zip(q.get(k)).map_or(f64::NAN, |(u, v)| u - v)
+    })
 }
 
 /// A marker's speed in units per second, by central differences (one-sided

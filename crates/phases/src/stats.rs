@@ -59,7 +59,10 @@ mod tests {
 
     #[test]
     fn min_max_skips_invalid() {
-        assert_eq!(min_max(&[f64::NAN, 2.0, f64::INFINITY, -1.0]), Some((-1.0, 2.0)));
+        assert_eq!(
+            min_max(&[f64::NAN, 2.0, f64::INFINITY, -1.0]),
+            Some((-1.0, 2.0))
+        );
         assert_eq!(min_max(&[f64::NAN]), None);
     }
 }

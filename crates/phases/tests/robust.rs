@@ -36,13 +36,20 @@ fn noise_2_percent_of_range() {
             .collect();
         let truth = wave.catches(n);
         let r = robust(&d);
-        println!("seed {seed}: robust max error {}", max_error(&r.boundary_indices(), &truth));
+        println!(
+            "seed {seed}: robust max error {}",
+            max_error(&r.boundary_indices(), &truth)
+        );
         assert_matches(&r.boundary_indices(), &truth, 2, "robust, noise");
         // Known: the paper's single midline re-crosses in noise and its raw
         // argmin wanders over the flat bottom.
         let p = paper(&d).boundary_indices();
         let wrong = p.len() != truth.len() || max_error(&p, &truth) > 2;
-        println!("seed {seed}: paper {} boundaries for {} true", p.len(), truth.len());
+        println!(
+            "seed {seed}: paper {} boundaries for {} true",
+            p.len(),
+            truth.len()
+        );
         assert!(wrong, "paper unexpectedly exact on noise: {p:?}");
     }
 }
@@ -55,8 +62,15 @@ fn one_frame_spike_of_three_ranges() {
     d[1234] = LO + 3.0 * RANGE;
     let r = robust(&d);
     assert_matches(&r.boundary_indices(), &truth, 2, "robust, spike");
-    assert!(r.warnings.iter().any(|w| matches!(w, Warning::SpikesRemoved { first, .. } if first == &[1234])));
-    assert!((r.midline - (LO + HI) / 2.0).abs() < 0.05 * RANGE, "midline {}", r.midline);
+    assert!(r
+        .warnings
+        .iter()
+        .any(|w| matches!(w, Warning::SpikesRemoved { first, .. } if first == &[1234])));
+    assert!(
+        (r.midline - (LO + HI) / 2.0).abs() < 0.05 * RANGE,
+        "midline {}",
+        r.midline
+    );
     // Known: the spike moves the paper's midline above every other sample,
     // so nothing crosses and there are no phases at all.
     let p = paper(&d);
@@ -79,8 +93,14 @@ fn ten_frame_gaps() {
     }
     let r = robust(&d);
     assert_matches(&r.boundary_indices(), &truth, 2, "robust, gaps");
-    assert!(r.phases.iter().all(|p| p.flags.contains(&PhaseFlag::InterpolatedGap { frames: 20 })));
-    assert!(r.phases.iter().all(|p| p.invalid_frames == 20 && p.valid_frames == p.frames - 20));
+    assert!(r
+        .phases
+        .iter()
+        .all(|p| p.flags.contains(&PhaseFlag::InterpolatedGap { frames: 20 })));
+    assert!(r
+        .phases
+        .iter()
+        .all(|p| p.invalid_frames == 20 && p.valid_frames == p.frames - 20));
     // Known: with NaN keeping the state, the paper finds these too.
     assert_eq!(paper(&d).boundary_indices(), truth);
 }
@@ -98,9 +118,15 @@ fn gap_over_a_catch_puts_the_boundary_at_its_edge_and_says_so() {
     let found = r.boundary_indices();
     assert_eq!(found.len(), truth.len());
     let b = found[4];
-    assert!(b == c - 5 || b == c + 6, "boundary {b} must be a valid sample at the gap's edge");
+    assert!(
+        b == c - 5 || b == c + 6,
+        "boundary {b} must be a valid sample at the gap's edge"
+    );
     assert!(r.boundaries[4].near_gap);
-    assert!(r.warnings.iter().any(|w| matches!(w, Warning::BoundariesNearGap { indices } if indices == &[b])));
+    assert!(r
+        .warnings
+        .iter()
+        .any(|w| matches!(w, Warning::BoundariesNearGap { indices } if indices == &[b])));
 }
 
 #[test]
@@ -117,9 +143,16 @@ fn long_gap_hiding_a_catch_flags_the_phase() {
     expected.remove(5);
     assert_matches(&r.boundary_indices(), &expected, 2, "robust, long gap");
     let p = r.phases.iter().find(|p| p.start < c && p.end > c).unwrap();
-    assert!(p.flags.contains(&PhaseFlag::LongGap { frames: 80 }), "{:?}", p.flags);
+    assert!(
+        p.flags.contains(&PhaseFlag::LongGap { frames: 80 }),
+        "{:?}",
+        p.flags
+    );
     assert!(p.flags.iter().any(|f| matches!(f, PhaseFlag::Long { .. })));
-    assert!(r.warnings.iter().any(|w| matches!(w, Warning::LongGaps { longest: 80, .. })));
+    assert!(r
+        .warnings
+        .iter()
+        .any(|w| matches!(w, Warning::LongGaps { longest: 80, .. })));
 }
 
 #[test]
@@ -129,7 +162,11 @@ fn five_second_rest() {
     let truth = wave.catches(n);
     let r = robust(&d);
     assert_matches(&r.boundary_indices(), &truth, 2, "robust, rest");
-    let long: Vec<_> = r.phases.iter().filter(|p| p.flags.iter().any(|f| matches!(f, PhaseFlag::Long { .. }))).collect();
+    let long: Vec<_> = r
+        .phases
+        .iter()
+        .filter(|p| p.flags.iter().any(|f| matches!(f, PhaseFlag::Long { .. })))
+        .collect();
     assert_eq!(long.len(), 1);
     assert!(long[0].frames > 600);
     // Known: the paper keeps the boundaries; the rest is one long phase.
@@ -142,8 +179,17 @@ fn five_second_rest() {
 fn rest_with_noise_adds_no_phase() {
     let (wave, n) = rowing(7, 20, Some((10, 500)));
     let mut rng = Rng::new(7);
-    let d: Vec<f64> = wave.sample(n).into_iter().map(|v| v + 0.02 * RANGE * rng.normal()).collect();
-    assert_matches(&robust(&d).boundary_indices(), &wave.catches(n), 2, "robust, noisy rest");
+    let d: Vec<f64> = wave
+        .sample(n)
+        .into_iter()
+        .map(|v| v + 0.02 * RANGE * rng.normal())
+        .collect();
+    assert_matches(
+        &robust(&d).boundary_indices(),
+        &wave.catches(n),
+        2,
+        "robust, noisy rest",
+    );
 }
 
 #[test]
@@ -177,7 +223,10 @@ fn linear_drift_of_half_the_range() {
     let r = robust(&d);
     assert_matches(&r.boundary_indices(), &truth, 2, "robust, drift");
     let th = r.threshold.unwrap();
-    assert!(th.midline_max - th.midline_min > 0.3 * RANGE, "the threshold follows the drift: {th:?}");
+    assert!(
+        th.midline_max - th.midline_min > 0.3 * RANGE,
+        "the threshold follows the drift: {th:?}"
+    );
     // Known: half a range of drift still crosses the paper's midline, but
     // the drifted minima move (the trend tilts the flat bottom).
     let p = paper(&d).boundary_indices();
@@ -187,9 +236,19 @@ fn linear_drift_of_half_the_range() {
 #[test]
 fn drift_of_one_range_loses_paper_strokes_but_not_robust() {
     let (d, truth) = drifted(11, 1.2);
-    assert_matches(&robust(&d).boundary_indices(), &truth, 2, "robust, strong drift");
+    assert_matches(
+        &robust(&d).boundary_indices(),
+        &truth,
+        2,
+        "robust, strong drift",
+    );
     let p = paper(&d).boundary_indices();
-    assert!(p.len() < truth.len(), "paper {} vs {}", p.len(), truth.len());
+    assert!(
+        p.len() < truth.len(),
+        "paper {} vs {}",
+        p.len(),
+        truth.len()
+    );
 }
 
 #[test]
@@ -213,24 +272,44 @@ fn everything_at_once() {
             *v = f64::NAN;
         }
     }
-    assert_matches(&robust(&d).boundary_indices(), &truth, 2, "robust, everything");
+    assert_matches(
+        &robust(&d).boundary_indices(),
+        &truth,
+        2,
+        "robust, everything",
+    );
 }
 
 #[test]
 fn low_pass_option_refines_on_the_raw_signal() {
     let (wave, n) = rowing(13, 20, None);
     let mut rng = Rng::new(13);
-    let d: Vec<f64> = wave.sample(n).into_iter().map(|v| v + 0.02 * RANGE * rng.normal()).collect();
+    let d: Vec<f64> = wave
+        .sample(n)
+        .into_iter()
+        .map(|v| v + 0.02 * RANGE * rng.normal())
+        .collect();
     let mut config = Config::robust();
     config.robust.lowpass_hz = Some(4.0);
     config.robust.refine_s = 0.0;
     let seg = detect(&d, RATE, &config).unwrap();
-    assert_matches(&seg.boundary_indices(), &wave.catches(n), 2, "robust, low-pass");
+    assert_matches(
+        &seg.boundary_indices(),
+        &wave.catches(n),
+        2,
+        "robust, low-pass",
+    );
     assert!(seg.boundaries.iter().all(|b| matches!(
         b.reason,
-        motion_phases::Reason::Excursion { located: motion_phases::Located::Refined { .. }, .. }
+        motion_phases::Reason::Excursion {
+            located: motion_phases::Located::Refined { .. },
+            ..
+        }
     )));
-    assert_eq!(seg.params.robust.as_ref().unwrap().options.lowpass_hz, Some(4.0));
+    assert_eq!(
+        seg.params.robust.as_ref().unwrap().options.lowpass_hz,
+        Some(4.0)
+    );
 }
 
 #[test]

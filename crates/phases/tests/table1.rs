@@ -76,7 +76,12 @@ fn check(method: Method) {
         ..Config::default()
     };
     let seg = detect(&d, 100.0, &config).unwrap();
-    assert_eq!(seg.phases.len(), 5, "{method:?}: {:?}", seg.boundary_indices());
+    assert_eq!(
+        seg.phases.len(),
+        5,
+        "{method:?}: {:?}",
+        seg.boundary_indices()
+    );
     let mut total = 0;
     for (k, p) in seg.phases.iter().enumerate() {
         println!(
@@ -93,9 +98,24 @@ fn check(method: Method) {
         assert_eq!(p.start + F0, MINIMA[k], "start of phase {}", k + 1);
         assert_eq!(p.end + F0, MINIMA[k + 1], "end of phase {}", k + 1);
         assert_eq!(p.frames, LENGTHS[k]);
-        assert!((p.min - MIN[k]).abs() < 0.005, "min {} vs {}", p.min, MIN[k]);
-        assert!((p.max - MAX[k]).abs() < 0.005, "max {} vs {}", p.max, MAX[k]);
-        assert!((p.mean - expected_mean(k)).abs() < 0.005, "mean {} vs {}", p.mean, expected_mean(k));
+        assert!(
+            (p.min - MIN[k]).abs() < 0.005,
+            "min {} vs {}",
+            p.min,
+            MIN[k]
+        );
+        assert!(
+            (p.max - MAX[k]).abs() < 0.005,
+            "max {} vs {}",
+            p.max,
+            MAX[k]
+        );
+        assert!(
+            (p.mean - expected_mean(k)).abs() < 0.005,
+            "mean {} vs {}",
+            p.mean,
+            expected_mean(k)
+        );
         assert_eq!(p.opposite + F0, finish(k));
         total += p.frames;
     }
@@ -123,9 +143,10 @@ fn table_1_edge_run_is_dropped_by_both() {
     for config in [Config::paper(), Config::robust()] {
         let seg = detect(&d, 100.0, &config).unwrap();
         assert!(
-            seg.rejected
-                .iter()
-                .any(|b| matches!(b.reason, motion_phases::Reason::EdgeRun { run_start: 0, .. })),
+            seg.rejected.iter().any(|b| matches!(
+                b.reason,
+                motion_phases::Reason::EdgeRun { run_start: 0, .. }
+            )),
             "{:?}",
             seg.rejected
         );

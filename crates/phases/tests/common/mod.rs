@@ -65,7 +65,12 @@ impl Wave {
             if i >= s.catch && i < next {
                 let hold_end = s.finish + s.hold;
                 return if i <= s.finish {
-                    half_cosine(s.catch_value, s.finish_value, i - s.catch, s.finish - s.catch)
+                    half_cosine(
+                        s.catch_value,
+                        s.finish_value,
+                        i - s.catch,
+                        s.finish - s.catch,
+                    )
                 } else if i <= hold_end {
                     s.finish_value
                 } else {
@@ -132,7 +137,10 @@ pub fn rowing(seed: u64, strokes: usize, hold_at: Option<(usize, i64)>) -> (Wave
             hold: 0,
         },
     );
-    let last = list.pop().map(|s| (s.catch, s.catch_value)).unwrap_or((catch, LO));
+    let last = list
+        .pop()
+        .map(|s| (s.catch, s.catch_value))
+        .unwrap_or((catch, LO));
     let n = (last.0 - 60) as usize;
     (
         Wave {
@@ -160,5 +168,10 @@ pub fn assert_matches(found: &[usize], truth: &[usize], tol: usize, what: &str) 
 
 /// Largest error of `found` against `truth` (same length assumed).
 pub fn max_error(found: &[usize], truth: &[usize]) -> usize {
-    found.iter().zip(truth).map(|(f, t)| f.abs_diff(*t)).max().unwrap_or(0)
+    found
+        .iter()
+        .zip(truth)
+        .map(|(f, t)| f.abs_diff(*t))
+        .max()
+        .unwrap_or(0)
 }
