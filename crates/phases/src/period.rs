@@ -11,7 +11,7 @@
 /// signal is not periodic enough to trust.
 pub fn estimate_period(x: &[f64], rate_hz: f64, max_period_s: f64) -> Option<f64> {
     let n = x.len();
-    if n < 8 || !(rate_hz > 0.0) || x.iter().any(|v| !v.is_finite()) {
+    if n < 8 || rate_hz.is_nan() || rate_hz <= 0.0 || x.iter().any(|v| !v.is_finite()) {
         return None;
     }
     let max_lag = ((max_period_s * rate_hz) as usize).min(n / 3);
@@ -32,7 +32,7 @@ pub fn estimate_period(x: &[f64], rate_hz: f64, max_period_s: f64) -> Option<f64
     let energy: f64 = z.iter().map(|v| v * v).sum();
     let scale = x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     // A residue of rounding after detrending is no periodicity.
-    if !(energy > (1e-9 * scale).powi(2) * z.len() as f64) {
+    if energy.is_nan() || energy <= (1e-9 * scale).powi(2) * z.len() as f64 {
         return None;
     }
     let acf: Vec<f64> = (0..=max_lag)

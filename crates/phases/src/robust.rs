@@ -554,6 +554,13 @@ impl Locator<'_> {
         }
     }
 
+    /// True while the fit window may grow over `i`: not above `level` (an
+    /// invalid sample does not stop it).
+    fn within(&self, i: usize, level: f64) -> bool {
+        let v = self.smoothed(i);
+        v.is_nan() || v <= level
+    }
+
     /// Where inside `run` the boundary goes; `None` when the run holds no
     /// valid sample (it lies in a gap).
     fn locate(&self, run: Run) -> Option<(usize, Located)> {
@@ -573,10 +580,10 @@ impl Locator<'_> {
         let level = cv + self.fit_level * self.range.get(c).copied().unwrap_or(0.0);
         let n = self.x.len();
         let (mut lo, mut hi) = (c, c);
-        while lo > 0 && !(self.smoothed(lo - 1) > level) {
+        while lo > 0 && self.within(lo - 1, level) {
             lo -= 1;
         }
-        while hi + 1 < n && !(self.smoothed(hi + 1) > level) {
+        while hi + 1 < n && self.within(hi + 1, level) {
             hi += 1;
         }
         let fit = fit_two_sided(self.x, self.valid, lo, hi);
