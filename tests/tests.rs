@@ -1,1 +1,7 @@
+//! The integration tests: one binary, a module per area.
 
+mod util;
+
+mod cli;
+mod corpus;
+mod truncation;

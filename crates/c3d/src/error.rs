@@ -216,6 +216,8 @@ warning_codes! {
     Analog => "analog",
     /// A float that is a DEC reserved operand or not finite where a number is needed.
     BadFloat => "bad-float",
+    /// Point fourth words stored in a form the specification does not describe.
+    PointWord => "point-word",
     /// Event information that could not be fully interpreted.
     Event => "event",
 }

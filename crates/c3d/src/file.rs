@@ -238,7 +238,9 @@ impl<'a> C3dFile<'a> {
                 }
                 (used, analog_words / used)
             }
-            _ if analog_words == 0 => (0, 0),
+            // No analog data: keep the header's samples per frame, which sets the analog
+            // rate when ANALOG:RATE is missing.
+            _ if analog_words == 0 => (0, usize::from(header.analog_samples_per_frame)),
             _ => {
                 let spf = usize::from(header.analog_samples_per_frame).max(1);
                 let ch = analog_words / spf;
@@ -492,6 +494,17 @@ impl<'a> C3dFile<'a> {
             unsigned,
         };
 
+        if !unsigned
+            && p.get("ANALOG", "FORMAT").is_none()
+            && analog.offsets.iter().any(|&o| o < 0.0)
+        {
+            warn(
+                &mut warnings,
+                WarningCode::Analog,
+                "ANALOG:FORMAT is missing and ANALOG:OFFSET holds negative values: read as SIGNED, as the specification says; if the converter was unsigned, the file needs ANALOG:FORMAT = UNSIGNED".into(),
+                None,
+            );
+        }
         let events = events::collect(&header, p, point_rate, &mut warnings);
         let rotation = rotation_info(p);
         let layout = Layout {
@@ -506,6 +519,24 @@ impl<'a> C3dFile<'a> {
             frames_in_data,
         };
         let decoder = Decoder::new(&layout, &points, &analog);
+        if storage == Storage::Float32 && frame_count > 0 && point_count > 0 {
+            let first = data.get(data_offset..data_offset + point_count * 16).unwrap_or(&[]);
+            let odd = first
+                .chunks_exact(16)
+                .filter(|b| {
+                    let v = processor.f32([b[12], b[13], b[14], b[15]]);
+                    v.is_finite() && !(-32768.0..=65535.0).contains(&v)
+                })
+                .count();
+            if odd > 0 {
+                warn(
+                    &mut warnings,
+                    WarningCode::PointWord,
+                    format!("{odd} point(s) of the first frame store their fourth word as a 16-bit integer, not as a float; read as such"),
+                    Some(data_offset),
+                );
+            }
+        }
         Ok(C3dFile {
             data,
             header,

@@ -32,6 +32,22 @@ impl Point {
     }
 }
 
+/// The fourth word of a float point: the integer word stored as a number (the specification:
+/// convert to a signed integer first). Writers store it signed or, like Vicon Workstation, as the
+/// unsigned 16-bit value (65535.0: all cameras, residual 255, valid, as ezc3d and py-c3d agree).
+/// A value outside both ranges is not such a number; some writers (Biogesta) store the int16
+/// word itself there, so its first 16 bits are read as the word. Not-a-number is invalid.
+#[inline]
+pub(crate) fn fourth_word<E: Encoding>(fourth: f32, first_half: [u8; 2]) -> i32 {
+    if (-32768.0..=65535.0).contains(&fourth) {
+        fourth as i32
+    } else if fourth.is_finite() {
+        i32::from(E::i16(first_half))
+    } else {
+        -1
+    }
+}
+
 /// Everything needed to decode a frame, worked out once per file.
 #[derive(Clone, Debug)]
 pub(crate) struct Decoder {
@@ -85,10 +101,7 @@ impl Decoder {
             }
             Storage::Float32 => {
                 let f = |i: usize| E::f32([b[4 * i], b[4 * i + 1], b[4 * i + 2], b[4 * i + 3]]);
-                let fourth = f(3);
-                // The fourth float holds the integer word as a number (spec: convert to a
-                // signed integer first). Not-a-number cannot be valid.
-                let word = if fourth.is_finite() { fourth as i32 } else { -1 };
+                let word = fourth_word::<E>(f(3), [b[12], b[13]]);
                 self.finish(f(0), f(1), f(2), word)
             }
         }
