@@ -195,10 +195,11 @@ pub enum Located {
     /// The raw extreme (first frame of a flat one), as the paper does: the
     /// parabola fit around it found the signal clean (or could not be made).
     RawExtreme {
-        /// Residual SD of the fit as a fraction of the local range.
+        /// Noise SD near the extreme (from second differences), as a
+        /// fraction of the local range.
         noise: Option<f64>,
     },
-    /// The signal is noisy around the extreme (fit residual above 0.5 % of
+    /// The signal is noisy around the extreme (noise SD above 0.5 % of
     /// the local range), so the vertex of a two-sided parabola fitted to the
     /// raw samples, rounded to a valid sample, is the boundary.
     ParabolaFit {
@@ -206,7 +207,8 @@ pub enum Located {
         vertex: f64,
         /// Where the raw extreme was.
         raw: usize,
-        /// Residual SD of the fit as a fraction of the local range.
+        /// Noise SD near the extreme (from second differences), as a
+        /// fraction of the local range.
         noise: f64,
     },
     /// Found on the low-pass filtered signal, then refined on the raw one:

@@ -530,7 +530,7 @@ struct Locator<'a> {
     smooth: usize,
 }
 
-/// Residual standard deviation, as a fraction of the local range, below
+/// Noise SD (from second differences), as a fraction of the local range, below
 /// which a signal counts as clean.
 const CLEAN_NOISE: f64 = 0.005;
 
@@ -561,6 +561,22 @@ impl Locator<'_> {
         v.is_nan() || v <= level
     }
 
+    /// White-noise SD of the raw samples in `lo..=hi`, from the median
+    /// absolute second difference (which a smooth extreme barely has, so a
+    /// clean signal is not mistaken for a noisy one).
+    fn noise(&self, lo: usize, hi: usize) -> Option<f64> {
+        let mut diffs: Vec<f64> = (lo + 1..hi)
+            .filter_map(|i| {
+                let (a, b, c) = (self.x.get(i - 1)?, self.x.get(i)?, self.x.get(i + 1)?);
+                let ok = (i - 1..=i + 1).all(|k| self.valid.get(k) == Some(&true));
+                ok.then(|| (a - 2.0 * b + c).abs())
+            })
+            .collect();
+        // For white noise, second differences have SD sqrt(6) * sigma, and
+        // the median absolute value of a normal is 0.6745 SD.
+        stats::small_median(&mut diffs).map(|m| m / (0.6745 * 6f64.sqrt()))
+    }
+
     /// Where inside `run` the boundary goes; `None` when the run holds no
     /// valid sample (it lies in a gap).
     fn locate(&self, run: Run) -> Option<(usize, Located)> {
@@ -589,7 +605,8 @@ impl Locator<'_> {
         let fit = fit_two_sided(self.x, self.valid, lo, hi);
         let range = self.range.get(c).copied().unwrap_or(0.0);
         let noise = fit
-            .map(|(_, sigma)| sigma / range)
+            .and_then(|_| self.noise(lo, hi))
+            .map(|sigma| sigma / range)
             .filter(|s| s.is_finite());
         let noisy = noise.is_some_and(|s| s > CLEAN_NOISE);
         let raw_near = |at: usize| {
