@@ -193,7 +193,7 @@ pub enum Reason {
 #[serde(tag = "by", rename_all = "snake_case")]
 pub enum Located {
     /// The raw extreme (first frame of a flat one), as the paper does: the
-    /// parabola fit around it found the signal clean (or could not be made).
+    /// signal is clean near it (or no fit could be made).
     RawExtreme {
         /// Noise SD near the extreme (from second differences), as a
         /// fraction of the local range.
