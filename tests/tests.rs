@@ -4,4 +4,6 @@ mod util;
 
 mod cli;
 mod corpus;
+mod encodings;
+mod roundtrip;
 mod truncation;

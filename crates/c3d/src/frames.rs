@@ -315,6 +315,25 @@ impl<'f> Frame<'f> {
         self.decoder.analog_at(self.bytes, sample, channel)
     }
 
+    /// Every analog sample of the frame as stored, before offset and scale (unsigned samples
+    /// as 0–65535), into `out`; returns how many were written.
+    pub fn analog_raw_into(&self, out: &mut [f32]) -> usize {
+        let d = self.decoder;
+        let word = d.storage.word_size();
+        let words = self.bytes.get(d.point_bytes()..).unwrap_or(&[]);
+        let total = d.channels * d.samples_per_frame;
+        let mut n = 0;
+        for (o, b) in out.iter_mut().zip(words.chunks_exact(word).take(total)) {
+            *o = match d.processor {
+                Processor::Intel => d.analog_raw::<crate::encoding::Intel>(b),
+                Processor::Dec => d.analog_raw::<crate::encoding::Dec>(b),
+                Processor::Mips => d.analog_raw::<crate::encoding::Mips>(b),
+            } as f32;
+            n += 1;
+        }
+        n
+    }
+
     /// Every analog value of the frame, scaled, sample by sample (all channels of sample 0,
     /// then of sample 1 …), into `out`; returns how many were written.
     pub fn analog_into(&self, out: &mut [f64]) -> usize {

@@ -35,9 +35,11 @@ mod file;
 mod frames;
 mod header;
 mod limits;
+pub mod model;
 mod open;
 pub mod params;
 pub mod spec;
+pub mod write;
 
 pub use encoding::{Processor, Storage};
 pub use error::{Malformed, OpenError, ReadError, Warning, WarningCode};
@@ -47,4 +49,6 @@ pub use frames::{Frame, Frames, Point};
 pub use header::{Header, HeaderEvent};
 pub use limits::Limits;
 pub use open::FileData;
+pub use model::C3d;
 pub use params::{DataType, Group, Parameter, Parameters};
+pub use write::{WriteError, WriteOptions};

@@ -1,0 +1,705 @@
+//! Serialising an owned [`C3d`] model in any processor encoding and storage.
+//!
+//! Every derived field is recomputed from the model (header words, block counts, DATA_START,
+//! POINT:USED / FRAMES / SCALE / RATE / LABELS, the ANALOG group, the EVENT group, and the
+//! long-frame parameters), so the output never carries a stale header. Writing is
+//! deterministic: `write(parse(write(m)))` equals `write(m)` byte for byte.
+
+use std::io::Write;
+
+use crate::encoding::{FloatRangeError, Processor, Storage};
+use crate::frames::Point;
+use crate::model::{records, C3d, ModelRecord, Value};
+use crate::spec;
+
+/// How a file of more than 65535 frames records its frame count (the header cannot).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LongFrames {
+    /// The C3D.org compatibility advice: header last frame 65535, POINT:FRAMES 65535,
+    /// POINT:LONG_FRAMES (float) and TRIAL:ACTUAL_START_FIELD / ACTUAL_END_FIELD, so that
+    /// every reader gets the right count.
+    #[default]
+    Compatible,
+    /// Only the TRIAL fields (Vicon's way).
+    TrialOnly,
+    /// Only POINT:LONG_FRAMES (C-Motion's way).
+    LongFramesOnly,
+    /// Only POINT:FRAMES stored as a float.
+    FloatFrames,
+}
+
+/// How to write.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct WriteOptions {
+    /// The processor encoding.
+    pub processor: Processor,
+    /// int16 or float32 samples.
+    pub storage: Storage,
+    /// The encoding of frame counts beyond 65535.
+    pub long_frames: LongFrames,
+}
+
+impl Default for WriteOptions {
+    fn default() -> Self {
+        WriteOptions {
+            processor: Processor::Intel,
+            storage: Storage::Float32,
+            long_frames: LongFrames::Compatible,
+        }
+    }
+}
+
+impl WriteOptions {
+    /// Options for a processor and storage, with compatible long-frame counts.
+    pub fn new(processor: Processor, storage: Storage) -> WriteOptions {
+        WriteOptions {
+            processor,
+            storage,
+            long_frames: LongFrames::Compatible,
+        }
+    }
+}
+
+/// Why a model could not be written.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum WriteError {
+    /// A group or parameter name longer than 127 bytes.
+    #[error("name {name:?} is {len} bytes; C3D names hold at most 127")]
+    NameTooLong {
+        /// The name.
+        name: String,
+        /// Its length.
+        len: usize,
+    },
+    /// A description longer than 255 bytes.
+    #[error("the description of {name:?} is {len} bytes; C3D descriptions hold at most 255")]
+    DescriptionTooLong {
+        /// The record's name.
+        name: String,
+        /// Its length.
+        len: usize,
+    },
+    /// A record whose size does not fit the 16-bit next-record offset.
+    #[error("parameter {name:?} needs {size} bytes; a C3D record holds at most 32767")]
+    RecordTooLarge {
+        /// The parameter's name.
+        name: String,
+        /// Its size.
+        size: usize,
+    },
+    /// A value whose element count does not match its dimensions, or dimensions over 255.
+    #[error("parameter {name:?}: {problem}")]
+    BadValue {
+        /// The parameter's name.
+        name: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The parameter section needs more than 255 blocks.
+    #[error("the parameter section needs {blocks} blocks; C3D allows at most 255")]
+    TooManyBlocks {
+        /// Blocks needed.
+        blocks: usize,
+    },
+    /// The model's arrays disagree with its counts.
+    #[error("the model is inconsistent: {0}")]
+    Shape(String),
+    /// A number the target encoding cannot represent.
+    #[error("{what}: {source}")]
+    FloatRange {
+        /// Where the number is.
+        what: String,
+        /// The failing value.
+        #[source]
+        source: FloatRangeError,
+    },
+    /// A valid point with a coordinate that is not a finite number.
+    #[error("frame {frame}, point {point}: a valid point has a non-finite coordinate")]
+    NonFinite {
+        /// 0-based frame index.
+        frame: usize,
+        /// Point index.
+        point: usize,
+    },
+    /// An analog sample outside the 16-bit range of int16 storage.
+    #[error("frame {frame}: analog sample {value} does not fit {kind} 16-bit storage")]
+    AnalogOverflow {
+        /// 0-based frame index.
+        frame: usize,
+        /// The raw value.
+        value: f32,
+        /// `signed` or `unsigned`.
+        kind: &'static str,
+    },
+    /// Writing failed.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+}
+
+/// Writes the model to a new vector.
+///
+/// # Errors
+/// As [`to_writer`].
+pub fn to_vec(model: &C3d, options: &WriteOptions) -> Result<Vec<u8>, WriteError> {
+    let mut v = Vec::new();
+    to_writer(&mut v, model, options)?;
+    Ok(v)
+}
+
+/// Writes the model.
+///
+/// # Errors
+/// A [`WriteError`] when the model is inconsistent or a value cannot be encoded (names over 127
+/// bytes, DEC-unrepresentable floats, analog samples outside int16 …), or when writing fails.
+pub fn to_writer<W: Write>(mut w: W, model: &C3d, options: &WriteOptions) -> Result<(), WriteError> {
+    let plan = Plan::new(model, options)?;
+    let p = options.processor;
+    let mut recs = derived_records(model, options, &plan);
+    // DATA_START depends on the section's size, which a scalar's value does not change.
+    let size = encoded_size(&recs, p)?;
+    let blocks = (4 + size).div_ceil(spec::BLOCK_SIZE).max(1);
+    if blocks > 255 {
+        return Err(WriteError::TooManyBlocks { blocks });
+    }
+    let data_start = 2 + blocks;
+    let data_start_u16 = u16::try_from(data_start).unwrap_or(u16::MAX);
+    records::set_after(
+        &mut recs,
+        "POINT",
+        "DATA_START",
+        Value::int16(data_start_u16 as i16),
+        Some("SCALE"),
+    );
+    let section = encode_section(&recs, p, blocks as u8)?;
+    debug_assert_eq!(section.len(), blocks * spec::BLOCK_SIZE);
+
+    let header = encode_header(model, options, &plan, data_start_u16)?;
+    w.write_all(&header)?;
+    w.write_all(&section)?;
+    let written = header.len() + section.len() + write_frames(&mut w, model, options, &plan)?;
+    let pad = written.next_multiple_of(spec::BLOCK_SIZE) - written;
+    w.write_all(&vec![0u8; pad])?;
+    Ok(())
+}
+
+/// What the writer decides once: scale, frame numbering, analog layout.
+struct Plan {
+    /// The POINT:SCALE to write (negative for float storage).
+    scale: f32,
+    first: u64,
+    last: u64,
+    header_first: u16,
+    header_last: u16,
+    analog_words: u16,
+    /// Per channel, how int16 storage re-codes samples that do not fit (never for float).
+    analog_recode: Vec<Option<Recode>>,
+}
+
+impl Plan {
+    fn new(m: &C3d, o: &WriteOptions) -> Result<Plan, WriteError> {
+        let n_points = m.point_count();
+        let channels = m.analog_channels();
+        let frames = m.frame_count;
+        let expect_points = frames.checked_mul(n_points);
+        if expect_points != Some(m.points.len()) {
+            return Err(WriteError::Shape(format!(
+                "{} points for {frames} frames × {n_points} labels",
+                m.points.len()
+            )));
+        }
+        let spf = if channels == 0 { m.analog_samples_per_frame } else { m.analog_samples_per_frame.max(1) };
+        let expect_analog = frames.checked_mul(spf).and_then(|v| v.checked_mul(channels));
+        if expect_analog != Some(m.analog.len()) {
+            return Err(WriteError::Shape(format!(
+                "{} analog samples for {frames} frames × {spf} samples × {channels} channels",
+                m.analog.len()
+            )));
+        }
+        if m.analog_scales.len() != channels || m.analog_offsets.len() != channels {
+            return Err(WriteError::Shape(format!(
+                "{} scales and {} offsets for {channels} analog channels",
+                m.analog_scales.len(),
+                m.analog_offsets.len()
+            )));
+        }
+        if n_points > 65535 {
+            return Err(WriteError::Shape(format!("{n_points} points; the header holds at most 65535")));
+        }
+        let analog_words = u16::try_from(channels * if channels == 0 { 0 } else { spf })
+            .map_err(|_| WriteError::Shape(format!("{channels} channels × {spf} samples exceed 65535 words per frame")))?;
+        let scale = match o.storage {
+            Storage::Float32 => {
+                let s = m.point_scale.abs();
+                -(if s > 0.0 && s.is_finite() { s } else { 1.0 })
+            }
+            Storage::Int16 => int16_scale(m)?,
+        };
+        let analog_recode = match o.storage {
+            Storage::Float32 => vec![None; channels],
+            Storage::Int16 => analog_recoding(m),
+        };
+        let first = u64::from(m.first_frame.max(1));
+        let last = first + (frames as u64).saturating_sub(1);
+        let long = last > 65535 || frames > 65535;
+        Ok(Plan {
+            scale,
+            first,
+            last,
+            header_first: u16::try_from(first).unwrap_or(u16::MAX),
+            header_last: if long { u16::MAX } else { last as u16 },
+            analog_words,
+            analog_recode,
+        })
+    }
+}
+
+/// How one analog channel is re-coded for int16 storage when its raw samples or offset do not
+/// fit 16 bits: value = (raw − OFFSET) × SCALE is kept by a new offset, and, when the values
+/// span more than 65536 counts, by a coarser step (SCALE × `step`), rounding to half a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Recode {
+    step: f64,
+    offset: i32,
+}
+
+/// Per channel, `None` when the stored samples and offset already fit; otherwise the re-coding.
+fn analog_recoding(m: &C3d) -> Vec<Option<Recode>> {
+    let ch = m.analog_channels();
+    let (lo, hi) = if m.analog_unsigned { (0f64, 65535f64) } else { (-32768f64, 32767f64) };
+    (0..ch)
+        .map(|c| {
+            let offset = f64::from(m.analog_offsets.get(c).copied().unwrap_or(0));
+            let samples = m.analog.iter().skip(c).step_by(ch).map(|&v| f64::from(v).round());
+            let (mut min, mut max) = (offset, offset);
+            for r in samples.clone() {
+                min = min.min(r);
+                max = max.max(r);
+            }
+            if min >= lo && max <= hi {
+                return None;
+            }
+            // Counts relative to the offset, with 0 in the range so the new offset fits too.
+            let (cmin, cmax) = ((min - offset).min(0.0), (max - offset).max(0.0));
+            let step = ((cmax - cmin) / (hi - lo)).ceil().max(1.0);
+            let new_min = (cmin / step).round();
+            let offset = (lo - new_min.min(0.0)) as i32;
+            Some(Recode { step, offset })
+        })
+        .collect()
+}
+
+/// The int16 scale: the model's when no coordinate overflows with it, otherwise the smallest
+/// that fits the largest coordinate.
+fn int16_scale(m: &C3d) -> Result<f32, WriteError> {
+    let n = m.point_count().max(1);
+    let mut max_abs = 0f32;
+    for (i, p) in m.points.iter().enumerate() {
+        if p.is_valid() {
+            if !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()) {
+                return Err(WriteError::NonFinite {
+                    frame: i / n,
+                    point: i % n,
+                });
+            }
+            max_abs = max_abs.max(p.x.abs()).max(p.y.abs()).max(p.z.abs());
+        }
+    }
+    let s = m.point_scale.abs();
+    let s = if s > 0.0 && s.is_finite() { s } else { 1.0 };
+    if (f64::from(max_abs) / f64::from(s)).round() <= 32767.0 {
+        Ok(s)
+    } else {
+        // Leave headroom so that rounding can never reach 32768.
+        Ok(max_abs / 32000.0)
+    }
+}
+
+fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
+    let mut recs = m.records.clone();
+    let r = &mut recs;
+    let n_points = m.point_count();
+    let channels = m.analog_channels();
+    let count16 = |n: usize| Value::int16(u16::try_from(n).unwrap_or(u16::MAX) as i16);
+    records::set(r, "POINT", "USED", count16(n_points));
+    records::set(r, "POINT", "SCALE", Value::float(plan.scale));
+    records::set(r, "POINT", "RATE", Value::float(m.point_rate));
+    records::set_after(r, "POINT", "DATA_START", Value::int16(0), Some("SCALE"));
+
+    // Frame count.
+    let frames = m.frame_count;
+    let long = plan.header_last == u16::MAX && (plan.last > 65535 || frames > 65535);
+    let split = |v: u64| {
+        let v = u32::try_from(v).unwrap_or(u32::MAX);
+        Value::int16s(vec![(v & 0xffff) as u16 as i16, (v >> 16) as u16 as i16])
+    };
+    let (frames_value, long_frames, trial) = if !long {
+        (
+            count16(frames),
+            records::get(r, "POINT", "LONG_FRAMES").is_some(),
+            records::get(r, "TRIAL", "ACTUAL_START_FIELD").is_some(),
+        )
+    } else {
+        match o.long_frames {
+            LongFrames::Compatible => (count16(65535), true, true),
+            LongFrames::TrialOnly => (count16(65535), false, true),
+            LongFrames::LongFramesOnly => (count16(65535), true, false),
+            LongFrames::FloatFrames => (Value::float(frames as f32), false, false),
+        }
+    };
+    records::set_after(r, "POINT", "FRAMES", frames_value, Some("USED"));
+    if long_frames {
+        records::set_after(r, "POINT", "LONG_FRAMES", Value::float(frames as f32), Some("FRAMES"));
+    } else {
+        records::remove(r, "POINT", "LONG_FRAMES");
+    }
+    if trial {
+        records::set(r, "TRIAL", "ACTUAL_START_FIELD", split(plan.first));
+        records::set(r, "TRIAL", "ACTUAL_END_FIELD", split(plan.last));
+    } else if records::group_id(r, "TRIAL").is_some() {
+        records::remove(r, "TRIAL", "ACTUAL_START_FIELD");
+        records::remove(r, "TRIAL", "ACTUAL_END_FIELD");
+    }
+
+    set_strings(r, "POINT", "LABELS", &m.point_labels);
+    set_strings(r, "POINT", "DESCRIPTIONS", &m.point_descriptions);
+
+    // Analog.
+    records::set(r, "ANALOG", "USED", count16(channels));
+    let spf = m.analog_samples_per_frame.max(1);
+    records::set(r, "ANALOG", "RATE", Value::float(m.point_rate * spf as f32));
+    set_strings(r, "ANALOG", "LABELS", &m.analog_labels);
+    set_strings(r, "ANALOG", "DESCRIPTIONS", &m.analog_descriptions);
+    let recode = |c: usize| plan.analog_recode.get(c).copied().flatten();
+    let scales: Vec<f32> = m
+        .analog_scales
+        .iter()
+        .enumerate()
+        .map(|(c, &s)| recode(c).map_or(s, |r| (f64::from(s) * r.step) as f32))
+        .collect();
+    let scales: Vec<Value> = if scales.is_empty() {
+        vec![Value::floats(Vec::new())]
+    } else {
+        scales.chunks(255).map(|c| Value::floats(c.to_vec())).collect()
+    };
+    records::set_continued(r, "ANALOG", "SCALE", scales);
+    // Offsets are int16 words; unsigned offsets are stored as their 16-bit pattern.
+    let offsets: Vec<i32> = m
+        .analog_offsets
+        .iter()
+        .enumerate()
+        .map(|(c, &o)| recode(c).map_or(o, |r| r.offset))
+        .collect();
+    let offsets: Vec<Value> = if offsets.is_empty() {
+        vec![Value::int16s(Vec::new())]
+    } else {
+        offsets
+            .chunks(255)
+            .map(|c| Value::int16s(c.iter().map(|&o| o as u16 as i16).collect()))
+            .collect()
+    };
+    records::set_continued(r, "ANALOG", "OFFSET", offsets);
+    records::set(r, "ANALOG", "GEN_SCALE", Value::float(m.analog_gen_scale));
+    if m.analog_unsigned {
+        records::set(r, "ANALOG", "FORMAT", Value::string("UNSIGNED"));
+    } else if records::get(r, "ANALOG", "FORMAT").is_some() {
+        records::set(r, "ANALOG", "FORMAT", Value::string("SIGNED"));
+    }
+
+    // Events.
+    if !m.events.is_empty() || records::get(r, "EVENT", "USED").is_some() {
+        let ev = &m.events;
+        records::set(r, "EVENT", "USED", count16(ev.len()));
+        let times: Vec<f32> = ev.iter().flat_map(|e| [0.0, e.time_s]).collect();
+        records::set(
+            r,
+            "EVENT",
+            "TIMES",
+            Value::Float {
+                dims: vec![2, u8::try_from(ev.len()).unwrap_or(u8::MAX)],
+                data: times,
+            },
+        );
+        let col = |f: fn(&crate::model::ModelEvent) -> &str| ev.iter().map(f).collect::<Vec<&str>>();
+        set_strings(r, "EVENT", "LABELS", &col(|e| &e.label));
+        set_strings(r, "EVENT", "CONTEXTS", &col(|e| &e.context));
+        set_strings(r, "EVENT", "DESCRIPTIONS", &col(|e| &e.description));
+        if ev.iter().any(|e| !e.subject.is_empty()) || records::get(r, "EVENT", "SUBJECTS").is_some() {
+            set_strings(r, "EVENT", "SUBJECTS", &col(|e| &e.subject));
+        }
+    }
+    recs
+}
+
+/// Sets a string array, 255 entries per parameter (`NAME`, `NAME2` …), keeping an existing
+/// parameter's string width when it is wide enough.
+fn set_strings<S: AsRef<str>>(r: &mut Vec<ModelRecord>, group: &str, name: &str, v: &[S]) {
+    let width = records::get(r, group, name).map_or(0, Value::char_width);
+    let mut chunks: Vec<Value> = v.chunks(255).map(|c| Value::strings(c, width)).collect();
+    if chunks.is_empty() {
+        chunks.push(Value::Char {
+            dims: vec![u8::try_from(width.max(1)).unwrap_or(u8::MAX), 0],
+            data: Vec::new(),
+        });
+    }
+    records::set_continued(r, group, name, chunks);
+}
+
+fn encoded_size(recs: &[ModelRecord], p: Processor) -> Result<usize, WriteError> {
+    let mut n = 0;
+    for (i, r) in recs.iter().enumerate() {
+        n += encode_record(r, p, i + 1 == recs.len())?.len();
+    }
+    Ok(n)
+}
+
+fn encode_section(recs: &[ModelRecord], p: Processor, blocks: u8) -> Result<Vec<u8>, WriteError> {
+    let mut out = vec![1, spec::KEY, blocks, p.code()];
+    for (i, r) in recs.iter().enumerate() {
+        out.extend(encode_record(r, p, i + 1 == recs.len())?);
+    }
+    out.resize(usize::from(blocks) * spec::BLOCK_SIZE, 0);
+    Ok(out)
+}
+
+/// Encodes one record; `last` writes a zero next-record offset, which ends the list.
+pub(crate) fn encode_record(r: &ModelRecord, p: Processor, last: bool) -> Result<Vec<u8>, WriteError> {
+    let (name, locked, description) = match r {
+        ModelRecord::Group {
+            name,
+            locked,
+            description,
+            ..
+        }
+        | ModelRecord::Parameter {
+            name,
+            locked,
+            description,
+            ..
+        } => (name, *locked, description),
+    };
+    let nb = name.as_bytes();
+    if nb.is_empty() || nb.len() > 127 {
+        return Err(WriteError::NameTooLong {
+            name: name.clone(),
+            len: nb.len(),
+        });
+    }
+    let db = description.as_bytes();
+    if db.len() > 255 {
+        return Err(WriteError::DescriptionTooLong {
+            name: name.clone(),
+            len: db.len(),
+        });
+    }
+    let len_byte = if locked { -(nb.len() as i8) } else { nb.len() as i8 };
+    let mut out = vec![len_byte as u8];
+    let mut body = Vec::new();
+    match r {
+        ModelRecord::Group { id, .. } => {
+            out.push((-(i16::from((*id).clamp(1, 127)))) as i8 as u8);
+        }
+        ModelRecord::Parameter { group_id, value, .. } => {
+            out.push((*group_id).clamp(1, 127));
+            encode_value(&mut body, name, value, p)?;
+        }
+    }
+    out.extend_from_slice(nb);
+    body.push(db.len() as u8);
+    body.extend_from_slice(db);
+    let next = if last { 0 } else { body.len() + 2 };
+    let next = i16::try_from(next).map_err(|_| WriteError::RecordTooLarge {
+        name: name.clone(),
+        size: body.len() + 2,
+    })?;
+    out.extend(p.put_u16(next as u16));
+    out.extend(body);
+    Ok(out)
+}
+
+fn encode_value(out: &mut Vec<u8>, name: &str, v: &Value, p: Processor) -> Result<(), WriteError> {
+    let dims = v.dims();
+    let expect = dims.iter().map(|&d| usize::from(d)).product::<usize>();
+    if expect != v.len() {
+        return Err(WriteError::BadValue {
+            name: name.to_string(),
+            problem: format!("{} elements for dimensions {dims:?}", v.len()),
+        });
+    }
+    out.push(v.data_type().code() as u8);
+    out.push(u8::try_from(dims.len()).map_err(|_| WriteError::BadValue {
+        name: name.to_string(),
+        problem: "more than 255 dimensions".into(),
+    })?);
+    out.extend_from_slice(dims);
+    match v {
+        Value::Char { data, .. } | Value::Byte { data, .. } => out.extend_from_slice(data),
+        Value::Int16 { data, .. } => {
+            for &x in data {
+                out.extend(p.put_u16(x as u16));
+            }
+        }
+        Value::Float { data, .. } => {
+            for &x in data {
+                out.extend(p.put_f32(x).map_err(|source| WriteError::FloatRange {
+                    what: format!("parameter {name}"),
+                    source,
+                })?);
+            }
+        }
+    }
+    Ok(())
+}
+
+fn encode_header(m: &C3d, o: &WriteOptions, plan: &Plan, data_start: u16) -> Result<Vec<u8>, WriteError> {
+    use spec::header as h;
+    let p = o.processor;
+    let mut b = vec![0u8; spec::HEADER_SIZE];
+    let put16 = |b: &mut Vec<u8>, at: usize, v: u16| b[at..at + 2].copy_from_slice(&p.put_u16(v));
+    let putf = |b: &mut Vec<u8>, at: usize, v: f32, what: &str| -> Result<(), WriteError> {
+        let e = p.put_f32(v).map_err(|source| WriteError::FloatRange {
+            what: what.to_string(),
+            source,
+        })?;
+        b[at..at + 4].copy_from_slice(&e);
+        Ok(())
+    };
+    b[h::PARAMETER_BLOCK] = 2;
+    b[h::KEY] = spec::KEY;
+    put16(&mut b, h::POINT_COUNT, m.point_count() as u16);
+    put16(&mut b, h::ANALOG_PER_FRAME, plan.analog_words);
+    put16(&mut b, h::FIRST_FRAME, plan.header_first);
+    put16(&mut b, h::LAST_FRAME, plan.header_last);
+    put16(&mut b, h::MAX_GAP, m.max_interpolation_gap);
+    putf(&mut b, h::SCALE, plan.scale, "POINT:SCALE")?;
+    put16(&mut b, h::DATA_START, data_start);
+    let spf = if m.analog_channels() == 0 { m.analog_samples_per_frame } else { m.analog_samples_per_frame.max(1) };
+    put16(&mut b, h::ANALOG_SAMPLES_PER_FRAME, u16::try_from(spf).unwrap_or(u16::MAX));
+    putf(&mut b, h::FRAME_RATE, m.point_rate, "POINT:RATE")?;
+    put16(&mut b, h::EVENT_LABEL_KEY, spec::HEADER_MAGIC_12345);
+    let derived: Vec<crate::model::ModelHeaderEvent>;
+    let events: &[crate::model::ModelHeaderEvent] = if m.header_events.is_empty() {
+        derived = m
+            .events
+            .iter()
+            .take(spec::HEADER_EVENTS)
+            .map(|e| crate::model::ModelHeaderEvent {
+                label: e.label.clone(),
+                time_s: e.time_s,
+                display: true,
+            })
+            .collect();
+        &derived
+    } else {
+        &m.header_events[..m.header_events.len().min(spec::HEADER_EVENTS)]
+    };
+    put16(&mut b, h::EVENT_COUNT, events.len() as u16);
+    for (i, e) in events.iter().enumerate() {
+        putf(&mut b, h::EVENT_TIMES + 4 * i, e.time_s, "a header event time")?;
+        b[h::EVENT_FLAGS + i] = u8::from(e.display);
+        let mut label = [b' '; 4];
+        for (d, s) in label.iter_mut().zip(e.label.bytes()) {
+            *d = s;
+        }
+        b[h::EVENT_LABELS + 4 * i..h::EVENT_LABELS + 4 * i + 4].copy_from_slice(&label);
+    }
+    Ok(b)
+}
+
+/// Writes every frame; returns the bytes written.
+fn write_frames<W: Write>(w: &mut W, m: &C3d, o: &WriteOptions, plan: &Plan) -> Result<usize, WriteError> {
+    let p = o.processor;
+    let n_points = m.point_count();
+    let channels = m.analog_channels();
+    let spf = if channels == 0 { 0 } else { m.analog_samples_per_frame.max(1) };
+    let per_frame_analog = channels * spf;
+    let word = o.storage.word_size();
+    let frame_size = (n_points * 4 + per_frame_analog) * word;
+    let mut buf = Vec::with_capacity(frame_size);
+    let unit = plan.scale.abs();
+    let mut written = 0;
+    for f in 0..m.frame_count {
+        buf.clear();
+        for pt in m.points.get(f * n_points..(f + 1) * n_points).unwrap_or(&[]) {
+            encode_point(&mut buf, pt, o.storage, p, plan.scale, unit, f)?;
+        }
+        let raw = m.analog.get(f * per_frame_analog..(f + 1) * per_frame_analog).unwrap_or(&[]);
+        for (i, &v) in raw.iter().enumerate() {
+            let c = i % channels.max(1);
+            let recode = plan.analog_recode.get(c).copied().flatten();
+            match o.storage {
+                Storage::Float32 => buf.extend(p.put_f32(v).map_err(|source| WriteError::FloatRange {
+                    what: format!("frame {f} analog"),
+                    source,
+                })?),
+                Storage::Int16 => {
+                    let r = match recode {
+                        None => v.round(),
+                        Some(rc) => {
+                            let offset = f64::from(m.analog_offsets.get(c).copied().unwrap_or(0));
+                            ((f64::from(v) - offset) / rc.step).round() as f32 + rc.offset as f32
+                        }
+                    };
+                    let word = if m.analog_unsigned {
+                        if !(0.0..=65535.0).contains(&r) {
+                            return Err(WriteError::AnalogOverflow { frame: f, value: v, kind: "unsigned" });
+                        }
+                        r as u16
+                    } else {
+                        if !(-32768.0..=32767.0).contains(&r) {
+                            return Err(WriteError::AnalogOverflow { frame: f, value: v, kind: "signed" });
+                        }
+                        r as i16 as u16
+                    };
+                    buf.extend(p.put_u16(word));
+                }
+            }
+        }
+        w.write_all(&buf)?;
+        written += buf.len();
+    }
+    Ok(written)
+}
+
+fn encode_point(
+    buf: &mut Vec<u8>,
+    pt: &Point,
+    storage: Storage,
+    p: Processor,
+    scale: f32,
+    unit: f32,
+    frame: usize,
+) -> Result<(), WriteError> {
+    let valid = pt.is_valid();
+    let word: i16 = if valid {
+        let res = if unit > 0.0 { (pt.residual / unit).round().clamp(0.0, 255.0) as i16 } else { 0 };
+        (i16::from(pt.cameras & 0x7f) << 8) | res
+    } else {
+        -1
+    };
+    match storage {
+        Storage::Int16 => {
+            for c in [pt.x, pt.y, pt.z] {
+                // Quantise in f64 so the only error is the int16 step itself.
+                let r = if c.is_finite() { (f64::from(c) / f64::from(scale)).round() as f32 } else { 0.0 };
+                let r = if valid { r } else { r.clamp(-32768.0, 32767.0) };
+                buf.extend(p.put_u16(r as i16 as u16));
+            }
+            buf.extend(p.put_u16(word as u16));
+        }
+        Storage::Float32 => {
+            for c in [pt.x, pt.y, pt.z] {
+                let c = if c.is_finite() { c } else { 0.0 };
+                buf.extend(p.put_f32(c).map_err(|source| WriteError::FloatRange {
+                    what: format!("frame {frame} point coordinate"),
+                    source,
+                })?);
+            }
+            buf.extend(p.put_f32(f32::from(word)).map_err(|source| WriteError::FloatRange {
+                what: format!("frame {frame} point word"),
+                source,
+            })?);
+        }
+    }
+    Ok(())
+}

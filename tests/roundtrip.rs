@@ -1,0 +1,109 @@
+//! Conversions through the owned model: every corpus file the reader reads, written in each of
+//! the six encodings and read back, holds the same values (float32 exactly, int16 within half
+//! the scale the writer chose), and writing is byte-stable.
+
+use c3d::write::{to_vec, WriteOptions};
+use c3d::{C3d, C3dFile, Processor, Storage};
+
+use crate::util::corpus_files;
+
+pub const ENCODINGS: [(Processor, Storage); 6] = [
+    (Processor::Intel, Storage::Int16),
+    (Processor::Intel, Storage::Float32),
+    (Processor::Dec, Storage::Int16),
+    (Processor::Dec, Storage::Float32),
+    (Processor::Mips, Storage::Int16),
+    (Processor::Mips, Storage::Float32),
+];
+
+/// Compares two models' data: points (validity, cameras, residuals, coordinates within
+/// `tol`, residuals within `res_tol`), analog raw samples, labels, events, first frame.
+pub fn assert_same_data(a: &C3d, b: &C3d, tol: f32, res_tol: f32, what: &str) {
+    assert_eq!(a.first_frame, b.first_frame, "{what}: first frame");
+    assert_eq!(a.frame_count, b.frame_count, "{what}: frame count");
+    assert_eq!(a.point_labels, b.point_labels, "{what}: point labels");
+    assert_eq!(a.analog_labels, b.analog_labels, "{what}: analog labels");
+    assert_eq!(a.point_rate, b.point_rate, "{what}: rate");
+    assert_eq!(a.analog_samples_per_frame, b.analog_samples_per_frame, "{what}: spf");
+    if tol == 0.0 {
+        assert_eq!(a.analog_scales, b.analog_scales, "{what}: analog scales");
+        assert_eq!(a.analog_offsets, b.analog_offsets, "{what}: analog offsets");
+    }
+    assert_eq!(a.analog_unsigned, b.analog_unsigned, "{what}: analog format");
+    assert_eq!(a.events, b.events, "{what}: events");
+    assert_eq!(a.points.len(), b.points.len(), "{what}: points");
+    for (i, (p, q)) in a.points.iter().zip(&b.points).enumerate() {
+        assert_eq!(p.is_valid(), q.is_valid(), "{what}: validity of point {i}");
+        if p.is_valid() {
+            assert_eq!(p.cameras, q.cameras, "{what}: cameras of point {i}");
+            assert!((p.residual - q.residual).abs() <= res_tol, "{what}: residual {i}: {} vs {}", p.residual, q.residual);
+            for (x, y) in [(p.x, q.x), (p.y, q.y), (p.z, q.z)] {
+                // Half the int16 step, plus the rounding of the float32 multiply that scales it.
+                let t = tol + if tol > 0.0 { 4.0 * f32::EPSILON * x.abs().max(y.abs()) } else { 0.0 };
+                assert!((x - y).abs() <= t, "{what}: point {i}: {x} vs {y} (tolerance {t})");
+            }
+        }
+    }
+    assert_eq!(a.analog.len(), b.analog.len(), "{what}: analog count");
+    // Raw samples may be re-coded to fit int16 (a new offset, and a coarser step where the
+    // values span more than 16 bits), so compare the scaled values:
+    // (raw − OFFSET) × SCALE × GEN_SCALE, within half the coarser step.
+    let ch = a.analog_channels();
+    let spf = a.analog_samples_per_frame;
+    for f in 0..a.frame_count {
+        for s in 0..spf {
+            for c in 0..ch {
+                let (x, y) = (a.analog_value(f, s, c), b.analog_value(f, s, c));
+                let (x, y) = (x.expect("value"), y.expect("value"));
+                let unit_of = |m: &C3d| (f64::from(m.analog_scales[c]) * f64::from(m.analog_gen_scale)).abs();
+                let unit = unit_of(a).max(unit_of(b));
+                // int16 storage rounds float raw samples to whole counts.
+                let t = if tol > 0.0 { unit * 0.5 + 1e-6 * x.abs() } else { 1e-9 * x.abs().max(1.0) };
+                assert!((x - y).abs() <= t, "{what}: analog frame {f} sample {s} channel {c}: {x} vs {y}");
+            }
+        }
+    }
+}
+
+fn read_back(bytes: &[u8]) -> C3d {
+    let f = C3dFile::parse(bytes).expect("our output parses");
+    C3d::from_file(&f)
+}
+
+#[test]
+fn corpus_converts_to_every_encoding_and_back() {
+    let mut converted = 0;
+    for path in corpus_files() {
+        let data = std::fs::read(&path).expect("file");
+        let Ok(file) = C3dFile::parse(&data) else { continue };
+        let name = path.file_name().expect("name").to_string_lossy().into_owned();
+        let original = C3d::from_file(&file);
+        let back_options = WriteOptions::new(file.processor(), file.storage());
+        for (processor, storage) in ENCODINGS {
+            let what = format!("{name} → {processor} {storage}");
+            let opts = WriteOptions::new(processor, storage);
+            let bytes = match to_vec(&original, &opts) {
+                Ok(b) => b,
+                Err(e) => panic!("{what}: {e}"),
+            };
+            let converted_model = read_back(&bytes);
+            // Writing is deterministic: the read-back model writes the same bytes.
+            assert!(to_vec(&converted_model, &opts).expect("rewrite") == bytes, "{what}: not byte-stable");
+            let back = read_back(&to_vec(&converted_model, &back_options).expect("convert back"));
+            let step = C3dFile::parse(&bytes).expect("parse").points().scale.abs();
+            let (tol, res_tol) = match (file.storage(), storage) {
+                (Storage::Float32, Storage::Float32) => (0.0, 0.0),
+                (Storage::Int16, Storage::Int16) => (0.0, 0.0),
+                (Storage::Int16, Storage::Float32) => (0.0, 0.0),
+                // Float data quantised to the int16 step (and residuals to its units).
+                (Storage::Float32, Storage::Int16) => {
+                    let s = step;
+                    (s / 2.0 * 1.0001, s / 2.0 * 1.0001 + file.points().scale.abs())
+                }
+            };
+            assert_same_data(&original, &back, tol, res_tol, &what);
+            converted += 1;
+        }
+    }
+    assert!(converted >= 58 * 6);
+}
