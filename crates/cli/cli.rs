@@ -30,13 +30,19 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Summarise one or more C3D files: encoding, frames, rates, labels, events, warnings.
-    #[command(after_help = "Examples:\n  c3dcut info trial.c3d\n  c3dcut info *.c3d --json > summary.json")]
+    #[command(
+        after_help = "Examples:\n  c3dcut info trial.c3d\n  c3dcut info *.c3d --json > summary.json"
+    )]
     Info(InfoArgs),
     /// Print the parameter section as the file holds it.
-    #[command(after_help = "Examples:\n  c3dcut params trial.c3d\n  c3dcut params trial.c3d --group ANALOG --json")]
+    #[command(
+        after_help = "Examples:\n  c3dcut params trial.c3d\n  c3dcut params trial.c3d --group ANALOG --json"
+    )]
     Params(ParamsArgs),
     /// Export 3-D points (default) or analog channels as CSV or JSON Lines.
-    #[command(after_help = "Examples:\n  c3dcut export trial.c3d > points.csv\n  c3dcut export trial.c3d --markers LFIN,RFIN --residuals -o hands.csv\n  c3dcut export trial.c3d --analog --json | head")]
+    #[command(
+        after_help = "Examples:\n  c3dcut export trial.c3d > points.csv\n  c3dcut export trial.c3d --markers LFIN,RFIN --residuals -o hands.csv\n  c3dcut export trial.c3d --analog --json | head"
+    )]
     Export(ExportArgs),
 }
 

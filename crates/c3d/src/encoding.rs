@@ -373,7 +373,10 @@ mod tests {
         assert!(Dec::f32(dec_bytes(0x8000_0000)).is_nan());
         // Exponent 1: 0.5 × 2^-127 = 2^-128, an IEEE subnormal.
         assert_eq!(dec_to_ieee(dec_bytes(0x0080_0000)), Ok(VAX_MIN_POSITIVE));
-        assert_eq!(dec_to_ieee(dec_bytes(0x8100_0000)), Ok(-f32::from_bits(1 << 22)));
+        assert_eq!(
+            dec_to_ieee(dec_bytes(0x8100_0000)),
+            Ok(-f32::from_bits(1 << 22))
+        );
     }
 
     #[test]
@@ -386,8 +389,14 @@ mod tests {
         assert!(ieee_to_dec(2f32.powi(127)).is_err());
         assert!(ieee_to_dec(f32::MAX).is_err());
         let just_below = f32::from_bits(2f32.powi(127).to_bits() - 1);
-        assert_eq!(dec_to_ieee(ieee_to_dec(just_below).unwrap()), Ok(just_below));
-        assert_eq!(dec_to_ieee(ieee_to_dec(VAX_MIN_POSITIVE).unwrap()), Ok(VAX_MIN_POSITIVE));
+        assert_eq!(
+            dec_to_ieee(ieee_to_dec(just_below).unwrap()),
+            Ok(just_below)
+        );
+        assert_eq!(
+            dec_to_ieee(ieee_to_dec(VAX_MIN_POSITIVE).unwrap()),
+            Ok(VAX_MIN_POSITIVE)
+        );
         assert_eq!(ieee_to_dec(VAX_MIN_POSITIVE / 2.0), Ok([0; 4]));
     }
 

@@ -91,7 +91,9 @@ pub enum Malformed {
         name: String,
     },
     /// A record's next-record offset points backwards or at itself.
-    #[error("expected the next-record offset to move forward, found {next} (a loop or corrupt section)")]
+    #[error(
+        "expected the next-record offset to move forward, found {next} (a loop or corrupt section)"
+    )]
     OffsetNotForward {
         /// The offset found.
         next: i16,

@@ -160,7 +160,11 @@ impl<'a> C3dFile<'a> {
         let param_offset = (usize::from(param_block) - 1) * spec::BLOCK_SIZE;
         // The header's data start bounds the parameter list; its value is decoded properly
         // below, but either byte order gives a block past the parameters in a sound file.
-        let data_start_hint = match data.get(param_offset + 3).copied().and_then(Processor::from_code) {
+        let data_start_hint = match data
+            .get(param_offset + 3)
+            .copied()
+            .and_then(Processor::from_code)
+        {
             Some(proc_) => usize::from(proc_.u16([block[16], block[17]])),
             None => 0,
         };
@@ -180,7 +184,10 @@ impl<'a> C3dFile<'a> {
                     warn(
                         &mut warnings,
                         WarningCode::HeaderMismatch,
-                        format!("POINT:SCALE is {s} but the header says {}; using POINT:SCALE", header.scale),
+                        format!(
+                            "POINT:SCALE is {s} but the header says {}; using POINT:SCALE",
+                            header.scale
+                        ),
                         Some(spec::header::SCALE),
                     );
                 }
@@ -189,7 +196,10 @@ impl<'a> C3dFile<'a> {
             None => header.scale,
         };
         if !scale.is_finite() {
-            return Err(ReadError::at(spec::header::SCALE, Malformed::BadScale { value: scale }));
+            return Err(ReadError::at(
+                spec::header::SCALE,
+                Malformed::BadScale { value: scale },
+            ));
         }
         let storage = if scale < 0.0 {
             Storage::Float32
@@ -250,7 +260,7 @@ impl<'a> C3dFile<'a> {
                     format!("ANALOG:USED is missing or 0 but the header has {analog_words} analog words per frame; reading {ch} channels"),
                     Some(spec::header::ANALOG_PER_FRAME),
                 );
-                (ch, if ch == 0 { 0 } else { analog_words / ch })
+                (ch, analog_words.checked_div(ch).unwrap_or(0))
             }
         };
         if channels > limits.max_analog_channels {
@@ -392,12 +402,25 @@ impl<'a> C3dFile<'a> {
                     warn(
                         w,
                         WarningCode::MissingLabels,
-                        format!("{group}:{name} has {} entries for {n} {what}; the rest are numbered", v.len()),
+                        format!(
+                            "{group}:{name} has {} entries for {n} {what}; the rest are numbered",
+                            v.len()
+                        ),
                         None,
                     );
                 }
                 let start = v.len();
-                v.extend((start..n).map(|i| format!("{}{}", if group == "POINT" { "uname*" } else { "channel" }, i + 1)));
+                v.extend((start..n).map(|i| {
+                    format!(
+                        "{}{}",
+                        if group == "POINT" {
+                            "uname*"
+                        } else {
+                            "channel"
+                        },
+                        i + 1
+                    )
+                }));
             }
             v.truncate(n);
             v
@@ -429,7 +452,10 @@ impl<'a> C3dFile<'a> {
             warn(
                 &mut warnings,
                 WarningCode::MissingLabels,
-                format!("ANALOG:SCALE has {} entries for {channels} channels; the rest are 1", scales.len()),
+                format!(
+                    "ANALOG:SCALE has {} entries for {channels} channels; the rest are 1",
+                    scales.len()
+                ),
                 None,
             );
         }
@@ -454,7 +480,9 @@ impl<'a> C3dFile<'a> {
             }
             for q in all {
                 match (q.data_type, unsigned) {
-                    (params::DataType::Int16, true) => offsets.extend(q.u16s().unwrap_or_default().into_iter().map(f64::from)),
+                    (params::DataType::Int16, true) => {
+                        offsets.extend(q.u16s().unwrap_or_default().into_iter().map(f64::from))
+                    }
                     _ => offsets.extend(q.numbers().unwrap_or_default()),
                 }
             }
@@ -463,7 +491,10 @@ impl<'a> C3dFile<'a> {
             warn(
                 &mut warnings,
                 WarningCode::MissingLabels,
-                format!("ANALOG:OFFSET has {} entries for {channels} channels; the rest are 0", offsets.len()),
+                format!(
+                    "ANALOG:OFFSET has {} entries for {channels} channels; the rest are 0",
+                    offsets.len()
+                ),
                 None,
             );
         }
@@ -520,7 +551,9 @@ impl<'a> C3dFile<'a> {
         };
         let decoder = Decoder::new(&layout, &points, &analog);
         if storage == Storage::Float32 && frame_count > 0 && point_count > 0 {
-            let first = data.get(data_offset..data_offset + point_count * 16).unwrap_or(&[]);
+            let first = data
+                .get(data_offset..data_offset + point_count * 16)
+                .unwrap_or(&[]);
             let odd = first
                 .chunks_exact(16)
                 .filter(|b| {
@@ -614,9 +647,7 @@ impl<'a> C3dFile<'a> {
     /// The number of the last frame read (the first when there are none).
     pub fn last_frame(&self) -> u32 {
         let n = u32::try_from(self.layout.frame_count).unwrap_or(u32::MAX);
-        self.layout
-            .first_frame
-            .saturating_add(n.saturating_sub(1))
+        self.layout.first_frame.saturating_add(n.saturating_sub(1))
     }
 
     /// Frames that can be read.
@@ -700,7 +731,9 @@ pub(crate) fn find_label(labels: &[String], want: &str) -> Option<usize> {
     }
     let strip = |s: &str| s.rsplit_once(':').map_or(s, |(_, b)| b).to_string();
     let w = strip(want);
-    labels.iter().position(|l| strip(l).eq_ignore_ascii_case(&w))
+    labels
+        .iter()
+        .position(|l| strip(l).eq_ignore_ascii_case(&w))
 }
 
 /// Works out the first frame and the claimed frame count from the header, POINT:FRAMES,
@@ -727,7 +760,10 @@ fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Vec<Warning>)
         let hi = u32::from(v.get(1).copied().unwrap_or(0));
         Some(hi << 16 | lo)
     };
-    let trial = match (trial_field("ACTUAL_START_FIELD"), trial_field("ACTUAL_END_FIELD")) {
+    let trial = match (
+        trial_field("ACTUAL_START_FIELD"),
+        trial_field("ACTUAL_END_FIELD"),
+    ) {
         (Some(s), Some(e)) if e >= s && s > 0 => Some((s, (e - s + 1) as usize)),
         _ => None,
     };
@@ -763,7 +799,9 @@ fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Vec<Warning>)
             warn(
                 warnings,
                 WarningCode::HeaderMismatch,
-                format!("the header's frame range {first}..{last} is empty; using POINT:FRAMES = {f}"),
+                format!(
+                    "the header's frame range {first}..{last} is empty; using POINT:FRAMES = {f}"
+                ),
                 Some(spec::header::LAST_FRAME),
             );
             (first, f)

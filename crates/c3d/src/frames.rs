@@ -146,7 +146,11 @@ impl Decoder {
             fn call<E: Encoding>(self) -> usize {
                 let size = 4 * self.d.storage.word_size();
                 let mut n = 0;
-                for (o, b) in self.out.iter_mut().zip(self.frame.chunks_exact(size).take(self.d.points)) {
+                for (o, b) in self
+                    .out
+                    .iter_mut()
+                    .zip(self.frame.chunks_exact(size).take(self.d.points))
+                {
                     *o = self.d.decode_point::<E>(b);
                     n += 1;
                 }
@@ -203,7 +207,12 @@ impl Decoder {
                 let words = self.frame.get(d.point_bytes()..).unwrap_or(&[]);
                 let mut n = 0;
                 let total = d.channels * d.samples_per_frame;
-                for (i, (o, b)) in self.out.iter_mut().zip(words.chunks_exact(word).take(total)).enumerate() {
+                for (i, (o, b)) in self
+                    .out
+                    .iter_mut()
+                    .zip(words.chunks_exact(word).take(total))
+                    .enumerate()
+                {
                     let c = i % d.channels;
                     *o = (d.analog_raw::<E>(b) - d.offsets[c]) * d.gains[c];
                     n += 1;

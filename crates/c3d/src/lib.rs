@@ -48,7 +48,7 @@ pub use file::{AnalogInfo, C3dFile, Layout, PointInfo, RotationInfo};
 pub use frames::{Frame, Frames, Point};
 pub use header::{Header, HeaderEvent};
 pub use limits::Limits;
-pub use open::FileData;
 pub use model::C3d;
+pub use open::FileData;
 pub use params::{DataType, Group, Parameter, Parameters};
 pub use write::{WriteError, WriteOptions};

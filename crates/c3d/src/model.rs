@@ -394,7 +394,8 @@ impl C3d {
         let ai = file.analog();
         let mut points = Vec::with_capacity(file.frame_count() * pi.count);
         let mut buf = vec![Point::default(); pi.count];
-        let mut analog = Vec::with_capacity(file.frame_count() * ai.channels * ai.samples_per_frame);
+        let mut analog =
+            Vec::with_capacity(file.frame_count() * ai.channels * ai.samples_per_frame);
         let mut raw = vec![0f32; ai.channels * ai.samples_per_frame];
         for f in file.frames() {
             f.points_into(&mut buf);
@@ -465,7 +466,6 @@ impl C3d {
             records,
         }
     }
-
 }
 
 /// Operations on a list of records, shared by the model and the writer.
@@ -479,7 +479,11 @@ pub(crate) mod records {
         })
     }
 
-    pub(crate) fn get<'r>(records: &'r [ModelRecord], group: &str, name: &str) -> Option<&'r Value> {
+    pub(crate) fn get<'r>(
+        records: &'r [ModelRecord],
+        group: &str,
+        name: &str,
+    ) -> Option<&'r Value> {
         let id = group_id(records, group)?;
         records.iter().find_map(|r| match r {
             ModelRecord::Parameter {
@@ -585,8 +589,10 @@ pub(crate) mod records {
         let id = ensure_group(records, group);
         let is_continuation = |n: &str| {
             n.len() > base.len()
-                && n.get(..base.len()).is_some_and(|p| p.eq_ignore_ascii_case(base))
-                && n.get(base.len()..).is_some_and(|d| d.parse::<u32>().is_ok_and(|k| k >= 2))
+                && n.get(..base.len())
+                    .is_some_and(|p| p.eq_ignore_ascii_case(base))
+                && n.get(base.len()..)
+                    .is_some_and(|d| d.parse::<u32>().is_ok_and(|k| k >= 2))
         };
         records.retain(|r| {
             !matches!(r, ModelRecord::Parameter { group_id, name, .. }
@@ -599,7 +605,13 @@ pub(crate) mod records {
             } else {
                 format!("{base}{}", k + 1)
             };
-            set_after(records, group, &name, chunk, (k > 0).then_some(prev.as_str()));
+            set_after(
+                records,
+                group,
+                &name,
+                chunk,
+                (k > 0).then_some(prev.as_str()),
+            );
             prev = name;
         }
     }

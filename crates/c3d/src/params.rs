@@ -185,12 +185,8 @@ impl<'a> Parameter<'a> {
         match self.data_type {
             DataType::Char => None,
             DataType::Byte => Some(self.data.iter().map(|&b| f64::from(b)).collect()),
-            DataType::Int16 => self
-                .i16s()
-                .map(|v| v.into_iter().map(f64::from).collect()),
-            DataType::Float => self
-                .f32s()
-                .map(|v| v.into_iter().map(f64::from).collect()),
+            DataType::Int16 => self.i16s().map(|v| v.into_iter().map(f64::from).collect()),
+            DataType::Float => self.f32s().map(|v| v.into_iter().map(f64::from).collect()),
         }
     }
 
@@ -216,10 +212,16 @@ impl<'a> Parameter<'a> {
         if self.data_type != DataType::Char {
             return None;
         }
-        let len = self.dims.first().map_or(self.data.len(), |&d| usize::from(d));
+        let len = self
+            .dims
+            .first()
+            .map_or(self.data.len(), |&d| usize::from(d));
         if len == 0 {
             let count: usize = self.dims.iter().skip(1).map(|&d| usize::from(d)).product();
-            return Some(vec![String::new(); if self.dims.len() > 1 { count } else { 0 }]);
+            return Some(vec![
+                String::new();
+                if self.dims.len() > 1 { count } else { 0 }
+            ]);
         }
         if self.dims.len() <= 1 {
             return Some(vec![trim_text(self.data)]);
@@ -318,7 +320,10 @@ impl<'a> Parameters<'a> {
     pub fn strings_continued(&self, group: &str, name: &str) -> Option<Vec<String>> {
         let mut out = self.get(group, name)?.strings()?;
         for n in 2.. {
-            match self.get(group, &format!("{name}{n}")).and_then(|p| p.strings()) {
+            match self
+                .get(group, &format!("{name}{n}"))
+                .and_then(|p| p.strings())
+            {
                 Some(more) => out.extend(more),
                 None => break,
             }
@@ -330,7 +335,10 @@ impl<'a> Parameters<'a> {
     pub fn numbers_continued(&self, group: &str, name: &str) -> Option<Vec<f64>> {
         let mut out = self.get(group, name)?.numbers()?;
         for n in 2.. {
-            match self.get(group, &format!("{name}{n}")).and_then(|p| p.numbers()) {
+            match self
+                .get(group, &format!("{name}{n}"))
+                .and_then(|p| p.numbers())
+            {
                 Some(more) => out.extend(more),
                 None => break,
             }
@@ -488,8 +496,8 @@ pub(crate) fn parse<'a>(
         };
         let locked = name_len < 0;
         let (record, fields_end) = if id < 0 {
-            let (description, fe) =
-                read_description(&cur, body, next_pos, name, warnings).ok_or_else(|| truncated(name))?;
+            let (description, fe) = read_description(&cur, body, next_pos, name, warnings)
+                .ok_or_else(|| truncated(name))?;
             let g = Group {
                 span: Span { start: pos, end: 0 },
                 id: id.unsigned_abs(),
@@ -512,7 +520,9 @@ pub(crate) fn parse<'a>(
                 .checked_mul(data_type.size())
                 .ok_or_else(|| truncated(name))?;
             let data_offset = body + 2 + ndims;
-            let pdata = cur.bytes(data_offset, size).ok_or_else(|| truncated(name))?;
+            let pdata = cur
+                .bytes(data_offset, size)
+                .ok_or_else(|| truncated(name))?;
             let after = data_offset + size;
             if let Some(np) = next_pos {
                 if after > np {
@@ -627,7 +637,10 @@ fn read_description<'a>(
         None => {
             warnings.push(Warning {
                 code: WarningCode::DescriptionTruncated,
-                message: format!("the description of {:?} runs past the end of the file", trim_text(name)),
+                message: format!(
+                    "the description of {:?} runs past the end of the file",
+                    trim_text(name)
+                ),
                 offset: Some(at as u64),
             });
             cur.data.get(at + 1..).unwrap_or(&[])
@@ -644,7 +657,9 @@ fn check_duplicates(records: &[Record<'_>], warnings: &mut Vec<Warning>) {
     for r in records {
         match r {
             Record::Group(g) => {
-                *groups.entry(trim_bytes(g.name).to_ascii_uppercase()).or_default() += 1;
+                *groups
+                    .entry(trim_bytes(g.name).to_ascii_uppercase())
+                    .or_default() += 1;
                 *group_ids.entry(g.id).or_default() += 1;
             }
             Record::Parameter(p) => {
@@ -681,7 +696,10 @@ fn check_duplicates(records: &[Record<'_>], warnings: &mut Vec<Warning>) {
             offset: None,
         });
     }
-    let orphans = params.keys().filter(|(id, _)| !group_ids.contains_key(id)).count();
+    let orphans = params
+        .keys()
+        .filter(|(id, _)| !group_ids.contains_key(id))
+        .count();
     if orphans > 0 {
         warnings.push(Warning {
             code: WarningCode::OrphanParameter,

@@ -152,7 +152,11 @@ pub fn to_vec(model: &C3d, options: &WriteOptions) -> Result<Vec<u8>, WriteError
 /// # Errors
 /// A [`WriteError`] when the model is inconsistent or a value cannot be encoded (names over 127
 /// bytes, DEC-unrepresentable floats, analog samples outside int16 …), or when writing fails.
-pub fn to_writer<W: Write>(mut w: W, model: &C3d, options: &WriteOptions) -> Result<(), WriteError> {
+pub fn to_writer<W: Write>(
+    mut w: W,
+    model: &C3d,
+    options: &WriteOptions,
+) -> Result<(), WriteError> {
     let plan = Plan::new(model, options)?;
     let p = options.processor;
     let mut recs = derived_records(model, options, &plan);
@@ -208,8 +212,14 @@ impl Plan {
                 m.points.len()
             )));
         }
-        let spf = if channels == 0 { m.analog_samples_per_frame } else { m.analog_samples_per_frame.max(1) };
-        let expect_analog = frames.checked_mul(spf).and_then(|v| v.checked_mul(channels));
+        let spf = if channels == 0 {
+            m.analog_samples_per_frame
+        } else {
+            m.analog_samples_per_frame.max(1)
+        };
+        let expect_analog = frames
+            .checked_mul(spf)
+            .and_then(|v| v.checked_mul(channels));
         if expect_analog != Some(m.analog.len()) {
             return Err(WriteError::Shape(format!(
                 "{} analog samples for {frames} frames × {spf} samples × {channels} channels",
@@ -224,10 +234,16 @@ impl Plan {
             )));
         }
         if n_points > 65535 {
-            return Err(WriteError::Shape(format!("{n_points} points; the header holds at most 65535")));
+            return Err(WriteError::Shape(format!(
+                "{n_points} points; the header holds at most 65535"
+            )));
         }
-        let analog_words = u16::try_from(channels * if channels == 0 { 0 } else { spf })
-            .map_err(|_| WriteError::Shape(format!("{channels} channels × {spf} samples exceed 65535 words per frame")))?;
+        let analog_words =
+            u16::try_from(channels * if channels == 0 { 0 } else { spf }).map_err(|_| {
+                WriteError::Shape(format!(
+                    "{channels} channels × {spf} samples exceed 65535 words per frame"
+                ))
+            })?;
         let scale = match o.storage {
             Storage::Float32 => {
                 let s = m.point_scale.abs();
@@ -266,11 +282,20 @@ struct Recode {
 /// Per channel, `None` when the stored samples and offset already fit; otherwise the re-coding.
 fn analog_recoding(m: &C3d) -> Vec<Option<Recode>> {
     let ch = m.analog_channels();
-    let (lo, hi) = if m.analog_unsigned { (0f64, 65535f64) } else { (-32768f64, 32767f64) };
+    let (lo, hi) = if m.analog_unsigned {
+        (0f64, 65535f64)
+    } else {
+        (-32768f64, 32767f64)
+    };
     (0..ch)
         .map(|c| {
             let offset = f64::from(m.analog_offsets.get(c).copied().unwrap_or(0));
-            let samples = m.analog.iter().skip(c).step_by(ch).map(|&v| f64::from(v).round());
+            let samples = m
+                .analog
+                .iter()
+                .skip(c)
+                .step_by(ch)
+                .map(|&v| f64::from(v).round());
             let (mut min, mut max) = (offset, offset);
             for r in samples.clone() {
                 min = min.min(r);
@@ -349,7 +374,13 @@ fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
     };
     records::set_after(r, "POINT", "FRAMES", frames_value, Some("USED"));
     if long_frames {
-        records::set_after(r, "POINT", "LONG_FRAMES", Value::float(frames as f32), Some("FRAMES"));
+        records::set_after(
+            r,
+            "POINT",
+            "LONG_FRAMES",
+            Value::float(frames as f32),
+            Some("FRAMES"),
+        );
     } else {
         records::remove(r, "POINT", "LONG_FRAMES");
     }
@@ -380,7 +411,10 @@ fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
     let scales: Vec<Value> = if scales.is_empty() {
         vec![Value::floats(Vec::new())]
     } else {
-        scales.chunks(255).map(|c| Value::floats(c.to_vec())).collect()
+        scales
+            .chunks(255)
+            .map(|c| Value::floats(c.to_vec()))
+            .collect()
     };
     records::set_continued(r, "ANALOG", "SCALE", scales);
     // Offsets are int16 words; unsigned offsets are stored as their 16-bit pattern.
@@ -420,11 +454,14 @@ fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
                 data: times,
             },
         );
-        let col = |f: fn(&crate::model::ModelEvent) -> &str| ev.iter().map(f).collect::<Vec<&str>>();
+        let col =
+            |f: fn(&crate::model::ModelEvent) -> &str| ev.iter().map(f).collect::<Vec<&str>>();
         set_strings(r, "EVENT", "LABELS", &col(|e| &e.label));
         set_strings(r, "EVENT", "CONTEXTS", &col(|e| &e.context));
         set_strings(r, "EVENT", "DESCRIPTIONS", &col(|e| &e.description));
-        if ev.iter().any(|e| !e.subject.is_empty()) || records::get(r, "EVENT", "SUBJECTS").is_some() {
+        if ev.iter().any(|e| !e.subject.is_empty())
+            || records::get(r, "EVENT", "SUBJECTS").is_some()
+        {
             set_strings(r, "EVENT", "SUBJECTS", &col(|e| &e.subject));
         }
     }
@@ -463,7 +500,11 @@ fn encode_section(recs: &[ModelRecord], p: Processor, blocks: u8) -> Result<Vec<
 }
 
 /// Encodes one record; `last` writes a zero next-record offset, which ends the list.
-pub(crate) fn encode_record(r: &ModelRecord, p: Processor, last: bool) -> Result<Vec<u8>, WriteError> {
+pub(crate) fn encode_record(
+    r: &ModelRecord,
+    p: Processor,
+    last: bool,
+) -> Result<Vec<u8>, WriteError> {
     let (name, locked, description) = match r {
         ModelRecord::Group {
             name,
@@ -492,14 +533,20 @@ pub(crate) fn encode_record(r: &ModelRecord, p: Processor, last: bool) -> Result
             len: db.len(),
         });
     }
-    let len_byte = if locked { -(nb.len() as i8) } else { nb.len() as i8 };
+    let len_byte = if locked {
+        -(nb.len() as i8)
+    } else {
+        nb.len() as i8
+    };
     let mut out = vec![len_byte as u8];
     let mut body = Vec::new();
     match r {
         ModelRecord::Group { id, .. } => {
             out.push((-(i16::from((*id).clamp(1, 127)))) as i8 as u8);
         }
-        ModelRecord::Parameter { group_id, value, .. } => {
+        ModelRecord::Parameter {
+            group_id, value, ..
+        } => {
             out.push((*group_id).clamp(1, 127));
             encode_value(&mut body, name, value, p)?;
         }
@@ -551,7 +598,12 @@ fn encode_value(out: &mut Vec<u8>, name: &str, v: &Value, p: Processor) -> Resul
     Ok(())
 }
 
-fn encode_header(m: &C3d, o: &WriteOptions, plan: &Plan, data_start: u16) -> Result<Vec<u8>, WriteError> {
+fn encode_header(
+    m: &C3d,
+    o: &WriteOptions,
+    plan: &Plan,
+    data_start: u16,
+) -> Result<Vec<u8>, WriteError> {
     use spec::header as h;
     let p = o.processor;
     let mut b = vec![0u8; spec::HEADER_SIZE];
@@ -573,8 +625,16 @@ fn encode_header(m: &C3d, o: &WriteOptions, plan: &Plan, data_start: u16) -> Res
     put16(&mut b, h::MAX_GAP, m.max_interpolation_gap);
     putf(&mut b, h::SCALE, plan.scale, "POINT:SCALE")?;
     put16(&mut b, h::DATA_START, data_start);
-    let spf = if m.analog_channels() == 0 { m.analog_samples_per_frame } else { m.analog_samples_per_frame.max(1) };
-    put16(&mut b, h::ANALOG_SAMPLES_PER_FRAME, u16::try_from(spf).unwrap_or(u16::MAX));
+    let spf = if m.analog_channels() == 0 {
+        m.analog_samples_per_frame
+    } else {
+        m.analog_samples_per_frame.max(1)
+    };
+    put16(
+        &mut b,
+        h::ANALOG_SAMPLES_PER_FRAME,
+        u16::try_from(spf).unwrap_or(u16::MAX),
+    );
     putf(&mut b, h::FRAME_RATE, m.point_rate, "POINT:RATE")?;
     put16(&mut b, h::EVENT_LABEL_KEY, spec::HEADER_MAGIC_12345);
     let derived: Vec<crate::model::ModelHeaderEvent>;
@@ -595,7 +655,12 @@ fn encode_header(m: &C3d, o: &WriteOptions, plan: &Plan, data_start: u16) -> Res
     };
     put16(&mut b, h::EVENT_COUNT, events.len() as u16);
     for (i, e) in events.iter().enumerate() {
-        putf(&mut b, h::EVENT_TIMES + 4 * i, e.time_s, "a header event time")?;
+        putf(
+            &mut b,
+            h::EVENT_TIMES + 4 * i,
+            e.time_s,
+            "a header event time",
+        )?;
         b[h::EVENT_FLAGS + i] = u8::from(e.display);
         let mut label = [b' '; 4];
         for (d, s) in label.iter_mut().zip(e.label.bytes()) {
@@ -607,11 +672,20 @@ fn encode_header(m: &C3d, o: &WriteOptions, plan: &Plan, data_start: u16) -> Res
 }
 
 /// Writes every frame; returns the bytes written.
-fn write_frames<W: Write>(w: &mut W, m: &C3d, o: &WriteOptions, plan: &Plan) -> Result<usize, WriteError> {
+fn write_frames<W: Write>(
+    w: &mut W,
+    m: &C3d,
+    o: &WriteOptions,
+    plan: &Plan,
+) -> Result<usize, WriteError> {
     let p = o.processor;
     let n_points = m.point_count();
     let channels = m.analog_channels();
-    let spf = if channels == 0 { 0 } else { m.analog_samples_per_frame.max(1) };
+    let spf = if channels == 0 {
+        0
+    } else {
+        m.analog_samples_per_frame.max(1)
+    };
     let per_frame_analog = channels * spf;
     let word = o.storage.word_size();
     let frame_size = (n_points * 4 + per_frame_analog) * word;
@@ -620,18 +694,27 @@ fn write_frames<W: Write>(w: &mut W, m: &C3d, o: &WriteOptions, plan: &Plan) -> 
     let mut written = 0;
     for f in 0..m.frame_count {
         buf.clear();
-        for pt in m.points.get(f * n_points..(f + 1) * n_points).unwrap_or(&[]) {
+        for pt in m
+            .points
+            .get(f * n_points..(f + 1) * n_points)
+            .unwrap_or(&[])
+        {
             encode_point(&mut buf, pt, o.storage, p, plan.scale, unit, f)?;
         }
-        let raw = m.analog.get(f * per_frame_analog..(f + 1) * per_frame_analog).unwrap_or(&[]);
+        let raw = m
+            .analog
+            .get(f * per_frame_analog..(f + 1) * per_frame_analog)
+            .unwrap_or(&[]);
         for (i, &v) in raw.iter().enumerate() {
             let c = i % channels.max(1);
             let recode = plan.analog_recode.get(c).copied().flatten();
             match o.storage {
-                Storage::Float32 => buf.extend(p.put_f32(v).map_err(|source| WriteError::FloatRange {
-                    what: format!("frame {f} analog"),
-                    source,
-                })?),
+                Storage::Float32 => {
+                    buf.extend(p.put_f32(v).map_err(|source| WriteError::FloatRange {
+                        what: format!("frame {f} analog"),
+                        source,
+                    })?)
+                }
                 Storage::Int16 => {
                     let r = match recode {
                         None => v.round(),
@@ -642,12 +725,20 @@ fn write_frames<W: Write>(w: &mut W, m: &C3d, o: &WriteOptions, plan: &Plan) -> 
                     };
                     let word = if m.analog_unsigned {
                         if !(0.0..=65535.0).contains(&r) {
-                            return Err(WriteError::AnalogOverflow { frame: f, value: v, kind: "unsigned" });
+                            return Err(WriteError::AnalogOverflow {
+                                frame: f,
+                                value: v,
+                                kind: "unsigned",
+                            });
                         }
                         r as u16
                     } else {
                         if !(-32768.0..=32767.0).contains(&r) {
-                            return Err(WriteError::AnalogOverflow { frame: f, value: v, kind: "signed" });
+                            return Err(WriteError::AnalogOverflow {
+                                frame: f,
+                                value: v,
+                                kind: "signed",
+                            });
                         }
                         r as i16 as u16
                     };
@@ -672,7 +763,11 @@ fn encode_point(
 ) -> Result<(), WriteError> {
     let valid = pt.is_valid();
     let word: i16 = if valid {
-        let res = if unit > 0.0 { (pt.residual / unit).round().clamp(0.0, 255.0) as i16 } else { 0 };
+        let res = if unit > 0.0 {
+            (pt.residual / unit).round().clamp(0.0, 255.0) as i16
+        } else {
+            0
+        };
         (i16::from(pt.cameras & 0x7f) << 8) | res
     } else {
         -1
@@ -681,7 +776,11 @@ fn encode_point(
         Storage::Int16 => {
             for c in [pt.x, pt.y, pt.z] {
                 // Quantise in f64 so the only error is the int16 step itself.
-                let r = if c.is_finite() { (f64::from(c) / f64::from(scale)).round() as f32 } else { 0.0 };
+                let r = if c.is_finite() {
+                    (f64::from(c) / f64::from(scale)).round() as f32
+                } else {
+                    0.0
+                };
                 let r = if valid { r } else { r.clamp(-32768.0, 32767.0) };
                 buf.extend(p.put_u16(r as i16 as u16));
             }
@@ -695,10 +794,13 @@ fn encode_point(
                     source,
                 })?);
             }
-            buf.extend(p.put_f32(f32::from(word)).map_err(|source| WriteError::FloatRange {
-                what: format!("frame {frame} point word"),
-                source,
-            })?);
+            buf.extend(
+                p.put_f32(f32::from(word))
+                    .map_err(|source| WriteError::FloatRange {
+                        what: format!("frame {frame} point word"),
+                        source,
+                    })?,
+            );
         }
     }
     Ok(())

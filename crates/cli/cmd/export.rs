@@ -180,8 +180,12 @@ fn points_json(
                 frame: frame.number(),
                 time: frame_time(frame.number(), info.rate),
                 points: chosen.clone().map(|p| p.position()).collect(),
-                residuals: residuals
-                    .then(|| chosen.clone().map(|p| p.is_valid().then_some(p.residual)).collect()),
+                residuals: residuals.then(|| {
+                    chosen
+                        .clone()
+                        .map(|p| p.is_valid().then_some(p.residual))
+                        .collect()
+                }),
                 cameras: residuals.then(|| chosen.map(|p| p.cameras).collect()),
             },
         )?;

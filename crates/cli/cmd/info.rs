@@ -142,14 +142,22 @@ fn write_text(out: &mut dyn Write, i: &Info, f: &c3d::C3dFile<'_>) -> Result<(),
         i.first_frame,
         i.last_frame,
         i.frame_count,
-        if i.point_rate > 0.0 { i.frame_count as f64 / i.point_rate } else { 0.0 },
+        if i.point_rate > 0.0 {
+            i.frame_count as f64 / i.point_rate
+        } else {
+            0.0
+        },
         i.point_rate
     )?;
     writeln!(
         out,
         "  points     {} ({}), scale {}",
         i.point_count,
-        if i.point_units.is_empty() { "no units" } else { &i.point_units },
+        if i.point_units.is_empty() {
+            "no units"
+        } else {
+            &i.point_units
+        },
         f.points().scale
     )?;
     writeln!(
@@ -158,7 +166,11 @@ fn write_text(out: &mut dyn Write, i: &Info, f: &c3d::C3dFile<'_>) -> Result<(),
         i.analog_channels,
         i.analog_samples_per_frame,
         i.analog_rate,
-        if f.analog().unsigned { ", unsigned" } else { "" }
+        if f.analog().unsigned {
+            ", unsigned"
+        } else {
+            ""
+        }
     )?;
     if !i.point_labels.is_empty() {
         writeln!(out, "  markers    {}", i.point_labels.join(" "))?;

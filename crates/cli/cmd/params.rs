@@ -88,7 +88,10 @@ pub fn run(args: &ParamsArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
             return Err(CliError::msg(format!(
                 "{}: no group {g:?} (groups: {})",
                 args.file.display(),
-                ps.groups().map(|g| g.name_lossy()).collect::<Vec<_>>().join(", ")
+                ps.groups()
+                    .map(|g| g.name_lossy())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )));
         }
     }
@@ -127,7 +130,10 @@ pub fn run(args: &ParamsArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
                 .join("×");
             let mut v = p.values.to_string();
             if v.len() > 100 {
-                let cut = (0..=100).rev().find(|&i| v.is_char_boundary(i)).unwrap_or(0);
+                let cut = (0..=100)
+                    .rev()
+                    .find(|&i| v.is_char_boundary(i))
+                    .unwrap_or(0);
                 v.truncate(cut);
                 v.push('…');
             }

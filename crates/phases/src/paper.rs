@@ -182,7 +182,7 @@ pub(crate) fn first_extreme(
             continue;
         }
         let x = sign * v;
-        if best.map_or(true, |(_, b)| x < b) {
+        if best.is_none_or(|(_, b)| x < b) {
             best = Some((start + k, x));
         }
     }

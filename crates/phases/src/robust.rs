@@ -587,7 +587,7 @@ impl Locator<'_> {
             let v = self.smoothed(i);
             if self.valid.get(i) == Some(&true)
                 && v.is_finite()
-                && coarse.map_or(true, |(_, b)| v < b)
+                && coarse.is_none_or(|(_, b)| v < b)
             {
                 coarse = Some((i, v));
             }
@@ -711,7 +711,7 @@ fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<(f64
     let span = (hi - lo) as f64;
     let consider = |best: &mut Option<(f64, f64)>, t0: f64| {
         if let Some(e) = sse(t0) {
-            if best.map_or(true, |(_, b)| e < b) {
+            if best.is_none_or(|(_, b)| e < b) {
                 *best = Some((t0, e));
             }
         }
