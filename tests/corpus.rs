@@ -70,7 +70,11 @@ fn ours(path: &Path) -> Option<Ours> {
     let info: Value = serde_json::from_slice(&out.stdout).expect("info --json parses");
     let n_points = info["point_count"].as_u64().expect("point_count") as usize;
     let out = run(&["export", p, "--residuals"]);
-    assert!(out.status.success(), "export {p} failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "export {p} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let mut rdr = csv::Reader::from_reader(&out.stdout[..]);
     let header = rdr.headers().expect("header row").clone();
     assert_eq!(header.len(), 2 + 5 * n_points, "{p}: export columns");
@@ -108,7 +112,11 @@ fn ours(path: &Path) -> Option<Ours> {
             if analog.len() <= idx {
                 analog.resize(idx + 1, Vec::new());
             }
-            analog[idx].push((3..3 + channels).map(|c| rec[c].parse().expect("value")).collect());
+            analog[idx].push(
+                (3..3 + channels)
+                    .map(|c| rec[c].parse().expect("value"))
+                    .collect(),
+            );
         }
     }
     Some(Ours {
@@ -130,7 +138,13 @@ struct Mismatch {
 
 fn compare(ours: &Ours, reader: &'static str, r: &Value) -> Vec<Mismatch> {
     let mut out = Vec::new();
-    let mut push = |field: &'static str, detail: String| out.push(Mismatch { reader, field, detail });
+    let mut push = |field: &'static str, detail: String| {
+        out.push(Mismatch {
+            reader,
+            field,
+            detail,
+        })
+    };
     for key in [
         "first_frame",
         "frame_count",
@@ -139,11 +153,17 @@ fn compare(ours: &Ours, reader: &'static str, r: &Value) -> Vec<Mismatch> {
         "analog_samples_per_frame",
     ] {
         if ours.info[key].as_u64() != r[key].as_u64() {
-            push(key_static(key), format!("ours {} theirs {}", ours.info[key], r[key]));
+            push(
+                key_static(key),
+                format!("ours {} theirs {}", ours.info[key], r[key]),
+            );
         }
     }
     for key in ["point_rate", "analog_rate"] {
-        let (a, b) = (ours.info[key].as_f64().unwrap_or(f64::NAN), r[key].as_f64().unwrap_or(f64::NAN));
+        let (a, b) = (
+            ours.info[key].as_f64().unwrap_or(f64::NAN),
+            r[key].as_f64().unwrap_or(f64::NAN),
+        );
         if !close(a, b) {
             push(key_static(key), format!("ours {a} theirs {b}"));
         }
@@ -151,7 +171,11 @@ fn compare(ours: &Ours, reader: &'static str, r: &Value) -> Vec<Mismatch> {
     for key in ["point_labels", "analog_labels"] {
         let trim = |v: &Value| -> Vec<String> {
             v.as_array()
-                .map(|a| a.iter().map(|s| s.as_str().unwrap_or("").trim_end().to_string()).collect())
+                .map(|a| {
+                    a.iter()
+                        .map(|s| s.as_str().unwrap_or("").trim_end().to_string())
+                        .collect()
+                })
                 .unwrap_or_default()
         };
         let (a, b) = (trim(&ours.info[key]), trim(&r[key]));
@@ -175,16 +199,26 @@ fn compare(ours: &Ours, reader: &'static str, r: &Value) -> Vec<Mismatch> {
                 match (p, theirs) {
                     (Some(a), Some(b)) if (0..3).all(|k| close(a[k], b[k])) => {}
                     (None, None) => {}
-                    (a, b) => push("points", format!("frame index {i} point {j}: ours {a:?} theirs {b:?}")),
+                    (a, b) => push(
+                        "points",
+                        format!("frame index {i} point {j}: ours {a:?} theirs {b:?}"),
+                    ),
                 }
             }
         }
     }
     if let Some(valid) = r["point_valid_frames"].as_array() {
         for (j, v) in valid.iter().enumerate() {
-            let n = ours.points.iter().filter(|f| f.get(j).is_some_and(Option::is_some)).count();
+            let n = ours
+                .points
+                .iter()
+                .filter(|f| f.get(j).is_some_and(Option::is_some))
+                .count();
             if Some(n as u64) != v.as_u64() {
-                push("point_valid_frames", format!("point {j}: ours {n} theirs {v}"));
+                push(
+                    "point_valid_frames",
+                    format!("point {j}: ours {n} theirs {v}"),
+                );
             }
         }
     }
@@ -192,10 +226,18 @@ fn compare(ours: &Ours, reader: &'static str, r: &Value) -> Vec<Mismatch> {
         for k in 0..3 {
             for (j, m) in means[k].as_array().into_iter().flatten().enumerate() {
                 let Some(m) = m.as_f64() else { continue };
-                let vals: Vec<f64> = ours.points.iter().filter_map(|f| f.get(j).copied().flatten()).map(|p| p[k]).collect();
+                let vals: Vec<f64> = ours
+                    .points
+                    .iter()
+                    .filter_map(|f| f.get(j).copied().flatten())
+                    .map(|p| p[k])
+                    .collect();
                 let mean = vals.iter().sum::<f64>() / vals.len() as f64;
                 if !close(mean, m) {
-                    push("point_means", format!("point {j} axis {k}: ours {mean} theirs {m}"));
+                    push(
+                        "point_means",
+                        format!("point {j} axis {k}: ours {mean} theirs {m}"),
+                    );
                 }
             }
         }
@@ -205,9 +247,17 @@ fn compare(ours: &Ours, reader: &'static str, r: &Value) -> Vec<Mismatch> {
             let i: usize = idx.parse().expect("frame index");
             for (j, v) in res.as_array().into_iter().flatten().enumerate() {
                 let theirs = v.as_f64().unwrap_or(f64::NAN);
-                let mine = ours.residuals.get(i).and_then(|f| f.get(j).copied()).flatten().unwrap_or(-1.0);
+                let mine = ours
+                    .residuals
+                    .get(i)
+                    .and_then(|f| f.get(j).copied())
+                    .flatten()
+                    .unwrap_or(-1.0);
                 if !close(mine, theirs) {
-                    push("residuals", format!("frame index {i} point {j}: ours {mine} theirs {theirs}"));
+                    push(
+                        "residuals",
+                        format!("frame index {i} point {j}: ours {mine} theirs {theirs}"),
+                    );
                 }
             }
         }
@@ -218,7 +268,10 @@ fn compare(ours: &Ours, reader: &'static str, r: &Value) -> Vec<Mismatch> {
             for (j, v) in cams.as_array().into_iter().flatten().enumerate() {
                 let mine = ours.cameras.get(i).and_then(|f| f.get(j).copied());
                 if mine.map(u64::from) != v.as_u64() {
-                    push("cameras", format!("frame index {i} point {j}: ours {mine:?} theirs {v}"));
+                    push(
+                        "cameras",
+                        format!("frame index {i} point {j}: ours {mine:?} theirs {v}"),
+                    );
                 }
             }
         }
@@ -228,9 +281,17 @@ fn compare(ours: &Ours, reader: &'static str, r: &Value) -> Vec<Mismatch> {
             let i: usize = idx.parse().expect("frame index");
             for (c, v) in vals.as_array().into_iter().flatten().enumerate() {
                 let Some(theirs) = v.as_f64() else { continue };
-                let mine = ours.analog.get(i).and_then(|f| f.first()).and_then(|s| s.get(c)).copied();
+                let mine = ours
+                    .analog
+                    .get(i)
+                    .and_then(|f| f.first())
+                    .and_then(|s| s.get(c))
+                    .copied();
                 if !mine.is_some_and(|m| close(m, theirs)) {
-                    push("analog", format!("frame index {i} channel {c}: ours {mine:?} theirs {theirs}"));
+                    push(
+                        "analog",
+                        format!("frame index {i} channel {c}: ours {mine:?} theirs {theirs}"),
+                    );
                 }
             }
         }
@@ -238,10 +299,18 @@ fn compare(ours: &Ours, reader: &'static str, r: &Value) -> Vec<Mismatch> {
     if let Some(means) = r["analog_means"].as_array() {
         for (c, m) in means.iter().enumerate() {
             let Some(m) = m.as_f64() else { continue };
-            let vals: Vec<f64> = ours.analog.iter().flatten().filter_map(|s| s.get(c).copied()).collect();
+            let vals: Vec<f64> = ours
+                .analog
+                .iter()
+                .flatten()
+                .filter_map(|s| s.get(c).copied())
+                .collect();
             let mean = vals.iter().sum::<f64>() / vals.len().max(1) as f64;
             if !close(mean, m) {
-                push("analog", format!("channel {c} mean: ours {mean} theirs {m}"));
+                push(
+                    "analog",
+                    format!("channel {c} mean: ours {mean} theirs {m}"),
+                );
             }
         }
     }
@@ -267,16 +336,23 @@ fn key_static(k: &str) -> &'static str {
 /// corpus README or found here, with what the C3D specification says. Each excuse holds only when
 /// its condition is checked: usually that the other reader, which follows the specification on
 /// that point, agrees with us.
-fn excuse(file: &str, m: &Mismatch, ours: &Ours, agrees_elsewhere: &dyn Fn(&str) -> bool) -> Option<&'static str> {
+fn excuse(
+    file: &str,
+    m: &Mismatch,
+    ours: &Ours,
+    agrees_elsewhere: &dyn Fn(&str) -> bool,
+) -> Option<&'static str> {
     let f = m.field;
     let path = crate::util::corpus_file(file);
     let data = std::fs::read(&path).expect("corpus file");
     let parsed = c3d::C3dFile::parse(&data).expect("parses");
     let header = parsed.header();
     match (m.reader, file) {
-        ("ezc3d", _) if f == "analog"
-            && (parsed.analog().unsigned || parsed.analog().offsets.iter().any(|&o| o < 0.0))
-            && agrees_elsewhere("analog") =>
+        ("ezc3d", _)
+            if f == "analog"
+                && (parsed.analog().unsigned
+                    || parsed.analog().offsets.iter().any(|&o| o < 0.0))
+                && agrees_elsewhere("analog") =>
         {
             // Spec (ANALOG:FORMAT, ANALOG:OFFSET): value = (raw − OFFSET) × SCALE × GEN_SCALE,
             // OFFSET signed unless FORMAT is UNSIGNED, then samples and offsets are 0–65535.
@@ -286,12 +362,18 @@ fn excuse(file: &str, m: &Mismatch, ours: &Ours, agrees_elsewhere: &dyn Fn(&str)
         ("ezc3d", "c3dorg-s20-phasespace_sample.c3d") => {
             // No parameter records at all: the header alone describes the data (word 2 points,
             // words 4–5 frames, words 11–12 rate). ezc3d reads nothing without parameters.
-            assert_eq!(ours.info["point_count"].as_u64(), Some(u64::from(header.point_count)));
+            assert_eq!(
+                ours.info["point_count"].as_u64(),
+                Some(u64::from(header.point_count))
+            );
             assert_eq!(
                 ours.info["frame_count"].as_u64(),
                 Some(u64::from(header.last_frame - header.first_frame + 1))
             );
-            assert_eq!(ours.info["point_rate"].as_f64(), Some(f64::from(header.frame_rate)));
+            assert_eq!(
+                ours.info["point_rate"].as_f64(),
+                Some(f64::from(header.frame_rate))
+            );
             Some("ezc3d reads no data from a file without parameters; the header describes it")
         }
         ("ezc3d", "c3dorg-s28-dynamic.C3D") if agrees_elsewhere(f) => {
@@ -302,16 +384,24 @@ fn excuse(file: &str, m: &Mismatch, ours: &Ours, agrees_elsewhere: &dyn Fn(&str)
             Some("ezc3d drops the analog channels and misreads the frame stride")
         }
         ("pyc3d", "c3dorg-s30-admarche2.c3d")
-            if matches!(f, "points" | "point_valid_frames" | "residuals" | "cameras" | "point_means")
-                && (f == "residuals" || f == "cameras" || agrees_elsewhere(f)) =>
+            if matches!(
+                f,
+                "points" | "point_valid_frames" | "residuals" | "cameras" | "point_means"
+            ) && (f == "residuals" || f == "cameras" || agrees_elsewhere(f)) =>
         {
             // Biogesta stores the fourth word as the int16 word 0x7F00 twice (bytes 00 7F 00 7F),
             // not as a float; as a float that is 1.7e38. The specification's fourth float must
             // convert to a signed 16-bit integer, which this cannot; py-c3d's conversion then
             // marks every point invalid. The stored word says cameras 1–7, residual 0, valid;
             // ezc3d also keeps the points valid.
-            assert!(parsed.warnings().iter().any(|w| w.code == c3d::WarningCode::PointWord));
-            let p = parsed.frame(0).and_then(|fr| fr.point(3)).expect("point 3 of frame 0");
+            assert!(parsed
+                .warnings()
+                .iter()
+                .any(|w| w.code == c3d::WarningCode::PointWord));
+            let p = parsed
+                .frame(0)
+                .and_then(|fr| fr.point(3))
+                .expect("point 3 of frame 0");
             assert_eq!((p.is_valid(), p.cameras, p.residual), (true, 0x7f, 0.0));
             Some("py-c3d cannot convert Biogesta's int16-in-float fourth word")
         }
@@ -332,7 +422,11 @@ fn info_and_export_agree_with_reference_readers() {
     let mut unexplained = String::new();
     let mut excused = 0;
     for path in corpus_files() {
-        let name = path.file_name().expect("name").to_string_lossy().into_owned();
+        let name = path
+            .file_name()
+            .expect("name")
+            .to_string_lossy()
+            .into_owned();
         let refs = reference(&path);
         let Some(ours) = ours(&path) else {
             unexplained.push_str(&format!("{name}: c3dcut info failed\n"));
@@ -353,17 +447,26 @@ fn info_and_export_agree_with_reference_readers() {
                 let other = if *reader == "ezc3d" { "pyc3d" } else { "ezc3d" };
                 let agrees_elsewhere = |field: &str| {
                     compared.contains(&other)
-                        && by_reader.get(other).is_some_and(|v| v.iter().all(|o| o.field != field))
+                        && by_reader
+                            .get(other)
+                            .is_some_and(|v| v.iter().all(|o| o.field != field))
                 };
                 match excuse(&name, m, &ours, &agrees_elsewhere) {
                     Some(_) => excused += 1,
-                    None => unexplained.push_str(&format!("{name} {} {}: {}\n", m.reader, m.field, m.detail)),
+                    None => unexplained
+                        .push_str(&format!("{name} {} {}: {}\n", m.reader, m.field, m.detail)),
                 }
             }
         }
     }
-    assert!(unexplained.is_empty(), "unexplained mismatches:\n{unexplained}");
-    assert!(excused > 0, "the known reference faults were expected to show");
+    assert!(
+        unexplained.is_empty(),
+        "unexplained mismatches:\n{unexplained}"
+    );
+    assert!(
+        excused > 0,
+        "the known reference faults were expected to show"
+    );
 }
 
 /// ezc3d numbers the samples of a point-less file as frames; mapped back to frame and sample,
@@ -384,7 +487,10 @@ fn kistler_analog_matches_ezc3d_sample_by_sample() {
         for (c, v) in vals.as_array().expect("values").iter().enumerate() {
             let theirs = v.as_f64().expect("number");
             let mine = frame.analog(i % spf, c).expect("sample");
-            assert!(close(mine, theirs), "sample {i} channel {c}: {mine} vs {theirs}");
+            assert!(
+                close(mine, theirs),
+                "sample {i} channel {c}: {mine} vs {theirs}"
+            );
         }
     }
 }

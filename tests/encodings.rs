@@ -46,14 +46,21 @@ fn six_encodings_of_eb015_decode_equal() {
                 if pa.is_valid() {
                     // int16 holds coordinates to the scale; float32 holds them exactly.
                     for (a, b) in [(pa.x, pb.x), (pa.y, pb.y), (pa.z, pb.z)] {
-                        assert!((a - b).abs() <= scale / 2.0, "{name} frame {}: {a} vs {b}", fa.number());
+                        assert!(
+                            (a - b).abs() <= scale / 2.0,
+                            "{name} frame {}: {a} vs {b}",
+                            fa.number()
+                        );
                     }
                 }
             }
             let n = fa.analog_into(&mut analog_a);
             assert_eq!(fb.analog_into(&mut analog_b), n);
             for (a, b) in analog_a[..n].iter().zip(&analog_b[..n]) {
-                assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{name} analog {a} vs {b}");
+                assert!(
+                    (a - b).abs() <= 1e-9 * a.abs().max(1.0),
+                    "{name} analog {a} vs {b}"
+                );
             }
         }
     }

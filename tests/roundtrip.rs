@@ -24,23 +24,42 @@ pub fn assert_same_data(a: &C3d, b: &C3d, tol: f32, res_tol: f32, what: &str) {
     assert_eq!(a.point_labels, b.point_labels, "{what}: point labels");
     assert_eq!(a.analog_labels, b.analog_labels, "{what}: analog labels");
     assert_eq!(a.point_rate, b.point_rate, "{what}: rate");
-    assert_eq!(a.analog_samples_per_frame, b.analog_samples_per_frame, "{what}: spf");
+    assert_eq!(
+        a.analog_samples_per_frame, b.analog_samples_per_frame,
+        "{what}: spf"
+    );
     if tol == 0.0 {
         assert_eq!(a.analog_scales, b.analog_scales, "{what}: analog scales");
         assert_eq!(a.analog_offsets, b.analog_offsets, "{what}: analog offsets");
     }
-    assert_eq!(a.analog_unsigned, b.analog_unsigned, "{what}: analog format");
+    assert_eq!(
+        a.analog_unsigned, b.analog_unsigned,
+        "{what}: analog format"
+    );
     assert_eq!(a.events, b.events, "{what}: events");
     assert_eq!(a.points.len(), b.points.len(), "{what}: points");
     for (i, (p, q)) in a.points.iter().zip(&b.points).enumerate() {
         assert_eq!(p.is_valid(), q.is_valid(), "{what}: validity of point {i}");
         if p.is_valid() {
             assert_eq!(p.cameras, q.cameras, "{what}: cameras of point {i}");
-            assert!((p.residual - q.residual).abs() <= res_tol, "{what}: residual {i}: {} vs {}", p.residual, q.residual);
+            assert!(
+                (p.residual - q.residual).abs() <= res_tol,
+                "{what}: residual {i}: {} vs {}",
+                p.residual,
+                q.residual
+            );
             for (x, y) in [(p.x, q.x), (p.y, q.y), (p.z, q.z)] {
                 // Half the int16 step, plus the rounding of the float32 multiply that scales it.
-                let t = tol + if tol > 0.0 { 4.0 * f32::EPSILON * x.abs().max(y.abs()) } else { 0.0 };
-                assert!((x - y).abs() <= t, "{what}: point {i}: {x} vs {y} (tolerance {t})");
+                let t = tol
+                    + if tol > 0.0 {
+                        4.0 * f32::EPSILON * x.abs().max(y.abs())
+                    } else {
+                        0.0
+                    };
+                assert!(
+                    (x - y).abs() <= t,
+                    "{what}: point {i}: {x} vs {y} (tolerance {t})"
+                );
             }
         }
     }
@@ -55,11 +74,19 @@ pub fn assert_same_data(a: &C3d, b: &C3d, tol: f32, res_tol: f32, what: &str) {
             for c in 0..ch {
                 let (x, y) = (a.analog_value(f, s, c), b.analog_value(f, s, c));
                 let (x, y) = (x.expect("value"), y.expect("value"));
-                let unit_of = |m: &C3d| (f64::from(m.analog_scales[c]) * f64::from(m.analog_gen_scale)).abs();
+                let unit_of =
+                    |m: &C3d| (f64::from(m.analog_scales[c]) * f64::from(m.analog_gen_scale)).abs();
                 let unit = unit_of(a).max(unit_of(b));
                 // int16 storage rounds float raw samples to whole counts.
-                let t = if tol > 0.0 { unit * 0.5 + 1e-6 * x.abs() } else { 1e-9 * x.abs().max(1.0) };
-                assert!((x - y).abs() <= t, "{what}: analog frame {f} sample {s} channel {c}: {x} vs {y}");
+                let t = if tol > 0.0 {
+                    unit * 0.5 + 1e-6 * x.abs()
+                } else {
+                    1e-9 * x.abs().max(1.0)
+                };
+                assert!(
+                    (x - y).abs() <= t,
+                    "{what}: analog frame {f} sample {s} channel {c}: {x} vs {y}"
+                );
             }
         }
     }
@@ -75,8 +102,14 @@ fn corpus_converts_to_every_encoding_and_back() {
     let mut converted = 0;
     for path in corpus_files() {
         let data = std::fs::read(&path).expect("file");
-        let Ok(file) = C3dFile::parse(&data) else { continue };
-        let name = path.file_name().expect("name").to_string_lossy().into_owned();
+        let Ok(file) = C3dFile::parse(&data) else {
+            continue;
+        };
+        let name = path
+            .file_name()
+            .expect("name")
+            .to_string_lossy()
+            .into_owned();
         let original = C3d::from_file(&file);
         let back_options = WriteOptions::new(file.processor(), file.storage());
         for (processor, storage) in ENCODINGS {
@@ -88,7 +121,10 @@ fn corpus_converts_to_every_encoding_and_back() {
             };
             let converted_model = read_back(&bytes);
             // Writing is deterministic: the read-back model writes the same bytes.
-            assert!(to_vec(&converted_model, &opts).expect("rewrite") == bytes, "{what}: not byte-stable");
+            assert!(
+                to_vec(&converted_model, &opts).expect("rewrite") == bytes,
+                "{what}: not byte-stable"
+            );
             let back = read_back(&to_vec(&converted_model, &back_options).expect("convert back"));
             let step = C3dFile::parse(&bytes).expect("parse").points().scale.abs();
             let (tol, res_tol) = match (file.storage(), storage) {
@@ -98,7 +134,10 @@ fn corpus_converts_to_every_encoding_and_back() {
                 // Float data quantised to the int16 step (and residuals to its units).
                 (Storage::Float32, Storage::Int16) => {
                     let s = step;
-                    (s / 2.0 * 1.0001, s / 2.0 * 1.0001 + file.points().scale.abs())
+                    (
+                        s / 2.0 * 1.0001,
+                        s / 2.0 * 1.0001 + file.points().scale.abs(),
+                    )
                 }
             };
             assert_same_data(&original, &back, tol, res_tol, &what);

@@ -41,8 +41,12 @@ fn no_truncation_of_any_corpus_file_panics() {
                         // Parsing only: no frames can exist before the data section starts.
                         let _ = c3d::C3dFile::parse(&data[..len]);
                     }
-                    let mut lens: Vec<usize> = (exhaustive_end..(exhaustive_end + 2 * frame_size + 2).min(data.len())).collect();
-                    lens.extend((1..16).map(|k| exhaustive_end + (data.len() - exhaustive_end) * k / 16));
+                    let mut lens: Vec<usize> = (exhaustive_end
+                        ..(exhaustive_end + 2 * frame_size + 2).min(data.len()))
+                        .collect();
+                    lens.extend(
+                        (1..16).map(|k| exhaustive_end + (data.len() - exhaustive_end) * k / 16),
+                    );
                     lens.push(data.len().saturating_sub(1));
                     for len in lens {
                         exercise(&data[..len.min(data.len())]);

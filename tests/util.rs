@@ -22,10 +22,7 @@ pub fn corpus_files() -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(corpus_dir())
         .expect("corpus folder is readable")
         .map(|e| e.expect("directory entry").path())
-        .filter(|p| {
-            p.extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("c3d"))
-        })
+        .filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d")))
         .collect();
     v.sort();
     v
