@@ -4,6 +4,7 @@ mod util;
 
 mod cli;
 mod corpus;
+mod edit;
 mod encodings;
 mod roundtrip;
 mod truncation;

@@ -28,6 +28,7 @@
 #![deny(missing_docs)]
 #![deny(missing_debug_implementations)]
 
+pub mod edit;
 pub mod encoding;
 mod error;
 mod events;
@@ -41,6 +42,7 @@ pub mod params;
 pub mod spec;
 pub mod write;
 
+pub use edit::Editor;
 pub use encoding::{Processor, Storage};
 pub use error::{Malformed, OpenError, ReadError, Warning, WarningCode};
 pub use events::{Event, EventSource};

@@ -132,6 +132,9 @@ pub enum WriteError {
         /// `signed` or `unsigned`.
         kind: &'static str,
     },
+    /// An edit asks for something the file does not have.
+    #[error("{0}")]
+    Edit(String),
     /// Writing failed.
     #[error(transparent)]
     Io(#[from] std::io::Error),
@@ -564,7 +567,12 @@ pub(crate) fn encode_record(
     Ok(out)
 }
 
-fn encode_value(out: &mut Vec<u8>, name: &str, v: &Value, p: Processor) -> Result<(), WriteError> {
+pub(crate) fn encode_value(
+    out: &mut Vec<u8>,
+    name: &str,
+    v: &Value,
+    p: Processor,
+) -> Result<(), WriteError> {
     let dims = v.dims();
     let expect = dims.iter().map(|&d| usize::from(d)).product::<usize>();
     if expect != v.len() {

@@ -1,0 +1,874 @@
+//! Byte-preserving edits of a parsed file: crop the frame range, set parameters, rename or drop
+//! points and analog channels, and write the result.
+//!
+//! Every byte that the edit does not have to change is copied from the input: the header's
+//! reserved words, blocks between sections, parameter order, locked flags, duplicate and unknown
+//! records, descriptions, padding, and the raw frame records (no decoding, no rounding). With no
+//! edit at all the output is the input, byte for byte.
+
+use std::io::Write;
+
+use crate::encoding::Processor;
+use crate::file::C3dFile;
+use crate::model::Value;
+use crate::params::{name_eq, DataType, Parameter, Record};
+use crate::spec;
+use crate::write::{encode_value, WriteError};
+
+/// An edit of a parsed file, written with [`Editor::write_to`].
+#[derive(Clone, Debug)]
+pub struct Editor<'f, 'a> {
+    file: &'f C3dFile<'a>,
+    range: Option<(u32, u32)>,
+    params: Vec<(String, String, Value)>,
+    point_names: Vec<(usize, String)>,
+    analog_names: Vec<(usize, String)>,
+    drop_points: Vec<usize>,
+    drop_analog: Vec<usize>,
+}
+
+/// A parameter record in the output: the input's bytes, or new ones.
+enum Out<'a> {
+    Original {
+        bytes: &'a [u8],
+        /// Where the next-record offset sits within `bytes`, and whether it was zero.
+        next_at: usize,
+        was_last: bool,
+    },
+    New(Vec<u8>),
+}
+
+impl<'f, 'a> Editor<'f, 'a> {
+    /// An edit that changes nothing yet.
+    pub fn new(file: &'f C3dFile<'a>) -> Editor<'f, 'a> {
+        Editor {
+            file,
+            range: None,
+            params: Vec::new(),
+            point_names: Vec::new(),
+            analog_names: Vec::new(),
+            drop_points: Vec::new(),
+            drop_analog: Vec::new(),
+        }
+    }
+
+    /// Keeps frames `first..=last`, numbered as in the file.
+    ///
+    /// # Errors
+    /// When the range is empty or outside the file's frames.
+    pub fn frames(&mut self, first: u32, last: u32) -> Result<&mut Self, WriteError> {
+        let (f0, f1) = (self.file.first_frame(), self.file.last_frame());
+        if self.file.frame_count() == 0 || first > last || first < f0 || last > f1 {
+            return Err(WriteError::Edit(format!(
+                "frames {first}..{last} are not within the file's frames {f0}..{f1}"
+            )));
+        }
+        self.range = Some((first, last));
+        Ok(self)
+    }
+
+    /// Sets a parameter's value, replacing the first `group:name` or adding it (and the group).
+    pub fn set_parameter(&mut self, group: &str, name: &str, value: Value) -> &mut Self {
+        self.params
+            .push((group.to_string(), name.to_string(), value));
+        self
+    }
+
+    /// Renames point `index`.
+    pub fn rename_point(&mut self, index: usize, name: &str) -> &mut Self {
+        self.point_names.push((index, name.to_string()));
+        self
+    }
+
+    /// Renames analog channel `index`.
+    pub fn rename_analog(&mut self, index: usize, name: &str) -> &mut Self {
+        self.analog_names.push((index, name.to_string()));
+        self
+    }
+
+    /// Drops points from every frame and from the POINT group's per-point parameters.
+    pub fn drop_points(&mut self, indices: &[usize]) -> &mut Self {
+        self.drop_points.extend_from_slice(indices);
+        self
+    }
+
+    /// Drops analog channels from every sample and from the ANALOG group's per-channel
+    /// parameters.
+    pub fn drop_analog(&mut self, indices: &[usize]) -> &mut Self {
+        self.drop_analog.extend_from_slice(indices);
+        self
+    }
+
+    /// Writes the edited file to a vector.
+    ///
+    /// # Errors
+    /// As [`Editor::write_to`].
+    pub fn to_vec(&self) -> Result<Vec<u8>, WriteError> {
+        let mut v = Vec::with_capacity(self.file.bytes().len());
+        self.write_to(&mut v)?;
+        Ok(v)
+    }
+
+    /// Writes the edited file.
+    ///
+    /// # Errors
+    /// A [`WriteError`] when an index is out of range, a new value cannot be encoded, the
+    /// parameter section would outgrow 255 blocks, or writing fails.
+    pub fn write_to<W: Write>(&self, mut w: W) -> Result<(), WriteError> {
+        let f = self.file;
+        let data = f.bytes();
+        let layout = *f.layout();
+        let p = f.processor();
+        let n_points = f.points().count;
+        let channels = f.analog().channels;
+        let spf = f.analog().samples_per_frame;
+        for &i in &self.drop_points {
+            if i >= n_points {
+                return Err(WriteError::Edit(format!(
+                    "no point {i} to drop (the file has {n_points})"
+                )));
+            }
+        }
+        for &i in &self.drop_analog {
+            if i >= channels {
+                return Err(WriteError::Edit(format!(
+                    "no analog channel {i} to drop (the file has {channels})"
+                )));
+            }
+        }
+        let keep_point: Vec<bool> = (0..n_points)
+            .map(|i| !self.drop_points.contains(&i))
+            .collect();
+        let keep_analog: Vec<bool> = (0..channels)
+            .map(|i| !self.drop_analog.contains(&i))
+            .collect();
+        let new_points = keep_point.iter().filter(|&&k| k).count();
+        let new_channels = keep_analog.iter().filter(|&&k| k).count();
+        let drops = new_points != n_points || new_channels != channels;
+
+        let (first, last) = self.range.unwrap_or((f.first_frame(), f.last_frame()));
+        let (i0, count) = if f.frame_count() == 0 {
+            (0, 0)
+        } else {
+            (
+                (first - f.first_frame()) as usize,
+                (last - first) as usize + 1,
+            )
+        };
+        let range_changed = count != f.frame_count();
+
+        // Parameter records: changed values keyed by record index.
+        let mut changes = Changes::new(f);
+        // A full-range crop changes nothing, even where the file's own counts disagree.
+        if range_changed {
+            changes.frame_count(f, first, last, count)?;
+        }
+        if range_changed {
+            changes.events(f, first, last)?;
+        }
+        for (i, _) in &self.point_names {
+            if *i >= n_points {
+                return Err(WriteError::Edit(format!(
+                    "no point {i} to rename (the file has {n_points})"
+                )));
+            }
+        }
+        for (i, _) in &self.analog_names {
+            if *i >= channels {
+                return Err(WriteError::Edit(format!(
+                    "no analog channel {i} to rename (the file has {channels})"
+                )));
+            }
+        }
+        if drops || !self.point_names.is_empty() || !self.analog_names.is_empty() {
+            changes.entries(
+                f,
+                "POINT",
+                "LABELS",
+                &self.point_names,
+                &keep_point,
+                n_points,
+            )?;
+            changes.entries(
+                f,
+                "ANALOG",
+                "LABELS",
+                &self.analog_names,
+                &keep_analog,
+                channels,
+            )?;
+        }
+        if drops {
+            changes.count(f, "POINT", "USED", new_points)?;
+            changes.entries(f, "POINT", "DESCRIPTIONS", &[], &keep_point, n_points)?;
+            changes.count(f, "ANALOG", "USED", new_channels)?;
+            for name in ["DESCRIPTIONS", "SCALE", "OFFSET", "UNITS"] {
+                changes.entries(f, "ANALOG", name, &[], &keep_analog, channels)?;
+            }
+        }
+        for (g, n, v) in &self.params {
+            changes.set(f, g, n, v)?;
+        }
+
+        // The parameter region: verbatim when no record changed, rebuilt otherwise.
+        let params = f.parameters();
+        let region_start = params.offset;
+        let old_data_offset = layout.data_offset;
+        let mut region: Vec<u8>;
+        let mut data_offset = old_data_offset;
+        if changes.is_empty() {
+            region = data
+                .get(region_start..old_data_offset)
+                .unwrap_or(&[])
+                .to_vec();
+        } else {
+            let mut recs = changes.output(f, p)?;
+            // Data start may move; encode its new value once the section's size is known.
+            let size: usize = recs.iter().map(|r| r.len()).sum::<usize>() + 4;
+            let old_len = old_data_offset.saturating_sub(region_start);
+            let new_len = if size <= old_len {
+                old_len
+            } else {
+                size.next_multiple_of(spec::BLOCK_SIZE)
+            };
+            data_offset = region_start + new_len;
+            if data_offset != old_data_offset {
+                changes.data_start(f, data_offset)?;
+                recs = changes.output(f, p)?;
+            }
+            let blocks = new_len.div_ceil(spec::BLOCK_SIZE);
+            let mut prefix = params.prefix;
+            if new_len != old_len {
+                prefix[2] =
+                    u8::try_from(blocks).map_err(|_| WriteError::TooManyBlocks { blocks })?;
+            }
+            region = prefix.to_vec();
+            let n = recs.len();
+            for (k, r) in recs.into_iter().enumerate() {
+                region.extend(r.finish(k + 1 == n, p));
+            }
+            region.resize(new_len, 0);
+        }
+
+        // Header.
+        let mut header = data.get(..spec::HEADER_SIZE).unwrap_or(&[]).to_vec();
+        let put16 =
+            |h: &mut Vec<u8>, at: usize, v: u16| h[at..at + 2].copy_from_slice(&p.put_u16(v));
+        let hdr = f.header();
+        if range_changed {
+            put16(
+                &mut header,
+                spec::header::FIRST_FRAME,
+                u16::try_from(first).unwrap_or(u16::MAX),
+            );
+            let capped = last > 65535 || hdr.last_frame == u16::MAX && count > 65535;
+            put16(
+                &mut header,
+                spec::header::LAST_FRAME,
+                if capped { u16::MAX } else { last as u16 },
+            );
+        }
+        if data_offset != old_data_offset {
+            let block = data_offset / spec::BLOCK_SIZE + 1;
+            put16(
+                &mut header,
+                spec::header::DATA_START,
+                u16::try_from(block).unwrap_or(u16::MAX),
+            );
+        }
+        if drops {
+            put16(&mut header, spec::header::POINT_COUNT, new_points as u16);
+            put16(
+                &mut header,
+                spec::header::ANALOG_PER_FRAME,
+                (new_channels * spf) as u16,
+            );
+        }
+        if range_changed {
+            header_events(&mut header, f, first, last, p)?;
+        }
+
+        w.write_all(&header)?;
+        w.write_all(data.get(spec::HEADER_SIZE..region_start).unwrap_or(&[]))?;
+        w.write_all(&region)?;
+
+        // Frames: raw records, whole or with columns dropped.
+        let fs = layout.frame_size;
+        let frames = data
+            .get(old_data_offset + i0 * fs..old_data_offset + (i0 + count) * fs)
+            .unwrap_or(&[]);
+        let mut written = data_offset + frames.len();
+        if !drops {
+            w.write_all(frames)?;
+        } else {
+            let word = layout.storage.word_size();
+            let mut buf = Vec::with_capacity(fs);
+            written = data_offset;
+            for frame in frames.chunks_exact(fs.max(1)) {
+                buf.clear();
+                for (j, chunk) in frame.chunks_exact(4 * word).take(n_points).enumerate() {
+                    if keep_point[j] {
+                        buf.extend_from_slice(chunk);
+                    }
+                }
+                let analog = frame.get(n_points * 4 * word..).unwrap_or(&[]);
+                for (i, v) in analog.chunks_exact(word).take(channels * spf).enumerate() {
+                    if keep_analog[i % channels] {
+                        buf.extend_from_slice(v);
+                    }
+                }
+                w.write_all(&buf)?;
+                written += buf.len();
+            }
+        }
+        // What follows the frames: verbatim when the frames are, padding otherwise.
+        if !range_changed && !drops && data_offset == old_data_offset {
+            let end = old_data_offset + f.frame_count() * fs;
+            w.write_all(data.get(end..).unwrap_or(&[]))?;
+        } else {
+            let pad = written.next_multiple_of(spec::BLOCK_SIZE) - written;
+            w.write_all(&vec![0u8; pad])?;
+        }
+        Ok(())
+    }
+}
+
+impl Out<'_> {
+    fn len(&self) -> usize {
+        match self {
+            Out::Original { bytes, .. } => bytes.len(),
+            Out::New(b) => b.len(),
+        }
+    }
+
+    /// The record's bytes, with the next-record offset made to point past it (or zero for the
+    /// last record when the input's last record was zero too).
+    fn finish(self, last: bool, p: Processor) -> Vec<u8> {
+        match self {
+            Out::Original {
+                bytes,
+                next_at,
+                was_last,
+            } => {
+                let mut b = bytes.to_vec();
+                if was_last && !last {
+                    let next = (b.len() - next_at) as u16;
+                    b[next_at..next_at + 2].copy_from_slice(&p.put_u16(next));
+                }
+                b
+            }
+            Out::New(mut b) => {
+                let n = usize::from(b[0].wrapping_abs_i8());
+                let next_at = 2 + n;
+                let next = if last { 0 } else { (b.len() - next_at) as u16 };
+                b[next_at..next_at + 2].copy_from_slice(&p.put_u16(next));
+                b
+            }
+        }
+    }
+}
+
+trait AbsI8 {
+    fn wrapping_abs_i8(self) -> u8;
+}
+
+impl AbsI8 for u8 {
+    fn wrapping_abs_i8(self) -> u8 {
+        (self as i8).unsigned_abs()
+    }
+}
+
+/// New values for parameter records, by record index, and records to add.
+struct Changes {
+    replaced: Vec<Option<Vec<u8>>>,
+    added: Vec<(String, Vec<u8>)>,
+    touched: bool,
+}
+
+impl Changes {
+    fn new(f: &C3dFile<'_>) -> Changes {
+        Changes {
+            replaced: vec![None; f.parameters().records.len()],
+            added: Vec::new(),
+            touched: false,
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        !self.touched
+    }
+
+    fn index_of(f: &C3dFile<'_>, group: &str, name: &str) -> Option<usize> {
+        let ps = f.parameters();
+        let ids: Vec<u8> = ps
+            .groups()
+            .filter(|g| name_eq(g.name, group))
+            .map(|g| g.id)
+            .collect();
+        ps.records.iter().position(|r| match r {
+            Record::Parameter(q) => ids.contains(&q.group_id) && name_eq(q.name, name),
+            Record::Group(_) => false,
+        })
+    }
+
+    fn param<'r>(f: &'r C3dFile<'_>, i: usize) -> Option<&'r Parameter<'r>> {
+        match f.parameters().records.get(i) {
+            Some(Record::Parameter(q)) => Some(q),
+            _ => None,
+        }
+    }
+
+    /// Replaces record `i`'s data (type, dims, bytes already in the file's encoding) unless
+    /// they are what it holds.
+    fn replace_raw(
+        &mut self,
+        f: &C3dFile<'_>,
+        i: usize,
+        ty: DataType,
+        dims: &[u8],
+        raw: &[u8],
+    ) -> Result<(), WriteError> {
+        let Some(q) = Self::param(f, i) else {
+            return Ok(());
+        };
+        if q.data_type == ty && q.dims == dims && q.data == raw {
+            return Ok(());
+        }
+        let mut body = vec![ty.code() as u8, dims.len() as u8];
+        body.extend_from_slice(dims);
+        body.extend_from_slice(raw);
+        self.replaced[i] = Some(record_bytes(
+            q.locked,
+            q.group_id as i8,
+            q.name,
+            &body,
+            q.description,
+        )?);
+        self.touched = true;
+        Ok(())
+    }
+
+    fn replace_value(&mut self, f: &C3dFile<'_>, i: usize, v: &Value) -> Result<(), WriteError> {
+        let Some(q) = Self::param(f, i) else {
+            return Ok(());
+        };
+        let mut enc = Vec::new();
+        encode_value(&mut enc, &q.name_lossy(), v, f.processor())?;
+        let dims_len = usize::from(enc[1]);
+        let (dims, raw) = enc[2..].split_at(dims_len);
+        self.replace_raw(f, i, v.data_type(), &dims.to_vec(), raw)
+    }
+
+    /// Sets a parameter: the first `group:name`, or a new record at the end of its group (a new
+    /// group at the end of the section when there is none).
+    fn set(
+        &mut self,
+        f: &C3dFile<'_>,
+        group: &str,
+        name: &str,
+        v: &Value,
+    ) -> Result<(), WriteError> {
+        if let Some(i) = Self::index_of(f, group, name) {
+            return self.replace_value(f, i, v);
+        }
+        let ps = f.parameters();
+        let id = match ps.group(group) {
+            Some(g) => g.id,
+            None => {
+                let used: Vec<u8> = ps.groups().map(|g| g.id).collect();
+                let id = (1..=127u8).find(|i| !used.contains(i)).unwrap_or(127);
+                if !self
+                    .added
+                    .iter()
+                    .any(|(g, _)| g.eq_ignore_ascii_case(group))
+                {
+                    let g = record_bytes(
+                        false,
+                        -(id as i8),
+                        group.to_ascii_uppercase().as_bytes(),
+                        &[],
+                        b"",
+                    )?;
+                    self.added.push((group.to_string(), g));
+                }
+                id
+            }
+        };
+        let mut enc = Vec::new();
+        encode_value(&mut enc, name, v, f.processor())?;
+        let rec = record_bytes(
+            false,
+            id as i8,
+            name.to_ascii_uppercase().as_bytes(),
+            &enc,
+            b"",
+        )?;
+        self.added.push((group.to_string(), rec));
+        self.touched = true;
+        Ok(())
+    }
+
+    fn count(
+        &mut self,
+        f: &C3dFile<'_>,
+        group: &str,
+        name: &str,
+        n: usize,
+    ) -> Result<(), WriteError> {
+        let Some(i) = Self::index_of(f, group, name) else {
+            return Ok(());
+        };
+        let Some(q) = Self::param(f, i) else {
+            return Ok(());
+        };
+        let v = match q.data_type {
+            DataType::Float => Value::float(n as f32),
+            DataType::Byte => Value::Byte {
+                dims: q.dims.to_vec(),
+                data: vec![u8::try_from(n).unwrap_or(u8::MAX)],
+            },
+            _ => Value::Int16 {
+                dims: q.dims.to_vec(),
+                data: vec![u16::try_from(n).unwrap_or(u16::MAX) as i16],
+            },
+        };
+        let v = match (v, q.dims.is_empty()) {
+            (Value::Float { data, .. }, _) => Value::Float {
+                dims: q.dims.to_vec(),
+                data,
+            },
+            (v, _) => v,
+        };
+        self.replace_value(f, i, &v)
+    }
+
+    fn frame_count(
+        &mut self,
+        f: &C3dFile<'_>,
+        first: u32,
+        last: u32,
+        count: usize,
+    ) -> Result<(), WriteError> {
+        if let Some(i) = Self::index_of(f, "POINT", "FRAMES") {
+            let q = Self::param(f, i).map(|q| q.data_type);
+            let v = match q {
+                Some(DataType::Float) => Value::float(count as f32),
+                _ => Value::int16(u16::try_from(count).unwrap_or(u16::MAX) as i16),
+            };
+            self.replace_value(f, i, &v)?;
+        }
+        if let Some(i) = Self::index_of(f, "POINT", "LONG_FRAMES") {
+            self.replace_value(f, i, &Value::float(count as f32))?;
+        }
+        let split =
+            |v: u32| Value::int16s(vec![(v & 0xffff) as u16 as i16, (v >> 16) as u16 as i16]);
+        let has_trial = Self::index_of(f, "TRIAL", "ACTUAL_START_FIELD").is_some();
+        if has_trial || last > 65535 || count > 65535 {
+            self.set(f, "TRIAL", "ACTUAL_START_FIELD", &split(first))?;
+            self.set(f, "TRIAL", "ACTUAL_END_FIELD", &split(last))?;
+        }
+        Ok(())
+    }
+
+    fn data_start(&mut self, f: &C3dFile<'_>, data_offset: usize) -> Result<(), WriteError> {
+        let block = data_offset / spec::BLOCK_SIZE + 1;
+        if let Some(i) = Self::index_of(f, "POINT", "DATA_START") {
+            self.replace_value(
+                f,
+                i,
+                &Value::int16(u16::try_from(block).unwrap_or(u16::MAX) as i16),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Keeps the EVENT group's events whose frame lies in `first..=last`, filtering every EVENT
+    /// parameter that has one entry per event.
+    fn events(&mut self, f: &C3dFile<'_>, first: u32, last: u32) -> Result<(), WriteError> {
+        let param_events: Vec<&crate::events::Event> = f
+            .events()
+            .iter()
+            .filter(|e| e.source == crate::events::EventSource::Parameters)
+            .collect();
+        if param_events.is_empty() {
+            return Ok(());
+        }
+        let keep: Vec<bool> = param_events
+            .iter()
+            .map(|e| e.frame >= i64::from(first) && e.frame <= i64::from(last))
+            .collect();
+        if keep.iter().all(|&k| k) {
+            return Ok(());
+        }
+        let n = keep.len();
+        let kept = keep.iter().filter(|&&k| k).count();
+        let ps = f.parameters();
+        let Some(g) = ps.group("EVENT") else {
+            return Ok(());
+        };
+        let indices: Vec<usize> = ps
+            .records
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| match r {
+                Record::Parameter(q) if q.group_id == g.id => Some(i),
+                _ => None,
+            })
+            .collect();
+        for i in indices {
+            let Some(q) = Self::param(f, i) else { continue };
+            if name_eq(q.name, "USED") {
+                self.count(f, "EVENT", "USED", kept)?;
+                continue;
+            }
+            let Some(&last_dim) = q.dims.last() else {
+                continue;
+            };
+            if usize::from(last_dim) != n {
+                continue;
+            }
+            let stride = q.data.len() / n.max(1);
+            let mut raw = Vec::with_capacity(stride * kept);
+            for (k, chunk) in q.data.chunks_exact(stride.max(1)).enumerate() {
+                if keep.get(k).copied().unwrap_or(true) {
+                    raw.extend_from_slice(chunk);
+                }
+            }
+            let mut dims = q.dims.to_vec();
+            if let Some(d) = dims.last_mut() {
+                *d = kept as u8;
+            }
+            self.replace_raw(f, i, q.data_type, &dims, &raw)?;
+        }
+        Ok(())
+    }
+
+    /// The records `NAME`, `NAME2` … of a group, in order.
+    fn continued(f: &C3dFile<'_>, group: &str, name: &str) -> Vec<usize> {
+        let mut out = Vec::new();
+        if let Some(i) = Self::index_of(f, group, name) {
+            out.push(i);
+        }
+        for k in 2.. {
+            match Self::index_of(f, group, &format!("{name}{k}")) {
+                Some(i) => out.push(i),
+                None => break,
+            }
+        }
+        out
+    }
+
+    /// Rewrites a per-entry parameter (and its continuations `NAME2` …) along its last
+    /// dimension: renames entries (character arrays, widened when a name is longer), then keeps
+    /// the entries `keep` says; entries past `count` (spare labels) are kept.
+    fn entries(
+        &mut self,
+        f: &C3dFile<'_>,
+        group: &str,
+        name: &str,
+        renames: &[(usize, String)],
+        keep: &[bool],
+        count: usize,
+    ) -> Result<(), WriteError> {
+        let recs = Self::continued(f, group, name);
+        let mut entries: Vec<Vec<u8>> = Vec::new();
+        let mut shapes = Vec::new();
+        for &i in &recs {
+            let Some(q) = Self::param(f, i) else { continue };
+            let Some(&n) = q.dims.last() else { continue };
+            let n = usize::from(n);
+            let stride = if n == 0 { 0 } else { q.data.len() / n };
+            for k in 0..n {
+                entries.push(
+                    q.data
+                        .get(k * stride..(k + 1) * stride)
+                        .unwrap_or(&[])
+                        .to_vec(),
+                );
+            }
+            shapes.push((i, n));
+        }
+        let is_char = recs
+            .first()
+            .and_then(|&i| Self::param(f, i))
+            .is_some_and(|q| q.data_type == DataType::Char);
+        for (index, new_name) in renames {
+            if !is_char {
+                break;
+            }
+            if let Some(e) = entries.get_mut(*index) {
+                *e = new_name.as_bytes().to_vec();
+            }
+        }
+        let filtered: Vec<Vec<u8>> = entries
+            .into_iter()
+            .enumerate()
+            .filter(|(k, _)| *k >= count || keep.get(*k).copied().unwrap_or(true))
+            .map(|(_, e)| e)
+            .collect();
+        let mut it = filtered.into_iter();
+        for (i, n) in shapes {
+            let Some(q) = Self::param(f, i) else { continue };
+            let mut take: Vec<Vec<u8>> = it.by_ref().take(n).collect();
+            let mut dims = q.dims.to_vec();
+            if let Some(d) = dims.last_mut() {
+                *d = take.len() as u8;
+            }
+            if is_char && dims.len() >= 2 {
+                let width = take
+                    .iter()
+                    .map(Vec::len)
+                    .max()
+                    .unwrap_or(0)
+                    .max(usize::from(dims[0]));
+                dims[0] = u8::try_from(width).map_err(|_| {
+                    WriteError::Edit(format!("a {group}:{name} entry is over 255 bytes"))
+                })?;
+                for e in &mut take {
+                    e.resize(width, b' ');
+                }
+            }
+            self.replace_raw(f, i, q.data_type, &dims, &take.concat())?;
+        }
+        Ok(())
+    }
+
+    /// The output records: originals (verbatim), replacements, and additions at the end of their
+    /// groups.
+    fn output<'a>(&self, f: &'a C3dFile<'_>, _p: Processor) -> Result<Vec<Out<'a>>, WriteError> {
+        let ps = f.parameters();
+        let data = f.bytes();
+        let mut out = Vec::with_capacity(ps.records.len() + self.added.len());
+        // Where each group's last record is, for additions.
+        let mut last_of_group: Vec<(String, usize)> = Vec::new();
+        for (i, r) in ps.records.iter().enumerate() {
+            let (id, _) = match r {
+                Record::Group(g) => (g.id, g.name),
+                Record::Parameter(q) => (q.group_id, q.name),
+            };
+            if let Some(name) = ps.group_name(id) {
+                let n = crate::params::trim_text(name);
+                match last_of_group
+                    .iter_mut()
+                    .find(|(g, _)| g.eq_ignore_ascii_case(&n))
+                {
+                    Some(e) => e.1 = i,
+                    None => last_of_group.push((n, i)),
+                }
+            }
+        }
+        for (i, r) in ps.records.iter().enumerate() {
+            let span = r.span();
+            match &self.replaced[i] {
+                Some(b) => out.push(Out::New(b.clone())),
+                None => {
+                    let (name_len, next_at) = match r {
+                        Record::Group(g) => (g.name.len(), 2 + g.name.len()),
+                        Record::Parameter(q) => (q.name.len(), 2 + q.name.len()),
+                    };
+                    let bytes = data.get(span.start..span.end).unwrap_or(&[]);
+                    let was_last = bytes
+                        .get(2 + name_len..4 + name_len)
+                        .is_some_and(|b| b == [0, 0]);
+                    out.push(Out::Original {
+                        bytes,
+                        next_at,
+                        was_last,
+                    });
+                }
+            }
+            for (group, rec) in &self.added {
+                if last_of_group
+                    .iter()
+                    .any(|(g, at)| *at == i && g.eq_ignore_ascii_case(group))
+                {
+                    out.push(Out::New(rec.clone()));
+                }
+            }
+        }
+        for (group, rec) in &self.added {
+            if !last_of_group
+                .iter()
+                .any(|(g, _)| g.eq_ignore_ascii_case(group))
+            {
+                out.push(Out::New(rec.clone()));
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// A record's bytes with a placeholder next-record offset (set by [`Out::finish`]).
+fn record_bytes(
+    locked: bool,
+    id: i8,
+    name: &[u8],
+    body: &[u8],
+    description: &[u8],
+) -> Result<Vec<u8>, WriteError> {
+    let text = String::from_utf8_lossy(name).into_owned();
+    if name.is_empty() || name.len() > 127 {
+        return Err(WriteError::NameTooLong {
+            name: text,
+            len: name.len(),
+        });
+    }
+    let len = name.len() as i8;
+    let mut b = vec![if locked { (-len) as u8 } else { len as u8 }, id as u8];
+    b.extend_from_slice(name);
+    b.extend([0, 0]);
+    b.extend_from_slice(body);
+    if id > 0 || !body.is_empty() || description.len() <= 255 {
+        b.push(description.len().min(255) as u8);
+        b.extend_from_slice(description.get(..255).unwrap_or(description));
+    }
+    if b.len() - name.len() - 2 > 32767 {
+        return Err(WriteError::RecordTooLarge {
+            name: text,
+            size: b.len(),
+        });
+    }
+    Ok(b)
+}
+
+/// Keeps the header's events that fall in `first..=last`, compacted; unused slots are cleared.
+fn header_events(
+    header: &mut [u8],
+    f: &C3dFile<'_>,
+    first: u32,
+    last: u32,
+    p: Processor,
+) -> Result<(), WriteError> {
+    use spec::header as h;
+    let hdr = f.header();
+    let rate = f.points().rate;
+    let used = hdr.used_events();
+    let kept: Vec<&crate::header::HeaderEvent> = used
+        .iter()
+        .filter(|e| {
+            let fr = crate::events::frame_of(f64::from(e.time), rate);
+            fr >= i64::from(first) && fr <= i64::from(last)
+        })
+        .collect();
+    if kept.len() == used.len() {
+        return Ok(());
+    }
+    header[h::EVENT_COUNT..h::EVENT_COUNT + 2].copy_from_slice(&p.put_u16(kept.len() as u16));
+    for i in 0..spec::HEADER_EVENTS {
+        let (time, flag, label) = match kept.get(i) {
+            Some(e) => (
+                p.put_f32(e.time).map_err(|source| WriteError::FloatRange {
+                    what: "a header event time".into(),
+                    source,
+                })?,
+                u8::from(e.display),
+                e.label,
+            ),
+            None => ([0; 4], 0, [0; 4]),
+        };
+        header[h::EVENT_TIMES + 4 * i..h::EVENT_TIMES + 4 * i + 4].copy_from_slice(&time);
+        header[h::EVENT_FLAGS + i] = flag;
+        header[h::EVENT_LABELS + 4 * i..h::EVENT_LABELS + 4 * i + 4].copy_from_slice(&label);
+    }
+    Ok(())
+}

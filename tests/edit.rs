@@ -1,0 +1,140 @@
+//! Byte-preserving edits: an unchanged write and a full-range crop reproduce every corpus file
+//! byte for byte; a sub-range crop holds exactly the original's raw frames.
+
+use c3d::{C3dFile, Editor};
+
+use crate::util::corpus_files;
+
+#[test]
+fn unchanged_write_is_byte_identical_for_every_corpus_file() {
+    let mut n = 0;
+    for path in corpus_files() {
+        let data = std::fs::read(&path).expect("file");
+        let Ok(f) = C3dFile::parse(&data) else {
+            continue;
+        };
+        let out = Editor::new(&f).to_vec().expect("write");
+        assert!(out == data, "{}: unchanged write differs", path.display());
+        if f.frame_count() > 0 {
+            let mut e = Editor::new(&f);
+            e.frames(f.first_frame(), f.last_frame())
+                .expect("full range");
+            let out = e.to_vec().expect("write");
+            assert!(out == data, "{}: full-range crop differs", path.display());
+        }
+        n += 1;
+    }
+    assert!(n >= 58);
+}
+
+#[test]
+fn sub_range_crop_holds_exactly_the_original_frames() {
+    for path in corpus_files() {
+        let data = std::fs::read(&path).expect("file");
+        let Ok(f) = C3dFile::parse(&data) else {
+            continue;
+        };
+        if f.frame_count() < 3 {
+            continue;
+        }
+        let name = path.display();
+        let n = f.frame_count() as u32;
+        let a = f.first_frame() + n / 4;
+        let b = f.first_frame() + n * 3 / 4;
+        let mut e = Editor::new(&f);
+        e.frames(a, b).expect("range");
+        let out = e.to_vec().expect("write");
+        let g =
+            C3dFile::parse(&out).unwrap_or_else(|err| panic!("{name}: crop does not parse: {err}"));
+        assert_eq!(g.first_frame(), a, "{name}");
+        assert_eq!(g.frame_count(), (b - a + 1) as usize, "{name}");
+        assert_eq!(g.last_frame(), b, "{name}");
+        assert_eq!(g.points().labels, f.points().labels, "{name}");
+        assert_eq!(g.analog().channels, f.analog().channels, "{name}");
+        assert_eq!(
+            g.analog().samples_per_frame,
+            f.analog().samples_per_frame,
+            "{name}"
+        );
+        for (k, frame) in g.frames().enumerate() {
+            let orig = f.frame((a - f.first_frame()) as usize + k).expect("frame");
+            assert!(
+                frame.raw() == orig.raw(),
+                "{name}: frame {} differs",
+                frame.number()
+            );
+        }
+        // Events outside the range are gone; those inside are kept with their times.
+        let inside = |e: &&c3d::Event| e.frame >= i64::from(a) && e.frame <= i64::from(b);
+        let want: Vec<&c3d::Event> = f.events().iter().filter(inside).collect();
+        let got: Vec<&c3d::Event> = g.events().iter().collect();
+        assert_eq!(got, want, "{name}: events");
+        // Nothing else in the parameter section moved: the same records, in order.
+        let names = |f: &C3dFile<'_>| {
+            f.parameters()
+                .parameters()
+                .map(|p| (p.group_id, p.name_lossy()))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(names(&g), names(&f), "{name}: parameter records");
+    }
+}
+
+#[test]
+fn dropping_and_renaming_points_keeps_the_rest_raw() {
+    let path = crate::util::corpus_file("c3dorg-s01-Eb015pi.c3d");
+    let data = std::fs::read(path).expect("file");
+    let f = C3dFile::parse(&data).expect("parses");
+    let mut e = Editor::new(&f);
+    e.drop_points(&[0, 2])
+        .drop_analog(&[1])
+        .rename_point(1, "RIGHT_FOOT_2");
+    let out = e.to_vec().expect("write");
+    let g = C3dFile::parse(&out).expect("parses");
+    assert_eq!(g.points().count, 24);
+    assert_eq!(g.points().labels[0], "RIGHT_FOOT_2");
+    assert_eq!(g.points().labels[1..], f.points().labels[3..]);
+    assert_eq!(g.analog().channels, 15);
+    assert_eq!(g.analog().labels[1..], f.analog().labels[2..]);
+    for (fa, fb) in f.frames().zip(g.frames()) {
+        assert_eq!(fb.point(0), fa.point(1));
+        assert_eq!(fb.point(1), fa.point(3));
+        assert_eq!(fb.analog(3, 0), fa.analog(3, 0));
+        assert_eq!(fb.analog(3, 1), fa.analog(3, 2));
+    }
+}
+
+#[test]
+fn set_parameter_changes_one_record_only() {
+    let path = crate::util::corpus_file("c3dorg-s01-Eb015vi.c3d");
+    let data = std::fs::read(path).expect("file");
+    let f = C3dFile::parse(&data).expect("parses");
+    let mut e = Editor::new(&f);
+    e.set_parameter("POINT", "UNITS", c3d::model::Value::string("m"))
+        .set_parameter("SUBJECT", "NAME", c3d::model::Value::string("rower01"))
+        .set_parameter("SESSION", "NOTE", c3d::model::Value::string("erg, 20 spm"));
+    let out = e.to_vec().expect("write");
+    let g = C3dFile::parse(&out).expect("parses");
+    assert_eq!(g.points().units, "m");
+    assert_eq!(
+        g.parameters()
+            .get("SUBJECT", "NAME")
+            .and_then(|p| p.string())
+            .as_deref(),
+        Some("rower01")
+    );
+    assert_eq!(
+        g.parameters()
+            .get("SESSION", "NOTE")
+            .and_then(|p| p.string())
+            .as_deref(),
+        Some("erg, 20 spm")
+    );
+    assert_eq!(g.frame_data(), f.frame_data());
+    // One new group and one new parameter; every other record as it was.
+    assert_eq!(
+        g.parameters().records.len(),
+        f.parameters().records.len() + 2
+    );
+    assert!(f.parameters().group("SESSION").is_none());
+}
