@@ -222,7 +222,7 @@ impl<'f, 'a> Editor<'f, 'a> {
                 .unwrap_or(&[])
                 .to_vec();
         } else {
-            let mut recs = changes.output(f, p)?;
+            let mut recs = changes.output(f)?;
             // Data start may move; encode its new value once the section's size is known.
             let size: usize = recs.iter().map(|r| r.len()).sum::<usize>() + 4;
             let old_len = old_data_offset.saturating_sub(region_start);
@@ -234,7 +234,7 @@ impl<'f, 'a> Editor<'f, 'a> {
             data_offset = region_start + new_len;
             if data_offset != old_data_offset {
                 changes.data_start(f, data_offset)?;
-                recs = changes.output(f, p)?;
+                recs = changes.output(f)?;
             }
             let blocks = new_len.div_ceil(spec::BLOCK_SIZE);
             let mut prefix = params.prefix;
@@ -358,23 +358,13 @@ impl Out<'_> {
                 b
             }
             Out::New(mut b) => {
-                let n = usize::from(b[0].wrapping_abs_i8());
+                let n = usize::from((b[0] as i8).unsigned_abs());
                 let next_at = 2 + n;
                 let next = if last { 0 } else { (b.len() - next_at) as u16 };
                 b[next_at..next_at + 2].copy_from_slice(&p.put_u16(next));
                 b
             }
         }
-    }
-}
-
-trait AbsI8 {
-    fn wrapping_abs_i8(self) -> u8;
-}
-
-impl AbsI8 for u8 {
-    fn wrapping_abs_i8(self) -> u8 {
-        (self as i8).unsigned_abs()
     }
 }
 
@@ -456,7 +446,7 @@ impl Changes {
         encode_value(&mut enc, &q.name_lossy(), v, f.processor())?;
         let dims_len = usize::from(enc[1]);
         let (dims, raw) = enc[2..].split_at(dims_len);
-        self.replace_raw(f, i, v.data_type(), &dims.to_vec(), raw)
+        self.replace_raw(f, i, v.data_type(), dims, raw)
     }
 
     /// Sets a parameter: the first `group:name`, or a new record at the end of its group (a new
@@ -677,7 +667,7 @@ impl Changes {
             let Some(q) = Self::param(f, i) else { continue };
             let Some(&n) = q.dims.last() else { continue };
             let n = usize::from(n);
-            let stride = if n == 0 { 0 } else { q.data.len() / n };
+            let stride = q.data.len().checked_div(n).unwrap_or(0);
             for k in 0..n {
                 entries.push(
                     q.data
@@ -735,7 +725,7 @@ impl Changes {
 
     /// The output records: originals (verbatim), replacements, and additions at the end of their
     /// groups.
-    fn output<'a>(&self, f: &'a C3dFile<'_>, _p: Processor) -> Result<Vec<Out<'a>>, WriteError> {
+    fn output<'a>(&self, f: &'a C3dFile<'_>) -> Result<Vec<Out<'a>>, WriteError> {
         let ps = f.parameters();
         let data = f.bytes();
         let mut out = Vec::with_capacity(ps.records.len() + self.added.len());
