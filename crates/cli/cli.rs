@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 
 const AFTER_HELP: &str = "\
 Examples:
@@ -11,6 +11,8 @@ Examples:
   c3dcut params trial.c3d --group POINT     the POINT group's parameters
   c3dcut export trial.c3d --markers LFIN,RFIN -o hands.csv
   c3dcut export trial.c3d --analog --json   analog channels as JSON Lines
+  c3dcut crop trial.c3d --frames 120..480 -o part.c3d
+  c3dcut convert old_dec.c3d --processor intel --storage float32 -o new.c3d
 
 Exit status: 0 success, 2 error (a bad file, a missing marker, a usage error).
 Diagnostics go to stderr prefixed 'c3dcut:'; data goes to stdout or the -o file.";
@@ -44,6 +46,22 @@ pub enum Command {
         after_help = "Examples:\n  c3dcut export trial.c3d > points.csv\n  c3dcut export trial.c3d --markers LFIN,RFIN --residuals -o hands.csv\n  c3dcut export trial.c3d --analog --json | head"
     )]
     Export(ExportArgs),
+    /// Keep frames A..B (numbered as in the file, inclusive), copying their raw records.
+    ///
+    /// Everything else is kept byte for byte; the header, frame-count parameters and events are
+    /// updated. The full range gives back an identical file.
+    #[command(
+        after_help = "Examples:\n  c3dcut crop trial.c3d --frames 120..480 -o part.c3d\n  c3dcut crop trial.c3d --frames 500.. -o tail.c3d --force"
+    )]
+    Crop(CropArgs),
+    /// Rewrite a file in another processor encoding or storage.
+    ///
+    /// With neither --processor nor --storage the file is rewritten unchanged. int16 output
+    /// picks a scale under which no coordinate overflows.
+    #[command(
+        after_help = "Examples:\n  c3dcut convert dec_file.c3d --processor intel -o intel.c3d\n  c3dcut convert trial.c3d --storage int16 -o small.c3d"
+    )]
+    Convert(ConvertArgs),
 }
 
 /// Output format shared by the reporting commands.
@@ -104,6 +122,97 @@ pub struct ExportArgs {
     pub force: bool,
 }
 
+/// Where an output file goes, and whether it may replace one.
+#[derive(Debug, Args)]
+pub struct OutputArgs {
+    /// The output file (`-` writes to stdout).
+    #[arg(long, short = 'o', value_name = "OUT")]
+    pub output: PathBuf,
+    /// Overwrite OUT if it exists.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CropArgs {
+    /// The C3D file.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The frames to keep, `A..B` inclusive (`A..` or `..B` leave that end open).
+    #[arg(long, short = 'f', value_name = "A..B", value_parser = parse_range)]
+    pub frames: FrameRange,
+    #[command(flatten)]
+    pub out: OutputArgs,
+}
+
+/// An inclusive frame range with open ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FrameRange {
+    pub first: Option<u32>,
+    pub last: Option<u32>,
+}
+
+fn parse_range(s: &str) -> Result<FrameRange, String> {
+    let (a, b) = s
+        .split_once("..")
+        .ok_or_else(|| format!("expected A..B, got {s:?}"))?;
+    let num = |t: &str| -> Result<Option<u32>, String> {
+        let t = t.trim().trim_start_matches('=');
+        if t.is_empty() {
+            Ok(None)
+        } else {
+            t.parse()
+                .map(Some)
+                .map_err(|_| format!("{t:?} is not a frame number"))
+        }
+    };
+    let r = FrameRange {
+        first: num(a)?,
+        last: num(b)?,
+    };
+    if let (Some(a), Some(b)) = (r.first, r.last) {
+        if a > b {
+            return Err(format!("the range {a}..{b} is empty"));
+        }
+    }
+    Ok(r)
+}
+
+/// `--processor`.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ProcessorArg {
+    /// Little-endian IEEE (PC).
+    Intel,
+    /// VAX F-float (DEC).
+    Dec,
+    /// Big-endian IEEE (SGI/MIPS).
+    Mips,
+}
+
+/// `--storage`.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum StorageArg {
+    /// 16-bit integers times POINT:SCALE.
+    Int16,
+    /// 32-bit floats.
+    Float32,
+}
+
+#[derive(Debug, Args)]
+pub struct ConvertArgs {
+    /// The C3D file.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The processor encoding to write.
+    #[arg(long, value_enum)]
+    pub processor: Option<ProcessorArg>,
+    /// The storage to write.
+    #[arg(long, value_enum)]
+    pub storage: Option<StorageArg>,
+    #[command(flatten)]
+    pub out: OutputArgs,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -112,5 +221,32 @@ mod tests {
     #[test]
     fn verify_cli() {
         Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn ranges_parse_with_open_ends() {
+        assert_eq!(
+            parse_range("10..20"),
+            Ok(FrameRange {
+                first: Some(10),
+                last: Some(20)
+            })
+        );
+        assert_eq!(
+            parse_range("10.."),
+            Ok(FrameRange {
+                first: Some(10),
+                last: None
+            })
+        );
+        assert_eq!(
+            parse_range("..=20"),
+            Ok(FrameRange {
+                first: None,
+                last: Some(20)
+            })
+        );
+        assert!(parse_range("20..10").is_err());
+        assert!(parse_range("ten").is_err());
     }
 }
