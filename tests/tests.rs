@@ -7,4 +7,5 @@ mod corpus;
 mod edit;
 mod encodings;
 mod roundtrip;
+mod synthetic;
 mod truncation;

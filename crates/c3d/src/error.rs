@@ -112,6 +112,16 @@ pub enum Malformed {
         /// The parameter section's block number.
         parameters: u32,
     },
+    /// The file claims frames but its data section cannot hold even one.
+    #[error("expected {claimed} frames of {frame_size} bytes in the data section, but it holds {available} bytes")]
+    NoFrames {
+        /// Frames the header and parameters claim.
+        claimed: u64,
+        /// Bytes per frame.
+        frame_size: u64,
+        /// Bytes from the data start to the end of the file.
+        available: u64,
+    },
     /// POINT:SCALE is not a finite number.
     #[error("expected a finite POINT:SCALE, found {value}")]
     BadScale {

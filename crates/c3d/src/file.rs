@@ -368,6 +368,16 @@ impl<'a> C3dFile<'a> {
 
         // Frame count and first frame.
         let (first_frame, claimed) = frame_range(&header, p, &mut warnings);
+        if claimed > 0 && frame_size > 0 && frames_in_data == 0 {
+            return Err(ReadError::at(
+                data_offset,
+                Malformed::NoFrames {
+                    claimed: claimed as u64,
+                    frame_size: frame_size as u64,
+                    available: available_bytes as u64,
+                },
+            ));
+        }
         let frame_count = if frame_size == 0 {
             0
         } else if claimed > frames_in_data {
