@@ -150,7 +150,7 @@ impl AtomicFile {
             .unwrap_or_else(|| "output".into());
         let temp = dir.join(format!(".{name}.c3dcut-{}.tmp", std::process::id()));
         let file = std::fs::File::create(&temp)
-            .map_err(|e| CliError::msg(format!("{}: {e}", temp.display())))?;
+            .map_err(|e| CliError::msg(format!("{}: {e}", target.display())))?;
         Ok(AtomicFile {
             target: target.to_path_buf(),
             temp,

@@ -731,7 +731,9 @@ impl<'a> C3dFile<'a> {
     }
 }
 
-/// Finds a label: exact, then ASCII case-insensitive, then with a `Subject:` prefix ignored.
+/// Finds a label: exact, then ASCII case-insensitive, then across a `Subject:` prefix: a bare
+/// name matches a prefixed label (`LFIN` finds `Rower:LFIN`) and a prefixed name matches a bare
+/// label, but two different subjects never match each other.
 pub(crate) fn find_label(labels: &[String], want: &str) -> Option<usize> {
     if let Some(i) = labels.iter().position(|l| l == want) {
         return Some(i);
@@ -739,11 +741,19 @@ pub(crate) fn find_label(labels: &[String], want: &str) -> Option<usize> {
     if let Some(i) = labels.iter().position(|l| l.eq_ignore_ascii_case(want)) {
         return Some(i);
     }
-    let strip = |s: &str| s.rsplit_once(':').map_or(s, |(_, b)| b).to_string();
-    let w = strip(want);
-    labels
-        .iter()
-        .position(|l| strip(l).eq_ignore_ascii_case(&w))
+    let split = |s: &str| match s.rsplit_once(':') {
+        Some((subject, name)) => (Some(subject.to_string()), name.to_string()),
+        None => (None, s.to_string()),
+    };
+    let (want_subject, want_name) = split(want);
+    labels.iter().position(|l| {
+        let (subject, name) = split(l);
+        name.eq_ignore_ascii_case(&want_name)
+            && match (&want_subject, &subject) {
+                (Some(a), Some(b)) => a.eq_ignore_ascii_case(b),
+                _ => true,
+            }
+    })
 }
 
 /// Works out the first frame and the claimed frame count from the header, POINT:FRAMES,
@@ -839,4 +849,25 @@ fn rotation_info(p: &Parameters<'_>) -> Option<RotationInfo> {
             .and_then(|q| q.first_count())
             .unwrap_or(1) as usize,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::find_label;
+
+    #[test]
+    fn labels_match_across_a_subject_prefix_but_not_across_subjects() {
+        let labels: Vec<String> = ["Rower:LFIN", "Rower:POST", "T10", "Other:T1"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        assert_eq!(find_label(&labels, "Rower:LFIN"), Some(0));
+        assert_eq!(find_label(&labels, "lfin"), Some(0));
+        assert_eq!(find_label(&labels, "rower:post"), Some(1));
+        assert_eq!(find_label(&labels, "Coach:LFIN"), None);
+        assert_eq!(find_label(&labels, "T1"), Some(3));
+        assert_eq!(find_label(&labels, "Subject:T10"), Some(2));
+        assert_eq!(find_label(&labels, "Another:T1"), None);
+        assert_eq!(find_label(&labels, "NOPE"), None);
+    }
 }

@@ -125,10 +125,14 @@ pub fn run(args: &InfoArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<
         }
     }
     if failures > 0 {
-        return Err(CliError::msg(format!(
-            "{failures} of {} file(s) could not be read",
-            args.files.len()
-        )));
+        // Each failure has had its own line; several files get a count as well.
+        if args.files.len() > 1 {
+            diag(
+                err,
+                format_args!("{failures} of {} files could not be read", args.files.len()),
+            );
+        }
+        return Ok(2);
     }
     Ok(0)
 }
