@@ -6,6 +6,7 @@ mod cli;
 mod corpus;
 mod edit;
 mod encodings;
+mod model_props;
 mod roundtrip;
 mod synthetic;
 mod truncation;

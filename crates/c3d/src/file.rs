@@ -379,7 +379,8 @@ impl<'a> C3dFile<'a> {
             ));
         }
         let frame_count = if frame_size == 0 {
-            0
+            // No points and no analog: frames hold nothing, so all claimed frames are there.
+            claimed
         } else if claimed > frames_in_data {
             warn(
                 &mut warnings,
@@ -671,13 +672,21 @@ impl<'a> C3dFile<'a> {
             return None;
         }
         let start = self.layout.data_offset + index * self.layout.frame_size;
-        let bytes = self.data.get(start..start + self.layout.frame_size)?;
+        let bytes = self
+            .data
+            .get(start..start + self.layout.frame_size)
+            .unwrap_or(&[]);
         Some(Frame::new(bytes, index, &self.decoder))
     }
 
     /// Every frame in order.
     pub fn frames(&self) -> Frames<'_> {
-        Frames::new(self.frame_data(), self.layout.frame_size, &self.decoder)
+        Frames::new(
+            self.frame_data(),
+            self.layout.frame_size,
+            self.layout.frame_count,
+            &self.decoder,
+        )
     }
 
     /// The bytes of all frames read (the data section up to the last frame).

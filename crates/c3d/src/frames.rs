@@ -353,48 +353,66 @@ impl<'f> Frame<'f> {
 /// An iterator over frames.
 #[derive(Clone, Debug)]
 pub struct Frames<'f> {
-    chunks: std::slice::ChunksExact<'f, u8>,
+    data: &'f [u8],
+    frame_size: usize,
     next_index: usize,
-    back_index: usize,
+    end_index: usize,
     decoder: &'f Decoder,
 }
 
 impl<'f> Frames<'f> {
-    pub(crate) fn new(data: &'f [u8], frame_size: usize, decoder: &'f Decoder) -> Frames<'f> {
-        let chunks = data.chunks_exact(frame_size.max(1));
-        let n = if frame_size == 0 { 0 } else { chunks.len() };
-        let chunks = if frame_size == 0 {
-            [].chunks_exact(1)
-        } else {
-            chunks
-        };
+    /// `count` frames of `frame_size` bytes from `data` (which holds them all unless the frames
+    /// are empty, as in a file with neither points nor analog channels).
+    pub(crate) fn new(
+        data: &'f [u8],
+        frame_size: usize,
+        count: usize,
+        decoder: &'f Decoder,
+    ) -> Frames<'f> {
+        // Empty frames (no points, no analog) need no bytes: all `count` of them exist.
+        let end_index = data
+            .len()
+            .checked_div(frame_size)
+            .map_or(count, |n| count.min(n));
         Frames {
-            chunks,
+            data,
+            frame_size,
             next_index: 0,
-            back_index: n,
+            end_index,
             decoder,
         }
+    }
+
+    fn at(&self, i: usize) -> Frame<'f> {
+        let start = i * self.frame_size;
+        let bytes = self.data.get(start..start + self.frame_size).unwrap_or(&[]);
+        Frame::new(bytes, i, self.decoder)
     }
 }
 
 impl<'f> Iterator for Frames<'f> {
     type Item = Frame<'f>;
     fn next(&mut self) -> Option<Frame<'f>> {
-        let b = self.chunks.next()?;
-        let f = Frame::new(b, self.next_index, self.decoder);
+        if self.next_index >= self.end_index {
+            return None;
+        }
+        let f = self.at(self.next_index);
         self.next_index += 1;
         Some(f)
     }
     fn size_hint(&self) -> (usize, Option<usize>) {
-        self.chunks.size_hint()
+        let n = self.end_index - self.next_index;
+        (n, Some(n))
     }
 }
 
 impl DoubleEndedIterator for Frames<'_> {
     fn next_back(&mut self) -> Option<Self::Item> {
-        let b = self.chunks.next_back()?;
-        self.back_index -= 1;
-        Some(Frame::new(b, self.back_index, self.decoder))
+        if self.next_index >= self.end_index {
+            return None;
+        }
+        self.end_index -= 1;
+        Some(self.at(self.end_index))
     }
 }
 
