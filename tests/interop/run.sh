@@ -56,23 +56,23 @@ work="$(mktemp -d "${TMPDIR:-/tmp}/c3dcut-interop.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
 (cd "$root" && cargo run --quiet --example interop_files -- "$work")
 
-make() { "$bin" "$@" >/dev/null; }
+run_c3dcut() { "$bin" "$@" >/dev/null; }
 # Crops and conversions of corpus files: expected values come from our own reader.
-make crop "$corpus/c3dorg-s01-Eb015pi.c3d" --frames 100..200 -o "$work/crop-Eb015pi-100-200.c3d"
-make convert "$corpus/c3dorg-s01-Eb015vr.c3d" --processor intel --storage float32 \
+run_c3dcut crop "$corpus/c3dorg-s01-Eb015pi.c3d" --frames 100..200 -o "$work/crop-Eb015pi-100-200.c3d"
+run_c3dcut convert "$corpus/c3dorg-s01-Eb015vr.c3d" --processor intel --storage float32 \
     -o "$work/conv-Eb015vr-intel-float32.c3d"
-make convert "$corpus/c3dorg-s01-Eb015vr.c3d" --processor mips --storage int16 \
+run_c3dcut convert "$corpus/c3dorg-s01-Eb015vr.c3d" --processor mips --storage int16 \
     -o "$work/conv-Eb015vr-mips-int16.c3d"
-make convert "$corpus/c3dorg-s01-Eb015pi.c3d" --processor dec --storage float32 \
+run_c3dcut convert "$corpus/c3dorg-s01-Eb015pi.c3d" --processor dec --storage float32 \
     -o "$work/conv-Eb015pi-dec-float32.c3d"
-make crop "$corpus/c3dorg-s00-Vicon-pyCGM2_CGM24_Walking01.c3d" --frames 200..400 \
+run_c3dcut crop "$corpus/c3dorg-s00-Vicon-pyCGM2_CGM24_Walking01.c3d" --frames 200..400 \
     -o "$work/crop-vicon-walking-200-400.c3d"
-make convert "$corpus/c3dorg-s00-Vicon-pyCGM2_CGM24_Walking01.c3d" --processor dec \
+run_c3dcut convert "$corpus/c3dorg-s00-Vicon-pyCGM2_CGM24_Walking01.c3d" --processor dec \
     --storage int16 -o "$work/conv-vicon-walking-dec-int16.c3d"
 # Crops and conversions of our synthetic files.
-make convert "$work/labels2-300.c3d" --processor dec --storage int16 \
+run_c3dcut convert "$work/labels2-300.c3d" --processor dec --storage int16 \
     -o "$work/conv-labels2-300-dec-int16.c3d"
 # Expected values for this one are in expected.json, from the model.
-make crop "$work/long-70000.c3d" --frames 1000..69000 -o "$work/long-70000-crop.c3d"
+run_c3dcut crop "$work/long-70000.c3d" --frames 1000..69000 -o "$work/long-70000-crop.c3d"
 
 "$py" "$here/check.py" --c3dcut "$bin" "$work"
