@@ -8,5 +8,6 @@ mod edit;
 mod encodings;
 mod model_props;
 mod roundtrip;
+mod sample;
 mod synthetic;
 mod truncation;

@@ -6,6 +6,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 const AFTER_HELP: &str = "\
 Examples:
+  c3dcut cut row.c3d --marker LFIN --reference ERGO     strokes into row_phases/
+  c3dcut cut session/*.c3d -m LFIN -r ERGO --json       a folder, one JSON report
   c3dcut info trial.c3d                     summary of a file
   c3dcut info session/*.c3d --json          one JSON document for a folder
   c3dcut params trial.c3d --group POINT     the POINT group's parameters
@@ -31,6 +33,18 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Find the repeating phases of a movement and write each to its own C3D file.
+    ///
+    /// The signal is the per-frame 3-D distance between a moving marker and a reference
+    /// marker (or another signal, see --signal). The paper's method (--method paper) takes the
+    /// midline (max + min) / 2, finds each run below it with a crossing on both sides, and cuts
+    /// at the run's minimum; phase k runs from minimum k to minimum k+1 inclusive, so
+    /// neighbouring phases share their boundary frame. The robust method (the default) finds
+    /// the same phases on clean data and survives gaps, spikes, noise, rests and drift.
+    ///
+    /// Frames are numbered as in the original file. Exit status 1 when no phase is found.
+    #[command(after_help = CUT_AFTER_HELP)]
+    Cut(CutArgs),
     /// Summarise one or more C3D files: encoding, frames, rates, labels, events, warnings.
     #[command(
         after_help = "Examples:\n  c3dcut info trial.c3d\n  c3dcut info *.c3d --json > summary.json"
@@ -120,6 +134,87 @@ pub struct ExportArgs {
     /// Overwrite OUT if it exists.
     #[arg(long)]
     pub force: bool,
+}
+
+const CUT_AFTER_HELP: &str = "\
+Examples:
+  c3dcut cut row.c3d --marker LFIN --reference ERGO
+      phases of the left hand's distance to the erg post, written to row_phases/
+  c3dcut cut row.c3d -m LFIN -r ERGO --method paper --no-files --csv
+      the paper's table only, as CSV
+  c3dcut cut walk.c3d -m LHEE --signal y --boundary max -o cycles --plot cycles/signal.svg
+      gait cycles at the heel's most forward position, with a plot
+  c3dcut cut session/*.c3d -m LFIN -r ERGO --json > strokes.json
+
+Signals (--signal): distance (3-D, default), planar:xy|xz|yz, x|y|z (a coordinate of
+the marker, or of marker − reference when --reference is given), speed (of the marker),
+analog:CHANNEL (an analog channel averaged per frame).";
+
+/// `--method`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum MethodArg {
+    /// The published method, exactly.
+    Paper,
+    /// Gap-, spike- and drift-proof (default).
+    Robust,
+}
+
+/// `--boundary`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum BoundaryArg {
+    /// Cut at minima (rowing: the catch).
+    Min,
+    /// Cut at maxima (e.g. heel strike as the most forward heel position).
+    Max,
+}
+
+#[derive(Debug, Args)]
+pub struct CutArgs {
+    /// C3D files to cut.
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<PathBuf>,
+    /// The moving marker (case and a `Subject:` prefix are forgiven).
+    #[arg(long, short = 'm', value_name = "LABEL")]
+    pub marker: Option<String>,
+    /// The reference marker, e.g. on the ergometer post.
+    #[arg(long, short = 'r', value_name = "LABEL")]
+    pub reference: Option<String>,
+    /// What to segment: distance, planar:xy|xz|yz, x|y|z, speed, analog:CHANNEL.
+    #[arg(long, default_value = "distance", value_name = "SIGNAL")]
+    pub signal: String,
+    /// The detector.
+    #[arg(long, value_enum, default_value = "robust")]
+    pub method: MethodArg,
+    /// Cut at minima or maxima.
+    #[arg(long, value_enum, default_value = "min")]
+    pub boundary: BoundaryArg,
+    /// Robust: low-pass the signal at this cutoff (Hz) before detection; boundaries are then
+    /// refined on the raw signal.
+    #[arg(long, value_name = "HZ")]
+    pub lowpass: Option<f64>,
+    /// Robust: the shortest phase, in seconds (default: half the estimated period).
+    #[arg(long, value_name = "S")]
+    pub min_phase: Option<f64>,
+    /// Robust: hysteresis half-band as a fraction of the local range (default 0.15).
+    #[arg(long, value_name = "F")]
+    pub hysteresis: Option<f64>,
+    /// Robust: gaps up to this long (seconds) are interpolated for detection (default 0.25).
+    #[arg(long, value_name = "S")]
+    pub max_gap: Option<f64>,
+    /// Folder for the phase files (default: `<file stem>_phases` beside the input).
+    #[arg(long, short = 'o', value_name = "DIR")]
+    pub out_dir: Option<PathBuf>,
+    /// Report only; write no phase files.
+    #[arg(long)]
+    pub no_files: bool,
+    /// Overwrite existing phase files.
+    #[arg(long)]
+    pub force: bool,
+    /// Also draw the signal, midline and boundaries as an SVG file.
+    #[arg(long, value_name = "SVG")]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub format: FormatArgs,
 }
 
 /// Where an output file goes, and whether it may replace one.

@@ -3,6 +3,7 @@
 
 mod convert;
 mod crop;
+mod cut;
 mod export;
 mod info;
 mod params;
@@ -19,6 +20,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, Cl
         Command::Params(a) => params::run(a, out, err),
         Command::Export(a) => export::run(a, out, err),
         Command::Crop(a) => crop::run(a, out, err),
+        Command::Cut(a) => cut::run(a, out, err),
         Command::Convert(a) => convert::run(a, out, err),
     }
 }
