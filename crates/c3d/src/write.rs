@@ -260,7 +260,9 @@ impl Plan {
         };
         let first = u64::from(m.first_frame.max(1));
         let last = first + (frames as u64).saturating_sub(1);
-        let long = last > 65535 || frames > 65535;
+        // 65535 itself is ambiguous (POINT:FRAMES = 0xFFFF is how files say "more"), so it
+        // is written the long way too.
+        let long = last >= 65535 || frames >= 65535;
         Ok(Plan {
             scale,
             first,
@@ -356,7 +358,7 @@ fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
 
     // Frame count.
     let frames = m.frame_count;
-    let long = plan.header_last == u16::MAX && (plan.last > 65535 || frames > 65535);
+    let long = plan.header_last == u16::MAX && (plan.last >= 65535 || frames >= 65535);
     let split = |v: u64| {
         let v = u32::try_from(v).unwrap_or(u32::MAX);
         Value::int16s(vec![(v & 0xffff) as u16 as i16, (v >> 16) as u16 as i16])
