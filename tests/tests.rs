@@ -7,6 +7,7 @@ mod corpus;
 mod edit;
 mod encodings;
 mod model_props;
+mod readme;
 mod roundtrip;
 mod sample;
 mod synthetic;

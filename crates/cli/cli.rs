@@ -6,18 +6,19 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 const AFTER_HELP: &str = "\
 Examples:
-  c3dcut cut row.c3d --marker LFIN --reference ERGO     strokes into row_phases/
-  c3dcut cut session/*.c3d -m LFIN -r ERGO --json       a folder, one JSON report
-  c3dcut info trial.c3d                     summary of a file
-  c3dcut info session/*.c3d --json          one JSON document for a folder
-  c3dcut params trial.c3d --group POINT     the POINT group's parameters
+  c3dcut cut row.c3d --marker LFIN --reference ERGO    strokes into row_phases/
+  c3dcut cut session/*.c3d -m LFIN -r ERGO --json      a whole folder, one JSON report
+  c3dcut info trial.c3d                                summary of a file
+  c3dcut info session/*.c3d --json                     one JSON document for a folder
+  c3dcut params trial.c3d --group POINT                the POINT group's parameters
   c3dcut export trial.c3d --markers LFIN,RFIN -o hands.csv
-  c3dcut export trial.c3d --analog --json   analog channels as JSON Lines
+  c3dcut export trial.c3d --analog --json              analog channels as JSON Lines
   c3dcut crop trial.c3d --frames 120..480 -o part.c3d
   c3dcut convert old_dec.c3d --processor intel --storage float32 -o new.c3d
 
-Exit status: 0 success, 2 error (a bad file, a missing marker, a usage error).
-Diagnostics go to stderr prefixed 'c3dcut:'; data goes to stdout or the -o file.";
+Exit status: 0 success; 1 the command ran but found nothing (cut: no phase); 2 error (a bad
+file, a missing marker, a usage error). Diagnostics go to stderr prefixed 'c3dcut:'; data
+goes to stdout or the -o file";
 
 /// Fast, correct tools for C3D motion-capture files.
 ///

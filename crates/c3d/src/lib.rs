@@ -10,20 +10,44 @@
 //! frames. Vendor quirks that other readers refuse are read with a [`Warning`]; malformed input
 //! is a [`ReadError`] that names the byte offset and what was expected, never a panic.
 //!
+//! ```
+//! use c3d::{C3d, C3dFile, Editor, Processor, Storage, WriteOptions};
+//!
+//! // Build a file in memory: one marker moving along x for 100 frames at 100 Hz.
+//! let mut model = C3d::new(100.0);
+//! let path: Vec<Option<[f32; 3]>> = (0..100).map(|i| Some([i as f32, 0.0, 1000.0])).collect();
+//! model.add_point("LFIN", &path);
+//! let bytes = c3d::write::to_vec(&model, &WriteOptions::new(Processor::Dec, Storage::Int16))?;
+//!
+//! // Read it back: parsing borrows `bytes`; frames decode only when asked for.
+//! let file = C3dFile::parse(&bytes)?;
+//! assert_eq!((file.processor(), file.frame_count()), (Processor::Dec, 100));
+//! let j = file.point_index("lfin").expect("labels match ignoring case");
+//! assert_eq!(file.frame(42).and_then(|f| f.point(j)).and_then(|p| p.position()), Some([42.0, 0.0, 1000.0]));
+//!
+//! // Crop frames 11..=20 byte for byte: the raw frame records are copied, not re-encoded.
+//! let mut edit = Editor::new(&file);
+//! edit.frames(11, 20)?;
+//! let part = C3dFile::parse(&edit.to_vec()?)?.frame_count();
+//! assert_eq!(part, 10);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! Reading a file from disk memory-maps it:
+//!
 //! ```no_run
 //! let data = c3d::FileData::open("walk.c3d")?;
-//! let file = data.parse()?;
-//! println!("{} frames at {} Hz", file.frame_count(), file.points().rate);
-//! if let Some(j) = file.point_index("LFIN") {
-//!     for (frame, pos) in file.trajectory(j).iter().enumerate() {
-//!         println!("{frame}: {pos:?}");
-//!     }
-//! }
+//! let file = data.parse()?; // errors name the path and the byte offset
 //! for w in file.warnings() {
-//!     eprintln!("warning: {w}");
+//!     eprintln!("warning: {w}"); // vendor quirks: read, and reported
 //! }
 //! # Ok::<(), c3d::OpenError>(())
 //! ```
+//!
+//! The crate has three layers: [`C3dFile`] (borrowed, lazy views over the bytes), [`model::C3d`]
+//! (an owned, editable file, written in any encoding by [`write`]), and [`Editor`] (edits that
+//! keep every untouched byte). It has no Cargo features and no unsafe code outside the one
+//! memory-map call in [`FileData::open`].
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 #![deny(missing_debug_implementations)]
@@ -54,3 +78,8 @@ pub use model::C3d;
 pub use open::FileData;
 pub use params::{DataType, Group, Parameter, Parameters};
 pub use write::{WriteError, WriteOptions};
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

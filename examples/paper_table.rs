@@ -1,0 +1,33 @@
+//! The paper's table for the bundled sample, through the two crates: the README's crate
+//! example (a test keeps the two the same). `cargo run --example paper_table`.
+
+use c3d::{C3dFile, FileData};
+use motion_phases::{detect, signal, Config};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let data = FileData::open("samples/rowing.c3d")?;
+    let file: C3dFile<'_> = data.parse()?;
+    let track = |label: &str| -> Vec<signal::Point> {
+        let j = file.point_index(label).expect("marker exists");
+        file.trajectory(j)
+            .into_iter()
+            .map(|p| p.map(|c| c.map(f64::from)))
+            .collect()
+    };
+    let d = signal::distance(&track("LFIN"), &track("ERGO"))?;
+    let seg = detect(&d, file.points().rate, &Config::paper())?;
+    let first = u64::from(file.first_frame());
+    for p in &seg.phases {
+        println!(
+            "{:>3} {:>4} frames  {:.2} {:.2} {:.2}  {}..{}",
+            p.phase,
+            p.frames,
+            p.max,
+            p.min,
+            p.mean,
+            first + p.start as u64,
+            first + p.end as u64
+        );
+    }
+    Ok(())
+}
