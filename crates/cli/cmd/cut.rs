@@ -259,9 +259,11 @@ fn build_signal(
             let units = file.analog().units.get(c).cloned().unwrap_or_default();
             (values, format!("analog {channel} (mean per frame)"), units)
         }
-        other => return Err(fail(format!(
+        other => {
+            return Err(fail(format!(
             "unknown --signal {other:?} (distance, planar:xy|xz|yz, x|y|z, speed, analog:CHANNEL)"
-        ))),
+        )))
+        }
     };
     Ok((values, what, units))
 }
