@@ -361,3 +361,84 @@ fn malformed_input_is_refused_at_the_right_offset() {
     let msg = C3dFile::parse(&b).expect_err("error").to_string();
     assert!(msg.contains(&format!("at byte {}", p.span.start)), "{msg}");
 }
+
+/// A file with ROTATION data (its own block after the frames, floats whatever the storage),
+/// built by appending the rotation block to a written file and describing it with the Editor.
+fn with_rotations(frames: usize, ratio: usize, used: usize) -> Vec<u8> {
+    let m = moving_points(frames);
+    let mut bytes =
+        to_vec(&m, &WriteOptions::new(Processor::Intel, Storage::Int16)).expect("write");
+    let block = bytes.len() / 512 + 1;
+    for fr in 0..frames {
+        for s in 0..ratio {
+            for r in 0..used {
+                for k in 0..17 {
+                    let v = (fr * 1000 + s * 100 + r * 20 + k) as f32;
+                    bytes.extend(v.to_le_bytes());
+                }
+            }
+        }
+    }
+    bytes.resize(bytes.len().next_multiple_of(512), 0);
+    let f = C3dFile::parse(&bytes).expect("parses");
+    let mut e = Editor::new(&f);
+    e.set_parameter("ROTATION", "DATA_START", Value::int16(block as i16))
+        .set_parameter("ROTATION", "USED", Value::int16(used as i16))
+        .set_parameter("ROTATION", "RATIO", Value::int16(ratio as i16))
+        .set_parameter("ROTATION", "RATE", Value::float(100.0 * ratio as f32))
+        .set_parameter("ROTATION", "FRAMES", Value::int16(frames as i16))
+        .set_parameter(
+            "ROTATION",
+            "LABELS",
+            Value::strings(&["PELVIS", "THIGH"][..used], 6),
+        );
+    e.to_vec().expect("edit")
+}
+
+#[test]
+fn rotation_data_is_located_and_follows_edits() {
+    let bytes = with_rotations(40, 2, 2);
+    let f = C3dFile::parse(&bytes).expect("parses");
+    let r = *f.rotation().expect("ROTATION group");
+    assert_eq!((r.used, r.ratio, r.frame_size()), (2, 2, 2 * 2 * 68));
+    assert_eq!(
+        f.rotation_at(7, 1, 1).map(|m| m[3]),
+        Some((7000 + 100 + 20 + 3) as f32)
+    );
+    assert_eq!(f.rotation_at(40, 0, 0), None);
+
+    // A crop moves the kept frames' rotations to the block after the kept frames.
+    let mut e = Editor::new(&f);
+    e.frames(11, 30).expect("range");
+    let g_bytes = e.to_vec().expect("crop");
+    let g = C3dFile::parse(&g_bytes).expect("parses");
+    let gr = g.rotation().expect("ROTATION group");
+    assert!(gr.data_offset >= g.layout().data_offset + g.frame_count() * g.layout().frame_size);
+    for fr in 0..20 {
+        assert_eq!(
+            g.rotation_at(fr, 1, 0),
+            f.rotation_at(fr + 10, 1, 0),
+            "frame {fr}"
+        );
+    }
+    assert_eq!(
+        g.parameters()
+            .get("ROTATION", "FRAMES")
+            .and_then(|q| q.first_count()),
+        Some(20)
+    );
+
+    // Growing the parameter section moves the data, and the rotation data with it.
+    let mut e = Editor::new(&f);
+    let long_note = "x".repeat(200);
+    for k in 0..6 {
+        e.set_parameter("NOTES", &format!("N{k}"), Value::string(&long_note));
+    }
+    let h_bytes = e.to_vec().expect("edit");
+    let h = C3dFile::parse(&h_bytes).expect("parses");
+    assert!(h.layout().data_offset > f.layout().data_offset);
+    assert_eq!(h.frame_data(), f.frame_data());
+    for fr in [0, 17, 39] {
+        assert_eq!(h.rotation_at(fr, 0, 1), f.rotation_at(fr, 0, 1));
+    }
+}

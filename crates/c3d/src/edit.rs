@@ -210,6 +210,15 @@ impl<'f, 'a> Editor<'f, 'a> {
             changes.set(f, g, n, v)?;
         }
 
+        let frames_changed = range_changed || drops;
+        let new_frame_size = (new_points * 4 + new_channels * spf) * layout.storage.word_size();
+        if frames_changed {
+            if let Some(block) = rotation_block(f, layout.data_offset, true, count, new_frame_size)
+            {
+                changes.rotation_start(f, block)?;
+            }
+            changes.rotation_frames(f, count)?;
+        }
         // The parameter region: verbatim when no record changed, rebuilt otherwise.
         let params = f.parameters();
         let region_start = params.offset;
@@ -234,8 +243,13 @@ impl<'f, 'a> Editor<'f, 'a> {
             data_offset = region_start + new_len;
             if data_offset != old_data_offset {
                 changes.data_start(f, data_offset)?;
-                recs = changes.output(f)?;
             }
+            if let Some(block) =
+                rotation_block(f, data_offset, frames_changed, count, new_frame_size)
+            {
+                changes.rotation_start(f, block)?;
+            }
+            recs = changes.output(f)?;
             let blocks = new_len.div_ceil(spec::BLOCK_SIZE);
             let mut prefix = params.prefix;
             if new_len != old_len {
@@ -321,13 +335,23 @@ impl<'f, 'a> Editor<'f, 'a> {
                 written += buf.len();
             }
         }
-        // What follows the frames: verbatim when the frames are, padding otherwise.
-        if !range_changed && !drops && data_offset == old_data_offset {
+        // What follows the frames (rotation data, vendor blocks, padding): verbatim when the
+        // frames are, moved with them when the parameter section grew. Otherwise the kept
+        // frames' rotation data follows on the next block.
+        if !frames_changed {
             let end = old_data_offset + f.frame_count() * fs;
             w.write_all(data.get(end..).unwrap_or(&[]))?;
         } else {
             let pad = written.next_multiple_of(spec::BLOCK_SIZE) - written;
             w.write_all(&vec![0u8; pad])?;
+            if let Some(r) = f.rotation() {
+                let size = r.frame_size();
+                let start = r.data_offset + i0 * size;
+                let bytes = data.get(start..start + count * size).unwrap_or(&[]);
+                w.write_all(bytes)?;
+                let pad = bytes.len().next_multiple_of(spec::BLOCK_SIZE) - bytes.len();
+                w.write_all(&vec![0u8; pad])?;
+            }
         }
         Ok(())
     }
@@ -572,6 +596,31 @@ impl Changes {
         Ok(())
     }
 
+    fn rotation_start(&mut self, f: &C3dFile<'_>, block: usize) -> Result<(), WriteError> {
+        match Self::index_of(f, "ROTATION", "DATA_START") {
+            Some(i) => self.replace_value(
+                f,
+                i,
+                &Value::int16(u16::try_from(block).unwrap_or(u16::MAX) as i16),
+            ),
+            None => Ok(()),
+        }
+    }
+
+    /// ROTATION:FRAMES counts 3-D frames or rotation samples; either way it follows the crop.
+    fn rotation_frames(&mut self, f: &C3dFile<'_>, count: usize) -> Result<(), WriteError> {
+        let (Some(r), Some(i)) = (f.rotation(), Self::index_of(f, "ROTATION", "FRAMES")) else {
+            return Ok(());
+        };
+        let old = Self::param(f, i).and_then(|q| q.first_count()).unwrap_or(0) as usize;
+        let new = if old == f.frame_count() * r.ratio && r.ratio > 1 {
+            count * r.ratio
+        } else {
+            count
+        };
+        self.count(f, "ROTATION", "FRAMES", new)
+    }
+
     /// Keeps the EVENT group's events whose frame lies in `first..=last`, filtering every EVENT
     /// parameter that has one entry per event.
     fn events(&mut self, f: &C3dFile<'_>, first: u32, last: u32) -> Result<(), WriteError> {
@@ -786,6 +835,25 @@ impl Changes {
         }
         Ok(out)
     }
+}
+
+/// The block where the rotation data goes after the edit: after the kept frames when they
+/// change; shifted with the data section when only the parameter section grew; `None` when it
+/// stays where it is or there is none.
+fn rotation_block(
+    f: &C3dFile<'_>,
+    data_offset: usize,
+    frames_changed: bool,
+    count: usize,
+    frame_size: usize,
+) -> Option<usize> {
+    let r = f.rotation()?;
+    if frames_changed {
+        let end = (data_offset + count * frame_size).next_multiple_of(spec::BLOCK_SIZE);
+        return Some(end / spec::BLOCK_SIZE + 1);
+    }
+    let old = f.layout().data_offset;
+    (data_offset != old).then(|| (r.data_offset + data_offset - old) / spec::BLOCK_SIZE + 1)
 }
 
 /// A record's bytes with a placeholder next-record offset (set by [`Out::finish`]).

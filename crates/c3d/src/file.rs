@@ -94,7 +94,9 @@ pub struct AnalogInfo {
     pub unsigned: bool,
 }
 
-/// Where the ROTATION group's data lives (C-Motion's 4×4 matrices), as reported, not decoded.
+/// Where the ROTATION group's data lives (C-Motion's 4×4 matrices): its own block after the
+/// frames, `ratio` samples per 3-D frame, each sample `used` rotations of 17 floats (a 4×4
+/// matrix column by column, then a reliability), always stored as floats.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RotationInfo {
     /// ROTATION:DATA_START, the first block of the rotation data.
@@ -103,10 +105,17 @@ pub struct RotationInfo {
     pub data_offset: usize,
     /// ROTATION:USED, the number of rotations.
     pub used: usize,
-    /// ROTATION:RATE in Hz.
+    /// ROTATION:RATE in Hz (0 when missing).
     pub rate: f64,
-    /// ROTATION:RATIO, rotation samples per 3-D frame.
+    /// Rotation samples per 3-D frame: ROTATION:RATIO, or RATE / POINT:RATE.
     pub ratio: usize,
+}
+
+impl RotationInfo {
+    /// Bytes of rotation data per 3-D frame.
+    pub fn frame_size(&self) -> usize {
+        self.ratio * self.used * 17 * 4
+    }
 }
 
 fn warn(warnings: &mut Vec<Warning>, code: WarningCode, message: String, offset: Option<usize>) {
@@ -548,7 +557,7 @@ impl<'a> C3dFile<'a> {
             );
         }
         let events = events::collect(&header, p, point_rate, &mut warnings);
-        let rotation = rotation_info(p);
+        let rotation = rotation_info(p, point_rate);
         let layout = Layout {
             processor,
             storage,
@@ -643,6 +652,22 @@ impl<'a> C3dFile<'a> {
     /// The ROTATION group's data location, when the group is present.
     pub fn rotation(&self) -> Option<&RotationInfo> {
         self.rotation.as_ref()
+    }
+
+    /// Rotation `index` of sample `sample` of frame `frame` (0-based): the 4×4 matrix column by
+    /// column, then the reliability; `None` when out of range or past the end of the file.
+    pub fn rotation_at(&self, frame: usize, sample: usize, index: usize) -> Option<[f32; 17]> {
+        let r = self.rotation.as_ref()?;
+        if frame >= self.frame_count() || sample >= r.ratio || index >= r.used {
+            return None;
+        }
+        let at = r.data_offset + frame * r.frame_size() + (sample * r.used + index) * 68;
+        let b = self.data.get(at..at + 68)?;
+        let mut out = [0f32; 17];
+        for (o, c) in out.iter_mut().zip(b.chunks_exact(4)) {
+            *o = self.layout.processor.f32([c[0], c[1], c[2], c[3]]);
+        }
+        Some(out)
     }
 
     /// Everything recoverable that was off, in the order found.
@@ -839,9 +864,19 @@ fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Vec<Warning>)
     }
 }
 
-fn rotation_info(p: &Parameters<'_>) -> Option<RotationInfo> {
+fn rotation_info(p: &Parameters<'_>, point_rate: f64) -> Option<RotationInfo> {
     p.group("ROTATION")?;
     let block = p.get("ROTATION", "DATA_START")?.first_count()?;
+    let rate = p
+        .get("ROTATION", "RATE")
+        .and_then(|q| q.first_number())
+        .unwrap_or(0.0);
+    let ratio = p
+        .get("ROTATION", "RATIO")
+        .and_then(|q| q.first_count())
+        .map(|r| r as usize)
+        .or_else(|| (rate > 0.0 && point_rate > 0.0).then(|| (rate / point_rate).round() as usize))
+        .unwrap_or(1);
     Some(RotationInfo {
         data_start_block: block,
         data_offset: (block as usize).saturating_sub(1) * spec::BLOCK_SIZE,
@@ -849,14 +884,8 @@ fn rotation_info(p: &Parameters<'_>) -> Option<RotationInfo> {
             .get("ROTATION", "USED")
             .and_then(|q| q.first_count())
             .unwrap_or(0) as usize,
-        rate: p
-            .get("ROTATION", "RATE")
-            .and_then(|q| q.first_number())
-            .unwrap_or(0.0),
-        ratio: p
-            .get("ROTATION", "RATIO")
-            .and_then(|q| q.first_count())
-            .unwrap_or(1) as usize,
+        rate,
+        ratio: ratio.max(1),
     })
 }
 
