@@ -7,6 +7,7 @@ mod corpus;
 mod edit;
 mod encodings;
 mod model_props;
+mod phases_corpus;
 mod readme;
 mod roundtrip;
 mod sample;
