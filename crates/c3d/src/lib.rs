@@ -45,7 +45,7 @@
 //! ```
 //!
 //! The crate has three layers: [`C3dFile`] (borrowed, lazy views over the bytes), [`model::C3d`]
-//! (an owned, editable file, written in any encoding by [`write`]), and [`Editor`] (edits that
+//! (an owned, editable file, written in any encoding by [`mod@write`]), and [`Editor`] (edits that
 //! keep every untouched byte). It has no Cargo features and no unsafe code outside the one
 //! memory-map call in [`FileData::open`].
 #![deny(unsafe_code)]

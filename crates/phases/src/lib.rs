@@ -34,7 +34,7 @@
 //!   and fading amplitude: see [`RobustOptions`].
 //!
 //! Phases carry the paper's statistics and more (duration in seconds, the
-//! opposite extreme, drive / recovery times, rate per minute); [`compare`]
+//! opposite extreme, drive / recovery times, rate per minute); [`compare()`]
 //! time-normalises them and names the most and least typical.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]

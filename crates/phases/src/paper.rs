@@ -120,19 +120,7 @@ pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segm
     if on_midline > 0 {
         warnings.push(Warning::OnMidline { count: on_midline });
     }
-    let near: Vec<usize> = boundaries
-        .iter()
-        .filter(|b| b.near_gap)
-        .map(|b| b.index)
-        .collect();
-    if !near.is_empty() {
-        warnings.push(Warning::BoundariesNearGap { indices: near });
-    }
-    if boundaries.len() < 2 {
-        warnings.push(Warning::FewBoundaries {
-            found: boundaries.len(),
-        });
-    }
+    warnings.extend(Warning::about_boundaries(&boundaries));
     let no_interp = vec![false; n];
     let info = SampleInfo {
         d,

@@ -278,6 +278,28 @@ pub enum Warning {
     },
 }
 
+impl Warning {
+    /// What both methods say about their accepted boundaries: those next to a gap, and too few
+    /// to make a phase.
+    pub(crate) fn about_boundaries(boundaries: &[BoundaryInfo]) -> Vec<Warning> {
+        let mut out = Vec::new();
+        let near: Vec<usize> = boundaries
+            .iter()
+            .filter(|b| b.near_gap)
+            .map(|b| b.index)
+            .collect();
+        if !near.is_empty() {
+            out.push(Warning::BoundariesNearGap { indices: near });
+        }
+        if boundaries.len() < 2 {
+            out.push(Warning::FewBoundaries {
+                found: boundaries.len(),
+            });
+        }
+        out
+    }
+}
+
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

@@ -248,19 +248,7 @@ pub(crate) fn detect(
     }
     rejected.sort_by_key(|b| b.index);
 
-    let near: Vec<usize> = boundaries
-        .iter()
-        .filter(|b| b.near_gap)
-        .map(|b| b.index)
-        .collect();
-    if !near.is_empty() {
-        warnings.push(Warning::BoundariesNearGap { indices: near });
-    }
-    if boundaries.len() < 2 {
-        warnings.push(Warning::FewBoundaries {
-            found: boundaries.len(),
-        });
-    }
+    warnings.extend(Warning::about_boundaries(&boundaries));
     let sample_info = SampleInfo {
         d,
         valid: &valid,
