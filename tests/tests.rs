@@ -6,6 +6,7 @@ mod cli;
 mod corpus;
 mod edit;
 mod encodings;
+mod fuzz_replay;
 mod model_props;
 mod phases_corpus;
 mod readme;
