@@ -268,10 +268,8 @@ fn crop_range_stays_in_the_file() {
         }
     }
     assert_eq!(targets::crop_range([2, 0, 0, 0], 5), (2, 1));
-    assert_eq!(
-        targets::crop_range([0, 0, 0xff, 0xff], 5),
-        (0, 1 + 65535 % 5)
-    );
+    // 65535 = 7 × 9362 + 1: two frames from the first.
+    assert_eq!(targets::crop_range([0, 0, 0xff, 0xff], 7), (0, 2));
 }
 
 // ---- Seeds -------------------------------------------------------------------------------
@@ -307,8 +305,8 @@ fn seed_model(frames: usize, with_points: bool, channels: usize) -> C3d {
     }
     let labels = ["Fx", "Fz", "EMG1"];
     m.analog_samples_per_frame = 2;
-    for c in 0..channels {
-        m.analog_labels.push(labels[c].to_string());
+    for (c, label) in labels.iter().enumerate().take(channels) {
+        m.analog_labels.push(label.to_string());
         m.analog_descriptions.push(format!("channel {}", c + 1));
         m.analog_scales.push(0.01 * (c + 1) as f32);
         m.analog_offsets.push(10 * c as i32);
