@@ -374,8 +374,10 @@ impl Out<'_> {
                 next_at,
                 was_last,
             } => {
+                // Point the offset at the record's own end: the same bytes for a sound record,
+                // and a fix for one cut short at the data section or followed by additions.
                 let mut b = bytes.to_vec();
-                if was_last && !last {
+                if !(was_last && last) && b.len() >= next_at + 2 {
                     let next = (b.len() - next_at) as u16;
                     b[next_at..next_at + 2].copy_from_slice(&p.put_u16(next));
                 }
@@ -800,6 +802,9 @@ impl Changes {
             let span = r.span();
             match &self.replaced[i] {
                 Some(b) => out.push(Out::New(b.clone())),
+                // A damaged record whose fields run into the next one cannot be copied on its
+                // own: it is written whole, as the reader read it, so both keep their values.
+                None if span.overlaps_next() => out.push(Out::New(reencode(r)?)),
                 None => {
                     let (name_len, next_at) = match r {
                         Record::Group(g) => (g.name.len(), 2 + g.name.len()),
@@ -854,6 +859,19 @@ fn rotation_block(
     }
     let old = f.layout().data_offset;
     (data_offset != old).then(|| (r.data_offset + data_offset - old) / spec::BLOCK_SIZE + 1)
+}
+
+/// A record re-encoded from its parsed fields, self-contained.
+fn reencode(r: &Record<'_>) -> Result<Vec<u8>, WriteError> {
+    match r {
+        Record::Group(g) => record_bytes(g.locked, -(g.id as i8), g.name, &[], g.description),
+        Record::Parameter(q) => {
+            let mut body = vec![q.data_type.code() as u8, q.dims.len() as u8];
+            body.extend_from_slice(q.dims);
+            body.extend_from_slice(q.data);
+            record_bytes(q.locked, q.group_id as i8, q.name, &body, q.description)
+        }
+    }
 }
 
 /// A record's bytes with a placeholder next-record offset (set by [`Out::finish`]).

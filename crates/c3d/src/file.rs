@@ -570,6 +570,7 @@ impl<'a> C3dFile<'a> {
             frames_in_data,
         };
         let decoder = Decoder::new(&layout, &points, &analog);
+        let parameters = bound_by_data(parameters, data_offset, &mut warnings);
         if storage == Storage::Float32 && frame_count > 0 && point_count > 0 {
             let first = data
                 .get(data_offset..data_offset + point_count * 16)
@@ -765,6 +766,42 @@ impl<'a> C3dFile<'a> {
     }
 }
 
+/// Cuts the parameter list at the data section once its start is known (when header word 9 is
+/// zero it is known only from POINT:DATA_START): records starting inside it are frame bytes,
+/// not records, and a record's span ends there at the latest (its fields may run on, which
+/// [`Span::overlaps_next`](crate::params::Span::overlaps_next) then says).
+fn bound_by_data<'a>(
+    mut p: Parameters<'a>,
+    data_offset: usize,
+    warnings: &mut Vec<Warning>,
+) -> Parameters<'a> {
+    if data_offset <= p.offset {
+        return p;
+    }
+    let before = p.records.len();
+    p.records.retain(|r| r.span().start < data_offset);
+    if p.records.len() < before {
+        warn(
+            warnings,
+            WarningCode::ParameterCorrupt,
+            format!(
+                "{} parameter record(s) lie inside the data section and were dropped",
+                before - p.records.len()
+            ),
+            Some(data_offset),
+        );
+    }
+    for r in &mut p.records {
+        let span = match r {
+            params::Record::Group(g) => &mut g.span,
+            params::Record::Parameter(q) => &mut q.span,
+        };
+        span.end = span.end.min(data_offset);
+    }
+    p.end = p.end.min(data_offset).max(p.offset + 4);
+    p
+}
+
 /// Finds a label: exact, then ASCII case-insensitive, then across a `Subject:` prefix: a bare
 /// name matches a prefixed label (`LFIN` finds `Rower:LFIN`) and a prefixed name matches a bare
 /// label, but two different subjects never match each other.
@@ -849,6 +886,7 @@ fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Vec<Warning>)
             (first, h)
         }
         (Some(h), _) => (first, h),
+        (None, Some(0)) => (first, 0),
         (None, Some(f)) => {
             warn(
                 warnings,

@@ -69,6 +69,16 @@ pub struct Span {
     /// Absolute offset of the next record, or the end of what this record's fields occupy when it
     /// is the last.
     pub end: usize,
+    /// Absolute offset just past the record's own fields (data and description). Past `end`
+    /// when a damaged record's data runs into the records after it.
+    pub fields_end: usize,
+}
+
+impl Span {
+    /// Whether the record's fields run past the next record's start, sharing bytes with it.
+    pub fn overlaps_next(&self) -> bool {
+        self.fields_end > self.end
+    }
 }
 
 /// A parameter group.
@@ -217,11 +227,9 @@ impl<'a> Parameter<'a> {
             .first()
             .map_or(self.data.len(), |&d| usize::from(d));
         if len == 0 {
-            let count: usize = self.dims.iter().skip(1).map(|&d| usize::from(d)).product();
-            return Some(vec![
-                String::new();
-                if self.dims.len() > 1 { count } else { 0 }
-            ]);
+            // Zero-width strings hold no bytes, so their count is not backed by the file:
+            // none are returned (callers number missing labels themselves).
+            return Some(Vec::new());
         }
         if self.dims.len() <= 1 {
             return Some(vec![trim_text(self.data)]);
@@ -499,7 +507,11 @@ pub(crate) fn parse<'a>(
             let (description, fe) = read_description(&cur, body, next_pos, name, warnings)
                 .ok_or_else(|| truncated(name))?;
             let g = Group {
-                span: Span { start: pos, end: 0 },
+                span: Span {
+                    start: pos,
+                    end: 0,
+                    fields_end: 0,
+                },
                 id: id.unsigned_abs(),
                 name,
                 locked,
@@ -541,7 +553,11 @@ pub(crate) fn parse<'a>(
             let (description, fe) = read_description(&cur, after, next_pos, name, warnings)
                 .ok_or_else(|| truncated(name))?;
             let p = Parameter {
-                span: Span { start: pos, end: 0 },
+                span: Span {
+                    start: pos,
+                    end: 0,
+                    fields_end: 0,
+                },
                 group_id: id as u8,
                 name,
                 locked,
@@ -556,10 +572,12 @@ pub(crate) fn parse<'a>(
         };
         let span_end = next_pos.unwrap_or(fields_end).min(data.len());
         let mut record = record;
-        match &mut record {
-            Record::Group(g) => g.span.end = span_end,
-            Record::Parameter(p) => p.span.end = span_end,
-        }
+        let span = match &mut record {
+            Record::Group(g) => &mut g.span,
+            Record::Parameter(p) => &mut p.span,
+        };
+        span.end = span_end;
+        span.fields_end = fields_end.min(data.len());
         records.push(record);
         end = span_end;
         match next_pos {
@@ -575,8 +593,8 @@ pub(crate) fn parse<'a>(
                 let fields_end = fields_end.min(data.len());
                 if let Some(last) = records.last_mut() {
                     match last {
-                        Record::Group(g) => g.span.end = fields_end,
-                        Record::Parameter(p) => p.span.end = fields_end,
+                        Record::Group(g) => g.span.end = fields_end.max(g.span.start),
+                        Record::Parameter(p) => p.span.end = fields_end.max(p.span.start),
                     }
                 }
                 end = fields_end;

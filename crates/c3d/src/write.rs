@@ -258,8 +258,26 @@ impl Plan {
             Storage::Float32 => vec![None; channels],
             Storage::Int16 => analog_recoding(m),
         };
+        // DEC cannot hold the tiniest floats: a scale flushed to zero would flip the storage.
+        let stored = o
+            .processor
+            .f32(
+                o.processor
+                    .put_f32(scale)
+                    .map_err(|source| WriteError::FloatRange {
+                        what: "POINT:SCALE".into(),
+                        source,
+                    })?,
+            );
+        if stored == 0.0 && scale != 0.0 {
+            return Err(WriteError::FloatRange {
+                what: "POINT:SCALE".into(),
+                source: FloatRangeError { value: scale },
+            });
+        }
         let first = u64::from(m.first_frame.max(1));
-        let last = first + (frames as u64).saturating_sub(1);
+        // No frames: the header's range is empty (last = first − 1), as C3D writes it.
+        let last = (first + frames as u64).saturating_sub(1);
         // 65535 itself is ambiguous (POINT:FRAMES = 0xFFFF is how files say "more"), so it
         // is written the long way too.
         let long = last >= 65535 || frames >= 65535;
@@ -268,7 +286,13 @@ impl Plan {
             first,
             last,
             header_first: u16::try_from(first).unwrap_or(u16::MAX),
-            header_last: if long { u16::MAX } else { last as u16 },
+            header_last: if long {
+                u16::MAX
+            } else if frames == 0 {
+                0
+            } else {
+                last as u16
+            },
             analog_words,
             analog_recode,
         })
