@@ -219,6 +219,16 @@ impl<'f, 'a> Editor<'f, 'a> {
             }
             changes.rotation_frames(f, count)?;
         }
+        // A damaged record that reaches into the data section reads frame bytes as its own: when
+        // the frames change it must be written whole, from what was read.
+        if frames_changed
+            && f.parameters()
+                .records
+                .iter()
+                .any(|r| r.span().fields_end > layout.data_offset)
+        {
+            changes.touched = true;
+        }
         // The parameter region: verbatim when no record changed, rebuilt otherwise.
         let params = f.parameters();
         let region_start = params.offset;
@@ -235,10 +245,15 @@ impl<'f, 'a> Editor<'f, 'a> {
             // Data start may move; encode its new value once the section's size is known.
             let size: usize = recs.iter().map(|r| r.len()).sum::<usize>() + 4;
             let old_len = old_data_offset.saturating_sub(region_start);
-            let new_len = if size <= old_len {
+            // The list must end inside the region: a zero next-record offset on the last record,
+            // or a zero byte after it. A last record that does not end the list itself needs
+            // that byte.
+            let self_terminated = recs.last().is_none_or(Out::ends_list);
+            let needed = if self_terminated { size } else { size + 1 };
+            let new_len = if needed <= old_len {
                 old_len
             } else {
-                size.next_multiple_of(spec::BLOCK_SIZE)
+                needed.next_multiple_of(spec::BLOCK_SIZE)
             };
             data_offset = region_start + new_len;
             if data_offset != old_data_offset {
@@ -358,6 +373,15 @@ impl<'f, 'a> Editor<'f, 'a> {
 }
 
 impl Out<'_> {
+    /// Whether, as the last record, it ends the list by itself: new records are written with a
+    /// zero next-record offset there, copies only when the input's was zero.
+    fn ends_list(&self) -> bool {
+        match self {
+            Out::Original { was_last, .. } => *was_last,
+            Out::New(_) => true,
+        }
+    }
+
     fn len(&self) -> usize {
         match self {
             Out::Original { bytes, .. } => bytes.len(),
@@ -572,6 +596,9 @@ impl Changes {
                 _ => Value::int16(u16::try_from(count).unwrap_or(u16::MAX) as i16),
             };
             self.replace_value(f, i, &v)?;
+        } else if first == 0 && last == 0 {
+            // The header's 0..0 is ambiguous (one frame, or an empty range): say it is one.
+            self.set(f, "POINT", "FRAMES", &Value::int16(1))?;
         }
         if let Some(i) = Self::index_of(f, "POINT", "LONG_FRAMES") {
             self.replace_value(f, i, &Value::float(count as f32))?;

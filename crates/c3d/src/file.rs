@@ -182,6 +182,49 @@ impl<'a> C3dFile<'a> {
         let parameters = params::parse(data, param_offset, data_hint, limits, &mut warnings)?;
         let processor = parameters.processor;
         let header = Header::decode(block, processor);
+        // Data section: where it starts decides which records are records at all.
+        let p = &parameters;
+        let header_start = u32::from(header.data_start);
+        let param_start = p.get("POINT", "DATA_START").and_then(|q| q.first_count());
+        let data_start_block = if header_start > 0 {
+            if let Some(ps) = param_start {
+                if ps != header_start && ps != 0 {
+                    warn(
+                        &mut warnings,
+                        WarningCode::DataStart,
+                        format!("POINT:DATA_START is {ps} but header word 9 says {header_start}; using the header"),
+                        Some(spec::header::DATA_START),
+                    );
+                }
+            }
+            header_start
+        } else if let Some(ps) = param_start.filter(|&s| s > 0) {
+            warn(
+                &mut warnings,
+                WarningCode::DataStart,
+                format!("header word 9 is 0; using POINT:DATA_START = {ps}"),
+                Some(spec::header::DATA_START),
+            );
+            ps
+        } else {
+            return Err(ReadError::at(
+                spec::header::DATA_START,
+                Malformed::ZeroBlock {
+                    what: "the data section (header word 9 and POINT:DATA_START)",
+                },
+            ));
+        };
+        if data_start_block <= u32::from(param_block) {
+            return Err(ReadError::at(
+                spec::header::DATA_START,
+                Malformed::DataStartOverlaps {
+                    block: data_start_block,
+                    parameters: u32::from(param_block),
+                },
+            ));
+        }
+        let data_offset = (data_start_block as usize - 1) * spec::BLOCK_SIZE;
+        let parameters = bound_by_data(parameters, data_offset, &mut warnings);
         let p = &parameters;
 
         // Scale and storage: the sign of POINT:SCALE (the header copy when it is missing).
@@ -309,47 +352,6 @@ impl<'a> C3dFile<'a> {
             _ => point_rate * samples_per_frame as f64,
         };
 
-        // Data section.
-        let header_start = u32::from(header.data_start);
-        let param_start = p.get("POINT", "DATA_START").and_then(|q| q.first_count());
-        let data_start_block = if header_start > 0 {
-            if let Some(ps) = param_start {
-                if ps != header_start && ps != 0 {
-                    warn(
-                        &mut warnings,
-                        WarningCode::DataStart,
-                        format!("POINT:DATA_START is {ps} but header word 9 says {header_start}; using the header"),
-                        Some(spec::header::DATA_START),
-                    );
-                }
-            }
-            header_start
-        } else if let Some(ps) = param_start.filter(|&s| s > 0) {
-            warn(
-                &mut warnings,
-                WarningCode::DataStart,
-                format!("header word 9 is 0; using POINT:DATA_START = {ps}"),
-                Some(spec::header::DATA_START),
-            );
-            ps
-        } else {
-            return Err(ReadError::at(
-                spec::header::DATA_START,
-                Malformed::ZeroBlock {
-                    what: "the data section (header word 9 and POINT:DATA_START)",
-                },
-            ));
-        };
-        if data_start_block <= u32::from(param_block) {
-            return Err(ReadError::at(
-                spec::header::DATA_START,
-                Malformed::DataStartOverlaps {
-                    block: data_start_block,
-                    parameters: u32::from(param_block),
-                },
-            ));
-        }
-        let data_offset = (data_start_block as usize - 1) * spec::BLOCK_SIZE;
         if parameters.end > data_offset {
             warn(
                 &mut warnings,
@@ -570,7 +572,6 @@ impl<'a> C3dFile<'a> {
             frames_in_data,
         };
         let decoder = Decoder::new(&layout, &points, &analog);
-        let parameters = bound_by_data(parameters, data_offset, &mut warnings);
         if storage == Storage::Float32 && frame_count > 0 && point_count > 0 {
             let first = data
                 .get(data_offset..data_offset + point_count * 16)
@@ -832,7 +833,10 @@ pub(crate) fn find_label(labels: &[String], want: &str) -> Option<usize> {
 fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Vec<Warning>) -> (u32, usize) {
     let first = u32::from(header.first_frame);
     let last = u32::from(header.last_frame);
-    let header_count = (last >= first && last > 0).then(|| (last - first + 1) as usize);
+    // 0..0 is ambiguous: one frame numbered 0, or none (some writers' empty range); the
+    // parameters decide it below. Otherwise the range is inclusive.
+    let zero_range = first == 0 && last == 0;
+    let header_count = (last >= first && !zero_range).then(|| (last - first + 1) as usize);
     let frames_param = p.get("POINT", "FRAMES").and_then(|q| match q.data_type {
         params::DataType::Float => q
             .first_number()
@@ -887,6 +891,7 @@ fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Vec<Warning>)
         }
         (Some(h), _) => (first, h),
         (None, Some(0)) => (first, 0),
+        (None, Some(f)) if zero_range => (first, f),
         (None, Some(f)) => {
             warn(
                 warnings,

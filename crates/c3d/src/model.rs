@@ -472,11 +472,18 @@ impl C3d {
 pub(crate) mod records {
     use super::{ModelRecord, Value};
 
+    /// The number of the first group of that name, unless an earlier group of another name has
+    /// the same number (then the name owns no parameters, as the reader sees it).
     pub(crate) fn group_id(records: &[ModelRecord], group: &str) -> Option<u8> {
-        records.iter().find_map(|r| match r {
+        let id = records.iter().find_map(|r| match r {
             ModelRecord::Group { id, name, .. } if name.eq_ignore_ascii_case(group) => Some(*id),
             _ => None,
-        })
+        })?;
+        let owner = records.iter().find_map(|r| match r {
+            ModelRecord::Group { id: i, name, .. } if *i == id => Some(name),
+            _ => None,
+        })?;
+        owner.eq_ignore_ascii_case(group).then_some(id)
     }
 
     pub(crate) fn get<'r>(

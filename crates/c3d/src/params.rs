@@ -312,9 +312,13 @@ impl<'a> Parameters<'a> {
 
     /// The first parameter `group:name` (ASCII case ignored), looking through every group of
     /// that name.
+    ///
+    /// A group whose number an earlier group of another name already has owns no parameters:
+    /// they are that earlier group's (a damaged file cannot give one record two groups).
     pub fn get(&self, group: &str, name: &str) -> Option<&Parameter<'a>> {
         self.groups()
             .filter(|g| name_eq(g.name, group))
+            .filter(|g| self.group_name(g.id).is_some_and(|n| name_eq(n, group)))
             .find_map(|g| self.parameters_of(g.id).find(|p| name_eq(p.name, name)))
     }
 
