@@ -120,7 +120,10 @@ pub fn sink<'o>(
 pub struct AtomicFile {
     target: PathBuf,
     temp: PathBuf,
+    /// `None` once committed (commit consumes the value, so only `Drop` sees that state).
     file: Option<io::BufWriter<std::fs::File>>,
+    /// What `writer` hands out if the file is gone, so it needs no panic.
+    nowhere: io::Sink,
 }
 
 impl AtomicFile {
@@ -155,13 +158,14 @@ impl AtomicFile {
             target: target.to_path_buf(),
             temp,
             file: Some(io::BufWriter::new(file)),
+            nowhere: io::sink(),
         })
     }
 
     pub fn writer(&mut self) -> &mut dyn Write {
         match &mut self.file {
             Some(f) => f,
-            None => unreachable_writer(),
+            None => &mut self.nowhere,
         }
     }
 
@@ -175,11 +179,6 @@ impl AtomicFile {
         std::fs::rename(&self.temp, &self.target).map_err(ctx)?;
         Ok(())
     }
-}
-
-fn unreachable_writer() -> &'static mut dyn Write {
-    // After commit the writer is gone; a sink of nothing keeps this path panic-free.
-    Box::leak(Box::new(io::sink()))
 }
 
 impl Drop for AtomicFile {
