@@ -235,6 +235,7 @@ impl<'f, 'a> Editor<'f, 'a> {
         let old_data_offset = layout.data_offset;
         let mut region: Vec<u8>;
         let mut data_offset = old_data_offset;
+        let rebuilt = !changes.is_empty();
         if changes.is_empty() {
             region = data
                 .get(region_start..old_data_offset)
@@ -297,7 +298,10 @@ impl<'f, 'a> Editor<'f, 'a> {
                 if capped { u16::MAX } else { last as u16 },
             );
         }
-        if data_offset != old_data_offset {
+        // Header word 9 follows the data; where the input left it zero (DATA_START only in a
+        // parameter, which a rebuilt section or changed frames may no longer hold) an edited
+        // file gets it too.
+        if data_offset != old_data_offset || ((rebuilt || frames_changed) && hdr.data_start == 0) {
             let block = data_offset / spec::BLOCK_SIZE + 1;
             put16(
                 &mut header,
