@@ -179,6 +179,16 @@ impl Decoder {
         }
     }
 
+    /// One raw analog word, dispatching on the processor (for single values; loops use
+    /// [`Decoder::analog_raw`] monomorphised).
+    fn analog_raw_any(&self, b: &[u8]) -> f64 {
+        match self.processor {
+            Processor::Intel => self.analog_raw::<crate::encoding::Intel>(b),
+            Processor::Dec => self.analog_raw::<crate::encoding::Dec>(b),
+            Processor::Mips => self.analog_raw::<crate::encoding::Mips>(b),
+        }
+    }
+
     fn analog_at(&self, frame: &[u8], sample: usize, channel: usize) -> Option<f64> {
         if sample >= self.samples_per_frame || channel >= self.channels {
             return None;
@@ -186,12 +196,7 @@ impl Decoder {
         let word = self.storage.word_size();
         let at = self.point_bytes() + (sample * self.channels + channel) * word;
         let b = frame.get(at..at + word)?;
-        let raw = match self.processor {
-            Processor::Intel => self.analog_raw::<crate::encoding::Intel>(b),
-            Processor::Dec => self.analog_raw::<crate::encoding::Dec>(b),
-            Processor::Mips => self.analog_raw::<crate::encoding::Mips>(b),
-        };
-        Some((raw - self.offsets[channel]) * self.gains[channel])
+        Some((self.analog_raw_any(b) - self.offsets[channel]) * self.gains[channel])
     }
 
     fn analog_into(&self, frame: &[u8], out: &mut [f64]) -> usize {
@@ -333,11 +338,7 @@ impl<'f> Frame<'f> {
         let total = d.channels * d.samples_per_frame;
         let mut n = 0;
         for (o, b) in out.iter_mut().zip(words.chunks_exact(word).take(total)) {
-            *o = match d.processor {
-                Processor::Intel => d.analog_raw::<crate::encoding::Intel>(b),
-                Processor::Dec => d.analog_raw::<crate::encoding::Dec>(b),
-                Processor::Mips => d.analog_raw::<crate::encoding::Mips>(b),
-            } as f32;
+            *o = d.analog_raw_any(b) as f32;
             n += 1;
         }
         n
