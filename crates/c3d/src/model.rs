@@ -472,18 +472,24 @@ impl C3d {
 pub(crate) mod records {
     use super::{ModelRecord, Value};
 
-    /// The number of the first group of that name, unless an earlier group of another name has
-    /// the same number (then the name owns no parameters, as the reader sees it).
+    /// The number of the first group of that name that owns its number: a group whose number
+    /// an earlier group of another name already has owns no parameters, as the reader sees it.
     pub(crate) fn group_id(records: &[ModelRecord], group: &str) -> Option<u8> {
-        let id = records.iter().find_map(|r| match r {
-            ModelRecord::Group { id, name, .. } if name.eq_ignore_ascii_case(group) => Some(*id),
+        let owner = |id: u8| {
+            records.iter().find_map(|r| match r {
+                ModelRecord::Group { id: i, name, .. } if *i == id => Some(name),
+                _ => None,
+            })
+        };
+        records.iter().find_map(|r| match r {
+            ModelRecord::Group { id, name, .. }
+                if name.eq_ignore_ascii_case(group)
+                    && owner(*id).is_some_and(|o| o.eq_ignore_ascii_case(group)) =>
+            {
+                Some(*id)
+            }
             _ => None,
-        })?;
-        let owner = records.iter().find_map(|r| match r {
-            ModelRecord::Group { id: i, name, .. } if *i == id => Some(name),
-            _ => None,
-        })?;
-        owner.eq_ignore_ascii_case(group).then_some(id)
+        })
     }
 
     pub(crate) fn get<'r>(

@@ -179,7 +179,13 @@ pub fn to_writer<W: Write>(
         Some("SCALE"),
     );
     let section = encode_section(&recs, p, blocks as u8)?;
-    debug_assert_eq!(section.len(), blocks * spec::BLOCK_SIZE);
+    if encoded_size(&recs, p)? + 4 > blocks * spec::BLOCK_SIZE {
+        // Setting DATA_START replaces a scalar in place; anything else is a writer bug, which
+        // must not become a truncated section.
+        return Err(WriteError::Shape(
+            "the parameter section changed size after DATA_START was set".into(),
+        ));
+    }
 
     let header = encode_header(model, options, &plan, data_start_u16)?;
     w.write_all(&header)?;
