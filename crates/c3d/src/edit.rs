@@ -443,14 +443,11 @@ impl Changes {
     }
 
     fn index_of(f: &C3dFile<'_>, group: &str, name: &str) -> Option<usize> {
+        // The record the reader resolves `group:name` to, so an edit changes what is read.
         let ps = f.parameters();
-        let ids: Vec<u8> = ps
-            .groups()
-            .filter(|g| name_eq(g.name, group))
-            .map(|g| g.id)
-            .collect();
+        let id = ps.owning_group_id(group)?;
         ps.records.iter().position(|r| match r {
-            Record::Parameter(q) => ids.contains(&q.group_id) && name_eq(q.name, name),
+            Record::Parameter(q) => q.group_id == id && name_eq(q.name, name),
             Record::Group(_) => false,
         })
     }
@@ -516,10 +513,18 @@ impl Changes {
             return self.replace_value(f, i, v);
         }
         let ps = f.parameters();
-        let id = match ps.group(group) {
-            Some(g) => g.id,
+        let id = match ps.owning_group_id(group) {
+            Some(id) => id,
             None => {
-                let used: Vec<u8> = ps.groups().map(|g| g.id).collect();
+                // A number no group and no (orphan) parameter has, so the new group adopts none.
+                let used: Vec<u8> = ps
+                    .records
+                    .iter()
+                    .map(|r| match r {
+                        Record::Group(g) => g.id,
+                        Record::Parameter(q) => q.group_id,
+                    })
+                    .collect();
                 let id = (1..=127u8).find(|i| !used.contains(i)).unwrap_or(127);
                 if !self
                     .added

@@ -305,6 +305,15 @@ impl<'a> Parameters<'a> {
         self.groups().find(|g| name_eq(g.name, name))
     }
 
+    /// The number of the first group of that name that owns its number (see
+    /// [`Parameters::get`]): where parameters of that group are found, or belong when added.
+    pub fn owning_group_id(&self, name: &str) -> Option<u8> {
+        self.groups()
+            .filter(|g| name_eq(g.name, name))
+            .find(|g| self.group_name(g.id).is_some_and(|n| name_eq(n, name)))
+            .map(|g| g.id)
+    }
+
     /// The parameters of group number `id`, in file order.
     pub fn parameters_of(&self, id: u8) -> impl Iterator<Item = &Parameter<'a>> {
         self.parameters().filter(move |p| p.group_id == id)
@@ -316,10 +325,8 @@ impl<'a> Parameters<'a> {
     /// A group whose number an earlier group of another name already has owns no parameters:
     /// they are that earlier group's (a damaged file cannot give one record two groups).
     pub fn get(&self, group: &str, name: &str) -> Option<&Parameter<'a>> {
-        self.groups()
-            .filter(|g| name_eq(g.name, group))
-            .filter(|g| self.group_name(g.id).is_some_and(|n| name_eq(n, group)))
-            .find_map(|g| self.parameters_of(g.id).find(|p| name_eq(p.name, name)))
+        let id = self.owning_group_id(group)?;
+        self.parameters_of(id).find(|p| name_eq(p.name, name))
     }
 
     /// The name of group number `id`.
