@@ -15,6 +15,44 @@ pub(crate) struct Run {
     pub bounded: bool,
 }
 
+/// The maximal runs of samples beyond the threshold, from each sample's side: `Some(true)`
+/// beyond, `Some(false)` within, `None` keeps the previous state. A run opened and closed by a
+/// crossing is `bounded`; one touching either end of the signal is not.
+pub(crate) fn runs_beyond(len: usize, sides: impl IntoIterator<Item = Option<bool>>) -> Vec<Run> {
+    let mut runs = Vec::new();
+    // None until the first sample that decides a side.
+    let mut state: Option<bool> = None;
+    let (mut start, mut bounded) = (0usize, false);
+    for (i, side) in sides.into_iter().enumerate() {
+        let Some(new) = side else { continue };
+        match (state, new) {
+            (None, true) => {
+                start = i;
+                bounded = false;
+            }
+            (Some(false), true) => {
+                start = i;
+                bounded = true;
+            }
+            (Some(true), false) => runs.push(Run {
+                start,
+                end: i - 1,
+                bounded,
+            }),
+            _ => {}
+        }
+        state = Some(new);
+    }
+    if state == Some(true) {
+        runs.push(Run {
+            start,
+            end: len.saturating_sub(1),
+            bounded: false,
+        });
+    }
+    runs
+}
+
 /// Runs the paper's method on `d` (NaN = invalid) at `rate_hz`.
 pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segmentation, Error> {
     let n = d.len();
@@ -36,48 +74,20 @@ pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segm
     };
 
     let mut on_midline = 0usize;
-    let mut runs = Vec::new();
-    // None until the first sample that decides a side.
-    let mut state: Option<bool> = None;
-    let mut run_start = 0usize;
-    let mut run_bounded = false;
-    for (i, &v) in d.iter().enumerate() {
+    // An invalid sample, or one on the midline, keeps the previous state.
+    let sides = d.iter().map(|&v| {
         if !v.is_finite() {
-            continue; // an invalid sample keeps the previous state
-        }
-        let new = if beyond(v) {
-            true
+            None
+        } else if beyond(v) {
+            Some(true)
         } else if within(v) {
-            false
+            Some(false)
         } else {
             on_midline += 1;
-            continue; // a sample on the midline keeps the previous state
-        };
-        match (state, new) {
-            (None, true) => {
-                run_start = i;
-                run_bounded = false;
-            }
-            (Some(false), true) => {
-                run_start = i;
-                run_bounded = true;
-            }
-            (Some(true), false) => runs.push(Run {
-                start: run_start,
-                end: i - 1,
-                bounded: run_bounded,
-            }),
-            _ => {}
+            None
         }
-        state = Some(new);
-    }
-    if state == Some(true) {
-        runs.push(Run {
-            start: run_start,
-            end: n - 1,
-            bounded: false,
-        });
-    }
+    });
+    let runs = runs_beyond(n, sides);
 
     let sign = boundary.sign();
     let mut boundaries = Vec::new();

@@ -6,7 +6,7 @@ use crate::config::{Boundary, Method, RobustOptions};
 use crate::filter::Butterworth;
 use crate::gaps::{fill_all, find_gaps, interpolate};
 use crate::metrics::{build_phases, SampleInfo};
-use crate::paper::{first_extreme, near_gap, Run};
+use crate::paper::{first_extreme, near_gap, runs_beyond, Run};
 use crate::period::estimate_period;
 use crate::result::{
     BoundaryInfo, LocalThreshold, Located, Params, Reason, RobustParams, Segmentation, Warning,
@@ -459,47 +459,19 @@ fn local_thresholds(
 /// (a Schmitt trigger). Invalid samples and samples inside the band keep
 /// the state. A run without a crossing on one side is not `bounded`.
 fn schmitt_runs(y: &[f64], th: &Thresholds, h: f64) -> Vec<Run> {
-    let mut runs = Vec::new();
-    let mut state: Option<bool> = None;
-    let (mut start, mut bounded) = (0usize, false);
-    for (i, ((&v, &m), &r)) in y.iter().zip(&th.mid).zip(&th.range).enumerate() {
-        if !v.is_finite() {
-            continue;
-        }
+    let sides = y.iter().zip(&th.mid).zip(&th.range).map(|((&v, &m), &r)| {
         let band = h * r;
-        let new = if v < m - band {
-            true
+        if !v.is_finite() {
+            None
+        } else if v < m - band {
+            Some(true)
         } else if v > m + band {
-            false
+            Some(false)
         } else {
-            continue;
-        };
-        match (state, new) {
-            (None, true) => {
-                start = i;
-                bounded = false;
-            }
-            (Some(false), true) => {
-                start = i;
-                bounded = true;
-            }
-            (Some(true), false) => runs.push(Run {
-                start,
-                end: i - 1,
-                bounded,
-            }),
-            _ => {}
+            None
         }
-        state = Some(new);
-    }
-    if state == Some(true) {
-        runs.push(Run {
-            start,
-            end: y.len() - 1,
-            bounded: false,
-        });
-    }
-    runs
+    });
+    runs_beyond(y.len(), sides)
 }
 
 /// How [`locate`] works: the extreme is searched on a smoothed copy (the
