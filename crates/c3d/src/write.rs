@@ -179,13 +179,6 @@ pub fn to_writer<W: Write>(
         Some("SCALE"),
     );
     let section = encode_section(&recs, p, blocks as u8)?;
-    if encoded_size(&recs, p)? + 4 > blocks * spec::BLOCK_SIZE {
-        // Setting DATA_START replaces a scalar in place; anything else is a writer bug, which
-        // must not become a truncated section.
-        return Err(WriteError::Shape(
-            "the parameter section changed size after DATA_START was set".into(),
-        ));
-    }
 
     let header = encode_header(model, options, &plan, data_start_u16)?;
     w.write_all(&header)?;
@@ -205,6 +198,9 @@ struct Plan {
     header_first: u16,
     header_last: u16,
     analog_words: u16,
+    /// Analog samples per channel per frame (header word 10; the model's value, at least 1,
+    /// when there are channels).
+    spf: usize,
     /// Per channel, how int16 storage re-codes samples that do not fit (never for float).
     analog_recode: Vec<Option<Recode>>,
 }
@@ -247,12 +243,11 @@ impl Plan {
                 "{n_points} points; the header holds at most 65535"
             )));
         }
-        let analog_words =
-            u16::try_from(channels * if channels == 0 { 0 } else { spf }).map_err(|_| {
-                WriteError::Shape(format!(
-                    "{channels} channels × {spf} samples exceed 65535 words per frame"
-                ))
-            })?;
+        let analog_words = u16::try_from(channels * spf).map_err(|_| {
+            WriteError::Shape(format!(
+                "{channels} channels × {spf} samples exceed 65535 words per frame"
+            ))
+        })?;
         let scale = match o.storage {
             Storage::Float32 => {
                 let s = m.point_scale.abs();
@@ -300,6 +295,7 @@ impl Plan {
                 last as u16
             },
             analog_words,
+            spf,
             analog_recode,
         })
     }
@@ -530,7 +526,15 @@ fn encode_section(recs: &[ModelRecord], p: Processor, blocks: u8) -> Result<Vec<
     for (i, r) in recs.iter().enumerate() {
         out.extend(encode_record(r, p, i + 1 == recs.len())?);
     }
-    out.resize(usize::from(blocks) * spec::BLOCK_SIZE, 0);
+    let len = usize::from(blocks) * spec::BLOCK_SIZE;
+    if out.len() > len {
+        // Setting DATA_START replaces a scalar in place, so the sized section still fits;
+        // anything else is a writer bug, which must not become a truncated section.
+        return Err(WriteError::Shape(
+            "the parameter section changed size after DATA_START was set".into(),
+        ));
+    }
+    out.resize(len, 0);
     Ok(out)
 }
 
@@ -665,15 +669,10 @@ fn encode_header(
     put16(&mut b, h::MAX_GAP, m.max_interpolation_gap);
     putf(&mut b, h::SCALE, plan.scale, "POINT:SCALE")?;
     put16(&mut b, h::DATA_START, data_start);
-    let spf = if m.analog_channels() == 0 {
-        m.analog_samples_per_frame
-    } else {
-        m.analog_samples_per_frame.max(1)
-    };
     put16(
         &mut b,
         h::ANALOG_SAMPLES_PER_FRAME,
-        u16::try_from(spf).unwrap_or(u16::MAX),
+        u16::try_from(plan.spf).unwrap_or(u16::MAX),
     );
     putf(&mut b, h::FRAME_RATE, m.point_rate, "POINT:RATE")?;
     put16(&mut b, h::EVENT_LABEL_KEY, spec::HEADER_MAGIC_12345);
@@ -721,12 +720,7 @@ fn write_frames<W: Write>(
     let p = o.processor;
     let n_points = m.point_count();
     let channels = m.analog_channels();
-    let spf = if channels == 0 {
-        0
-    } else {
-        m.analog_samples_per_frame.max(1)
-    };
-    let per_frame_analog = channels * spf;
+    let per_frame_analog = channels * plan.spf;
     let word = o.storage.word_size();
     let frame_size = (n_points * 4 + per_frame_analog) * word;
     let mut buf = Vec::with_capacity(frame_size);
