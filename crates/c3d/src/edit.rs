@@ -570,23 +570,21 @@ impl Changes {
         let Some(q) = Self::param(f, i) else {
             return Ok(());
         };
+        // The count in the parameter's own type and shape.
+        let dims = q.dims.to_vec();
         let v = match q.data_type {
-            DataType::Float => Value::float(n as f32),
+            DataType::Float => Value::Float {
+                dims,
+                data: vec![n as f32],
+            },
             DataType::Byte => Value::Byte {
-                dims: q.dims.to_vec(),
+                dims,
                 data: vec![u8::try_from(n).unwrap_or(u8::MAX)],
             },
             _ => Value::Int16 {
-                dims: q.dims.to_vec(),
+                dims,
                 data: vec![u16::try_from(n).unwrap_or(u16::MAX) as i16],
             },
-        };
-        let v = match (v, q.dims.is_empty()) {
-            (Value::Float { data, .. }, _) => Value::Float {
-                dims: q.dims.to_vec(),
-                data,
-            },
-            (v, _) => v,
         };
         self.replace_value(f, i, &v)
     }
@@ -930,10 +928,8 @@ fn record_bytes(
     b.extend_from_slice(name);
     b.extend([0, 0]);
     b.extend_from_slice(body);
-    if id > 0 || !body.is_empty() || description.len() <= 255 {
-        b.push(description.len().min(255) as u8);
-        b.extend_from_slice(description.get(..255).unwrap_or(description));
-    }
+    b.push(description.len().min(255) as u8);
+    b.extend_from_slice(description.get(..255).unwrap_or(description));
     if b.len() - name.len() - 2 > 32767 {
         return Err(WriteError::RecordTooLarge {
             name: text,
