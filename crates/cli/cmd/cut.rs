@@ -283,20 +283,17 @@ fn cut_one(
     let seg = motion_phases::detect(&values, rate, config).map_err(|e| fail(e.to_string()))?;
     let first = u64::from(file.first_frame());
 
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "c3d".into(), |s| s.to_string_lossy().into_owned());
     let out_dir = (!args.no_files).then(|| {
-        args.out_dir.clone().unwrap_or_else(|| {
-            let stem = path
-                .file_stem()
-                .map_or_else(|| "c3d".into(), |s| s.to_string_lossy().into_owned());
-            path.with_file_name(format!("{stem}_phases"))
-        })
+        args.out_dir
+            .clone()
+            .unwrap_or_else(|| path.with_file_name(format!("{stem}_phases")))
     });
     let mut phase_files: Vec<Option<PathBuf>> = vec![None; seg.phases.len()];
     if let (Some(dir), false) = (&out_dir, seg.phases.is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| fail(format!("{}: {e}", dir.display())))?;
-        let stem = path
-            .file_stem()
-            .map_or_else(|| "c3d".into(), |s| s.to_string_lossy().into_owned());
         let width = seg.phases.len().to_string().len().max(2);
         // Check every target first, so a refusal leaves nothing half-written.
         let targets: Vec<PathBuf> = seg
