@@ -445,11 +445,8 @@ impl Changes {
     fn index_of(f: &C3dFile<'_>, group: &str, name: &str) -> Option<usize> {
         // The record the reader resolves `group:name` to, so an edit changes what is read.
         let ps = f.parameters();
-        let id = ps.owning_group_id(group)?;
-        ps.records.iter().position(|r| match r {
-            Record::Parameter(q) => q.group_id == id && name_eq(q.name, name),
-            Record::Group(_) => false,
-        })
+        let start = ps.get(group, name)?.span.start;
+        ps.records.iter().position(|r| r.span().start == start)
     }
 
     fn param<'r>(f: &'r C3dFile<'_>, i: usize) -> Option<&'r Parameter<'r>> {

@@ -306,11 +306,10 @@ impl<'a> Parameters<'a> {
     }
 
     /// The number of the first group of that name that owns its number (see
-    /// [`Parameters::get`]): where parameters of that group are found, or belong when added.
+    /// [`Parameters::get`]): where parameters of that group belong when added.
     pub fn owning_group_id(&self, name: &str) -> Option<u8> {
         self.groups()
-            .filter(|g| name_eq(g.name, name))
-            .find(|g| self.group_name(g.id).is_some_and(|n| name_eq(n, name)))
+            .find(|g| name_eq(g.name, name) && self.owns(g))
             .map(|g| g.id)
     }
 
@@ -325,8 +324,14 @@ impl<'a> Parameters<'a> {
     /// A group whose number an earlier group of another name already has owns no parameters:
     /// they are that earlier group's (a damaged file cannot give one record two groups).
     pub fn get(&self, group: &str, name: &str) -> Option<&Parameter<'a>> {
-        let id = self.owning_group_id(group)?;
-        self.parameters_of(id).find(|p| name_eq(p.name, name))
+        self.groups()
+            .filter(|g| name_eq(g.name, group) && self.owns(g))
+            .find_map(|g| self.parameters_of(g.id).find(|p| name_eq(p.name, name)))
+    }
+
+    /// Whether `g` is the first group with its number, so that its parameters are its own.
+    fn owns(&self, g: &Group<'_>) -> bool {
+        self.group_name(g.id).is_some_and(|n| n == g.name)
     }
 
     /// The name of group number `id`.
