@@ -138,3 +138,42 @@ fn set_parameter_changes_one_record_only() {
     );
     assert!(f.parameters().group("SESSION").is_none());
 }
+
+/// `write_to_file` (long runs written straight from the map) writes exactly what `to_vec`
+/// does, for every corpus file opened as the CLI opens it: unchanged, cropped, and with
+/// columns dropped.
+#[test]
+fn write_to_file_writes_what_to_vec_does() {
+    let dir = crate::util::TempDir::new("write-to-file");
+    let out_path = dir.0.join("out.c3d");
+    let mut n = 0;
+    for path in corpus_files() {
+        let data = c3d::FileData::open(&path).expect("open");
+        let Ok(f) = data.parse() else {
+            continue;
+        };
+        let name = path.display();
+        let mut edits = vec![Editor::new(&f)];
+        if f.frame_count() >= 3 {
+            let k = f.frame_count() as u32;
+            let mut e = Editor::new(&f);
+            e.frames(f.first_frame() + k / 4, f.first_frame() + k * 3 / 4)
+                .expect("range");
+            edits.push(e.clone());
+            if f.points().count > 1 {
+                e.drop_points(&[0]);
+                edits.push(e);
+            }
+        }
+        for e in &edits {
+            let want = e.to_vec().expect("write");
+            let mut file = std::fs::File::create(&out_path).expect("create");
+            e.write_to_file(&mut file).expect("write to file");
+            drop(file);
+            let got = std::fs::read(&out_path).expect("read back");
+            assert!(got == want, "{name}: write_to_file differs from to_vec");
+        }
+        n += 1;
+    }
+    assert!(n >= 58);
+}

@@ -169,12 +169,42 @@ impl AtomicFile {
         }
     }
 
-    pub fn commit(mut self) -> Result<(), CliError> {
+    /// The file itself, for writers that make a few large writes of their own (what was
+    /// written through [`AtomicFile::writer`] is flushed first).
+    pub fn file(&mut self) -> Result<&mut std::fs::File, CliError> {
+        let target = &self.target;
+        let ctx = |e: io::Error| CliError::msg(format!("{}: {e}", target.display()));
+        match &mut self.file {
+            Some(f) => {
+                f.flush().map_err(ctx)?;
+                Ok(f.get_mut())
+            }
+            None => Err(ctx(io::Error::other("already committed"))),
+        }
+    }
+
+    /// Forces the file to disk, then renames it into place: for a command's one output.
+    pub fn commit(self) -> Result<(), CliError> {
+        self.finish(true)
+    }
+
+    /// Renames the file into place without forcing it to disk first: for runs that write many
+    /// files, where a sync per file would cost more than the writing. The rename still happens
+    /// only once the file is whole, so a failed or killed run never leaves a partial file under
+    /// the target's name; after a power loss or an operating-system crash the file system may
+    /// (see the README's performance section).
+    pub fn commit_unsynced(self) -> Result<(), CliError> {
+        self.finish(false)
+    }
+
+    fn finish(mut self, sync: bool) -> Result<(), CliError> {
         let target = self.target.clone();
         let ctx = |e: io::Error| CliError::msg(format!("{}: {e}", target.display()));
         if let Some(f) = self.file.take() {
             let f = f.into_inner().map_err(|e| ctx(e.into_error()))?;
-            f.sync_all().map_err(ctx)?;
+            if sync {
+                f.sync_all().map_err(ctx)?;
+            }
         }
         std::fs::rename(&self.temp, &self.target).map_err(ctx)?;
         Ok(())
@@ -189,6 +219,18 @@ impl Drop for AtomicFile {
     }
 }
 
+/// Whether two paths name one file: the same device and inode (so hard links and symbolic
+/// links count too), two `stat` calls rather than resolving both paths.
+#[cfg(unix)]
+fn same_file(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+        _ => false,
+    }
+}
+
+#[cfg(not(unix))]
 fn same_file(a: &Path, b: &Path) -> bool {
     match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
         (Ok(x), Ok(y)) => x == y,

@@ -109,6 +109,30 @@ impl<'f, 'a> Editor<'f, 'a> {
         Ok(v)
     }
 
+    /// Writes the edited file to `out`, a file open for writing at its start, with as few
+    /// copies as we can make.
+    ///
+    /// The output is the bytes [`Editor::write_to`] writes. The bytes the edit makes (header,
+    /// parameter section, padding) are gathered in a small buffer; each long run of the input's
+    /// bytes, such as the kept frames, goes to the file in one write straight from the parsed
+    /// bytes (the memory map, for a file opened with [`crate::FileData::open`]), so the
+    /// kernel's copy into the page cache is the only one.
+    ///
+    /// (`copy_file_range` from the input file would skip the map, but where a run does not
+    /// start at the same offset within a page in both files, as a crop's frames seldom do, the
+    /// kernel fills each output page in two parts and clears it first; measured on ext4, that
+    /// costs more than the one write.)
+    ///
+    /// # Errors
+    /// As [`Editor::write_to`].
+    pub fn write_to_file(&self, out: &mut std::fs::File) -> Result<(), WriteError> {
+        // A write at least as long as the buffer bypasses it, after what is gathered.
+        let mut w = std::io::BufWriter::with_capacity(64 * 1024, out);
+        self.write_to(&mut w)?;
+        w.flush()?;
+        Ok(())
+    }
+
     /// Writes the edited file.
     ///
     /// # Errors

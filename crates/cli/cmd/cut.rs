@@ -316,10 +316,11 @@ fn cut_one(
             editor
                 .frames(a as u32, b as u32)
                 .map_err(|e| fail(e.to_string()))?;
-            let bytes = editor.to_vec().map_err(|e| fail(e.to_string()))?;
             let mut af = AtomicFile::create(target, args.force, &[path])?;
-            af.writer().write_all(&bytes)?;
-            af.commit()?;
+            editor
+                .write_to_file(af.file()?)
+                .map_err(|e| fail(e.to_string()))?;
+            af.commit_unsynced()?;
             phase_files[k] = Some(target.clone());
         }
     }

@@ -1,6 +1,5 @@
 //! `c3dcut export`: points or analog channels as CSV or JSON Lines.
 
-use std::fmt::Write as _;
 use std::io::Write;
 
 use serde::Serialize;
@@ -63,7 +62,6 @@ fn points_csv(
     residuals: bool,
     w: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let mut wtr = csv::WriterBuilder::new().from_writer(w);
     let labels = &file.points().labels;
     let mut header = vec!["frame".to_string(), "time".to_string()];
     for &j in selected {
@@ -73,49 +71,134 @@ fn points_csv(
             header.extend([format!("{l}_residual"), format!("{l}_cameras")]);
         }
     }
-    wtr.write_record(&header)?;
+    csv_header(w, &header)?;
     let rate = file.points().rate;
     let mut points = vec![c3d::Point::default(); file.points().count];
-    let mut cell = String::new();
+    let mut row = Rows::new();
     for frame in file.frames() {
         frame.points_into(&mut points);
-        cell.clear();
-        write!(cell, "{}", frame.number()).ok();
-        wtr.write_field(&cell)?;
-        cell.clear();
-        write!(cell, "{}", frame_time(frame.number(), rate)).ok();
-        wtr.write_field(&cell)?;
+        row.int(frame.number());
+        row.push(b',');
+        row.csv_f64(frame_time(frame.number(), rate));
         for &j in selected {
             let p = points[j];
             match p.position() {
-                Some(xyz) => {
-                    for v in xyz {
-                        cell.clear();
-                        write!(cell, "{v}").ok();
-                        wtr.write_field(&cell)?;
+                Some([x, y, z]) => {
+                    for v in [x, y, z] {
+                        row.push(b',');
+                        row.csv_f32(v);
                     }
                 }
-                None => {
-                    for _ in 0..3 {
-                        wtr.write_field("")?;
-                    }
-                }
+                None => row.extend(b",,,"),
             }
             if residuals {
-                cell.clear();
+                row.push(b',');
                 if p.is_valid() {
-                    write!(cell, "{}", p.residual).ok();
+                    row.csv_f32(p.residual);
                 }
-                wtr.write_field(&cell)?;
-                cell.clear();
-                write!(cell, "{}", p.cameras).ok();
-                wtr.write_field(&cell)?;
+                row.push(b',');
+                row.int(p.cameras);
             }
         }
-        wtr.write_record(None::<&[u8]>)?;
+        row.end_line(w)?;
     }
+    row.flush(w)?;
+    Ok(())
+}
+
+/// The header row, quoted where a label needs it.
+fn csv_header(w: &mut dyn Write, header: &[String]) -> Result<(), CliError> {
+    let mut wtr = csv::WriterBuilder::new().from_writer(w);
+    wtr.write_record(header)?;
     wtr.flush()?;
     Ok(())
+}
+
+/// Output rows formatted into one reused buffer, written out in large pieces.
+///
+/// Numbers are printed by `zmij` (floats; the shortest round-trip formatter serde_json uses,
+/// faster than `ryu`) and `itoa` (integers) rather than `core::fmt`: each float is the shortest
+/// decimal that parses back to the same value (`f32` for points, `f64` for times), so nothing
+/// is lost and no noise digits are printed.
+struct Rows {
+    buf: Vec<u8>,
+    floats: zmij::Buffer,
+    ints: itoa::Buffer,
+}
+
+/// The buffer is written out once it holds this much.
+const FLUSH_AT: usize = 64 * 1024;
+
+impl Rows {
+    fn new() -> Rows {
+        Rows {
+            buf: Vec::with_capacity(FLUSH_AT + 4096),
+            floats: zmij::Buffer::new(),
+            ints: itoa::Buffer::new(),
+        }
+    }
+
+    fn push(&mut self, b: u8) {
+        self.buf.push(b);
+    }
+
+    fn extend(&mut self, b: &[u8]) {
+        self.buf.extend_from_slice(b);
+    }
+
+    fn int(&mut self, v: impl itoa::Integer) {
+        self.buf.extend_from_slice(self.ints.format(v).as_bytes());
+    }
+
+    /// A CSV cell: shortest round-trip digits, integers without a `.0` (as `Display` prints
+    /// them), `NaN`, `inf` and `-inf` for the non-finite.
+    fn csv_f32(&mut self, v: f32) {
+        let s = self.floats.format(v);
+        self.buf
+            .extend_from_slice(s.strip_suffix(".0").unwrap_or(s).as_bytes());
+    }
+
+    /// As [`Rows::csv_f32`], for an `f64`.
+    fn csv_f64(&mut self, v: f64) {
+        let s = self.floats.format(v);
+        self.buf
+            .extend_from_slice(s.strip_suffix(".0").unwrap_or(s).as_bytes());
+    }
+
+    /// A JSON number as `serde_json` writes it (`1.0`, `1e-7`), `null` when not finite.
+    fn json_f32(&mut self, v: f32) {
+        if v.is_finite() {
+            self.buf
+                .extend_from_slice(self.floats.format_finite(v).as_bytes());
+        } else {
+            self.buf.extend_from_slice(b"null");
+        }
+    }
+
+    /// As [`Rows::json_f32`], for an `f64`.
+    fn json_f64(&mut self, v: f64) {
+        if v.is_finite() {
+            self.buf
+                .extend_from_slice(self.floats.format_finite(v).as_bytes());
+        } else {
+            self.buf.extend_from_slice(b"null");
+        }
+    }
+
+    /// Ends the row, writing the buffer out when it is full enough.
+    fn end_line(&mut self, w: &mut dyn Write) -> Result<(), CliError> {
+        self.buf.push(b'\n');
+        if self.buf.len() >= FLUSH_AT {
+            self.flush(w)?;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self, w: &mut dyn Write) -> Result<(), CliError> {
+        w.write_all(&self.buf)?;
+        self.buf.clear();
+        Ok(())
+    }
 }
 
 #[derive(Serialize)]
@@ -126,6 +209,9 @@ enum Line<'a> {
         rate: f64,
         units: &'a str,
     },
+    // The per-frame and per-sample lines are written by hand (`frame_json`, `sample_json`);
+    // these variants are their schema, which the tests check the hand-written bytes against.
+    #[allow(dead_code)]
     Frame {
         frame: u64,
         time: f64,
@@ -141,6 +227,7 @@ enum Line<'a> {
         rate: f64,
         samples_per_frame: usize,
     },
+    #[allow(dead_code)]
     Sample {
         frame: u64,
         sample: usize,
@@ -171,58 +258,102 @@ fn points_json(
         },
     )?;
     let mut points = vec![c3d::Point::default(); info.count];
+    let mut row = Rows::new();
     for frame in file.frames() {
         frame.points_into(&mut points);
-        let chosen = selected.iter().map(|&j| points[j]);
-        json_line(
-            w,
-            &Line::Frame {
-                frame: frame.number(),
-                time: frame_time(frame.number(), info.rate),
-                points: chosen.clone().map(|p| p.position()).collect(),
-                residuals: residuals.then(|| {
-                    chosen
-                        .clone()
-                        .map(|p| p.is_valid().then_some(p.residual))
-                        .collect()
-                }),
-                cameras: residuals.then(|| chosen.map(|p| p.cameras).collect()),
-            },
-        )?;
+        frame_json(
+            &mut row,
+            frame.number(),
+            frame_time(frame.number(), info.rate),
+            selected.iter().map(|&j| points[j]),
+            residuals,
+        );
+        row.end_line(w)?;
     }
+    row.flush(w)?;
     Ok(())
+}
+
+/// A `frame` line without its newline, byte for byte what `serde_json` makes of
+/// [`Line::Frame`].
+fn frame_json(
+    row: &mut Rows,
+    number: u64,
+    time: f64,
+    chosen: impl Iterator<Item = c3d::Point> + Clone,
+    residuals: bool,
+) {
+    row.extend(br#"{"type":"frame","frame":"#);
+    row.int(number);
+    row.extend(br#","time":"#);
+    row.json_f64(time);
+    row.extend(br#","points":["#);
+    for (k, p) in chosen.clone().enumerate() {
+        if k > 0 {
+            row.push(b',');
+        }
+        match p.position() {
+            Some([x, y, z]) => {
+                row.push(b'[');
+                row.json_f32(x);
+                row.push(b',');
+                row.json_f32(y);
+                row.push(b',');
+                row.json_f32(z);
+                row.push(b']');
+            }
+            None => row.extend(b"null"),
+        }
+    }
+    row.push(b']');
+    if residuals {
+        row.extend(br#","residuals":["#);
+        for (k, p) in chosen.clone().enumerate() {
+            if k > 0 {
+                row.push(b',');
+            }
+            if p.is_valid() {
+                row.json_f32(p.residual);
+            } else {
+                row.extend(b"null");
+            }
+        }
+        row.extend(br#"],"cameras":["#);
+        for (k, p) in chosen.enumerate() {
+            if k > 0 {
+                row.push(b',');
+            }
+            row.int(p.cameras);
+        }
+        row.push(b']');
+    }
+    row.push(b'}');
 }
 
 fn analog_csv(file: &c3d::C3dFile<'_>, w: &mut dyn Write) -> Result<(), CliError> {
     let a = file.analog();
-    let mut wtr = csv::WriterBuilder::new().from_writer(w);
     let mut header = vec!["frame".to_string(), "sample".into(), "time".into()];
     header.extend(a.labels.iter().cloned());
-    wtr.write_record(&header)?;
+    csv_header(w, &header)?;
     let mut values = vec![0.0f64; a.channels * a.samples_per_frame];
-    let mut cell = String::new();
+    let mut row = Rows::new();
     for frame in file.frames() {
         frame.analog_into(&mut values);
         for s in 0..a.samples_per_frame {
-            cell.clear();
-            write!(cell, "{}", frame.number()).ok();
-            wtr.write_field(&cell)?;
-            cell.clear();
-            write!(cell, "{s}").ok();
-            wtr.write_field(&cell)?;
-            cell.clear();
-            write!(cell, "{}", analog_time(file, frame.number(), s)).ok();
-            wtr.write_field(&cell)?;
+            row.int(frame.number());
+            row.push(b',');
+            row.int(s);
+            row.push(b',');
+            row.csv_f64(analog_time(file, frame.number(), s));
             for v in &values[s * a.channels..(s + 1) * a.channels] {
-                cell.clear();
+                row.push(b',');
                 // Scales are stored as float32; more digits than that would be noise.
-                write!(cell, "{}", *v as f32).ok();
-                wtr.write_field(&cell)?;
+                row.csv_f32(*v as f32);
             }
-            wtr.write_record(None::<&[u8]>)?;
+            row.end_line(w)?;
         }
     }
-    wtr.flush()?;
+    row.flush(w)?;
     Ok(())
 }
 
@@ -248,19 +379,170 @@ fn analog_json(file: &c3d::C3dFile<'_>, w: &mut dyn Write) -> Result<(), CliErro
         },
     )?;
     let mut values = vec![0.0f64; a.channels * a.samples_per_frame];
+    let mut row = Rows::new();
     for frame in file.frames() {
         frame.analog_into(&mut values);
         for s in 0..a.samples_per_frame {
-            json_line(
-                w,
-                &Line::Sample {
-                    frame: frame.number(),
-                    sample: s,
-                    time: analog_time(file, frame.number(), s),
-                    values: &values[s * a.channels..(s + 1) * a.channels],
-                },
-            )?;
+            sample_json(
+                &mut row,
+                frame.number(),
+                s,
+                analog_time(file, frame.number(), s),
+                &values[s * a.channels..(s + 1) * a.channels],
+            );
+            row.end_line(w)?;
         }
     }
+    row.flush(w)?;
     Ok(())
+}
+
+/// A `sample` line without its newline, byte for byte what `serde_json` makes of
+/// [`Line::Sample`].
+fn sample_json(row: &mut Rows, frame: u64, sample: usize, time: f64, values: &[f64]) {
+    row.extend(br#"{"type":"sample","frame":"#);
+    row.int(frame);
+    row.extend(br#","sample":"#);
+    row.int(sample);
+    row.extend(br#","time":"#);
+    row.json_f64(time);
+    row.extend(br#","values":["#);
+    for (k, v) in values.iter().enumerate() {
+        if k > 0 {
+            row.push(b',');
+        }
+        row.json_f64(*v);
+    }
+    row.extend(b"]}");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Floats that print in each of the formatter's shapes: integers, fractions, exponents both ways,
+    /// signed zero, subnormals, extremes.
+    const AWKWARD: [f32; 12] = [
+        0.0,
+        -0.0,
+        1.0,
+        -1060.8224,
+        0.1,
+        1e-7,
+        1.5e20,
+        f32::MIN_POSITIVE,
+        1e-45,
+        f32::MAX,
+        123_456_790.0,
+        65535.0,
+    ];
+
+    fn point(x: f32, residual: f32, cameras: u8) -> c3d::Point {
+        c3d::Point {
+            x,
+            y: -x,
+            z: x * 0.5,
+            residual,
+            cameras,
+        }
+    }
+
+    #[test]
+    fn frame_lines_are_what_serde_json_writes() {
+        let mut pts: Vec<c3d::Point> = AWKWARD.iter().map(|&v| point(v, 0.25, 7)).collect();
+        pts.push(point(1.0, -1.0, 0)); // invalid
+        for residuals in [false, true] {
+            for (number, time) in [(1, 0.0), (301, 2.4916666666666667), (70000, 1e-9)] {
+                let mut row = Rows::new();
+                frame_json(&mut row, number, time, pts.iter().copied(), residuals);
+                let want = serde_json::to_string(&Line::Frame {
+                    frame: number,
+                    time,
+                    points: pts.iter().map(|p| p.position()).collect(),
+                    residuals: residuals.then(|| {
+                        pts.iter()
+                            .map(|p| p.is_valid().then_some(p.residual))
+                            .collect()
+                    }),
+                    cameras: residuals.then(|| pts.iter().map(|p| p.cameras).collect()),
+                })
+                .expect("serialises");
+                assert_eq!(String::from_utf8(row.buf).expect("utf-8"), want);
+            }
+        }
+    }
+
+    #[test]
+    fn sample_lines_are_what_serde_json_writes() {
+        let mut values: Vec<f64> = AWKWARD.iter().map(|&v| f64::from(v)).collect();
+        values.extend([f64::NAN, f64::INFINITY, -549.0392456054688, 1e300]);
+        for (frame, sample, time) in [(1, 0, 0.0), (12, 3, 0.0575)] {
+            let mut row = Rows::new();
+            sample_json(&mut row, frame, sample, time, &values);
+            let want = serde_json::to_string(&Line::Sample {
+                frame,
+                sample,
+                time,
+                values: &values,
+            })
+            .expect("serialises");
+            assert_eq!(String::from_utf8(row.buf).expect("utf-8"), want);
+        }
+        let mut row = Rows::new();
+        sample_json(&mut row, 1, 0, 0.0, &[]);
+        let want = serde_json::to_string(&Line::Sample {
+            frame: 1,
+            sample: 0,
+            time: 0.0,
+            values: &[],
+        })
+        .expect("serialises");
+        assert_eq!(String::from_utf8(row.buf).expect("utf-8"), want);
+    }
+
+    #[test]
+    fn csv_cells_print_integers_without_a_fraction() {
+        let mut row = Rows::new();
+        for v in [1.0f32, -0.0, 1000.0, 0.5, f32::NAN, f32::INFINITY, 1e-7] {
+            row.csv_f32(v);
+            row.push(b' ');
+        }
+        assert_eq!(
+            String::from_utf8(row.buf).expect("utf-8"),
+            "1 -0 1000 0.5 NaN inf 1e-7 "
+        );
+    }
+
+    proptest! {
+        /// Every printed f32 parses back to the same f32, in CSV and in JSON.
+        #[test]
+        fn printed_f32_parses_back_exactly(bits in any::<u32>()) {
+            let v = f32::from_bits(bits);
+            let mut row = Rows::new();
+            row.csv_f32(v);
+            let csv = String::from_utf8(std::mem::take(&mut row.buf)).expect("utf-8");
+            let back: f32 = csv.parse().expect("a number");
+            prop_assert!(back.to_bits() == v.to_bits() || (v.is_nan() && back.is_nan()), "{v} -> {csv}");
+            row.json_f32(v);
+            let json = String::from_utf8(row.buf).expect("utf-8");
+            if v.is_finite() {
+                let back: f32 = serde_json::from_str(&json).expect("a number");
+                prop_assert_eq!(back.to_bits(), v.to_bits(), "{} -> {}", v, json);
+            } else {
+                prop_assert_eq!(json, "null");
+            }
+        }
+
+        /// Times and other f64 cells round-trip as f64.
+        #[test]
+        fn printed_f64_parses_back_exactly(bits in any::<u64>()) {
+            let v = f64::from_bits(bits);
+            let mut row = Rows::new();
+            row.csv_f64(v);
+            let csv = String::from_utf8(row.buf).expect("utf-8");
+            let back: f64 = csv.parse().expect("a number");
+            prop_assert!(back.to_bits() == v.to_bits() || (v.is_nan() && back.is_nan()), "{v} -> {csv}");
+        }
+    }
 }
