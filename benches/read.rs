@@ -12,13 +12,18 @@
 //! - `trajectory`: marker 0 across all frames into a reused vector; that marker's bytes in all
 //!   frames (the rest of each frame is skipped, not read).
 //!
+//! - `decode_points_encodings`: one synthetic recording (80 markers, 2,000 frames, a few
+//!   invalid points) written in each processor × storage by our writer, every frame's points
+//!   decoded as in `decode_points`: the same work in every encoding, so DEC and MIPS compare
+//!   with Intel directly.
+//!
 //! The files are read from `$C3D_CORPUS` (default `../shared/c3d-corpus` beside the checkout)
 //! into memory first, so the numbers are decoding, not disk or page faults. Each input is
 //! decoded and checked against known values once before it is timed.
 
 use std::path::PathBuf;
 
-use c3d::{C3dFile, Point, Processor, Storage};
+use c3d::{C3d, C3dFile, Point, Processor, Storage, WriteOptions};
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 
 /// A corpus file and what it is known to hold.
@@ -174,6 +179,39 @@ fn check(input: &Input, bytes: &[u8]) {
     }
 }
 
+const SYN_MARKERS: usize = 80;
+const SYN_FRAMES: usize = 2000;
+
+/// A recording every encoding can hold: markers moving within ±2 m, 0.1 mm steps for int16,
+/// one invalid point in every tenth frame.
+fn synthetic() -> C3d {
+    let mut m = C3d::new(100.0);
+    m.frame_count = SYN_FRAMES;
+    m.point_scale = 0.1;
+    m.point_labels = (0..SYN_MARKERS).map(|k| format!("M{k:02}")).collect();
+    m.point_descriptions = vec![String::new(); SYN_MARKERS];
+    for i in 0..SYN_FRAMES {
+        for k in 0..SYN_MARKERS {
+            let t = i as f32 * 0.01 + k as f32;
+            m.points.push(if k == 5 && i % 10 == 0 {
+                Point {
+                    residual: -1.0,
+                    ..Point::default()
+                }
+            } else {
+                Point {
+                    x: (1500.0 * t.sin() * 10.0).round() / 10.0,
+                    y: (900.0 * t.cos() * 10.0).round() / 10.0,
+                    z: ((800.0 + 100.0 * (2.0 * t).sin()) * 10.0).round() / 10.0,
+                    residual: 0.1 * (1 + (i + k) % 7) as f32,
+                    cameras: 0b0011_0111,
+                }
+            });
+        }
+    }
+    m
+}
+
 /// Decodes every frame's points; returns the frames decoded and the valid points seen.
 fn decode_points(f: &C3dFile<'_>, buf: &mut [Point]) -> (usize, usize) {
     let mut frames = 0;
@@ -241,6 +279,40 @@ fn benches(c: &mut Criterion) {
         g.bench_function(BenchmarkId::from_parameter(input.name), |b| {
             b.iter(|| decode_analog(black_box(f), black_box(&mut buf)))
         });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("decode_points_encodings");
+    g.sample_size(20);
+    let model = synthetic();
+    for storage in [Storage::Int16, Storage::Float32] {
+        for processor in Processor::ALL {
+            let bytes = c3d::write::to_vec(&model, &WriteOptions::new(processor, storage))
+                .expect("the synthetic model writes");
+            let f = C3dFile::parse(&bytes).expect("parses");
+            let mut buf = vec![Point::default(); f.points().count];
+            let (frames, valid) = decode_points(&f, &mut buf);
+            assert_eq!(
+                (frames, valid),
+                (SYN_FRAMES, SYN_FRAMES * SYN_MARKERS - SYN_FRAMES / 10)
+            );
+            let p = f
+                .frame(7)
+                .and_then(|fr| fr.point(3))
+                .and_then(|p| p.position());
+            let want = model.points[7 * SYN_MARKERS + 3];
+            let tol = if storage == Storage::Int16 { 0.05 } else { 0.0 };
+            let [x, y, z] = p.expect("valid point");
+            assert!(
+                (x - want.x).abs() <= tol && (y - want.y).abs() <= tol && (z - want.z).abs() <= tol
+            );
+            let n = f.frame_count() * f.points().count * point_bytes(&f);
+            g.throughput(Throughput::Bytes(n as u64));
+            let id = format!("{}-{}", processor.name(), storage.name());
+            g.bench_function(BenchmarkId::from_parameter(id), |b| {
+                b.iter(|| decode_points(black_box(&f), black_box(&mut buf)))
+            });
+        }
     }
     g.finish();
 

@@ -19,8 +19,8 @@ const CHANNELS: usize = 16;
 /// Analog samples per frame.
 const SAMPLES: usize = 10;
 
-/// Builds the trial model with `frames` frames.
-fn trial(frames: usize) -> C3d {
+/// Builds the trial model with `frames` frames (the benches use it too, through `#[path]`).
+pub fn trial(frames: usize) -> C3d {
     let rate = 100.0f32;
     // 319 catches, so 318 strokes from catch to catch, in 65,000 frames: the first catch at
     // index 102, the last at 64,910, with the hand away from the post before the first and
@@ -102,6 +102,7 @@ fn trial(frames: usize) -> C3d {
     m
 }
 
+#[allow(dead_code)]
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let out = args.next().unwrap_or_else(|| "target/trial.c3d".into());

@@ -147,6 +147,30 @@ pub trait Encoding: sealed::Sealed + Copy + 'static {
     fn i16(b: [u8; 2]) -> i16 {
         Self::u16(b) as i16
     }
+
+    /// Reads consecutive floats, `out[i]` from `bytes[4 * i..4 * i + 4]`, as many as both
+    /// hold; returns how many. One loop over the slice with no branch on the processor, which
+    /// the compiler can vectorise.
+    #[inline]
+    fn f32_slice(bytes: &[u8], out: &mut [f32]) -> usize {
+        let mut n = 0;
+        for (o, c) in out.iter_mut().zip(bytes.chunks_exact(4)) {
+            *o = Self::f32([c[0], c[1], c[2], c[3]]);
+            n += 1;
+        }
+        n
+    }
+
+    /// Reads consecutive signed 16-bit integers, as [`Encoding::f32_slice`] reads floats.
+    #[inline]
+    fn i16_slice(bytes: &[u8], out: &mut [i16]) -> usize {
+        let mut n = 0;
+        for (o, c) in out.iter_mut().zip(bytes.chunks_exact(2)) {
+            *o = Self::i16([c[0], c[1]]);
+            n += 1;
+        }
+        n
+    }
 }
 
 /// A generic function over [`Encoding`], the argument of [`Processor::dispatch`].
@@ -227,6 +251,46 @@ impl Encoding for Dec {
     fn put_f32(v: f32) -> Result<[u8; 4], FloatRangeError> {
         ieee_to_dec(v)
     }
+
+    /// Whole slices without a branch per value: the common cases (exponent above 2, zero,
+    /// reserved operand) are computed with selects the compiler vectorises, and the rare
+    /// exponents 1 and 2 (IEEE subnormals) are fixed up in a second pass, only when present.
+    fn f32_slice(bytes: &[u8], out: &mut [f32]) -> usize {
+        let mut n = 0;
+        let mut tiny = false;
+        for (o, c) in out.iter_mut().zip(bytes.chunks_exact(4)) {
+            let bits = dec_bits([c[0], c[1], c[2], c[3]]);
+            let exponent = (bits >> 23) & 0xff;
+            tiny |= exponent == 1 || exponent == 2;
+            let ieee = if exponent == 0 {
+                if bits & 0x8000_0000 == 0 {
+                    0
+                } else {
+                    f32::NAN.to_bits()
+                }
+            } else {
+                bits.wrapping_sub(2 << 23)
+            };
+            *o = f32::from_bits(ieee);
+            n += 1;
+        }
+        if tiny {
+            for (o, c) in out.iter_mut().zip(bytes.chunks_exact(4)) {
+                let exponent = (dec_bits([c[0], c[1], c[2], c[3]]) >> 23) & 0xff;
+                if exponent == 1 || exponent == 2 {
+                    *o = Self::f32([c[0], c[1], c[2], c[3]]);
+                }
+            }
+        }
+        n
+    }
+}
+
+/// A DEC float's four bytes as VAX F-float bits in IEEE order: the two little-endian 16-bit
+/// words swapped, the first (sign, exponent, high mantissa) on top.
+#[inline]
+fn dec_bits(b: [u8; 4]) -> u32 {
+    u32::from_le_bytes(b).rotate_left(16)
 }
 
 /// A VAX reserved operand: exponent 0 with the sign bit set. VAX hardware faults on it, so it
@@ -241,11 +305,11 @@ pub struct ReservedOperand;
 /// [`ReservedOperand`] for exponent 0 with the sign set. Exponent 0 with the sign clear is zero
 /// (whatever the mantissa, as on the VAX). Exponents 1 and 2 decode to IEEE subnormals, rounded
 /// to the nearest representable value.
+#[inline]
 pub fn dec_to_ieee(b: [u8; 4]) -> Result<f32, ReservedOperand> {
     // The file holds two little-endian 16-bit words; the first carries sign, exponent and the
     // high mantissa bits. Swapping them gives the IEEE bit layout with a bias of 128 + 1.
-    let bits = u32::from(u16::from_le_bytes([b[0], b[1]])) << 16
-        | u32::from(u16::from_le_bytes([b[2], b[3]]));
+    let bits = dec_bits(b);
     let sign = bits & 0x8000_0000;
     let exponent = (bits >> 23) & 0xff;
     if exponent == 0 {
@@ -258,11 +322,22 @@ pub fn dec_to_ieee(b: [u8; 4]) -> Result<f32, ReservedOperand> {
     if exponent > 2 {
         return Ok(f32::from_bits(bits - (2 << 23)));
     }
-    // Subnormal in IEEE: value = 1.m × 2^(exponent − 129).
+    Ok(dec_subnormal(bits))
+}
+
+/// VAX exponents 1 and 2, IEEE subnormals: value = 1.m × 2^(exponent − 129), rounded.
+#[cold]
+fn dec_subnormal(bits: u32) -> f32 {
+    let sign = bits & 0x8000_0000;
+    let exponent = (bits >> 23) & 0xff;
     let mantissa = f64::from(bits & 0x007f_ffff) / f64::from(1u32 << 23);
     let magnitude = (1.0 + mantissa) * 2f64.powi(exponent as i32 - 129);
     let v = magnitude as f32;
-    Ok(if sign != 0 { -v } else { v })
+    if sign != 0 {
+        -v
+    } else {
+        v
+    }
 }
 
 /// Encodes an IEEE float as the four bytes of a VAX F-float, in DEC file order.

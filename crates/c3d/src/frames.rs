@@ -48,6 +48,9 @@ pub(crate) fn fourth_word<E: Encoding>(fourth: f32, first_half: [u8; 2]) -> i32 
     }
 }
 
+/// Points whose words [`Decoder::decode_points`] decodes as one slice.
+const POINT_BLOCK: usize = 16;
+
 /// Everything needed to decode a frame, worked out once per file.
 #[derive(Clone, Debug)]
 pub(crate) struct Decoder {
@@ -107,9 +110,78 @@ impl Decoder {
         }
     }
 
+    /// Decodes consecutive points from `bytes` into `out`, as many as both hold; returns how
+    /// many. The words of [`POINT_BLOCK`] points at a time are decoded as one slice
+    /// ([`Encoding::f32_slice`], [`Encoding::i16_slice`]) into a stack buffer, then assembled:
+    /// the same loops for every processor, with no branch per value.
+    #[inline]
+    fn decode_points<E: Encoding>(&self, bytes: &[u8], out: &mut [Point]) -> usize {
+        let mut n = 0;
+        match self.storage {
+            Storage::Float32 => {
+                let mut words = [0f32; 4 * POINT_BLOCK];
+                for (outs, b) in out
+                    .chunks_mut(POINT_BLOCK)
+                    .zip(bytes.chunks(16 * POINT_BLOCK))
+                {
+                    let k = E::f32_slice(b, &mut words) / 4;
+                    for ((o, w), raw) in outs
+                        .iter_mut()
+                        .zip(words.chunks_exact(4))
+                        .zip(b.chunks_exact(16))
+                        .take(k)
+                    {
+                        let word = fourth_word::<E>(w[3], [raw[12], raw[13]]);
+                        *o = self.finish(w[0], w[1], w[2], word);
+                        n += 1;
+                    }
+                    if k < outs.len() {
+                        break;
+                    }
+                }
+            }
+            Storage::Int16 => {
+                let mut words = [0i16; 4 * POINT_BLOCK];
+                let scale = self.scale;
+                // Under a scale that keeps every int16 finite, only the fourth word decides.
+                let finite = (32768.0 * scale).is_finite();
+                for (outs, b) in out
+                    .chunks_mut(POINT_BLOCK)
+                    .zip(bytes.chunks(8 * POINT_BLOCK))
+                {
+                    let k = E::i16_slice(b, &mut words) / 4;
+                    for (o, w) in outs.iter_mut().zip(words.chunks_exact(4)).take(k) {
+                        let (x, y, z) = (
+                            f32::from(w[0]) * scale,
+                            f32::from(w[1]) * scale,
+                            f32::from(w[2]) * scale,
+                        );
+                        let word = i32::from(w[3]);
+                        *o = if finite {
+                            self.finish_valid(x, y, z, word, word >= 0)
+                        } else {
+                            self.finish(x, y, z, word)
+                        };
+                        n += 1;
+                    }
+                    if k < outs.len() {
+                        break;
+                    }
+                }
+            }
+        }
+        n
+    }
+
     #[inline]
     fn finish(&self, x: f32, y: f32, z: f32, word: i32) -> Point {
         let valid = word >= 0 && x.is_finite() && y.is_finite() && z.is_finite();
+        self.finish_valid(x, y, z, word, valid)
+    }
+
+    /// A point whose validity is known.
+    #[inline]
+    fn finish_valid(&self, x: f32, y: f32, z: f32, word: i32, valid: bool) -> Point {
         Point {
             x,
             y,
@@ -144,17 +216,8 @@ impl Decoder {
         }
         impl EncodingFn<usize> for F<'_, '_> {
             fn call<E: Encoding>(self) -> usize {
-                let size = 4 * self.d.storage.word_size();
-                let mut n = 0;
-                for (o, b) in self
-                    .out
-                    .iter_mut()
-                    .zip(self.frame.chunks_exact(size).take(self.d.points))
-                {
-                    *o = self.d.decode_point::<E>(b);
-                    n += 1;
-                }
-                n
+                let bytes = self.frame.get(..self.d.point_bytes()).unwrap_or(self.frame);
+                self.d.decode_points::<E>(bytes, self.out)
             }
         }
         self.processor.dispatch(F {

@@ -1,0 +1,127 @@
+#!/usr/bin/env bash
+# Whole-process timings: c3dcut's `cut`, `export` and `info` against `cp` of the same file and,
+# where the interop venv exists, against ezc3d + numpy doing the same job
+# (benches/ezc3d/jobs.py).
+#
+#   benches/compare.sh [ROUNDS]
+#
+# Builds the release binary and the big trial (examples/make_trial.rs: 65,000 frames of 90
+# markers and 16 analog channels, 135 MB, 318 strokes) into target/bench/, then times each pair
+# in rounds: one hyperfine run per round with the two commands one after the other, so both
+# see the same machine; one warm-up round, then ROUNDS counted ones (default 11). It prints
+# the median wall time of each command and the median of the per-round ratios, as a Markdown
+# table (also in target/bench/results.md).
+#
+# Environment:
+#   BASELINE=PATH   another c3dcut build (today's main, say): adds `cut` and `export` against it
+#   VENV=DIR        the Python with ezc3d + numpy (default target/interop-venv, which
+#                   tests/interop/run.sh creates); skipped when absent
+#   EZC3D_ROUNDS=N  counted rounds for the slow ezc3d jobs (default 3)
+#
+# Output goes to target/bench/out (page cache warm: the inputs are read once first). Phase
+# files and copies are removed before each timed command (hyperfine --prepare, not timed), so
+# every run writes new files, as a first cut does. Needs hyperfine and python3.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+rounds=${1:-11}
+ez_rounds=${EZC3D_ROUNDS:-3}
+command -v hyperfine >/dev/null || {
+    echo "compare: needs hyperfine (apt-get install hyperfine, or cargo install hyperfine)" >&2
+    exit 2
+}
+command -v python3 >/dev/null || { echo "compare: needs python3" >&2; exit 2; }
+
+cargo build --release --quiet --bin c3dcut --example make_trial
+bin=$PWD/target/release/c3dcut
+dir=$PWD/target/bench
+out=$dir/out
+mkdir -p "$out"
+big=$dir/trial.c3d
+small=$dir/trial1k.c3d
+[ -f "$big" ] || target/release/examples/make_trial "$big"
+[ -f "$small" ] || target/release/examples/make_trial "$small" 1000
+cat "$big" "$small" >/dev/null # into the page cache
+
+cut_args="--marker HAND --reference POST --method paper"
+times=$dir/times.tsv
+: >"$times"
+
+# pair NAME ROUNDS PREPARE A B: ROUNDS + 1 rounds of A then B (the first is a warm-up).
+pair() {
+    local name=$1 n=$2 prep=$3 a=$4 b=$5 i
+    echo "compare: $name ($n rounds)" >&2
+    for ((i = 0; i <= n; i++)); do
+        hyperfine -N --runs 1 --warmup 0 --style none --prepare "$prep" \
+            --export-json "$dir/round.json" "$a" "$b" >/dev/null
+        if ((i > 0)); then
+            python3 - "$dir/round.json" "$name" >>"$times" <<'EOF'
+import json, sys
+r = json.load(open(sys.argv[1]))["results"]
+print(sys.argv[2], r[0]["times"][0], r[1]["times"][0], sep="\t")
+EOF
+        fi
+    done
+}
+
+clean="rm -rf $out/phases $out/copy.c3d $out/points.csv $out/batch"
+
+pair "cut --method paper (318 phase files) | cp" "$rounds" "$clean" \
+    "$bin cut $big $cut_args -o $out/phases" "cp $big $out/copy.c3d"
+pair "export (points CSV) | cp" "$rounds" "$clean" \
+    "$bin export $big -o $out/points.csv" "cp $big $out/copy.c3d"
+pair "info | cp" "$rounds" "$clean" "$bin info $big" "cp $big $out/copy.c3d"
+pair "info, 135 MB | info, 1,000 frames" "$rounds" "$clean" "$bin info $big" "$bin info $small"
+
+if [ -n "${BASELINE:-}" ]; then
+    pair "cut --method paper | the same, BASELINE build" "$rounds" "$clean" \
+        "$bin cut $big $cut_args -o $out/phases" "$BASELINE cut $big $cut_args -o $out/phases"
+    pair "export (points CSV) | the same, BASELINE build" "$rounds" "$clean" \
+        "$bin export $big -o $out/points.csv" "$BASELINE export $big -o $out/points.csv"
+fi
+
+venv=${VENV:-$PWD/target/interop-venv}
+if [ -x "$venv/bin/python" ] && "$venv/bin/python" -c "import ezc3d, numpy" 2>/dev/null; then
+    jobs="$venv/bin/python $PWD/benches/ezc3d/jobs.py"
+    pair "cut --method paper | ezc3d + numpy" "$ez_rounds" "$clean" \
+        "$bin cut $big $cut_args -o $out/phases" "$jobs cut $big HAND POST $out/phases"
+    pair "export (points CSV) | ezc3d + numpy" "$ez_rounds" "$clean" \
+        "$bin export $big -o $out/points.csv" "$jobs export $big $out/points.csv"
+    pair "info | ezc3d" "$ez_rounds" "$clean" "$bin info $big" "$jobs info $big"
+else
+    echo "compare: no ezc3d + numpy at $venv (run tests/interop/run.sh); skipping those" >&2
+fi
+
+# Batches on every core, once `cut` has --jobs: 8 files (hard links to the trial).
+if "$bin" cut --help | grep -q -- '--jobs'; then
+    files=()
+    for k in 1 2 3 4 5 6 7 8; do
+        ln -f "$big" "$dir/batch$k.c3d"
+        files+=("$dir/batch$k.c3d")
+    done
+    pair "cut --jobs 2, 8 files | cut --jobs 1" "$rounds" "$clean" \
+        "$bin cut --jobs 2 ${files[*]} $cut_args -o $out/batch" \
+        "$bin cut --jobs 1 ${files[*]} $cut_args -o $out/batch"
+fi
+eval "$clean"
+
+python3 - "$times" "$rounds" >"$dir/results.md" <<'EOF'
+import platform, statistics, sys
+rows = {}
+for line in open(sys.argv[1]):
+    name, a, b = line.rstrip("\n").split("\t")
+    rows.setdefault(name, []).append((float(a), float(b)))
+cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
+import os
+print(f"Machine: {cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}")
+print()
+print("| c3dcut | against | c3dcut median | other median | ratio (median of rounds) | rounds |")
+print("|---|---|---:|---:|---:|---:|")
+for name, pairs in rows.items():
+    a, b = name.split(" | ")
+    ta = statistics.median(p[0] for p in pairs)
+    tb = statistics.median(p[1] for p in pairs)
+    r = statistics.median(p[0] / p[1] for p in pairs)
+    print(f"| {a} | {b} | {ta:.3f} s | {tb:.3f} s | {r:.2f} | {len(pairs)} |")
+EOF
+cat "$dir/results.md"
