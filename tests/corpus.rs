@@ -405,6 +405,47 @@ fn excuse(
             assert_eq!((p.is_valid(), p.cameras, p.residual), (true, 0x7f, 0.0));
             Some("py-c3d cannot convert Biogesta's int16-in-float fourth word")
         }
+        ("pyc3d", _)
+            if matches!(f, "analog_labels" | "analog")
+                && beyond_declared_blocks(&parsed, "ANALOG", "LABELS")
+                && beyond_declared_blocks(&parsed, "ANALOG", "GEN_SCALE") =>
+        {
+            // The section's byte 2 declares how many 512-byte blocks it has; the records go on
+            // past them (c3dorg-s13-Dance). The spec's chain of records is what defines the
+            // section (each record's "next" pointer), and a record past the declared blocks is
+            // still a record (ezc3d refuses this file for its float ANALOG:OFFSET, so there is
+            // no second opinion). py-c3d stops at the declared blocks and so misses
+            // ANALOG:LABELS (no labels) and ANALOG:GEN_SCALE, which is −1 here, so its values
+            // have the opposite sign: checked below, value by value, and the labels are empty.
+            let gen = parsed
+                .parameters()
+                .get("ANALOG", "GEN_SCALE")
+                .and_then(|p| p.first_number());
+            assert_eq!(gen, Some(-1.0));
+            if f == "analog" {
+                let opposite = m.detail.split_once("ours ").and_then(|(_, rest)| {
+                    let (a, b) = rest.split_once(" theirs ")?;
+                    let a = a.trim_start_matches("Some(").trim_end_matches(')');
+                    Some((a.parse::<f64>().ok()?, b.parse::<f64>().ok()?))
+                });
+                let (a, b) = opposite.expect("a numeric analog mismatch");
+                assert!(close(a, -b), "{}: not of opposite sign", m.detail);
+            } else {
+                assert!(m.detail.ends_with("theirs []"), "{}", m.detail);
+            }
+            Some("py-c3d stops at the declared parameter blocks and misses ANALOG:LABELS / GEN_SCALE")
+        }
+        ("pyc3d", "c3dorg-s20-phasespace_sample.c3d") if f == "point_labels" => {
+            // No parameter records at all, so no POINT:LABELS: py-c3d gives an empty list, we
+            // number the points as the header describes them (word 2 points). Both are fair
+            // readings; the spec has no labels to give.
+            assert_eq!(parsed.parameters().parameters().count(), 0);
+            assert_eq!(
+                ours.info["point_labels"].as_array().map(Vec::len),
+                Some(usize::from(header.point_count))
+            );
+            Some("py-c3d gives no labels for a file without parameters; we number them")
+        }
         ("ezc3d", "ezc3d-Kistler.c3d") => {
             // No 3-D points: ezc3d counts analog samples as frames (39690 = 3969 × 10) and
             // reports rates of 0. The header's words 4–5 say frames 1..3969 and word 10 says 10
@@ -415,6 +456,16 @@ fn excuse(
         }
         _ => None,
     }
+}
+
+/// Whether the record `group:name` starts past the blocks that the parameter section's byte 2
+/// declares.
+fn beyond_declared_blocks(parsed: &c3d::C3dFile<'_>, group: &str, name: &str) -> bool {
+    let params = parsed.parameters();
+    let declared_end = params.offset + usize::from(params.block_count()) * 512;
+    params
+        .get(group, name)
+        .is_some_and(|p| p.span.start >= declared_end)
 }
 
 #[test]

@@ -428,8 +428,14 @@ fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
 
     // Analog.
     records::set(r, "ANALOG", "USED", count16(channels));
-    let spf = m.analog_samples_per_frame.max(1);
-    records::set(r, "ANALOG", "RATE", Value::float(m.point_rate * spf as f32));
+    // The rate agrees with header word 10 (the plan's samples per frame), also when there are
+    // no channels: py-c3d refuses a file whose ANALOG:RATE / POINT:RATE differs from it.
+    records::set(
+        r,
+        "ANALOG",
+        "RATE",
+        Value::float(m.point_rate * plan.spf as f32),
+    );
     set_strings(r, "ANALOG", "LABELS", &m.analog_labels);
     set_strings(r, "ANALOG", "DESCRIPTIONS", &m.analog_descriptions);
     let recode = |c: usize| plan.analog_recode.get(c).copied().flatten();
