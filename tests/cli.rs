@@ -17,8 +17,13 @@ const EB015PI: &str = "c3dorg-s01-Eb015pi.c3d";
 const EB015SR: &str = "c3dorg-s01-Eb015sr.c3d";
 /// DEC int16, 86 points, 36 analog channels × 20 samples.
 const PLUGIN: &str = "c3dorg-s09-PlugInC3D.c3d";
-/// The biggest corpus file: Intel float32, 124 points, 1206 frames.
-const BIG: &str = "gaitalytics-treadmill_events.c3d";
+
+/// The bundled sample (`samples/rowing.c3d`): Intel int16, frames 1..2500 at 100 Hz, markers
+/// LFIN RFIN ERGO SEAT, one analog channel × 10 samples. It is in every clone, so the tests of
+/// generic behaviour (usage, diagnostics, `-o` files, pipes) use it and run without the corpus.
+fn sample() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/rowing.c3d")
+}
 
 /// `info --json` for one file, as a script would read it.
 #[derive(Debug, Deserialize, PartialEq)]
@@ -113,9 +118,9 @@ fn dir_names(dir: &Path) -> Vec<String> {
     v
 }
 
-/// The first 700 bytes of a corpus file: the header and a cut parameter section.
+/// The first 700 bytes of the bundled sample: the header and a cut parameter section.
 fn truncated_copy(dir: &TempDir) -> PathBuf {
-    let bytes = std::fs::read(corpus_file(EB015PI)).expect("corpus file");
+    let bytes = std::fs::read(sample()).expect("the bundled sample");
     let p = dir.path("truncated.c3d");
     std::fs::write(&p, &bytes[..700]).expect("write truncated copy");
     p
@@ -212,7 +217,7 @@ mod usage {
     /// with usage on stderr and nothing on stdout.
     #[test]
     fn usage_errors_exit_2_with_usage_on_stderr() {
-        let f = corpus_file(EB015PI);
+        let f = sample();
         let cases: [(&[&str], &str); 5] = [
             (&["bogus"], "bogus"),
             (&["info", "--bogus", s(&f)], "--bogus"),
@@ -239,7 +244,7 @@ mod usage {
     /// Conflicting export flags are usage errors: `--json --csv`, `--residuals --analog`.
     #[test]
     fn conflicting_export_flags_exit_2() {
-        let f = corpus_file(EB015PI);
+        let f = sample();
         for flags in [["--json", "--csv"], ["--residuals", "--analog"]] {
             let o = run(&["export", s(&f), flags[0], flags[1]]);
             assert_exit(&o, 2);
@@ -268,6 +273,7 @@ mod info {
     /// The text summary names the file, encoding, frame range, rate, counts, labels and events.
     #[test]
     fn text_summary_of_a_corpus_file() {
+        crate::util::require_corpus!();
         let f = corpus_file(EB015PI);
         let text = stdout(&run_ok(&["info", s(&f)]));
         let lines: Vec<&str> = text.lines().collect();
@@ -306,6 +312,7 @@ mod info {
     /// what the library reads.
     #[test]
     fn json_for_one_file_is_an_object_with_exact_values() {
+        crate::util::require_corpus!();
         let f = corpus_file(EB015PI);
         let v = info_json(&["info", s(&f), "--json"]);
         assert!(v.is_object(), "one file gives an object: {v}");
@@ -363,6 +370,7 @@ mod info {
     /// `info --json` prints for that file alone.
     #[test]
     fn json_for_several_files_is_an_array_in_order() {
+        crate::util::require_corpus!();
         let files = [
             corpus_file(EB015PI),
             corpus_file(EB015SR),
@@ -461,13 +469,13 @@ mod info {
     #[test]
     fn good_and_bad_files_print_the_good_and_exit_2() {
         let dir = TempDir::new("good-bad");
-        let good = corpus_file(EB015PI);
+        let good = sample();
         let bad = truncated_copy(&dir);
         let o = run(&["info", s(&good), s(&bad)]);
         assert_exit(&o, 2);
         let text = stdout(&o);
         assert_eq!(text.lines().next(), Some(s(&good)), "{text}");
-        assert!(text.contains("1..450"), "{text}");
+        assert!(text.contains("1..2500"), "{text}");
         assert!(
             !text.contains(s(&bad)),
             "the bad file is summarised on stdout:\n{text}"
@@ -488,13 +496,14 @@ mod info {
         let infos: Vec<Info> = serde_json::from_slice(&o.stdout).expect("an array");
         assert_eq!(infos.len(), 1);
         assert_eq!(infos[0].file, s(&good));
-        assert_eq!(infos[0].frame_count, 450);
+        assert_eq!(infos[0].frame_count, 2500);
     }
 
     /// `info --json` over the whole corpus parses, one element per file read, each with the
     /// library's frame count and labels.
     #[test]
     fn json_over_the_corpus_agrees_with_the_library() {
+        crate::util::require_corpus!();
         let files = corpus_files();
         let mut args = vec!["info", "--json"];
         args.extend(files.iter().map(|f| s(f)));
@@ -534,6 +543,7 @@ mod params {
     /// `--group POINT --json` gives only the POINT group, with the values the file holds.
     #[test]
     fn point_group_json() {
+        crate::util::require_corpus!();
         let f = corpus_file(EB015PI);
         let o = run_ok(&["params", s(&f), "--group", "POINT", "--json"]);
         let v: Value = serde_json::from_slice(&o.stdout).expect("params --json parses");
@@ -572,6 +582,7 @@ mod params {
     /// The group name is matched ignoring case; without `--group`, every group is listed.
     #[test]
     fn group_is_case_insensitive_and_all_groups_are_listed() {
+        crate::util::require_corpus!();
         let f = corpus_file(EB015PI);
         let upper = run_ok(&["params", s(&f), "--group", "POINT", "--json"]).stdout;
         let lower = run_ok(&["params", s(&f), "-g", "point", "--json"]).stdout;
@@ -597,7 +608,7 @@ mod params {
     /// An unknown group exits 2 naming the group and the groups there are.
     #[test]
     fn unknown_group_exits_2() {
-        let f = corpus_file(EB015PI);
+        let f = sample();
         let o = run(&["params", s(&f), "--group", "NOPE", "--json"]);
         assert_exit(&o, 2);
         let d = diagnostics(&o);
@@ -629,6 +640,7 @@ mod export {
     /// row is the library's value (empty where the point is invalid).
     #[test]
     fn points_csv_matches_the_library() {
+        crate::util::require_corpus!();
         let f = corpus_file(EB015PI);
         let o = run_ok(&["export", s(&f)]);
         let (header, rows) = csv_rows(&o.stdout);
@@ -674,6 +686,7 @@ mod export {
     /// Frames are numbered as the file numbers them, and time runs from frame 1 at 0 s.
     #[test]
     fn frames_are_numbered_as_in_the_file() {
+        crate::util::require_corpus!();
         let f = corpus_file("c3dorg-s03-gait-pig-nz.c3d");
         let o = run_ok(&["export", s(&f), "--markers", "RKNE"]);
         let (header, rows) = csv_rows(&o.stdout);
@@ -689,6 +702,7 @@ mod export {
     /// labels in the header.
     #[test]
     fn markers_are_selected_in_order_ignoring_case() {
+        crate::util::require_corpus!();
         let f = corpus_file(EB015PI);
         let o = run_ok(&["export", s(&f), "--markers", "pv4,Rft2", "-m", "PV2"]);
         let (header, rows) = csv_rows(&o.stdout);
@@ -725,6 +739,7 @@ mod export {
     /// prefix and in any case; a prefixed name also finds an unprefixed label.
     #[test]
     fn markers_forgive_a_subject_prefix() {
+        crate::util::require_corpus!();
         let cases: [(&str, &str, &[&str]); 3] = [
             (
                 "ezc3d-Vicon.c3d",
@@ -790,8 +805,8 @@ mod export {
     /// A marker the file lacks exits 2 with one diagnostic naming it, and writes no data.
     #[test]
     fn missing_marker_exits_2_naming_it() {
-        let f = corpus_file(EB015PI);
-        let o = run(&["export", s(&f), "--markers", "RFT1,NOSUCH"]);
+        let f = sample();
+        let o = run(&["export", s(&f), "--markers", "LFIN,NOSUCH"]);
         assert_exit(&o, 2);
         let d = diagnostics(&o);
         assert_eq!(d.len(), 1, "{d:?}");
@@ -803,6 +818,7 @@ mod export {
     /// values; the residual is empty where the point is invalid.
     #[test]
     fn residual_columns() {
+        crate::util::require_corpus!();
         let f = corpus_file(EB015PI);
         let o = run_ok(&["export", s(&f), "--markers", "RFT1,LFT1", "--residuals"]);
         let (header, rows) = csv_rows(&o.stdout);
@@ -861,6 +877,7 @@ mod export {
     /// frame), with the library's scaled values.
     #[test]
     fn analog_csv_rows_and_values() {
+        crate::util::require_corpus!();
         for name in [EB015PI, PLUGIN, "c3dorg-s17-128analogchannels.c3d"] {
             let f = corpus_file(name);
             let o = run_ok(&["export", s(&f), "--analog"]);
@@ -902,6 +919,7 @@ mod export {
     /// library's points (`null` where invalid).
     #[test]
     fn points_json_lines() {
+        crate::util::require_corpus!();
         let f = corpus_file(EB015PI);
         let lines = json_lines(&run_ok(&["export", s(&f), "--json"]).stdout);
         let data = c3d::FileData::open(&f).expect("open");
@@ -947,6 +965,7 @@ mod export {
     /// residuals (`null` where invalid) and camera masks.
     #[test]
     fn points_json_with_markers_and_residuals() {
+        crate::util::require_corpus!();
         let f = corpus_file(EB015PI);
         let lines = json_lines(
             &run_ok(&[
@@ -985,6 +1004,7 @@ mod export {
     /// library's values exactly.
     #[test]
     fn analog_json_lines() {
+        crate::util::require_corpus!();
         let f = corpus_file(EB015PI);
         let out = run_ok(&["export", s(&f), "--analog", "--json"]).stdout;
         let lines = json_lines(&out);
@@ -1042,10 +1062,10 @@ mod output_file {
     #[test]
     fn writes_refuses_to_overwrite_then_forces() {
         let dir = TempDir::new("out");
-        let f = corpus_file(EB015PI);
+        let f = sample();
         let out = dir.path("points.csv");
         let full = run_ok(&["export", s(&f)]).stdout;
-        let one = run_ok(&["export", s(&f), "--markers", "RFT1"]).stdout;
+        let one = run_ok(&["export", s(&f), "--markers", "LFIN"]).stdout;
         assert_ne!(full, one);
 
         let o = run_ok(&["export", s(&f), "-o", s(&out)]);
@@ -1053,7 +1073,7 @@ mod output_file {
         assert_eq!(std::fs::read(&out).expect("output written"), full);
         assert_eq!(dir_names(&dir.0), ["points.csv"]);
 
-        let o = run(&["export", s(&f), "--markers", "RFT1", "-o", s(&out)]);
+        let o = run(&["export", s(&f), "--markers", "LFIN", "-o", s(&out)]);
         assert_exit(&o, 2);
         let d = diagnostics(&o);
         assert_eq!(d.len(), 1, "{d:?}");
@@ -1069,7 +1089,7 @@ mod output_file {
             "export",
             s(&f),
             "--markers",
-            "RFT1",
+            "LFIN",
             "-o",
             s(&out),
             "--force",
@@ -1083,12 +1103,12 @@ mod output_file {
     #[test]
     fn json_to_a_file_and_dash_is_stdout() {
         let dir = TempDir::new("out-json");
-        let f = corpus_file(EB015PI);
+        let f = sample();
         let out = dir.path("analog.jsonl");
         let direct = run_ok(&["export", s(&f), "--analog", "--json"]).stdout;
         run_ok(&["export", s(&f), "--analog", "--json", "-o", s(&out)]);
         assert_eq!(std::fs::read(&out).expect("written"), direct);
-        assert_eq!(json_lines(&direct).len(), 1 + 1800);
+        assert_eq!(json_lines(&direct).len(), 1 + 2500 * 10);
         let dash = run_ok(&["export", s(&f), "--analog", "--json", "-o", "-"]).stdout;
         assert_eq!(dash, direct);
         assert_eq!(dir_names(&dir.0), ["analog.jsonl"]);
@@ -1100,7 +1120,7 @@ mod output_file {
     fn refuses_to_write_over_the_input() {
         let dir = TempDir::new("out-input");
         let input = dir.path("trial.c3d");
-        let original = std::fs::read(corpus_file(EB015PI)).expect("corpus file");
+        let original = std::fs::read(sample()).expect("the bundled sample");
         std::fs::write(&input, &original).expect("copy");
         let dotted = dir.0.join(".").join("trial.c3d");
         for target in [&input, &dotted] {
@@ -1129,7 +1149,7 @@ mod output_file {
     #[test]
     fn failure_leaves_nothing_behind() {
         let dir = TempDir::new("out-fail");
-        let f = corpus_file(EB015PI);
+        let f = sample();
         let out = dir.path("x.csv");
         let o = run(&["export", s(&f), "--markers", "NOSUCH", "-o", s(&out)]);
         assert_exit(&o, 2);
@@ -1145,7 +1165,7 @@ mod output_file {
     #[test]
     fn missing_output_folder_names_the_target() {
         let dir = TempDir::new("out-nodir");
-        let f = corpus_file(EB015PI);
+        let f = sample();
         let out = dir.path("no-such-folder").join("x.csv");
         let o = run(&["export", s(&f), "-o", s(&out)]);
         assert_exit(&o, 2);
@@ -1172,7 +1192,7 @@ mod pipe {
     /// Reads 100 bytes of a big export, closes the pipe: the process exits 0, silently.
     #[test]
     fn closed_stdout_exits_0() {
-        let f = corpus_file(BIG);
+        let f = sample();
         for extra in [
             &[][..],
             &["--json"][..],

@@ -13,6 +13,7 @@ use crate::util::{close, corpus_files, reference, run};
 /// Whether a file could be read and why not.
 #[test]
 fn every_corpus_file_is_read_or_refused_with_a_located_error() {
+    crate::util::require_corpus!();
     let files = corpus_files();
     assert!(files.len() >= 60, "corpus has {} files", files.len());
     let mut read = 0;
@@ -470,6 +471,7 @@ fn beyond_declared_blocks(parsed: &c3d::C3dFile<'_>, group: &str, name: &str) ->
 
 #[test]
 fn info_and_export_agree_with_reference_readers() {
+    crate::util::require_corpus!();
     let mut unexplained = String::new();
     let mut excused = 0;
     for path in corpus_files() {
@@ -524,6 +526,7 @@ fn info_and_export_agree_with_reference_readers() {
 /// its analog values must equal ours.
 #[test]
 fn kistler_analog_matches_ezc3d_sample_by_sample() {
+    crate::util::require_corpus!();
     let path = crate::util::corpus_file("ezc3d-Kistler.c3d");
     let refs = reference(&path);
     let data = std::fs::read(&path).expect("file");

@@ -7,6 +7,7 @@ use crate::util::corpus_files;
 
 #[test]
 fn unchanged_write_is_byte_identical_for_every_corpus_file() {
+    crate::util::require_corpus!();
     let mut n = 0;
     for path in corpus_files() {
         let data = std::fs::read(&path).expect("file");
@@ -29,6 +30,7 @@ fn unchanged_write_is_byte_identical_for_every_corpus_file() {
 
 #[test]
 fn sub_range_crop_holds_exactly_the_original_frames() {
+    crate::util::require_corpus!();
     for path in corpus_files() {
         let data = std::fs::read(&path).expect("file");
         let Ok(f) = C3dFile::parse(&data) else {
@@ -82,6 +84,7 @@ fn sub_range_crop_holds_exactly_the_original_frames() {
 
 #[test]
 fn dropping_and_renaming_points_keeps_the_rest_raw() {
+    crate::util::require_corpus!();
     let path = crate::util::corpus_file("c3dorg-s01-Eb015pi.c3d");
     let data = std::fs::read(path).expect("file");
     let f = C3dFile::parse(&data).expect("parses");
@@ -106,6 +109,7 @@ fn dropping_and_renaming_points_keeps_the_rest_raw() {
 
 #[test]
 fn set_parameter_changes_one_record_only() {
+    crate::util::require_corpus!();
     let path = crate::util::corpus_file("c3dorg-s01-Eb015vi.c3d");
     let data = std::fs::read(path).expect("file");
     let f = C3dFile::parse(&data).expect("parses");

@@ -7,6 +7,7 @@ const NAMES: [&str; 6] = ["pi", "pr", "vi", "vr", "si", "sr"];
 
 #[test]
 fn six_encodings_of_eb015_decode_equal() {
+    crate::util::require_corpus!();
     let datas: Vec<Vec<u8>> = NAMES
         .iter()
         .map(|n| std::fs::read(corpus_file(&format!("c3dorg-s01-Eb015{n}.c3d"))).expect("file"))

@@ -31,6 +31,7 @@ fn boundaries(report: &Value) -> Vec<i64> {
 
 #[test]
 fn treadmill_heel_extremes_fall_on_the_recorded_foot_strikes() {
+    crate::util::require_corpus!();
     let path = corpus_file("gaitalytics-treadmill_events.c3d");
     let data = std::fs::read(&path).expect("file");
     let f = c3d::C3dFile::parse(&data).expect("parses");
@@ -73,6 +74,7 @@ fn treadmill_heel_extremes_fall_on_the_recorded_foot_strikes() {
 
 #[test]
 fn wheelchair_pushes_are_counted() {
+    crate::util::require_corpus!();
     // ~18 pushes in 10 s (corpus manifest); the glove's forward coordinate.
     let report = cut(
         "kinetics-racing_propulsion.c3d",

@@ -99,6 +99,7 @@ fn read_back(bytes: &[u8]) -> C3d {
 
 #[test]
 fn corpus_converts_to_every_encoding_and_back() {
+    crate::util::require_corpus!();
     let mut converted = 0;
     for path in corpus_files() {
         let data = std::fs::read(&path).expect("file");

@@ -26,6 +26,7 @@ fn exercise(data: &[u8]) {
 
 #[test]
 fn no_truncation_of_any_corpus_file_panics() {
+    crate::util::require_corpus!();
     let files = corpus_files();
     std::thread::scope(|s| {
         for chunk in files.chunks(files.len().div_ceil(2)) {

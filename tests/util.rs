@@ -5,16 +5,64 @@ use std::process::{Command, Output};
 
 /// The shared corpus of real files: `$C3D_CORPUS`, or `../shared/c3d-corpus` beside the
 /// checkout. The files are not ours to commit, so they are read where they are.
+///
+/// `None` when neither exists (a user's fresh clone): the tests that need it then skip, through
+/// [`require_corpus!`], and say so. A `C3D_CORPUS` that is set but holds no corpus is an error,
+/// not a skip: CI sets it and must never skip.
+pub fn corpus() -> Option<PathBuf> {
+    if let Some(dir) = std::env::var_os("C3D_CORPUS").map(PathBuf::from) {
+        assert!(
+            dir.join("MANIFEST.tsv").is_file(),
+            "C3D_CORPUS is {} but that folder has no MANIFEST.tsv",
+            dir.display()
+        );
+        return Some(dir);
+    }
+    let beside = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/c3d-corpus");
+    beside.join("MANIFEST.tsv").is_file().then_some(beside)
+}
+
+/// Whether the corpus is here; when it is not, says loudly (once per test binary) that the
+/// corpus tests are skipped and how to run them, and names the skipped test.
+///
+/// The notice is written to the process's stderr directly, not through `eprintln!`, so that the
+/// test harness's output capture cannot hide it.
+pub fn have_corpus(test: &str) -> bool {
+    use std::io::Write;
+    use std::sync::Once;
+    if corpus().is_some() {
+        return true;
+    }
+    static NOTICE: Once = Once::new();
+    let mut err = std::io::stderr().lock();
+    NOTICE.call_once(|| {
+        let _ = writeln!(
+            err,
+            "\n*** NOTICE: the C3D corpus is not here, so the tests that read real files are \
+             SKIPPED.\n*** Set C3D_CORPUS to a folder holding MANIFEST.tsv (the team's \
+             shared/c3d-corpus; see the README, \"Set up\"), or put it at ../shared/c3d-corpus \
+             beside this checkout.\n"
+        );
+    });
+    let _ = writeln!(err, "*** skipped (no C3D_CORPUS): {test}");
+    false
+}
+
+/// Returns from the calling test, with a visible notice, when the corpus is not here.
+macro_rules! require_corpus {
+    () => {{
+        fn here() {}
+        let name = std::any::type_name_of_val(&here);
+        if !$crate::util::have_corpus(name.trim_end_matches("::here")) {
+            return;
+        }
+    }};
+}
+pub(crate) use require_corpus;
+
+/// The corpus folder; only for tests that began with [`require_corpus!`].
 pub fn corpus_dir() -> PathBuf {
-    let dir = std::env::var_os("C3D_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/c3d-corpus"));
-    assert!(
-        dir.join("MANIFEST.tsv").is_file(),
-        "the C3D corpus is not at {} (set C3D_CORPUS to the folder holding MANIFEST.tsv)",
-        dir.display()
-    );
-    dir
+    corpus().expect("the test checks for the corpus with require_corpus! first")
 }
 
 /// Every `.c3d` file of the corpus, sorted by name.
