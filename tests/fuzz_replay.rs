@@ -359,6 +359,27 @@ fn seed_files() -> Vec<(String, Vec<u8>)> {
     out
 }
 
+/// Seeds of the shapes whose sizes no data backs (`tests/bounded.rs` runs the CLI on them):
+/// 32767 analog samples per frame with no channel, and two billion frames of zero bytes. The
+/// reader warns about each, so they are kept apart from [`seed_files`], which must read clean.
+fn unbacked_seed_files() -> Vec<(String, Vec<u8>)> {
+    let intel_float = WriteOptions::new(Processor::Intel, Storage::Float32);
+    let mut spf = seed_model(4, true, 0);
+    spf.analog_samples_per_frame = 32767;
+    let mut empty = C3d::new(100.0);
+    empty.frame_count = 2_000_000_000;
+    vec![
+        (
+            "no-channels-32767-samples-per-frame.c3d".into(),
+            to_vec(&spf, &intel_float).expect("writes"),
+        ),
+        (
+            "two-billion-empty-frames.c3d".into(),
+            to_vec(&empty, &intel_float).expect("writes"),
+        ),
+    ]
+}
+
 /// Regenerates `tests/data/fuzz/seeds/` from our writer:
 /// `cargo test --test integration fuzz_replay::write_seeds -- --ignored`.
 #[test]
@@ -375,5 +396,9 @@ fn write_seeds() {
         let crop = [&[1u8, 0, 1, 0][..], &bytes].concat();
         let stem = name.trim_end_matches(".c3d");
         std::fs::write(dir.join("crop").join(format!("{stem}.bin")), crop).expect("written");
+    }
+    for (name, bytes) in unbacked_seed_files() {
+        C3dFile::parse(&bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
+        std::fs::write(dir.join(&name), &bytes).expect("seed written");
     }
 }

@@ -2,6 +2,7 @@
 
 mod util;
 
+mod bounded;
 mod cli;
 mod corpus;
 mod edit;

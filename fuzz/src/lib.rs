@@ -34,6 +34,7 @@ pub const LIMITS: Limits = Limits {
     max_parameter_records: 1024,
     max_points: 256,
     max_analog_channels: 256,
+    max_empty_frames: 4096,
 };
 
 /// Bytes in front of a [`crop`] input that choose the frame range (two little-endian `u16`s).
@@ -505,7 +506,9 @@ pub fn crop(data: &[u8]) -> Outcome {
     let Ok(out) = e.to_vec() else {
         return Outcome::Unwritable;
     };
-    let g = C3dFile::parse(&out)
+    // Under the limits the input was read with: a full-range crop is the input itself, whose
+    // claimed count (of empty frames, say) may pass a limit that read fewer frames.
+    let g = C3dFile::parse_with(&out, &LIMITS)
         .unwrap_or_else(|err| panic!("the crop to {first}..{last} does not parse: {err}"));
     assert_eq!(g.first_frame(), first, "first frame of the crop");
     assert_eq!(

@@ -390,8 +390,17 @@ impl<'a> C3dFile<'a> {
             ));
         }
         let frame_count = if frame_size == 0 {
-            // No points and no analog: frames hold nothing, so all claimed frames are there.
-            claimed
+            // No points and no analog: frames hold nothing, so all claimed frames are there,
+            // up to a limit, since no data bounds their count.
+            if claimed > limits.max_empty_frames {
+                warn(
+                    &mut warnings,
+                    WarningCode::FrameCount,
+                    format!("the file claims {claimed} frames, which hold no data (no points, no analog channels); reading {}", limits.max_empty_frames),
+                    Some(data_offset),
+                );
+            }
+            claimed.min(limits.max_empty_frames)
         } else if claimed > frames_in_data {
             warn(
                 &mut warnings,

@@ -12,6 +12,10 @@ pub struct Limits {
     pub max_points: usize,
     /// Most analog channels.
     pub max_analog_channels: usize,
+    /// Most frames read from a file whose frames hold no bytes (no points and no analog
+    /// channels). Such frames are not backed by data, so the file's length cannot bound their
+    /// count, and a damaged POINT:LONG_FRAMES can claim billions of them.
+    pub max_empty_frames: usize,
 }
 
 impl Default for Limits {
@@ -20,6 +24,7 @@ impl Default for Limits {
             max_parameter_records: 65_536,
             max_points: 65_535,
             max_analog_channels: 65_535,
+            max_empty_frames: 1 << 20,
         }
     }
 }

@@ -13,16 +13,50 @@ pub fn run(args: &ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
     let file = data.parse()?;
     super::print_warnings(err, &args.file, &file);
     let selected = select_markers(&file, &args.markers, &args.file)?;
+    let rows = rows(&file, &selected, args.analog, &args.file, err);
     let mut sink = sink(out, args.output.as_deref(), args.force, &[&args.file])?;
     let w = sink.writer();
     match (args.analog, args.format.json) {
-        (false, false) => points_csv(&file, &selected, args.residuals, w)?,
-        (false, true) => points_json(&file, &selected, args.residuals, w)?,
-        (true, false) => analog_csv(&file, w)?,
-        (true, true) => analog_json(&file, w)?,
+        (false, false) => points_csv(&file, &selected, args.residuals, rows, w)?,
+        (false, true) => points_json(&file, &selected, args.residuals, rows, w)?,
+        (true, false) => analog_csv(&file, rows, w)?,
+        (true, true) => analog_json(&file, rows, w)?,
     }
     sink.finish()?;
     Ok(0)
+}
+
+/// The frames (indices) to write rows for: all of them, or none where a row would hold no
+/// value. A damaged header can claim billions of frames of zero bytes (no points, no analog
+/// channels) or 65535 analog samples per frame with no channel; rows of nothing would then fill
+/// a disk, so there are none, with a warning, and the output stays bounded by the data.
+fn rows(
+    file: &c3d::C3dFile<'_>,
+    selected: &[usize],
+    analog: bool,
+    path: &std::path::Path,
+    err: &mut dyn Write,
+) -> std::ops::Range<usize> {
+    let a = file.analog();
+    let nothing = if analog {
+        (a.channels == 0).then(|| match a.samples_per_frame {
+            0 | 1 => "the file has no analog channels: no sample rows".to_string(),
+            n => format!(
+                "the file has no analog channels (its header says {n} samples per frame): no sample rows"
+            ),
+        })
+    } else {
+        selected
+            .is_empty()
+            .then(|| "the file has no 3-D points: no frame rows".to_string())
+    };
+    match nothing {
+        Some(why) if file.frame_count() > 0 => {
+            crate::output::diag(err, format_args!("{}: warning: {why}", path.display()));
+            0..0
+        }
+        _ => 0..file.frame_count(),
+    }
 }
 
 /// The indices of the markers asked for, or of all markers.
@@ -61,6 +95,7 @@ fn points_csv(
     file: &c3d::C3dFile<'_>,
     selected: &[usize],
     residuals: bool,
+    rows: std::ops::Range<usize>,
     w: &mut dyn Write,
 ) -> Result<(), CliError> {
     let mut wtr = csv::WriterBuilder::new().from_writer(w);
@@ -77,7 +112,7 @@ fn points_csv(
     let rate = file.points().rate;
     let mut points = vec![c3d::Point::default(); file.points().count];
     let mut cell = String::new();
-    for frame in file.frames() {
+    for frame in file.frames().skip(rows.start).take(rows.len()) {
         frame.points_into(&mut points);
         cell.clear();
         write!(cell, "{}", frame.number()).ok();
@@ -159,6 +194,7 @@ fn points_json(
     file: &c3d::C3dFile<'_>,
     selected: &[usize],
     residuals: bool,
+    rows: std::ops::Range<usize>,
     w: &mut dyn Write,
 ) -> Result<(), CliError> {
     let info = file.points();
@@ -171,7 +207,7 @@ fn points_json(
         },
     )?;
     let mut points = vec![c3d::Point::default(); info.count];
-    for frame in file.frames() {
+    for frame in file.frames().skip(rows.start).take(rows.len()) {
         frame.points_into(&mut points);
         let chosen = selected.iter().map(|&j| points[j]);
         json_line(
@@ -193,7 +229,11 @@ fn points_json(
     Ok(())
 }
 
-fn analog_csv(file: &c3d::C3dFile<'_>, w: &mut dyn Write) -> Result<(), CliError> {
+fn analog_csv(
+    file: &c3d::C3dFile<'_>,
+    rows: std::ops::Range<usize>,
+    w: &mut dyn Write,
+) -> Result<(), CliError> {
     let a = file.analog();
     let mut wtr = csv::WriterBuilder::new().from_writer(w);
     let mut header = vec!["frame".to_string(), "sample".into(), "time".into()];
@@ -201,7 +241,7 @@ fn analog_csv(file: &c3d::C3dFile<'_>, w: &mut dyn Write) -> Result<(), CliError
     wtr.write_record(&header)?;
     let mut values = vec![0.0f64; a.channels * a.samples_per_frame];
     let mut cell = String::new();
-    for frame in file.frames() {
+    for frame in file.frames().skip(rows.start).take(rows.len()) {
         frame.analog_into(&mut values);
         for s in 0..a.samples_per_frame {
             cell.clear();
@@ -236,7 +276,11 @@ fn analog_time(file: &c3d::C3dFile<'_>, frame: u64, sample: usize) -> f64 {
     }
 }
 
-fn analog_json(file: &c3d::C3dFile<'_>, w: &mut dyn Write) -> Result<(), CliError> {
+fn analog_json(
+    file: &c3d::C3dFile<'_>,
+    rows: std::ops::Range<usize>,
+    w: &mut dyn Write,
+) -> Result<(), CliError> {
     let a = file.analog();
     json_line(
         w,
@@ -248,7 +292,7 @@ fn analog_json(file: &c3d::C3dFile<'_>, w: &mut dyn Write) -> Result<(), CliErro
         },
     )?;
     let mut values = vec![0.0f64; a.channels * a.samples_per_frame];
-    for frame in file.frames() {
+    for frame in file.frames().skip(rows.start).take(rows.len()) {
         frame.analog_into(&mut values);
         for s in 0..a.samples_per_frame {
             json_line(
