@@ -316,12 +316,18 @@ impl Decoder {
             fn call<E: Encoding>(self) {
                 let size = 4 * self.d.storage.word_size();
                 let at = self.j * size;
-                self.out.reserve(self.frames.len() / self.frame_size.max(1));
-                for frame in self.frames.chunks_exact(self.frame_size) {
-                    if let Some(b) = frame.get(at..at + size) {
-                        self.out.push(self.d.decode_point::<E>(b).position());
-                    }
+                if at + size > self.frame_size {
+                    return;
                 }
+                // One short loop body and no capacity check per frame: the loop waits on
+                // memory (one point per frame), so the more frames in flight the better.
+                let d = self.d;
+                self.out
+                    .extend(self.frames.chunks_exact(self.frame_size).map(|frame| {
+                        frame
+                            .get(at..at + size)
+                            .and_then(|b| d.decode_point::<E>(b).position())
+                    }));
             }
         }
         if frame_size == 0 {
