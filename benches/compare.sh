@@ -9,8 +9,8 @@
 # markers and 16 analog channels, 135 MB, 318 strokes) into target/bench/, then times each pair
 # in rounds: one hyperfine run per round with the two commands one after the other, so both
 # see the same machine; one warm-up round, then ROUNDS counted ones (default 11). It prints
-# the median wall time of each command and the median of the per-round ratios, as a Markdown
-# table (also in target/bench/results.md).
+# the median wall time of each command and the median of the per-round ratios (both ways), as
+# a Markdown table (also in target/bench/results.md).
 #
 # Environment:
 #   BASELINE=PATH   another c3dcut build (today's main, say): adds `cut` and `export` against it
@@ -105,23 +105,26 @@ if "$bin" cut --help | grep -q -- '--jobs'; then
 fi
 eval "$clean"
 
-python3 - "$times" "$rounds" >"$dir/results.md" <<'EOF'
-import platform, statistics, sys
+python3 - "$times" >"$dir/results.md" <<'EOF'
+import os, platform, statistics, sys
 rows = {}
 for line in open(sys.argv[1]):
     name, a, b = line.rstrip("\n").split("\t")
     rows.setdefault(name, []).append((float(a), float(b)))
-cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
-import os
+cpu = next(
+    (l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?"
+)
 print(f"Machine: {cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}")
 print()
-print("| c3dcut | against | c3dcut median | other median | ratio (median of rounds) | rounds |")
-print("|---|---|---:|---:|---:|---:|")
+def t(s):
+    return f"{s * 1000:.1f} ms" if s < 1 else f"{s:.2f} s"
+print("| c3dcut | against | c3dcut | other | c3dcut / other | other / c3dcut | rounds |")
+print("|---|---|---:|---:|---:|---:|---:|")
 for name, pairs in rows.items():
     a, b = name.split(" | ")
     ta = statistics.median(p[0] for p in pairs)
     tb = statistics.median(p[1] for p in pairs)
     r = statistics.median(p[0] / p[1] for p in pairs)
-    print(f"| {a} | {b} | {ta:.3f} s | {tb:.3f} s | {r:.2f} | {len(pairs)} |")
+    print(f"| {a} | {b} | {t(ta)} | {t(tb)} | {r:.2f} | {1 / r:.1f} | {len(pairs)} |")
 EOF
 cat "$dir/results.md"
