@@ -13,6 +13,7 @@ Examples:
   c3dcut params trial.c3d --group POINT                the POINT group's parameters
   c3dcut export trial.c3d --markers LFIN,RFIN -o hands.csv
   c3dcut export trial.c3d --analog --json              analog channels as JSON Lines
+  c3dcut export trial.c3d --frames 120..480            frames 120 to 480 only
   c3dcut crop trial.c3d --frames 120..480 -o part.c3d
   c3dcut convert old_dec.c3d --processor intel --storage float32 -o new.c3d
 
@@ -127,6 +128,10 @@ pub struct ExportArgs {
     /// Export the analog channels instead of the points.
     #[arg(long)]
     pub analog: bool,
+    /// Only frames A..B (numbered as in the file, inclusive; `A..` or `..B` leave that end
+    /// open), as for `crop`.
+    #[arg(long, short = 'f', value_name = "A..B", value_parser = parse_range)]
+    pub frames: Option<FrameRange>,
     #[command(flatten)]
     pub format: FormatArgs,
     /// Write to this file instead of stdout (`-` is stdout).
@@ -145,7 +150,17 @@ Examples:
       the paper's table only, as CSV
   c3dcut cut walk.c3d -m LHEE --signal y --boundary max -o cycles --plot cycles/signal.svg
       gait cycles at the heel's most forward position, with a plot
-  c3dcut cut session/*.c3d -m LFIN -r ERGO --json > strokes.json
+  c3dcut cut session/ -m LFIN -r ERGO --summary strokes.csv --plot plots/
+      every file of a folder, in parallel; one CSV row per stroke, one SVG per file
+  c3dcut cut walk.c3d --at-events \"Foot Strike\" --context Left -m LKneeAngles --signal x
+      gait cycles at the lab's own Left Foot Strike events, knee flexion compared
+  c3dcut cut row.c3d -m LFIN -r ERGO --curves curves.csv --no-files
+      each stroke resampled to 0–100 %, one CSV row per stroke and percent
+
+Every report compares the phases: each is resampled to 101 points, the mean and SD curves are
+taken, and each phase's RMS distance from the mean is flagged as an outlier when it is above
+median + 3 × 1.4826 × MAD of those distances and above 5% of the mean curve's range (with at
+least 4 phases).
 
 Signals (--signal): distance (3-D, default), planar:xy|xz|yz, x|y|z (a coordinate of
 the marker, or of marker − reference when --reference is given), speed (of the marker),
@@ -171,15 +186,25 @@ pub enum BoundaryArg {
 
 #[derive(Debug, Args)]
 pub struct CutArgs {
-    /// C3D files to cut.
-    #[arg(required = true, value_name = "FILE")]
+    /// C3D files to cut, or folders to search for them (`.c3d` in any case, recursively,
+    /// leaving out the `<stem>_phases` folders this command writes).
+    #[arg(required = true, value_name = "DIR_OR_FILES")]
     pub files: Vec<PathBuf>,
-    /// The moving marker (case and a `Subject:` prefix are forgiven).
+    /// The moving marker (case and a `Subject:` prefix are forgiven; a bare name that two
+    /// subjects share is an error).
     #[arg(long, short = 'm', value_name = "LABEL")]
     pub marker: Option<String>,
     /// The reference marker, e.g. on the ergometer post.
     #[arg(long, short = 'r', value_name = "LABEL")]
     pub reference: Option<String>,
+    /// Cut at the file's own events with this label (header events and the EVENT group; case
+    /// ignored) instead of a signal: phase k runs from event k to event k+1 inclusive.
+    /// --marker is then optional; with it, the report gives the signal's statistics too.
+    #[arg(long, value_name = "LABEL", conflicts_with_all = ["method", "lowpass", "min_phase", "hysteresis", "max_gap"])]
+    pub at_events: Option<String>,
+    /// With --at-events: only events of this context (e.g. Left; case ignored).
+    #[arg(long, value_name = "C", requires = "at_events")]
+    pub context: Option<String>,
     /// What to segment: distance, planar:xy|xz|yz, x|y|z, speed, analog:CHANNEL.
     #[arg(long, default_value = "distance", value_name = "SIGNAL")]
     pub signal: String,
@@ -202,18 +227,30 @@ pub struct CutArgs {
     /// Robust: gaps up to this long (seconds) are interpolated for detection (default 0.25).
     #[arg(long, value_name = "S")]
     pub max_gap: Option<f64>,
-    /// Folder for the phase files (default: `<file stem>_phases` beside the input).
+    /// Folder for the phase files (default: `<file stem>_phases` beside each input).
     #[arg(long, short = 'o', value_name = "DIR")]
     pub out_dir: Option<PathBuf>,
     /// Report only; write no phase files.
     #[arg(long)]
     pub no_files: bool,
-    /// Overwrite existing phase files.
+    /// Overwrite existing phase files, plots and CSV files.
     #[arg(long)]
     pub force: bool,
-    /// Also draw the signal, midline and boundaries as an SVG file.
-    #[arg(long, value_name = "SVG")]
+    /// Draw the signal and the normalised phases as SVG: this file for one input; for several
+    /// inputs (or an existing folder) this folder, with one `<stem>.svg` per file.
+    #[arg(long, value_name = "SVG|DIR")]
     pub plot: Option<PathBuf>,
+    /// Write every phase's time-normalised curve (0–100 %, 101 points) as CSV: one row per
+    /// phase and percent, with the mean and SD curves.
+    #[arg(long, value_name = "FILE.csv")]
+    pub curves: Option<PathBuf>,
+    /// Write one CSV row per phase of every file (file, phase, frames, duration, max, min,
+    /// mean, rate, rms_from_mean, outlier, flags).
+    #[arg(long, value_name = "FILE.csv")]
+    pub summary: Option<PathBuf>,
+    /// Cut this many files at once (default: all cores). The output is the same for any N.
+    #[arg(long, short = 'j', value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub jobs: Option<u16>,
     #[command(flatten)]
     pub format: FormatArgs,
 }

@@ -1,133 +1,374 @@
-//! A small SVG plot of a segmented signal: the signal, the midline, and each boundary.
+//! The plot of a cut file, drawn with plotters' SVG backend. Two panels:
+//!
+//! - above, the signal over time (seconds from the start of the capture) with the midline or
+//!   the local thresholds, each boundary as a numbered vertical line, gaps shaded grey and
+//!   flagged phases shaded orange;
+//! - below, every phase resampled to 0–100 %, overlaid, with the mean ± SD band and the
+//!   outliers drawn apart in their own colour and named in the legend.
+//!
+//! The boundary lines are the only elements stroked in [`BOUNDARY`], so a reader (or a test)
+//! can find them.
 
-use std::fmt::Write as _;
+use plotters::coord::Shift;
+use plotters::prelude::*;
 
-use motion_phases::Segmentation;
+/// The colour of the boundary lines, used for nothing else (`#D62728` in the SVG).
+pub const BOUNDARY: RGBColor = RGBColor(0xD6, 0x27, 0x28);
+const BOUNDARY_TEXT: RGBColor = RGBColor(0x9A, 0x1B, 0x1C);
+const SIGNAL: RGBColor = RGBColor(0x1F, 0x77, 0xB4);
+const MIDLINE: RGBColor = RGBColor(0x66, 0x66, 0x66);
+const THRESHOLD: RGBColor = RGBColor(0x2C, 0xA0, 0x2C);
+const GAP: RGBColor = RGBColor(0xBB, 0xBB, 0xBB);
+const FLAGGED: RGBColor = RGBColor(0xFF, 0xBB, 0x78);
+const PHASE: RGBColor = RGBColor(0x9E, 0xC3, 0xE0);
+const MEAN: RGBColor = RGBColor(0x08, 0x30, 0x6B);
+const OUTLIER: RGBColor = RGBColor(0xE6, 0x55, 0x0D);
 
-const W: f64 = 1000.0;
-const H: f64 = 320.0;
-const PAD_L: f64 = 70.0;
-const PAD_R: f64 = 20.0;
-const PAD_T: f64 = 30.0;
-const PAD_B: f64 = 40.0;
+const WIDTH: u32 = 1100;
+/// The legend's column, right of both plot areas.
+const LEGEND: u32 = 230;
+const UPPER: u32 = 420;
+const LOWER: u32 = 380;
 
-/// Draws `values` (NaN = gap) with the midline and the boundaries of `seg`; frame numbers on
-/// the x axis start at `first`.
-pub fn svg(values: &[f64], seg: &Segmentation, first: u64, title: &str, units: &str) -> String {
-    let finite = values.iter().copied().filter(|v| v.is_finite());
-    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(v), b.max(v))
-    });
-    let (lo, hi) = if lo.is_finite() && hi > lo {
-        (lo, hi)
-    } else {
-        (0.0, 1.0)
-    };
-    let n = values.len().max(2) as f64;
-    let x = |i: f64| PAD_L + (W - PAD_L - PAD_R) * i / (n - 1.0);
-    let y = |v: f64| PAD_T + (H - PAD_T - PAD_B) * (1.0 - (v - lo) / (hi - lo));
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="{W}" height="{H}" fill="white"/>"#);
-    let _ = writeln!(
-        s,
-        r#"<text x="{PAD_L}" y="18">{} — {} phases</text>"#,
-        escape(title),
-        seg.phases.len()
-    );
-    // Axes with the value range and the frame range.
-    let _ = writeln!(
-        s,
-        r##"<path d="M{PAD_L},{PAD_T} V{} H{}" stroke="#444" fill="none"/>"##,
-        H - PAD_B,
-        W - PAD_R
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="{}" text-anchor="end">{hi:.0}</text>"#,
-        PAD_L - 5.0,
-        PAD_T + 4.0
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="{}" text-anchor="end">{lo:.0}</text>"#,
-        PAD_L - 5.0,
-        H - PAD_B
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="{}" text-anchor="end">{}</text>"#,
-        PAD_L - 5.0,
-        H / 2.0,
-        escape(units)
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="{PAD_L}" y="{}">frame {first}</text>"#,
-        H - PAD_B + 16.0
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="{}" text-anchor="end">frame {}</text>"#,
-        W - PAD_R,
-        H - PAD_B + 16.0,
-        first + values.len().saturating_sub(1) as u64
-    );
-    // The signal, broken at gaps.
-    let mut d = String::new();
-    let mut pen = false;
-    for (i, v) in values.iter().enumerate() {
-        if v.is_finite() {
-            let _ = write!(
-                d,
-                "{}{:.1},{:.1} ",
-                if pen { "L" } else { "M" },
-                x(i as f64),
-                y(*v)
-            );
-            pen = true;
-        } else {
-            pen = false;
-        }
-    }
-    let _ = writeln!(
-        s,
-        r##"<path d="{d}" stroke="#1f77b4" stroke-width="1.2" fill="none"/>"##
-    );
-    if seg.midline.is_finite() && seg.midline >= lo && seg.midline <= hi {
-        let _ = writeln!(
-            s,
-            r##"<line x1="{PAD_L}" x2="{}" y1="{m:.1}" y2="{m:.1}" stroke="#888" stroke-dasharray="5,4"/>"##,
-            W - PAD_R,
-            m = y(seg.midline)
-        );
-    }
-    for b in &seg.boundaries {
-        let bx = x(b.index as f64);
-        let _ = writeln!(
-            s,
-            r##"<line x1="{bx:.1}" x2="{bx:.1}" y1="{PAD_T}" y2="{}" stroke="#d62728" stroke-width="1"/>"##,
-            H - PAD_B
-        );
-    }
-    for p in &seg.phases {
-        let mx = x((p.start + p.end) as f64 / 2.0);
-        let _ = writeln!(
-            s,
-            r#"<text x="{mx:.1}" y="{}" text-anchor="middle">{}</text>"#,
-            PAD_T + 12.0,
-            p.phase
-        );
-    }
-    s.push_str("</svg>\n");
-    s
+/// One phase as the plot needs it (0-based sample indices).
+#[derive(Debug)]
+pub struct PlotPhase {
+    pub phase: usize,
+    pub start: usize,
+    pub end: usize,
+    pub flagged: bool,
+    pub outlier: bool,
 }
 
-fn escape(t: &str) -> String {
-    t.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
+/// Everything drawn.
+#[derive(Debug)]
+pub struct PlotInput<'a> {
+    pub title: &'a str,
+    pub units: &'a str,
+    /// The signal, one value per frame; NaN is a gap.
+    pub values: &'a [f64],
+    pub rate: f64,
+    /// The file's first frame number (frame 1 is time 0).
+    pub first: u64,
+    /// The detector's midline, if there is one.
+    pub midline: Option<f64>,
+    /// The robust method's local threshold at each boundary (sample, value).
+    pub thresholds: Vec<(usize, f64)>,
+    /// The boundary samples, in order.
+    pub boundaries: Vec<usize>,
+    pub phases: Vec<PlotPhase>,
+    /// The normalised curves by phase number, and their mean and SD.
+    pub curves: &'a [(usize, Vec<f64>)],
+    pub mean: &'a [f64],
+    pub sd: &'a [f64],
+}
+
+type DrawResult<T> = Result<T, Box<dyn std::error::Error>>;
+
+/// A legend entry: a line or a filled box of a colour, and its text.
+enum Mark {
+    Line(RGBAColor, u32),
+    Fill(RGBAColor),
+    /// A thin upright bar, filled (not stroked) so it is not taken for a boundary line.
+    Bar(RGBAColor),
+}
+
+/// Draws the legend entries down the column `area`, level with the plot area.
+fn legend(area: &DrawingArea<SVGBackend<'_>, Shift>, entries: &[(Mark, String)]) -> DrawResult<()> {
+    let font = ("sans-serif", 13).into_font();
+    for (k, (mark, text)) in entries.iter().enumerate() {
+        let y = 60 + 22 * k as i32;
+        match mark {
+            Mark::Line(c, w) => {
+                area.draw(&PathElement::new(vec![(8, y), (36, y)], c.stroke_width(*w)))?
+            }
+            Mark::Fill(c) => area.draw(&Rectangle::new([(8, y - 6), (36, y + 6)], c.filled()))?,
+            Mark::Bar(c) => area.draw(&Rectangle::new([(21, y - 8), (23, y + 8)], c.filled()))?,
+        }
+        area.draw(&Text::new(text.as_str(), (44, y - 7), font.clone()))?;
+    }
+    Ok(())
+}
+
+/// The SVG document.
+pub fn svg(input: &PlotInput<'_>) -> Result<String, String> {
+    let mut buf = String::new();
+    draw(&mut buf, input).map_err(|e| e.to_string())?;
+    Ok(buf)
+}
+
+fn draw(buf: &mut String, input: &PlotInput<'_>) -> DrawResult<()> {
+    let root = SVGBackend::with_string(buf, (WIDTH, UPPER + LOWER)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (upper, lower) = root.split_vertically(UPPER);
+    let (upper, upper_legend) = upper.split_horizontally(WIDTH - LEGEND);
+    let (lower, lower_legend) = lower.split_horizontally(WIDTH - LEGEND);
+    legend(&upper_legend, &signal_panel(&upper, input)?)?;
+    legend(&lower_legend, &phases_panel(&lower, input)?)?;
+    root.present()?;
+    Ok(())
+}
+
+/// A range that plotters can draw: widened when empty or not finite.
+fn span(lo: f64, hi: f64) -> (f64, f64) {
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (0.0, 1.0);
+    }
+    if hi > lo {
+        let pad = 0.05 * (hi - lo);
+        (lo - pad, hi + pad)
+    } else {
+        (lo - 1.0, hi + 1.0)
+    }
+}
+
+fn min_max(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        })
+}
+
+fn y_label(units: &str) -> String {
+    if units.is_empty() {
+        "value".into()
+    } else {
+        format!("value ({units})")
+    }
+}
+
+fn signal_panel(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    input: &PlotInput<'_>,
+) -> DrawResult<Vec<(Mark, String)>> {
+    let mut entries = Vec::new();
+    let t = |i: usize| (input.first + i as u64 - 1) as f64 / input.rate;
+    let n = input.values.len();
+    let (t0, t1) = (t(0), t(n.saturating_sub(1)).max(t(0) + 1.0 / input.rate));
+    let (lo, hi) = min_max(input.values.iter().copied());
+    let (lo, hi) = span(lo, hi);
+    let mut chart = ChartBuilder::on(area)
+        .caption(
+            format!(
+                "{} ({} phases, {} boundaries)",
+                input.title,
+                input.phases.len(),
+                input.boundaries.len()
+            ),
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(t0..t1, lo..hi)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc(y_label(input.units))
+        .light_line_style(WHITE)
+        .draw()?;
+
+    // Flagged phases, then gaps, shaded under everything else.
+    let flagged: Vec<&PlotPhase> = input.phases.iter().filter(|p| p.flagged).collect();
+    if !flagged.is_empty() {
+        chart.draw_series(flagged.iter().map(|p| {
+            Rectangle::new(
+                [(t(p.start), lo), (t(p.end), hi)],
+                FLAGGED.mix(0.35).filled(),
+            )
+        }))?;
+        entries.push((
+            Mark::Fill(FLAGGED.mix(0.35).to_rgba()),
+            "flagged phase".to_string(),
+        ));
+    }
+    let gaps = runs(input.values, false);
+    if !gaps.is_empty() {
+        chart.draw_series(gaps.iter().map(|&(a, b)| {
+            // A gap covers its frames' whole time: half a frame on each side.
+            let h = 0.5 / input.rate;
+            Rectangle::new([(t(a) - h, lo), (t(b) + h, hi)], GAP.mix(0.5).filled())
+        }))?;
+        entries.push((
+            Mark::Fill(GAP.mix(0.5).to_rgba()),
+            "gap (no data)".to_string(),
+        ));
+    }
+
+    // The signal, broken at gaps.
+    for (a, b) in runs(input.values, true) {
+        chart.draw_series(LineSeries::new(
+            (a..=b).filter_map(|i| input.values.get(i).map(|&v| (t(i), v))),
+            SIGNAL.stroke_width(1),
+        ))?;
+    }
+    entries.insert(0, (Mark::Line(SIGNAL.to_rgba(), 1), "signal".to_string()));
+    if let Some(m) = input
+        .midline
+        .filter(|m| m.is_finite() && (lo..=hi).contains(m))
+    {
+        chart.draw_series(LineSeries::new([(t0, m), (t1, m)], MIDLINE.stroke_width(1)))?;
+        entries.push((Mark::Line(MIDLINE.to_rgba(), 1), "midline".to_string()));
+    }
+    if input.thresholds.len() >= 2 {
+        chart.draw_series(LineSeries::new(
+            input.thresholds.iter().map(|&(i, v)| (t(i), v)),
+            THRESHOLD.stroke_width(1),
+        ))?;
+        entries.push((
+            Mark::Line(THRESHOLD.to_rgba(), 1),
+            "local threshold".to_string(),
+        ));
+    }
+
+    // The boundaries, numbered from 1 along the top.
+    entries.push((
+        Mark::Bar(BOUNDARY.to_rgba()),
+        "boundary (numbered)".to_string(),
+    ));
+    chart.draw_series(
+        input
+            .boundaries
+            .iter()
+            .map(|&b| PathElement::new(vec![(t(b), lo), (t(b), hi)], BOUNDARY.stroke_width(1))),
+    )?;
+    chart.draw_series(input.boundaries.iter().enumerate().map(|(k, &b)| {
+        Text::new(
+            format!("{}", k + 1),
+            (t(b), hi),
+            ("sans-serif", 11).into_font().color(&BOUNDARY_TEXT),
+        )
+    }))?;
+    Ok(entries)
+}
+
+fn phases_panel(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    input: &PlotInput<'_>,
+) -> DrawResult<Vec<(Mark, String)>> {
+    let mut entries = Vec::new();
+    let outliers: Vec<usize> = input
+        .phases
+        .iter()
+        .filter(|p| p.outlier)
+        .map(|p| p.phase)
+        .collect();
+    let band = || {
+        input
+            .mean
+            .iter()
+            .zip(input.sd)
+            .flat_map(|(m, s)| [m - s, m + s])
+    };
+    let (lo, hi) = min_max(
+        input
+            .curves
+            .iter()
+            .flat_map(|(_, c)| c.iter().copied())
+            .chain(band()),
+    );
+    let (lo, hi) = span(lo, hi);
+    let caption = format!(
+        "{} phases normalised to 0–100 %: mean ± SD{}",
+        input.curves.len(),
+        if outliers.is_empty() {
+            ", no outlier".to_string()
+        } else {
+            let v: Vec<String> = outliers.iter().map(usize::to_string).collect();
+            format!(", outliers: phase {}", v.join(", "))
+        }
+    );
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..100.0, lo..hi)?;
+    chart
+        .configure_mesh()
+        .x_desc("% of phase")
+        .y_desc(y_label(input.units))
+        .light_line_style(WHITE)
+        .draw()?;
+    let pct = |k: usize, n: usize| 100.0 * k as f64 / (n.max(2) - 1) as f64;
+    if !input.mean.is_empty() && input.sd.len() == input.mean.len() {
+        let n = input.mean.len();
+        let upper = input
+            .mean
+            .iter()
+            .zip(input.sd)
+            .enumerate()
+            .map(|(k, (m, s))| (pct(k, n), m + s));
+        let lower: Vec<(f64, f64)> = input
+            .mean
+            .iter()
+            .zip(input.sd)
+            .enumerate()
+            .map(|(k, (m, s))| (pct(k, n), m - s))
+            .collect();
+        let outline: Vec<(f64, f64)> = upper.chain(lower.into_iter().rev()).collect();
+        chart.draw_series([Polygon::new(outline, MEAN.mix(0.18).filled())])?;
+        entries.push((
+            Mark::Fill(MEAN.mix(0.18).to_rgba()),
+            "mean ± SD".to_string(),
+        ));
+    }
+    for (phase, curve) in input.curves {
+        if outliers.contains(phase) {
+            continue;
+        }
+        let n = curve.len();
+        chart.draw_series(LineSeries::new(
+            curve.iter().enumerate().map(|(k, &v)| (pct(k, n), v)),
+            PHASE.stroke_width(1),
+        ))?;
+    }
+    if input.curves.len() > outliers.len() {
+        entries.push((Mark::Line(PHASE.to_rgba(), 1), "phase".to_string()));
+    }
+    if !input.mean.is_empty() {
+        let n = input.mean.len();
+        chart.draw_series(LineSeries::new(
+            input.mean.iter().enumerate().map(|(k, &v)| (pct(k, n), v)),
+            MEAN.stroke_width(2),
+        ))?;
+        entries.push((Mark::Line(MEAN.to_rgba(), 2), "mean".to_string()));
+    }
+    // Outliers last, on top, each in the legend by number.
+    for (phase, curve) in input.curves {
+        if !outliers.contains(phase) {
+            continue;
+        }
+        let n = curve.len();
+        chart.draw_series(LineSeries::new(
+            curve.iter().enumerate().map(|(k, &v)| (pct(k, n), v)),
+            OUTLIER.stroke_width(3),
+        ))?;
+        entries.push((
+            Mark::Line(OUTLIER.to_rgba(), 3),
+            format!("phase {phase} (outlier)"),
+        ));
+    }
+    Ok(entries)
+}
+
+/// The runs of valid (`valid = true`) or invalid samples, as inclusive index ranges.
+fn runs(values: &[f64], valid: bool) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut start = None;
+    for (i, v) in values.iter().enumerate() {
+        match (v.is_finite() == valid, start) {
+            (true, None) => start = Some(i),
+            (false, Some(s)) => {
+                out.push((s, i - 1));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(s) = start {
+        out.push((s, values.len() - 1));
+    }
+    out
 }

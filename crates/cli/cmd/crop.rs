@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use crate::cli::CropArgs;
+use crate::cli::{CropArgs, FrameRange};
 use crate::output::{diag, CliError};
 
 pub fn run(args: &CropArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, CliError> {
@@ -11,13 +11,7 @@ pub fn run(args: &CropArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<
     super::print_warnings(err, &args.file, &file);
     let first = args.frames.first.unwrap_or(file.first_frame());
     let last = args.frames.last.unwrap_or(file.last_frame());
-    let mut editor = c3d::Editor::new(&file);
-    editor
-        .frames(first, last)
-        .map_err(|e| CliError::msg(format!("{}: {e}", args.file.display())))?;
-    let bytes = editor
-        .to_vec()
-        .map_err(|e| CliError::msg(format!("{}: {e}", args.file.display())))?;
+    let bytes = frames_bytes(&file, args.frames, &args.file)?;
     super::write_output(&args.out, &args.file, out, |w| Ok(w.write_all(&bytes)?))?;
     if args.out.output.as_os_str() != "-" {
         diag(
@@ -30,4 +24,18 @@ pub fn run(args: &CropArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<
         );
     }
     Ok(0)
+}
+
+/// The bytes of `file` cropped to `range` (open ends are the file's first or last frame).
+pub fn frames_bytes(
+    file: &c3d::C3dFile<'_>,
+    range: FrameRange,
+    path: &std::path::Path,
+) -> Result<Vec<u8>, CliError> {
+    let first = range.first.unwrap_or(file.first_frame());
+    let last = range.last.unwrap_or(file.last_frame());
+    let fail = |e: c3d::WriteError| CliError::msg(format!("{}: {e}", path.display()));
+    let mut editor = c3d::Editor::new(file);
+    editor.frames(first, last).map_err(fail)?;
+    editor.to_vec().map_err(fail)
 }

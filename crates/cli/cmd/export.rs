@@ -10,8 +10,22 @@ use crate::output::{sink, CliError};
 
 pub fn run(args: &ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, CliError> {
     let data = c3d::FileData::open(&args.file)?;
-    let file = data.parse()?;
-    super::print_warnings(err, &args.file, &file);
+    let whole = data.parse()?;
+    super::print_warnings(err, &args.file, &whole);
+    // --frames: the range is cut out as `crop` does (the same checks, the same numbering),
+    // and the cut-out copy, frames A..B and nothing else, is exported.
+    let part = match args.frames {
+        Some(r) => Some(super::crop::frames_bytes(&whole, r, &args.file)?),
+        None => None,
+    };
+    let cropped = match &part {
+        Some(bytes) => Some(
+            c3d::C3dFile::parse(bytes)
+                .map_err(|e| CliError::msg(format!("{}: {e}", args.file.display())))?,
+        ),
+        None => None,
+    };
+    let file = cropped.as_ref().unwrap_or(&whole);
     let selected = select_markers(&file, &args.markers, &args.file)?;
     let mut sink = sink(out, args.output.as_deref(), args.force, &[&args.file])?;
     let w = sink.writer();
@@ -37,7 +51,7 @@ pub fn select_markers(
     names
         .iter()
         .map(|n| {
-            file.point_index(n).ok_or_else(|| {
+            super::find_marker(file, n, path)?.ok_or_else(|| {
                 CliError::msg(format!(
                     "{}: no marker {n:?} (markers: {})",
                     path.display(),

@@ -43,3 +43,34 @@ pub fn write_output(
     write(sink.writer())?;
     sink.finish()
 }
+
+/// The marker `name` names, as [`c3d::C3dFile::point_index`] finds it, except that a bare name
+/// (no `Subject:` prefix) matching the labels of two or more subjects, and no label exactly,
+/// is an error listing them: taking the first would silently pick one subject's marker.
+/// `Ok(None)` when no label matches.
+pub fn find_marker(
+    file: &c3d::C3dFile<'_>,
+    name: &str,
+    path: &std::path::Path,
+) -> Result<Option<usize>, CliError> {
+    let labels = &file.points().labels;
+    if !name.contains(':') && !labels.iter().any(|l| l.eq_ignore_ascii_case(name)) {
+        let matching: Vec<&str> = labels
+            .iter()
+            .filter(|l| {
+                l.rsplit_once(':')
+                    .is_some_and(|(_, bare)| bare.eq_ignore_ascii_case(name))
+            })
+            .map(String::as_str)
+            .collect();
+        if matching.len() > 1 {
+            return Err(CliError::msg(format!(
+                "{}: marker {name:?} is ambiguous: it matches {}; give the subject, e.g. {:?}",
+                path.display(),
+                matching.join(", "),
+                matching.first().copied().unwrap_or_default()
+            )));
+        }
+    }
+    Ok(file.point_index(name))
+}

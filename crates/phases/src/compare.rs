@@ -1,14 +1,39 @@
 //! Comparing phases with each other: time normalisation, mean and SD
-//! curves, and how typical each phase is.
+//! curves, how typical each phase is, which phases are outliers, and the
+//! spread of the per-phase statistics.
+//!
+//! The outlier rule: with at least [`MIN_PHASES_FOR_OUTLIERS`] compared
+//! phases, a phase is an outlier when its RMS distance from the mean curve is
+//! above `median + 3 × 1.4826 × MAD` of all the phases' distances (the MAD
+//! scaled to estimate an SD, so this is about "3 SD above typical") **and**
+//! above [`OUTLIER_FLOOR`] of the mean curve's range, so that a perfectly
+//! steady movement, whose distances are all tiny, has no outlier at all.
 
 use serde::Serialize;
 
+use crate::config::Boundary;
 use crate::gaps::{fill_all, find_gaps};
+use crate::metrics::{build_phases, SampleInfo};
 use crate::result::Phase;
 use crate::Error;
 
 /// The usual number of points of a time-normalised cycle (0 to 100 %).
 pub const DEFAULT_POINTS: usize = 101;
+
+/// Fewer compared phases than this never give an outlier: there is no
+/// "typical" to stand out from.
+pub const MIN_PHASES_FOR_OUTLIERS: usize = 4;
+
+/// How many scaled MADs above the median distance an outlier lies.
+pub const OUTLIER_MADS: f64 = 3.0;
+
+/// The smallest distance that can be an outlier, as a fraction of the mean
+/// curve's range (max − min).
+pub const OUTLIER_FLOOR: f64 = 0.05;
+
+/// The outlier rule in words, for reports.
+pub const OUTLIER_RULE: &str = "rms_from_mean > median + 3 x 1.4826 x MAD of the phases' \
+     rms_from_mean, and > 5% of the mean curve's range (needs at least 4 phases)";
 
 /// Phases on a common time base, and how each deviates from their mean.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -25,6 +50,9 @@ pub struct Comparison {
     pub most_typical: Option<usize>,
     /// Phase number (1-based) with the largest RMS deviation from the mean.
     pub least_typical: Option<usize>,
+    /// The distance above which a phase is an outlier (see the module docs);
+    /// `None` with too few phases to tell.
+    pub outlier_threshold: Option<f64>,
 }
 
 /// How one phase compares with the mean curve.
@@ -39,6 +67,142 @@ pub struct PhaseComparison {
     pub correlation: Option<f64>,
     /// The normalised curve itself.
     pub curve: Vec<f64>,
+    /// Whether `rms` is beyond the outlier rule (see the module docs).
+    pub outlier: bool,
+}
+
+/// Mean, sample standard deviation and coefficient of variation of one
+/// per-phase statistic.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Spread {
+    /// How many phases had a finite value.
+    pub n: usize,
+    /// Arithmetic mean (`NaN` when `n` is 0).
+    pub mean: f64,
+    /// Sample standard deviation (0 for a single value, `NaN` for none).
+    pub sd: f64,
+    /// `sd / |mean|`; `None` when the mean is 0 or undefined.
+    pub cv: Option<f64>,
+}
+
+impl Spread {
+    /// The spread of the finite `values`.
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Spread {
+        let v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
+        let n = v.len();
+        if n == 0 {
+            return Spread {
+                n,
+                mean: f64::NAN,
+                sd: f64::NAN,
+                cv: None,
+            };
+        }
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let sd = if n < 2 {
+            0.0
+        } else {
+            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+        };
+        let cv = sd / mean.abs();
+        Spread {
+            n,
+            mean,
+            sd,
+            cv: cv.is_finite().then_some(cv),
+        }
+    }
+}
+
+/// How much the phases' durations and statistics vary.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PhaseSpread {
+    /// Of [`Phase::duration_s`].
+    pub duration_s: Spread,
+    /// Of [`Phase::max`].
+    pub max: Spread,
+    /// Of [`Phase::min`].
+    pub min: Spread,
+    /// Of [`Phase::mean`].
+    pub mean: Spread,
+}
+
+/// The spread of the durations and of max / min / mean across `phases`.
+pub fn spread(phases: &[Phase]) -> PhaseSpread {
+    PhaseSpread {
+        duration_s: Spread::of(phases.iter().map(|p| p.duration_s)),
+        max: Spread::of(phases.iter().map(|p| p.max)),
+        min: Spread::of(phases.iter().map(|p| p.min)),
+        mean: Spread::of(phases.iter().map(|p| p.mean)),
+    }
+}
+
+/// Builds the phases between given boundaries (0-based sample indices, in
+/// increasing order) with the same statistics and gap flags as
+/// [`detect`](crate::detect), for boundaries found elsewhere (e.g. a file's
+/// own foot-strike events). Phase `k` runs from `bounds[k - 1]` to
+/// `bounds[k]` inclusive and is numbered `k`; a phase with no valid sample,
+/// or whose boundaries are out of order or outside `d`, is left out (its
+/// number is not reused). Gaps longer than `max_gap_frames` flag the phase.
+pub fn phases_between(
+    d: &[f64],
+    rate_hz: f64,
+    bounds: &[usize],
+    boundary: Boundary,
+    max_gap_frames: usize,
+) -> Vec<Phase> {
+    let valid: Vec<bool> = d.iter().map(|v| v.is_finite()).collect();
+    let interpolated = vec![false; d.len()];
+    let info = SampleInfo {
+        d,
+        valid: &valid,
+        interpolated: &interpolated,
+        max_gap_frames,
+    };
+    let mut warnings = Vec::new();
+    build_phases(&info, bounds, rate_hz, boundary, None, &mut warnings)
+        .into_iter()
+        .filter(|p| p.start < p.end)
+        .collect()
+}
+
+/// The distance above which a phase is an outlier, from all the phases'
+/// distances and the mean curve (see the module docs); `None` with fewer
+/// than [`MIN_PHASES_FOR_OUTLIERS`] distances.
+pub fn outlier_threshold(rms: &[f64], mean_curve: &[f64]) -> Option<f64> {
+    let mut v: Vec<f64> = rms.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.len() < MIN_PHASES_FOR_OUTLIERS {
+        return None;
+    }
+    let med = median(&mut v)?;
+    let mut dev: Vec<f64> = v.iter().map(|x| (x - med).abs()).collect();
+    let mad = median(&mut dev)?;
+    let (lo, hi) = mean_curve
+        .iter()
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    let floor = if hi >= lo {
+        OUTLIER_FLOOR * (hi - lo)
+    } else {
+        0.0
+    };
+    Some((med + OUTLIER_MADS * 1.4826 * mad).max(floor))
+}
+
+fn median(v: &mut [f64]) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let hi = v.get(n / 2).copied()?;
+    Some(if n % 2 == 1 {
+        hi
+    } else {
+        (v.get(n / 2 - 1).copied()? + hi) / 2.0
+    })
 }
 
 /// Resamples `d[start..=end]` to `points` evenly spaced points by linear
@@ -125,10 +289,18 @@ pub fn compare(d: &[f64], phases: &[Phase], points: usize) -> Result<Comparison,
                 rms,
                 correlation: pearson(&curve, &mean),
                 curve,
+                outlier: false,
             }
         })
         .collect();
     out.sort_by_key(|c| c.phase);
+    let rms: Vec<f64> = out.iter().map(|c| c.rms).collect();
+    let outlier_threshold = outlier_threshold(&rms, &mean);
+    if let Some(t) = outlier_threshold {
+        for c in &mut out {
+            c.outlier = c.rms > t;
+        }
+    }
     let most_typical = out
         .iter()
         .min_by(|a, b| a.rms.total_cmp(&b.rms))
@@ -144,6 +316,7 @@ pub fn compare(d: &[f64], phases: &[Phase], points: usize) -> Result<Comparison,
         phases: out,
         most_typical,
         least_typical,
+        outlier_threshold,
     })
 }
 
@@ -177,5 +350,45 @@ mod tests {
             .all(|(v, k)| (v - k as f64 * 0.5).abs() < 1e-12));
         assert_eq!(normalize(&d, 3, 9, 9), None);
         assert_eq!(normalize(&[f64::NAN; 3], 0, 2, 9), None);
+    }
+
+    #[test]
+    fn spread_is_mean_sd_and_cv() {
+        let s = Spread::of([1.0, 2.0, 3.0, f64::NAN]);
+        assert_eq!(s.n, 3);
+        assert_eq!(s.mean, 2.0);
+        assert_eq!(s.sd, 1.0);
+        assert_eq!(s.cv, Some(0.5));
+        assert_eq!(Spread::of([0.0, 0.0]).cv, None);
+        assert_eq!(Spread::of([4.0]).sd, 0.0);
+        assert!(Spread::of([]).mean.is_nan());
+    }
+
+    #[test]
+    fn one_far_distance_is_the_only_outlier() {
+        let curve: Vec<f64> = (0..101).map(f64::from).collect();
+        // Typical distances 1.0 ± 0.1, one at 20: the range is 100, the floor 5.
+        let rms = [1.0, 1.1, 0.9, 1.05, 20.0, 0.95];
+        let t = outlier_threshold(&rms, &curve).unwrap();
+        assert!(t > 1.1 && t < 20.0, "{t}");
+        // Identical phases: MAD 0, and the floor keeps tiny differences from counting.
+        let t = outlier_threshold(&[1e-9, 2e-9, 1e-9, 3e-9], &curve).unwrap();
+        assert_eq!(t, 5.0);
+        assert_eq!(outlier_threshold(&[1.0, 9.0, 1.0], &curve), None);
+    }
+
+    #[test]
+    fn phases_between_given_boundaries_have_the_detector_statistics() {
+        let d: Vec<f64> = (0..31).map(|i| f64::from(i % 10)).collect();
+        let p = phases_between(&d, 10.0, &[0, 10, 20, 30], Boundary::Min, 0);
+        assert_eq!(p.len(), 3);
+        assert_eq!(
+            (p[1].phase, p[1].start, p[1].end, p[1].frames),
+            (2, 10, 20, 11)
+        );
+        assert_eq!((p[1].max, p[1].min), (9.0, 0.0));
+        assert_eq!(p[1].duration_s, 1.0);
+        // Out of order or out of range boundaries give no phase.
+        assert!(phases_between(&d, 10.0, &[20, 10, 40], Boundary::Min, 0).is_empty());
     }
 }

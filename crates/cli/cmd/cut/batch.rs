@@ -1,0 +1,195 @@
+//! Batches: the inputs (files, and folders searched for `.c3d`), where each file's outputs go,
+//! and cutting them in parallel with the results kept in input order.
+
+use std::collections::HashMap;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+
+use crate::cli::CutArgs;
+use crate::output::CliError;
+
+/// The files to cut: each FILE as given, and each folder's `.c3d` files (any letter case),
+/// searched recursively in name order, leaving out hidden entries and the `<stem>_phases`
+/// folders this command writes beside its inputs.
+pub fn inputs(args: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
+    let mut files = Vec::new();
+    for a in args {
+        if a.is_dir() {
+            let before = files.len();
+            walk(a, &mut files, 0)?;
+            if files.len() == before {
+                return Err(CliError::msg(format!(
+                    "{}: no .c3d files in this folder",
+                    a.display()
+                )));
+            }
+        } else {
+            files.push(a.clone());
+        }
+    }
+    Ok(files)
+}
+
+/// Folders deeper than this are not searched (a guard against link loops).
+const MAX_DEPTH: usize = 32;
+
+fn is_c3d(p: &Path) -> bool {
+    p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d"))
+}
+
+fn walk(dir: &Path, files: &mut Vec<PathBuf>, depth: usize) -> Result<(), CliError> {
+    if depth > MAX_DEPTH {
+        return Ok(());
+    }
+    let read = |e: std::io::Error| CliError::msg(format!("{}: {e}", dir.display()));
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(read)?
+        .map(|e| e.map(|e| e.path()).map_err(read))
+        .collect::<Result<_, _>>()?;
+    entries.sort();
+    entries.retain(|p| {
+        !p.file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with('.'))
+    });
+    let stems: Vec<String> = entries
+        .iter()
+        .filter(|p| is_c3d(p) && p.is_file())
+        .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
+        .collect();
+    for p in entries {
+        if p.is_dir() {
+            let name = p
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let ours = stems.iter().any(|s| name == format!("{s}_phases"));
+            if !ours {
+                walk(&p, files, depth + 1)?;
+            }
+        } else if is_c3d(&p) {
+            files.push(p);
+        }
+    }
+    Ok(())
+}
+
+/// Where each file's plot goes, checked before any work: several inputs never write to the
+/// same file.
+pub struct Plan {
+    plots: Vec<Option<PathBuf>>,
+}
+
+impl Plan {
+    pub fn new(args: &CutArgs, files: &[PathBuf]) -> Result<Plan, CliError> {
+        if args.at_events.is_some()
+            && !super::wants_signal(args)
+            && (args.plot.is_some() || args.curves.is_some())
+        {
+            return Err(CliError::msg(
+                "--plot and --curves draw a signal: with --at-events, also give --marker (or an analog --signal)",
+            ));
+        }
+        // The same file twice would write the same outputs from two threads at once.
+        let mut canon: HashMap<PathBuf, &Path> = HashMap::new();
+        for f in files {
+            if let Ok(c) = std::fs::canonicalize(f) {
+                if let Some(other) = canon.insert(c, f) {
+                    return Err(CliError::msg(format!(
+                        "{} is given twice (also as {})",
+                        f.display(),
+                        other.display()
+                    )));
+                }
+            }
+        }
+        let stem = |p: &Path| {
+            p.file_stem()
+                .map_or_else(|| "c3d".into(), |s| s.to_string_lossy().into_owned())
+        };
+        let plot_dir = args.plot.as_ref().filter(|p| files.len() > 1 || p.is_dir());
+        // Shared folders: the phase files of -o DIR, and the plots of --plot DIR.
+        let shared: Vec<(&str, &Path, &str)> = [
+            args.out_dir
+                .as_deref()
+                .filter(|_| !args.no_files)
+                .map(|d| ("-o", d, "_phaseNN.c3d")),
+            plot_dir.map(|d| ("--plot", d.as_path(), ".svg")),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        for (flag, dir, suffix) in shared {
+            let mut seen: HashMap<String, &Path> = HashMap::new();
+            for f in files {
+                if let Some(other) = seen.insert(stem(f), f) {
+                    return Err(CliError::msg(format!(
+                        "{} and {} would both write {}/{}{suffix} ({flag}): cut them separately",
+                        other.display(),
+                        f.display(),
+                        dir.display(),
+                        stem(f)
+                    )));
+                }
+            }
+        }
+        if let Some(d) = plot_dir {
+            std::fs::create_dir_all(d)
+                .map_err(|e| CliError::msg(format!("{}: {e}", d.display())))?;
+        }
+        let plots = files
+            .iter()
+            .map(|f| match (&args.plot, plot_dir) {
+                (_, Some(d)) => Some(d.join(format!("{}.svg", stem(f)))),
+                (Some(p), None) => Some(p.clone()),
+                (None, None) => None,
+            })
+            .collect();
+        Ok(Plan { plots })
+    }
+
+    /// Where file `k`'s plot goes, if anywhere.
+    pub fn plot(&self, k: usize) -> Option<&Path> {
+        self.plots.get(k).and_then(|p| p.as_deref())
+    }
+}
+
+/// Runs `job` for `0..n` on `jobs` threads (default: every core) and returns the results in
+/// index order, so the output never depends on the scheduling. A progress bar is drawn on
+/// stderr while several files are cut, only when stderr is a terminal.
+pub fn map_in_order<T: Send>(
+    n: usize,
+    jobs: Option<u16>,
+    job: impl Fn(usize) -> T + Sync,
+) -> Result<Vec<T>, CliError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.map_or(0, usize::from))
+        .build()
+        .map_err(|e| CliError::msg(format!("cannot start the worker threads: {e}")))?;
+    let bar = (n > 1 && std::io::stderr().is_terminal()).then(|| {
+        let bar = indicatif::ProgressBar::new(n as u64);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "c3dcut: cutting {bar:30} {pos}/{len} files ({elapsed}, {eta} left)",
+        ) {
+            bar.set_style(style);
+        }
+        bar
+    });
+    let results = pool.install(|| {
+        (0..n)
+            .into_par_iter()
+            .map(|k| {
+                let r = job(k);
+                if let Some(b) = &bar {
+                    b.inc(1);
+                }
+                r
+            })
+            .collect()
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    Ok(results)
+}
