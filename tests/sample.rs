@@ -222,7 +222,7 @@ fn csv_report_and_plot() {
     assert_eq!(rdr.records().count(), 9);
     let plot = std::fs::read_to_string(&svg).expect("plot written");
     assert!(
-        plot.starts_with("<svg") && plot.matches("stroke=\"#d62728\"").count() == 10,
+        plot.starts_with("<svg") && plot.matches("stroke=\"#D62728\"").count() == 10,
         "one line per boundary"
     );
 }

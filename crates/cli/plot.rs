@@ -183,6 +183,19 @@ fn signal_panel(
             "flagged phase".to_string(),
         ));
     }
+    let odd: Vec<&PlotPhase> = input.phases.iter().filter(|p| p.outlier).collect();
+    if !odd.is_empty() {
+        chart.draw_series(odd.iter().map(|p| {
+            Rectangle::new(
+                [(t(p.start), lo), (t(p.end), hi)],
+                OUTLIER.mix(0.12).filled(),
+            )
+        }))?;
+        entries.push((
+            Mark::Fill(OUTLIER.mix(0.12).to_rgba()),
+            "outlier phase".to_string(),
+        ));
+    }
     let gaps = runs(input.values, false);
     if !gaps.is_empty() {
         chart.draw_series(gaps.iter().map(|&(a, b)| {

@@ -1,0 +1,877 @@
+//! `cut` for whole sessions (issue 8): cutting at the file's own events, the phase comparison
+//! and its outliers, batches of files in parallel with a summary, the plot, `export --frames`,
+//! and bare marker names that two subjects share.
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+use serde_json::Value;
+
+use crate::util::{corpus_file, run, TempDir};
+
+#[allow(dead_code)]
+#[path = "../examples/make_sample.rs"]
+mod make_sample;
+
+const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/samples/rowing.c3d");
+const TREADMILL: &str = "gaitalytics-treadmill_events.c3d";
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 path")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[track_caller]
+fn assert_exit(o: &Output, code: i32) {
+    assert_eq!(
+        o.status.code(),
+        Some(code),
+        "exit {:?}, expected {code}; stderr:\n{}",
+        o.status,
+        stderr(o)
+    );
+}
+
+fn json(o: &Output) -> Value {
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
+        panic!(
+            "{e}: stdout {:?}",
+            String::from_utf8_lossy(&o.stdout)
+                .chars()
+                .take(400)
+                .collect::<String>()
+        )
+    })
+}
+
+/// The boundary frames of a report: each phase's start and the last phase's end.
+fn boundaries(report: &Value) -> Vec<u64> {
+    let phases = report["phases"].as_array().expect("phases");
+    let mut b: Vec<u64> = phases
+        .iter()
+        .map(|p| p["start_frame"].as_u64().expect("start"))
+        .collect();
+    b.extend(phases.last().map(|p| p["end_frame"].as_u64().expect("end")));
+    b
+}
+
+fn outliers(report: &Value) -> Vec<u64> {
+    report["comparison"]["outliers"]
+        .as_array()
+        .expect("comparison.outliers")
+        .iter()
+        .map(|v| v.as_u64().expect("phase number"))
+        .collect()
+}
+
+/// The sample session with every catch marked as an event, and optionally one stroke (the
+/// `odd`-th, 1-based) rowed at half the reach: the hand travels half as far from the catch.
+fn session(odd: Option<usize>) -> Vec<u8> {
+    let mut m = make_sample::rowing();
+    let labels = m.point_labels.len();
+    let lfin = m
+        .point_labels
+        .iter()
+        .position(|l| l == "LFIN")
+        .expect("LFIN");
+    if let Some(k) = odd {
+        let (a, b) = (make_sample::CATCHES[k - 1], make_sample::CATCHES[k]);
+        for i in a..=b {
+            let p = &mut m.points[i * labels + lfin];
+            if p.residual >= 0.0 {
+                // At the catch the hand is 380 mm from the post; halve the travel beyond it.
+                p.x = 380.0 + 0.5 * (p.x - 380.0);
+            }
+        }
+    }
+    m.events = make_sample::CATCHES
+        .iter()
+        .map(|&c| c3d::model::ModelEvent {
+            label: "Catch".into(),
+            context: "General".into(),
+            description: String::new(),
+            subject: String::new(),
+            time_s: c as f32 / m.point_rate,
+        })
+        .collect();
+    c3d::write::to_vec(
+        &m,
+        &c3d::WriteOptions::new(c3d::Processor::Intel, c3d::Storage::Float32),
+    )
+    .expect("the session writes")
+}
+
+/// The treadmill walk: `--at-events "Foot Strike" --context Left` puts the boundaries exactly
+/// on the Left Foot Strike frames (as `info --json` reports them, and as the library reads
+/// them); each phase file holds exactly those frames and the events inside them; and the
+/// comparison of this steady walk flags no outlier, for knee flexion, heel height and the
+/// heel-to-heel distance.
+#[test]
+fn treadmill_cut_at_left_foot_strikes() {
+    let path = corpus_file(TREADMILL);
+    let bytes = std::fs::read(&path).expect("corpus file");
+    let f = c3d::C3dFile::parse(&bytes).expect("parses");
+    let info = json(&run(&["info", s(&path), "--json"]));
+    let mut strikes: Vec<u64> = info["events"]
+        .as_array()
+        .expect("events")
+        .iter()
+        .filter(|e| e["label"] == "Foot Strike" && e["context"] == "Left")
+        .map(|e| e["frame"].as_u64().expect("frame"))
+        .collect();
+    strikes.sort_unstable();
+    let mut lib: Vec<u64> = f
+        .events()
+        .iter()
+        .filter(|e| e.label == "Foot Strike" && e.context == "Left")
+        .map(|e| e.frame as u64)
+        .collect();
+    lib.sort_unstable();
+    assert_eq!(strikes, lib);
+    assert_eq!(strikes.len(), 11);
+
+    let dir = TempDir::new("treadmill-events");
+    let out_dir = dir.path("cycles");
+    let o = run(&[
+        "cut",
+        s(&path),
+        "--at-events",
+        "Foot Strike",
+        "--context",
+        "Left",
+        "-m",
+        "LKneeAngles",
+        "--signal",
+        "x",
+        "-o",
+        s(&out_dir),
+        "--json",
+    ]);
+    assert_exit(&o, 0);
+    let r = json(&o);
+    assert_eq!(r["method"], "events");
+    assert_eq!(
+        boundaries(&r),
+        strikes,
+        "boundaries are the Left Foot Strikes"
+    );
+    assert_eq!(r["at_events"]["frames"], serde_json::json!(strikes));
+    assert_eq!(outliers(&r), Vec::<u64>::new(), "{}", r["comparison"]);
+    assert_eq!(r["comparison"]["points"], 101);
+    assert_eq!(r["comparison"]["mean"].as_array().expect("mean").len(), 101);
+    assert_eq!(r["comparison"]["sd"].as_array().expect("sd").len(), 101);
+    assert_eq!(r["totals"]["phases"], 10);
+    assert_eq!(r["totals"]["outliers"], 0);
+
+    let first = u64::from(f.first_frame());
+    for p in r["phases"].as_array().expect("phases") {
+        let (a, b) = (
+            p["start_frame"].as_u64().expect("start"),
+            p["end_frame"].as_u64().expect("end"),
+        );
+        assert_eq!(p["frames"].as_u64(), Some(b - a + 1));
+        assert!(p["rms_from_mean"].as_f64().is_some() && p["outlier"] == false);
+        let g_bytes = std::fs::read(p["file"].as_str().expect("phase file")).expect("written");
+        let g = c3d::C3dFile::parse(&g_bytes).expect("phase file parses");
+        assert_eq!(
+            (u64::from(g.first_frame()), u64::from(g.last_frame())),
+            (a, b)
+        );
+        for (i, frame) in g.frames().enumerate() {
+            let orig = f.frame((a - first) as usize + i).expect("frame");
+            assert!(frame.raw() == orig.raw(), "phase frame {}", a + i as u64);
+        }
+        // Exactly the original's events inside a..=b, both boundary strikes among them.
+        let key = |e: &c3d::Event| (e.frame, e.label.clone(), e.context.clone());
+        let mut want: Vec<_> = f
+            .events()
+            .iter()
+            .filter(|e| (a as i64..=b as i64).contains(&e.frame))
+            .map(key)
+            .collect();
+        let mut got: Vec<_> = g.events().iter().map(key).collect();
+        want.sort();
+        got.sort();
+        assert_eq!(got, want, "events of phase {a}..{b}");
+        for edge in [a, b] {
+            assert!(got
+                .iter()
+                .any(|(fr, l, c)| *fr == edge as i64 && l == "Foot Strike" && c == "Left"));
+        }
+    }
+
+    // Other signals of the same steady walk: no outlier either.
+    for signal in [
+        &["-m", "LHEE", "--signal", "z"][..],
+        &["-m", "LHEE", "-r", "RHEE"][..],
+    ] {
+        let mut a = vec![
+            "cut",
+            s(&path),
+            "--at-events",
+            "foot strike",
+            "--context",
+            "left",
+            "--no-files",
+            "--json",
+        ];
+        a.extend_from_slice(signal);
+        let o = run(&a);
+        assert_exit(&o, 0);
+        let r = json(&o);
+        assert_eq!(boundaries(&r), strikes, "{signal:?}");
+        assert_eq!(outliers(&r), Vec::<u64>::new(), "{signal:?}");
+    }
+
+    // Without a signal: the same phases, durations only.
+    let o = run(&[
+        "cut",
+        s(&path),
+        "--at-events",
+        "Foot Strike",
+        "--context",
+        "Left",
+        "--no-files",
+        "--json",
+    ]);
+    assert_exit(&o, 0);
+    let r = json(&o);
+    assert_eq!(boundaries(&r), strikes);
+    assert!(r["signal"].is_null() && r["phases"][0]["max"].is_null());
+    let d = &r["comparison"]["spread"]["duration_s"];
+    assert!(d["mean"].as_f64().expect("mean") > 1.0 && d["cv"].as_f64().expect("cv") < 0.05);
+}
+
+/// Fewer than two matching events: exit 1, and the message lists the labels and contexts the
+/// file has.
+#[test]
+fn too_few_events_lists_what_the_file_has() {
+    let path = corpus_file(TREADMILL);
+    let o = run(&[
+        "cut",
+        s(&path),
+        "--at-events",
+        "Foot Strike",
+        "--context",
+        "Middle",
+        "--no-files",
+    ]);
+    assert_exit(&o, 1);
+    let e = stderr(&o);
+    for want in [
+        "\"Foot Strike\" (Left) ×11",
+        "\"Foot Strike\" (Right) ×11",
+        "\"Foot Off\" (Left) ×11",
+        "\"Foot Off\" (Right) ×10",
+    ] {
+        assert!(e.contains(want), "{want} in {e}");
+    }
+    assert_eq!(e.lines().count(), 1, "{e}");
+    // The sample has three Catch events: two phases. A label it lacks: exit 1.
+    let o = run(&[
+        "cut",
+        SAMPLE,
+        "--at-events",
+        "Catch",
+        "--no-files",
+        "--json",
+    ]);
+    assert_exit(&o, 0);
+    assert_eq!(boundaries(&json(&o)), [106, 356, 606]);
+    let o = run(&["cut", SAMPLE, "--at-events", "Finish", "--no-files"]);
+    assert_exit(&o, 1);
+    assert!(
+        stderr(&o).contains("\"Catch\" (General) ×3"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// A session with one stroke rowed at half the reach, cut at its Catch events: that stroke,
+/// and only that one, is the outlier. (The detector cannot be used here: a half-reach stroke
+/// never crosses the midline, so it merges with its neighbour, as it should.)
+#[test]
+fn the_half_reach_stroke_is_the_only_outlier() {
+    let dir = TempDir::new("odd-stroke");
+    let path = dir.path("odd.c3d");
+    std::fs::write(&path, session(Some(5))).expect("write session");
+    let catches: Vec<u64> = make_sample::CATCHES.iter().map(|&c| c as u64 + 1).collect();
+    let o = run(&[
+        "cut",
+        s(&path),
+        "--at-events",
+        "Catch",
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+        "--json",
+    ]);
+    assert_exit(&o, 0);
+    let r = json(&o);
+    assert_eq!(boundaries(&r), catches);
+    assert_eq!(outliers(&r), [5], "{}", r["comparison"]);
+    let phases = r["phases"].as_array().expect("phases");
+    for p in phases {
+        assert_eq!(p["outlier"] == true, p["phase"] == 5, "{p}");
+    }
+    let rms = |k: usize| phases[k - 1]["rms_from_mean"].as_f64().expect("rms");
+    let t = r["comparison"]["outlier_threshold"]
+        .as_f64()
+        .expect("threshold");
+    assert!(rms(5) > t && (1..=9).filter(|&k| k != 5).all(|k| rms(k) < t));
+
+    // The same session without the odd stroke has no outlier.
+    let even = dir.path("even.c3d");
+    std::fs::write(&even, session(None)).expect("write session");
+    let o = run(&[
+        "cut",
+        s(&even),
+        "--at-events",
+        "Catch",
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+        "--json",
+    ]);
+    assert_exit(&o, 0);
+    assert_eq!(outliers(&json(&o)), Vec::<u64>::new());
+
+    // The text table shows it in its outlier column and in the summary line.
+    let o = run(&[
+        "cut",
+        s(&path),
+        "--at-events",
+        "Catch",
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+    ]);
+    let text = String::from_utf8(o.stdout).expect("utf-8");
+    let header = text.lines().nth(1).expect("table header");
+    assert!(
+        header.contains("rms_mean") && header.contains("outlier"),
+        "{text}"
+    );
+    let yes: Vec<&str> = text.lines().filter(|l| l.contains(" yes ")).collect();
+    assert_eq!(yes.len(), 1, "{text}");
+    assert!(yes[0].trim_start().starts_with("5 "), "{text}");
+    assert!(text.contains("outliers: phase 5"), "{text}");
+    assert!(text.contains("spread: duration"), "{text}");
+
+    // --curves: one row per phase and percent.
+    let curves = dir.path("curves.csv");
+    let o = run(&[
+        "cut",
+        s(&path),
+        "--at-events",
+        "Catch",
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+        "--curves",
+        s(&curves),
+    ]);
+    assert_exit(&o, 0);
+    let mut rdr = csv::Reader::from_path(&curves).expect("curves written");
+    assert_eq!(
+        rdr.headers().expect("header"),
+        vec!["file", "phase", "percent", "value", "mean", "sd", "outlier"]
+    );
+    let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.expect("row")).collect();
+    assert_eq!(rows.len(), 9 * 101);
+    assert_eq!((&rows[0][1], &rows[0][2]), ("1", "0"));
+    assert_eq!((&rows[100][1], &rows[100][2]), ("1", "100"));
+    let odd: Vec<&csv::StringRecord> = rows.iter().filter(|r| &r[6] == "true").collect();
+    assert!(odd.len() == 101 && odd.iter().all(|r| &r[1] == "5"));
+    // Refused without --force.
+    let again = run(&[
+        "cut",
+        s(&path),
+        "--at-events",
+        "Catch",
+        "--no-files",
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--curves",
+        s(&curves),
+    ]);
+    assert_exit(&again, 2);
+}
+
+/// Eight files, copies and variants of the sample, one truncated, given as a folder (walked
+/// recursively, `.c3d` in any case) and a file: seven results in input order, each the same as
+/// a lone run of that file; one error line; exit 2; a summary CSV with every phase; and the
+/// same output, byte for byte, with `--jobs 1`.
+#[test]
+fn batch_of_eight_with_one_truncated() {
+    let dir = TempDir::new("batch");
+    let session = dir.path("session");
+    std::fs::create_dir_all(session.join("day2")).expect("mkdir");
+    let sample = std::fs::read(SAMPLE).expect("sample");
+    std::fs::write(session.join("a.c3d"), &sample).expect("write");
+    std::fs::write(session.join("B.C3D"), &sample).expect("write");
+    std::fs::write(session.join("c_events.c3d"), self::session(None)).expect("write");
+    std::fs::write(session.join("broken.c3d"), &sample[..700]).expect("write");
+    std::fs::write(session.join("notes.txt"), "not a c3d file").expect("write");
+    let variant = |args: &[&str], out: &Path| {
+        let mut a = vec![args[0], SAMPLE];
+        a.extend_from_slice(&args[1..]);
+        a.extend_from_slice(&["-o", s(out)]);
+        assert_exit(&run(&a), 0);
+    };
+    variant(
+        &["crop", "--frames", "1..1700"],
+        &session.join("day2/d_crop.c3d"),
+    );
+    variant(
+        &["convert", "--processor", "dec"],
+        &session.join("day2/e_dec.c3d"),
+    );
+    variant(
+        &["convert", "--processor", "mips", "--storage", "float32"],
+        &session.join("day2/f_mips.c3d"),
+    );
+    let extra = dir.path("g_tail.c3d");
+    variant(&["crop", "--frames", "300.."], &extra);
+
+    // Name order, byte-wise: capitals first.
+    let expected: Vec<PathBuf> = [
+        "B.C3D",
+        "a.c3d",
+        "broken.c3d",
+        "c_events.c3d",
+        "day2/d_crop.c3d",
+        "day2/e_dec.c3d",
+        "day2/f_mips.c3d",
+    ]
+    .iter()
+    .map(|n| session.join(n))
+    .chain([extra.clone()])
+    .collect();
+    let good: Vec<&PathBuf> = expected
+        .iter()
+        .filter(|p| !s(p).contains("broken"))
+        .collect();
+
+    let batch = |jobs: &str, fmt: &[&str], summary: &Path| -> Output {
+        let mut a = vec![
+            "cut",
+            s(&session),
+            s(&extra),
+            "-m",
+            "LFIN",
+            "-r",
+            "ERGO",
+            "--no-files",
+            "--jobs",
+            jobs,
+            "--summary",
+            s(summary),
+        ];
+        a.extend_from_slice(fmt);
+        run(&a)
+    };
+    let summary = dir.path("summary.csv");
+    let o = batch("4", &["--json"], &summary);
+    assert_exit(&o, 2);
+    let reports = json(&o);
+    let reports = reports.as_array().expect("an array for several files");
+    assert_eq!(reports.len(), 7);
+    for (r, path) in reports.iter().zip(&good) {
+        assert_eq!(r["file"], s(path), "input order");
+        let lone = run(&[
+            "cut",
+            s(path),
+            "-m",
+            "LFIN",
+            "-r",
+            "ERGO",
+            "--no-files",
+            "--json",
+        ]);
+        assert_exit(&lone, 0);
+        assert_eq!(*r, json(&lone), "{} alone", s(path));
+        let t = &r["totals"];
+        assert_eq!(t["phases"], r["phases"].as_array().expect("phases").len());
+        assert!(t["duration_s"].as_f64().expect("duration") > 0.0);
+    }
+    let e = stderr(&o);
+    let errors: Vec<&str> = e.lines().filter(|l| l.contains("broken.c3d")).collect();
+    assert_eq!(errors.len(), 1, "{e}");
+    assert!(
+        errors[0].starts_with("c3dcut: ") && errors[0].contains("at byte"),
+        "{e}"
+    );
+    assert!(e.contains("1 of 8 files could not be cut"), "{e}");
+    assert_eq!(e.lines().count(), 2, "{e}");
+
+    // The summary: one row per phase of every file, in order.
+    let mut rdr = csv::Reader::from_path(&summary).expect("summary written");
+    assert_eq!(
+        rdr.headers().expect("header"),
+        vec![
+            "file",
+            "phase",
+            "start_frame",
+            "end_frame",
+            "frames",
+            "duration_s",
+            "max",
+            "min",
+            "mean",
+            "rate_per_min",
+            "rms_from_mean",
+            "outlier",
+            "flags"
+        ]
+    );
+    let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.expect("row")).collect();
+    let want: Vec<(String, String, String, String)> = reports
+        .iter()
+        .flat_map(|r| {
+            r["phases"]
+                .as_array()
+                .expect("phases")
+                .iter()
+                .map(move |p| {
+                    (
+                        r["file"].as_str().expect("file").to_string(),
+                        p["phase"].to_string(),
+                        p["start_frame"].to_string(),
+                        p["end_frame"].to_string(),
+                    )
+                })
+        })
+        .collect();
+    let got: Vec<(String, String, String, String)> = rows
+        .iter()
+        .map(|r| (r[0].into(), r[1].into(), r[2].into(), r[3].into()))
+        .collect();
+    assert_eq!(got, want);
+    assert!(rows.len() >= 7 * 5, "{} rows", rows.len());
+    for (row, (r, p)) in rows.iter().zip(reports.iter().flat_map(|r| {
+        r["phases"]
+            .as_array()
+            .expect("phases")
+            .iter()
+            .map(move |p| (r, p))
+    })) {
+        assert_eq!(row[4], p["frames"].to_string(), "{}", r["file"]);
+        assert_eq!(row[11], p["outlier"].to_string());
+        let rms: f64 = row[10].parse().expect("rms_from_mean");
+        assert!((rms - p["rms_from_mean"].as_f64().expect("rms")).abs() < 1e-9);
+    }
+
+    // One thread: the same bytes everywhere; text output too.
+    let summary1 = dir.path("summary1.csv");
+    let one = batch("1", &["--json"], &summary1);
+    assert_exit(&one, 2);
+    assert_eq!(one.stdout, o.stdout);
+    assert_eq!(one.stderr, o.stderr);
+    assert_eq!(
+        std::fs::read(&summary1).expect("summary"),
+        std::fs::read(&summary).expect("summary")
+    );
+    let text4 = batch("4", &[], &dir.path("s4.csv"));
+    let text1 = batch("1", &[], &dir.path("s1.csv"));
+    assert_exit(&text4, 2);
+    assert_eq!(text4.stdout, text1.stdout);
+    let mut lone_text = Vec::new();
+    for p in &good {
+        let lone = run(&["cut", s(p), "-m", "LFIN", "-r", "ERGO", "--no-files"]);
+        lone_text.extend_from_slice(&lone.stdout);
+    }
+    assert_eq!(
+        String::from_utf8_lossy(&text4.stdout),
+        String::from_utf8_lossy(&lone_text)
+    );
+    // An existing summary is not overwritten without --force.
+    let refused = batch("2", &[], &summary);
+    assert_exit(&refused, 2);
+    assert!(stderr(&refused).contains("--force"));
+}
+
+/// Phase files from a batch go beside each input, and a second walk of the folder does not
+/// take them for inputs.
+#[test]
+fn batch_writes_phase_files_beside_each_input_and_skips_them_later() {
+    let dir = TempDir::new("batch-files");
+    let session = dir.path("s");
+    std::fs::create_dir_all(&session).expect("mkdir");
+    for n in ["one.c3d", "two.c3d"] {
+        std::fs::copy(SAMPLE, session.join(n)).expect("copy");
+    }
+    let args = ["cut", s(&session), "-m", "LFIN", "-r", "ERGO", "--json"];
+    let o = run(&args);
+    assert_exit(&o, 0);
+    assert_eq!(json(&o).as_array().expect("array").len(), 2);
+    for stem in ["one", "two"] {
+        let d = session.join(format!("{stem}_phases"));
+        assert_eq!(std::fs::read_dir(&d).expect("phase folder").count(), 9);
+    }
+    let mut forced = args.to_vec();
+    forced.push("--force");
+    let again = run(&forced);
+    assert_exit(&again, 0);
+    assert_eq!(json(&again).as_array().expect("array").len(), 2);
+    // Two inputs with the same stem into one -o folder would overwrite each other.
+    std::fs::create_dir_all(dir.path("other")).expect("mkdir");
+    std::fs::copy(SAMPLE, dir.path("other/one.c3d")).expect("copy");
+    let clash = run(&[
+        "cut",
+        s(&session.join("one.c3d")),
+        s(&dir.path("other/one.c3d")),
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "-o",
+        s(&dir.path("out")),
+    ]);
+    assert_exit(&clash, 2);
+    assert!(
+        stderr(&clash).contains("would both write"),
+        "{}",
+        stderr(&clash)
+    );
+}
+
+/// The SVG elements of a plot, parsed.
+fn svg_doc(text: &str) -> roxmltree::Document<'_> {
+    roxmltree::Document::parse(text).expect("the plot is valid XML")
+}
+
+/// The plot is valid SVG with both panels (time in seconds above, % of phase below), one
+/// boundary line per boundary, each numbered; outliers are named in the legend; several files
+/// give one SVG each in the --plot folder.
+#[test]
+fn plot_is_valid_svg_with_both_panels_and_every_boundary() {
+    let dir = TempDir::new("plot");
+    let odd = dir.path("odd.c3d");
+    std::fs::write(&odd, session(Some(5))).expect("write");
+    let svg = dir.path("odd.svg");
+    let o = run(&[
+        "cut",
+        s(&odd),
+        "--at-events",
+        "Catch",
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+        "--json",
+        "--plot",
+        s(&svg),
+    ]);
+    assert_exit(&o, 0);
+    let report = json(&o);
+    let bounds = boundaries(&report);
+    assert_eq!(bounds.len(), 10);
+    let text = std::fs::read_to_string(&svg).expect("plot written");
+    let doc = svg_doc(&text);
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "svg");
+    assert_eq!(
+        root.tag_name().namespace(),
+        Some("http://www.w3.org/2000/svg")
+    );
+    let boundary_marks = root
+        .descendants()
+        .filter(|n| n.attribute("stroke") == Some("#D62728"))
+        .count();
+    assert_eq!(boundary_marks, bounds.len(), "one mark per boundary");
+    let texts: Vec<String> = root
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.text().unwrap_or_default().trim().to_string())
+        .collect();
+    for want in [
+        "time (s)",
+        "% of phase",
+        "value (mm)",
+        "mean ± SD",
+        "phase 5 (outlier)",
+    ] {
+        assert!(texts.iter().any(|t| t == want), "{want:?} in {texts:?}");
+    }
+    assert!(texts.iter().any(|t| t.contains("outliers: phase 5")));
+    for k in 1..=bounds.len() {
+        assert!(texts.iter().any(|t| *t == k.to_string()), "boundary {k}");
+    }
+    // The gap in stroke 5 is shaded, and its legend entry is there.
+    assert!(texts.iter().any(|t| t == "gap (no data)"));
+    // Two panels: two chart captions.
+    assert!(texts
+        .iter()
+        .any(|t| t.contains("(9 phases, 10 boundaries)")));
+    assert!(texts
+        .iter()
+        .any(|t| t.contains("phases normalised to 0–100 %")));
+
+    // Several files and --plot DIR: one SVG per file, each with its own boundaries (the
+    // detector's on the sample, with its midline).
+    let plots = dir.path("plots");
+    let o = run(&[
+        "cut",
+        s(&odd),
+        SAMPLE,
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+        "--json",
+        "--plot",
+        s(&plots),
+    ]);
+    assert_exit(&o, 0);
+    let reports = json(&o);
+    let mut names: Vec<String> = std::fs::read_dir(&plots)
+        .expect("plot folder")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["odd.svg", "rowing.svg"]);
+    for (name, report) in names.iter().zip(reports.as_array().expect("array")) {
+        let t = std::fs::read_to_string(plots.join(name)).expect("svg");
+        let doc = svg_doc(&t);
+        let marks = doc
+            .root_element()
+            .descendants()
+            .filter(|n| n.attribute("stroke") == Some("#D62728"))
+            .count();
+        assert_eq!(marks, boundaries(report).len(), "{name}");
+        let has = |want: &str| {
+            doc.root_element()
+                .descendants()
+                .any(|n| n.has_tag_name("text") && n.text().is_some_and(|t| t.trim() == want))
+        };
+        assert!(
+            has("midline") && has("time (s)") && has("% of phase"),
+            "{name}"
+        );
+    }
+    // --plot needs a signal.
+    let o = run(&[
+        "cut",
+        SAMPLE,
+        "--at-events",
+        "Catch",
+        "--no-files",
+        "--plot",
+        s(&dir.path("x.svg")),
+    ]);
+    assert_exit(&o, 2);
+}
+
+/// `export --frames A..B` exports exactly those frames, numbered as in the file, the same
+/// rows a full export has; an out-of-range end is an error.
+#[test]
+fn export_frames_is_the_rows_of_the_range() {
+    let full = run(&["export", SAMPLE, "--markers", "LFIN,ERGO"]);
+    assert_exit(&full, 0);
+    let part = run(&[
+        "export",
+        SAMPLE,
+        "--markers",
+        "LFIN,ERGO",
+        "--frames",
+        "100..199",
+    ]);
+    assert_exit(&part, 0);
+    let lines: Vec<&str> = std::str::from_utf8(&full.stdout)
+        .expect("utf-8")
+        .lines()
+        .collect();
+    let got: Vec<&str> = std::str::from_utf8(&part.stdout)
+        .expect("utf-8")
+        .lines()
+        .collect();
+    assert_eq!(got.len(), 101);
+    assert_eq!(got[0], lines[0], "the header");
+    assert_eq!(got[1..], lines[100..200], "frames 100..=199");
+    assert!(got[1].starts_with("100,"));
+    // Open ends, analog rows, JSON Lines.
+    let tail = run(&["export", SAMPLE, "--frames", "2490..", "--analog"]);
+    assert_exit(&tail, 0);
+    assert_eq!(
+        tail.stdout.iter().filter(|&&b| b == b'\n').count(),
+        1 + 11 * 10
+    );
+    let head = run(&["export", SAMPLE, "-f", "..3", "--json"]);
+    assert_exit(&head, 0);
+    let frames: Vec<u64> = std::str::from_utf8(&head.stdout)
+        .expect("utf-8")
+        .lines()
+        .filter_map(|l| serde_json::from_str::<Value>(l).ok())
+        .filter_map(|v| v["frame"].as_u64())
+        .collect();
+    assert_eq!(frames, [1, 2, 3]);
+    let bad = run(&["export", SAMPLE, "--frames", "2400..2600"]);
+    assert_exit(&bad, 2);
+    assert!(stderr(&bad).contains("2400..2600"), "{}", stderr(&bad));
+}
+
+/// A bare marker name that two subjects' labels share is an error listing both; naming the
+/// subject, or a label that matches exactly, works.
+#[test]
+fn a_bare_name_two_subjects_share_is_ambiguous() {
+    let mut m = make_sample::rowing();
+    m.point_labels = ["Anna:LFIN", "Ben:LFIN", "ERGO", "SEAT"]
+        .map(String::from)
+        .to_vec();
+    let bytes = c3d::write::to_vec(
+        &m,
+        &c3d::WriteOptions::new(c3d::Processor::Intel, c3d::Storage::Int16),
+    )
+    .expect("writes");
+    let dir = TempDir::new("two-subjects");
+    let path = dir.path("pair.c3d");
+    std::fs::write(&path, bytes).expect("write");
+    for args in [
+        &["cut", s(&path), "-m", "LFIN", "-r", "ERGO", "--no-files"][..],
+        &["cut", s(&path), "-m", "lfin", "-r", "ERGO", "--no-files"][..],
+        &["export", s(&path), "--markers", "LFIN"][..],
+    ] {
+        let o = run(args);
+        assert_exit(&o, 2);
+        let e = stderr(&o);
+        assert!(
+            e.contains("Anna:LFIN") && e.contains("Ben:LFIN") && e.contains("ambiguous"),
+            "{args:?}: {e}"
+        );
+        assert!(o.stdout.is_empty());
+    }
+    let o = run(&[
+        "cut",
+        s(&path),
+        "-m",
+        "Ben:LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+        "--json",
+    ]);
+    assert_exit(&o, 0);
+    assert!(json(&o)["signal"]
+        .as_str()
+        .expect("signal")
+        .contains("Ben:LFIN"));
+    let o = run(&["export", s(&path), "--markers", "anna:lfin,ERGO"]);
+    assert_exit(&o, 0);
+    assert!(String::from_utf8_lossy(&o.stdout).starts_with("frame,time,Anna:LFIN_x"));
+}
