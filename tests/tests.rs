@@ -10,6 +10,7 @@ mod fuzz_replay;
 mod model_props;
 mod phases_corpus;
 mod readme;
+mod readme_examples;
 mod roundtrip;
 mod sample;
 mod sessions;

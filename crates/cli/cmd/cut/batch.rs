@@ -108,7 +108,14 @@ impl Plan {
             p.file_stem()
                 .map_or_else(|| "c3d".into(), |s| s.to_string_lossy().into_owned())
         };
-        let plot_dir = args.plot.as_ref().filter(|p| files.len() > 1 || p.is_dir());
+        // A folder: for several files, an existing folder, or a path ending in a separator.
+        let plot_dir = args.plot.as_ref().filter(|p| {
+            files.len() > 1
+                || p.is_dir()
+                || p.as_os_str()
+                    .to_string_lossy()
+                    .ends_with(std::path::is_separator)
+        });
         // Shared folders: the phase files of -o DIR, and the plots of --plot DIR.
         let shared: Vec<(&str, &Path, &str)> = [
             args.out_dir
