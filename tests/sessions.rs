@@ -9,7 +9,9 @@ use serde_json::Value;
 
 use crate::util::{corpus_file, run, TempDir};
 
-#[allow(dead_code)]
+// The sample's generator, also compiled into `sample.rs`: a second copy keeps the two test
+// modules independent.
+#[allow(dead_code, clippy::duplicate_mod)]
 #[path = "../examples/make_sample.rs"]
 mod make_sample;
 

@@ -33,6 +33,8 @@ pub struct Cli {
 }
 
 /// The subcommands.
+// `cut` has many options; the value is parsed once per run, so its size does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Find the repeating phases of a movement and write each to its own C3D file.

@@ -26,14 +26,14 @@ pub fn run(args: &ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
         None => None,
     };
     let file = cropped.as_ref().unwrap_or(&whole);
-    let selected = select_markers(&file, &args.markers, &args.file)?;
+    let selected = select_markers(file, &args.markers, &args.file)?;
     let mut sink = sink(out, args.output.as_deref(), args.force, &[&args.file])?;
     let w = sink.writer();
     match (args.analog, args.format.json) {
-        (false, false) => points_csv(&file, &selected, args.residuals, w)?,
-        (false, true) => points_json(&file, &selected, args.residuals, w)?,
-        (true, false) => analog_csv(&file, w)?,
-        (true, true) => analog_json(&file, w)?,
+        (false, false) => points_csv(file, &selected, args.residuals, w)?,
+        (false, true) => points_json(file, &selected, args.residuals, w)?,
+        (true, false) => analog_csv(file, w)?,
+        (true, true) => analog_json(file, w)?,
     }
     sink.finish()?;
     Ok(0)
