@@ -113,6 +113,7 @@ fn session(odd: Option<usize>) -> Vec<u8> {
 /// heel-to-heel distance.
 #[test]
 fn treadmill_cut_at_left_foot_strikes() {
+    crate::util::require_corpus!();
     let path = corpus_file(TREADMILL);
     let bytes = std::fs::read(&path).expect("corpus file");
     let f = c3d::C3dFile::parse(&bytes).expect("parses");
@@ -251,6 +252,7 @@ fn treadmill_cut_at_left_foot_strikes() {
 /// file has.
 #[test]
 fn too_few_events_lists_what_the_file_has() {
+    crate::util::require_corpus!();
     let path = corpus_file(TREADMILL);
     let o = run(&[
         "cut",
@@ -272,7 +274,12 @@ fn too_few_events_lists_what_the_file_has() {
         assert!(e.contains(want), "{want} in {e}");
     }
     assert_eq!(e.lines().count(), 1, "{e}");
-    // The sample has three Catch events: two phases. A label it lacks: exit 1.
+}
+
+/// The bundled sample has three Catch events: two phases. A label it lacks: exit 1, naming
+/// what it has.
+#[test]
+fn the_sample_is_cut_at_its_catch_events() {
     let o = run(&[
         "cut",
         SAMPLE,
