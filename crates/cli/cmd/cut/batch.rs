@@ -165,6 +165,9 @@ impl Plan {
 /// Runs `job` for `0..n` on `jobs` threads (default: every core) and returns the results in
 /// index order, so the output never depends on the scheduling. A progress bar is drawn on
 /// stderr while several files are cut, only when stderr is a terminal.
+///
+/// The bar is drawn from the calling thread, which may hold the stderr lock (`main` does):
+/// the workers only send it a tick per finished file.
 pub fn map_in_order<T: Send>(
     n: usize,
     jobs: Option<u16>,
@@ -183,20 +186,32 @@ pub fn map_in_order<T: Send>(
         }
         bar
     });
-    let results = pool.install(|| {
-        (0..n)
-            .into_par_iter()
-            .map(|k| {
-                let r = job(k);
-                if let Some(b) = &bar {
-                    b.inc(1);
-                }
-                r
+    let (tick, ticks) = std::sync::mpsc::channel::<()>();
+    let job = &job;
+    let results = std::thread::scope(|scope| {
+        let workers = scope.spawn(move || {
+            pool.install(|| {
+                (0..n)
+                    .into_par_iter()
+                    .map(|k| {
+                        let r = job(k);
+                        // The receiver outlives the workers; a failed send only loses a tick.
+                        let _ = tick.send(());
+                        r
+                    })
+                    .collect::<Vec<T>>()
             })
-            .collect()
+        });
+        // Ends when the workers are done and the sender is dropped with their closure.
+        for () in ticks {
+            if let Some(b) = &bar {
+                b.inc(1);
+            }
+        }
+        workers.join()
     });
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    Ok(results)
+    results.map_err(|panic| std::panic::resume_unwind(panic))
 }
