@@ -156,6 +156,8 @@ fn treadmill_cut_at_left_foot_strikes() {
     assert_exit(&o, 0);
     let r = json(&o);
     assert_eq!(r["method"], "events");
+    // The knee angle is a modelled output: its units are POINT:ANGLE_UNITS, not mm.
+    assert_eq!(r["units"], "deg");
     assert_eq!(
         boundaries(&r),
         strikes,

@@ -220,7 +220,7 @@ fn build_signal(
                     .collect(),
             ))
         };
-    let units = file.points().units.clone();
+    let units = marker_units(file, args.marker.as_deref());
     let m = marker(&args.marker, "moving")?;
     let r = marker(&args.reference, "reference")?;
     let need = |v: Option<Vec<signal::Point>>, flag: &str| {
@@ -330,6 +330,39 @@ struct Cut {
     start: usize,
     end: usize,
     stats: Option<motion_phases::Phase>,
+}
+
+/// The units of a marker's coordinates: POINT:UNITS, except for the modelled outputs a lab's
+/// software stores as points (listed in POINT:ANGLES, FORCES, MOMENTS or POWERS), whose units
+/// are POINT:ANGLE_UNITS and so on.
+fn marker_units(file: &c3d::C3dFile<'_>, marker: Option<&str>) -> String {
+    let base = file.points().units.clone();
+    let Some(j) = marker.and_then(|m| file.point_index(m)) else {
+        return base;
+    };
+    let Some(label) = file.points().labels.get(j) else {
+        return base;
+    };
+    let p = file.parameters();
+    for (list, units) in [
+        ("ANGLES", "ANGLE_UNITS"),
+        ("FORCES", "FORCE_UNITS"),
+        ("MOMENTS", "MOMENT_UNITS"),
+        ("POWERS", "POWER_UNITS"),
+    ] {
+        let listed = p
+            .strings_continued("POINT", list)
+            .is_some_and(|v| v.iter().any(|l| l.trim() == label.trim()));
+        if listed {
+            if let Some(u) = p.get("POINT", units).and_then(|u| u.string()) {
+                let u = u.trim().to_string();
+                if !u.is_empty() {
+                    return u;
+                }
+            }
+        }
+    }
+    base
 }
 
 fn cut_one(
