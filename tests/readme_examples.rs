@@ -120,3 +120,39 @@ fn readme_session_examples_run() {
     let part = std::fs::read_to_string(dir.path("part.csv")).expect("part");
     assert_eq!(part.lines().count(), 1 + 100);
 }
+
+/// "What the first command prints" is what it prints: every line shown (but the ellipsis) is a
+/// line of the real output, the comparison's summary lines included.
+#[test]
+fn readme_shows_the_first_commands_real_output() {
+    let shown = README
+        .split_once("## What the first command prints")
+        .and_then(|(_, rest)| rest.split_once("```\n"))
+        .and_then(|(_, rest)| rest.split_once("```"))
+        .map(|(block, _)| block)
+        .expect("the printed block");
+    let dir = TempDir::new("readme-first");
+    std::fs::create_dir_all(dir.path("samples")).expect("mkdir");
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/rowing.c3d"),
+        dir.path("samples/rowing.c3d"),
+    )
+    .expect("copy the sample");
+    let o = Command::new(env!("CARGO_BIN_EXE_c3dcut"))
+        .args(words(
+            "cut samples/rowing.c3d --marker LFIN --reference ERGO -o target/rowing_phases --force",
+        ))
+        .current_dir(&dir.0)
+        .output()
+        .expect("c3dcut runs");
+    assert_eq!(o.status.code(), Some(0));
+    let text = String::from_utf8(o.stdout).expect("utf-8");
+    let real: Vec<&str> = text.lines().collect();
+    for line in shown.lines().filter(|l| l.trim() != "…") {
+        assert!(
+            real.contains(&line),
+            "README shows {line:?}; the output is\n{text}"
+        );
+    }
+    assert!(shown.contains("  comparison: ") && shown.contains("  spread: "));
+}

@@ -207,7 +207,7 @@ pub fn write_text_summary(
     );
     writeln!(
         out,
-        "  comparison: {} phases at {} points; outliers: {outliers} ({threshold}; median + 3 × MAD, at least 5% of the mean curve's range)",
+        "  comparison: {} phases at {} points; outliers: {outliers} ({threshold}; median + 3 × 1.4826 × MAD, at least 5% of the mean curve's range)",
         c.phases.len(),
         c.points
     )?;
