@@ -886,3 +886,104 @@ fn a_bare_name_two_subjects_share_is_ambiguous() {
     assert_exit(&o, 0);
     assert!(String::from_utf8_lossy(&o.stdout).starts_with("frame,time,Anna:LFIN_x"));
 }
+
+/// With a terminal on stderr a batch draws its progress bar and still finishes, with the same
+/// stdout as when stderr is piped (the bar once deadlocked against the stderr lock `main`
+/// holds). Nothing but the bar reaches the terminal for a clean batch.
+#[cfg(unix)]
+#[test]
+fn batch_with_a_terminal_on_stderr_draws_a_bar_and_finishes() {
+    use std::io::Read;
+    use std::os::fd::FromRawFd;
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+
+    let dir = TempDir::new("tty");
+    let folder = dir.path("s");
+    std::fs::create_dir_all(&folder).expect("mkdir");
+    for k in 0..4 {
+        std::fs::copy(SAMPLE, folder.join(format!("r{k}.c3d"))).expect("copy");
+    }
+    let args = [
+        "cut",
+        s(&folder),
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+        "--jobs",
+        "2",
+    ];
+    let piped = run(&args);
+    assert_exit(&piped, 0);
+    assert!(
+        piped.stderr.is_empty(),
+        "no bar when piped: {}",
+        stderr(&piped)
+    );
+
+    let (mut master, mut slave) = (0, 0);
+    // SAFETY: openpty writes two new descriptors into the integers it is given; the null
+    // name, termios and window size pointers are allowed.
+    let rc = unsafe {
+        libc::openpty(
+            &mut master,
+            &mut slave,
+            std::ptr::null_mut(),
+            std::ptr::null(),
+            std::ptr::null(),
+        )
+    };
+    assert_eq!(rc, 0, "openpty");
+    // SAFETY: both descriptors were just opened and are owned by nothing else.
+    let (mut master, slave) = unsafe {
+        (
+            std::fs::File::from_raw_fd(master),
+            std::fs::File::from_raw_fd(slave),
+        )
+    };
+    let mut child = Command::new(env!("CARGO_BIN_EXE_c3dcut"))
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::from(slave))
+        .spawn()
+        .expect("c3dcut starts");
+    let mut out = child.stdout.take().expect("stdout");
+    let reader = std::thread::spawn(move || {
+        let mut v = Vec::new();
+        let _ = out.read_to_end(&mut v);
+        v
+    });
+    let tty = std::thread::spawn(move || {
+        let mut v = Vec::new();
+        let mut buf = [0u8; 4096];
+        // Ends with EIO once the child, the last holder of the terminal's other end, exits.
+        while let Ok(n) = master.read(&mut buf) {
+            if n == 0 {
+                break;
+            }
+            v.extend_from_slice(&buf[..n]);
+        }
+        v
+    });
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("wait") {
+            break s;
+        }
+        if start.elapsed() > Duration::from_secs(120) {
+            let _ = child.kill();
+            panic!("the batch did not finish with a terminal on stderr");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert!(status.success(), "{status:?}");
+    assert_eq!(reader.join().expect("stdout"), piped.stdout);
+    let bar = String::from_utf8_lossy(&tty.join().expect("terminal")).into_owned();
+    assert!(
+        bar.contains("c3dcut: cutting") && bar.contains("4/4 files"),
+        "{bar:?}"
+    );
+}
