@@ -46,7 +46,13 @@ pub enum Command {
     /// neighbouring phases share their boundary frame. The robust method (the default) finds
     /// the same phases on clean data and survives gaps, spikes, noise, rests and drift.
     ///
-    /// Frames are numbered as in the original file. Exit status 1 when no phase is found.
+    /// Or cut at the file's own events (--at-events). Every report compares the phases: each
+    /// resampled to 101 points, the mean and SD curves, each phase's RMS distance from the mean
+    /// and whether it is an outlier, and the spread of durations and of max / min / mean.
+    /// Several files (or folders) are cut in parallel and reported in input order.
+    ///
+    /// Frames are numbered as in the original file. Exit status 1 when no phase is found; 2
+    /// when any file could not be cut (the others are still cut and reported).
     #[command(after_help = CUT_AFTER_HELP)]
     Cut(CutArgs),
     /// Summarise one or more C3D files: encoding, frames, rates, labels, events, warnings.
