@@ -48,32 +48,42 @@ pub struct RobustOptions {
     /// (and flagged). Longer gaps hold the detector's state and flag the
     /// phase that holds them. Default 0.25 s.
     pub max_gap_s: f64,
-    /// Half-width of the hysteresis band as a fraction of the local robust
-    /// range: the signal must go below `mid - h*range` and back above
-    /// `mid + h*range`. Default 0.15, in `[0, 0.5)`.
+    /// Half-width of the hysteresis band as a fraction of the local range
+    /// (the neighbouring cycles' extremes): the signal must go below
+    /// `mid - band` and back above `mid + band`. Default 0.05, in `[0, 0.5)`.
     pub hysteresis: f64,
-    /// Minimum phase duration. `None` derives it from the estimated period
-    /// (`min_phase_periods * period`). Default `None`.
+    /// The band is also at least this many local noise SDs (from second
+    /// differences), so noise cannot chatter across it. Default 5, `>= 0`.
+    pub noise_band: f64,
+    /// Minimum phase duration. `None` derives it at each boundary from the
+    /// local period (`min_phase_periods` times the median duration of the
+    /// neighbouring cycles). Default `None`.
     pub min_phase_s: Option<f64>,
-    /// Minimum phase duration as a fraction of the estimated period, used
+    /// Minimum phase duration as a fraction of the local period, used
     /// when `min_phase_s` is `None`. Default 0.5.
     pub min_phase_periods: f64,
-    /// The signal's period, if known; `None` estimates it by autocorrelation.
+    /// The signal's period, if known; `None` estimates the fundamental by
+    /// autocorrelation. It only sizes the seed threshold windows.
     pub period_s: Option<f64>,
     /// Longest period the estimator considers. Default 20 s.
     pub max_period_s: f64,
-    /// Length of the local threshold window, in periods. Default 2.
+    /// Length of the seed threshold window, in periods. Default 2.
     pub window_periods: f64,
-    /// Fixed window length; overrides `window_periods` when set.
+    /// Fixed seed window length; overrides `window_periods` when set.
     pub window_s: Option<f64>,
     /// Robust extremes are these percentiles (`p` and `100 - p`) instead of
     /// the raw min and max, so one outlier frame cannot move the midline.
     /// Default 5, in `[0, 50)`.
     pub percentile: f64,
-    /// A window whose local range is below this fraction of the whole
+    /// A seed window whose local range is below this fraction of the whole
     /// signal's robust range is a rest: it borrows its threshold from active
     /// neighbours instead of chasing noise. Default 0.3, in `[0, 1]`.
     pub rest_fraction: f64,
+    /// A stretch at least this long where the signal stays still (each
+    /// quarter second spans less than 15 % of the local range) is a rest:
+    /// no boundary goes inside it and the phase holding it is flagged.
+    /// Default 3 s, `> 0`.
+    pub rest_min_s: f64,
     /// A sample further than this fraction of the robust range from the
     /// median of its 5-sample neighbourhood is a spike and treated as
     /// invalid. `None` disables it. Default `Some(0.5)`.
@@ -90,8 +100,9 @@ pub struct RobustOptions {
     /// Level (fraction of the local range above the extreme) up to which the
     /// two-sided parabola is fitted to locate a noisy extreme. Default 0.5.
     pub fit_level: f64,
-    /// A phase longer than this many times the median phase is flagged
-    /// (a rest, a lost boundary). Default 1.5.
+    /// A phase longer than this many times the median of its neighbours
+    /// (up to three on each side) is flagged (a rest, a lost boundary).
+    /// Default 1.5.
     pub long_phase_factor: f64,
 }
 
@@ -99,7 +110,8 @@ impl Default for RobustOptions {
     fn default() -> Self {
         RobustOptions {
             max_gap_s: 0.25,
-            hysteresis: 0.15,
+            hysteresis: 0.05,
+            noise_band: 5.0,
             min_phase_s: None,
             min_phase_periods: 0.5,
             period_s: None,
@@ -108,6 +120,7 @@ impl Default for RobustOptions {
             window_s: None,
             percentile: 5.0,
             rest_fraction: 0.3,
+            rest_min_s: 3.0,
             spike_fraction: Some(0.5),
             lowpass_hz: None,
             filter_order: 2,
@@ -174,6 +187,8 @@ impl RobustOptions {
             (0.0..0.5).contains(&o.hysteresis),
             "in [0, 0.5)",
         )?;
+        check("noise_band", o.noise_band, o.noise_band >= 0.0, ">= 0")?;
+        check("rest_min_s", o.rest_min_s, o.rest_min_s > 0.0, "> 0")?;
         if let Some(v) = o.min_phase_s {
             check("min_phase_s", v, v >= 0.0, ">= 0")?;
         }

@@ -59,8 +59,8 @@ pub use compare::{compare, Comparison, PhaseComparison};
 pub use config::{Boundary, Config, Method, RobustOptions};
 pub use error::Error;
 pub use result::{
-    BoundaryInfo, LocalThreshold, Located, Params, Phase, PhaseFlag, Reason, RobustParams,
-    Segmentation, Warning,
+    BoundaryInfo, LocalThreshold, Located, Params, Phase, PhaseFlag, PhaseLocal, Reason,
+    RobustParams, Segmentation, Warning,
 };
 
 /// Segments `signal` (NaN = invalid sample) sampled at `rate_hz` into phases.

@@ -128,5 +128,6 @@ fn phase(
         invalid_frames: frames - n_valid,
         longest_gap_frames: longest,
         flags,
+        local: None,
     })
 }

@@ -1,14 +1,21 @@
 //! Period estimation by autocorrelation, for defaults that follow the
 //! signal (minimum phase duration, threshold window).
 
-/// Estimates the dominant period of `x` (all finite) in seconds.
+/// A peak of the autocorrelation at least this fraction of the highest one
+/// counts as "close to the best": the first such peak is the fundamental.
+pub const FUNDAMENTAL: f64 = 0.6;
+
+/// Estimates the fundamental period of `x` (all finite) in seconds.
 ///
 /// The series is detrended (least-squares line), block-averaged so the work
 /// stays near 4e7 multiply-adds even for hours of data, and its biased
-/// autocorrelation is searched, after its first zero crossing, for the
-/// highest peak up to `max_period_s` (and a third of the series). The peak
-/// is refined by a parabola. `None` when no peak reaches 0.2, i.e. the
-/// signal is not periodic enough to trust.
+/// autocorrelation is searched, after its first zero crossing and up to
+/// `max_period_s` (and a third of the series), for the shortest lag whose
+/// peak comes within [`FUNDAMENTAL`] of the highest peak: never a multiple
+/// of the stroke, even where alternating strokes or a super-period make the
+/// multiple's peak the highest. The peak is refined by a parabola. `None`
+/// when no peak reaches 0.2, i.e. the signal is not periodic enough to
+/// trust.
 pub fn estimate_period(x: &[f64], rate_hz: f64, max_period_s: f64) -> Option<f64> {
     let n = x.len();
     if n < 8 || rate_hz.is_nan() || rate_hz <= 0.0 || x.iter().any(|v| !v.is_finite()) {
@@ -45,14 +52,23 @@ pub fn estimate_period(x: &[f64], rate_hz: f64, max_period_s: f64) -> Option<f64
         })
         .collect();
     let first_neg = acf.iter().position(|&r| r < 0.0)?;
-    let (best, &r) = acf
+    let best_r = acf
         .iter()
-        .enumerate()
         .skip(first_neg)
-        .max_by(|a, b| a.1.total_cmp(b.1))?;
-    if r < 0.2 || best + 1 >= acf.len() {
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    if best_r < 0.2 {
         return None;
     }
+    // The fundamental: the first peak close to the best one, not the best
+    // itself, which on a long session is often a multiple of the stroke
+    // (alternating strokes, a super-period).
+    let best = (first_neg.max(1)..acf.len().saturating_sub(1)).find(|&i| {
+        let r = acf.get(i).copied().unwrap_or(f64::NAN);
+        r >= FUNDAMENTAL * best_r
+            && acf.get(i - 1).is_some_and(|&a| r >= a)
+            && acf.get(i + 1).is_some_and(|&c| r >= c)
+    })?;
     // Refine on the unbiased autocorrelation: the biased one's (1 - lag/n)
     // taper pulls the peak towards shorter lags.
     let m = z.len() as f64;
@@ -112,6 +128,26 @@ mod tests {
             .collect();
         let p = estimate_period(&x, rate, 20.0).unwrap();
         assert!((p - 2.3).abs() < 0.05, "{p}");
+    }
+
+    #[test]
+    fn the_fundamental_wins_over_a_higher_multiple() {
+        // Alternating strong and weak strokes of 2 s: the best peak is at
+        // 4 s (the pattern), the fundamental at 2 s.
+        let rate = 50.0;
+        let x: Vec<f64> = (0..30_000)
+            .map(|i| {
+                let t = i as f64 / rate;
+                let reach = if (t / 2.0) as usize % 2 == 0 {
+                    1.0
+                } else {
+                    0.6
+                };
+                reach * (2.0 * std::f64::consts::PI * t / 2.0).cos()
+            })
+            .collect();
+        let p = estimate_period(&x, rate, 20.0).unwrap();
+        assert!((p - 2.0).abs() < 0.05, "{p}");
     }
 
     #[test]

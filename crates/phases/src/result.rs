@@ -54,8 +54,30 @@ pub struct LocalThreshold {
     pub band_max: f64,
     /// Number of threshold windows.
     pub windows: usize,
-    /// Windows judged to be rests, which borrowed their neighbours' threshold.
+    /// Seed windows judged to be rests, which borrowed their neighbours' threshold.
     pub rest_windows: usize,
+    /// Neighbouring-cycle segments of the final threshold (0 when too few
+    /// cycles were found and the seed threshold stayed in force).
+    pub cycles: usize,
+}
+
+/// What the robust detector used for one phase, where it varies along the
+/// signal, so a user can see why a boundary is where it is.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhaseLocal {
+    /// The local midline in force at the phase's opposite extreme (the
+    /// finish): the mean of the neighbouring cycles' extremes.
+    pub midline: f64,
+    /// The hysteresis half-band there: the signal had to pass
+    /// `midline - band` and come back past `midline + band` (for maxima the
+    /// other way round).
+    pub band: f64,
+    /// The local period at the phase's start boundary, in seconds: the
+    /// median of the neighbouring cycles' durations.
+    pub period_s: f64,
+    /// The minimum phase duration applied between this phase's boundaries,
+    /// in seconds.
+    pub min_phase_s: f64,
 }
 
 /// One phase: the inclusive sample range `start..=end` between two
@@ -99,6 +121,9 @@ pub struct Phase {
     pub longest_gap_frames: usize,
     /// What to double-check about this phase.
     pub flags: Vec<PhaseFlag>,
+    /// Robust method only: the local threshold and period it used here.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub local: Option<PhaseLocal>,
 }
 
 /// Something unusual about one phase.
@@ -116,11 +141,22 @@ pub enum PhaseFlag {
         /// Number of interpolated samples.
         frames: usize,
     },
-    /// The phase is much longer than the median phase (a rest, or a lost
+    /// The phase is much longer than its neighbours (a rest, or a lost
     /// boundary).
     Long {
-        /// The median phase length, in samples.
+        /// The larger of the median lengths of up to three phases before it
+        /// and of up to three after it, in samples.
         median_frames: usize,
+    },
+    /// The phase spans a rest: the signal held still (at the finish or the
+    /// catch) for at least `rest_min_s`.
+    Rest {
+        /// First still sample (0-based index).
+        start: usize,
+        /// Length of the rest inside this phase, in samples.
+        frames: usize,
+        /// The same, in seconds.
+        seconds: f64,
     },
 }
 
@@ -179,6 +215,15 @@ pub enum Reason {
         /// The minimum phase duration, in samples.
         min_frames: usize,
     },
+    /// Rejected: the excursion's extreme lies next to a gap too long to
+    /// bridge, so the true extreme is hidden in the gap; the phase holding
+    /// the gap is flagged instead.
+    HiddenInGap {
+        /// First sample of the run.
+        run_start: usize,
+        /// Last sample of the run.
+        run_end: usize,
+    },
     /// Rejected: every sample of the excursion is invalid.
     AllInvalid {
         /// First sample of the run.
@@ -210,6 +255,13 @@ pub enum Located {
         /// Noise SD near the extreme (from second differences), as a
         /// fraction of the local range.
         noise: f64,
+    },
+    /// The excursion holds a rest (the signal still at its extreme for at
+    /// least `rest_min_s`): the boundary is where the rest begins, the
+    /// arrival at the extreme, so no boundary falls inside the rest.
+    RestStart {
+        /// Length of the rest, in samples.
+        rest_frames: usize,
     },
     /// Found on the low-pass filtered signal, then refined on the raw one:
     /// to the parabola vertex when the raw signal is noisy, otherwise to the
@@ -258,10 +310,15 @@ pub enum Warning {
         /// The first few of them (0-based indices).
         first: Vec<usize>,
     },
-    /// No period could be estimated: the threshold is global and there is
-    /// no minimum phase duration unless one was given.
+    /// No period could be estimated: the seed threshold is global (the
+    /// neighbouring cycles still make the final one local).
     NoPeriod,
-    /// Phases much longer than the median (see [`PhaseFlag::Long`]).
+    /// Phases that span a rest (see [`PhaseFlag::Rest`]).
+    Rests {
+        /// The phase numbers (1-based).
+        phases: Vec<usize>,
+    },
+    /// Phases much longer than their neighbours (see [`PhaseFlag::Long`]).
     LongPhases {
         /// The phase numbers (1-based).
         phases: Vec<usize>,
@@ -319,11 +376,12 @@ impl fmt::Display for Warning {
             }
             Warning::NoPeriod => write!(
                 f,
-                "no period found: global threshold and no minimum phase duration unless given"
+                "no period found: the seed threshold is global"
             ),
             Warning::LongPhases { phases } => {
-                write!(f, "phases {phases:?} are much longer than the median phase")
+                write!(f, "phases {phases:?} are much longer than their neighbours")
             }
+            Warning::Rests { phases } => write!(f, "phases {phases:?} span a rest"),
             Warning::BoundariesNearGap { indices } => {
                 write!(f, "boundaries {indices:?} sit next to a gap")
             }
@@ -352,15 +410,23 @@ pub struct Params {
 pub struct RobustParams {
     /// The options as given.
     pub options: RobustOptions,
-    /// The period used, in seconds, if any.
+    /// The seed period, in seconds, if any: the fundamental (the shortest
+    /// autocorrelation lag close to the best), which sizes the seed
+    /// threshold windows only; detection then follows the local period.
     pub period_s: Option<f64>,
     /// Where the period came from: `"given"`, `"estimated"` or `"none"`.
     pub period_source: &'static str,
-    /// The minimum phase duration used, in seconds.
+    /// The smallest minimum phase duration applied anywhere, in seconds
+    /// (it follows the local period unless `min_phase_s` was given; each
+    /// phase's own is in [`Phase::local`]).
     pub min_phase_s: f64,
     /// The same, in samples.
     pub min_phase_frames: usize,
-    /// The threshold window, in samples (the whole signal without a period).
+    /// The shortest and longest local period, in seconds, when there were
+    /// enough boundaries to measure one.
+    pub local_period_s: Option<(f64, f64)>,
+    /// The seed threshold window, in samples (the whole signal without a
+    /// period).
     pub window_frames: usize,
     /// The longest interpolated gap, in samples.
     pub max_gap_frames: usize,

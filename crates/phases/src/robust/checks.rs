@@ -1,0 +1,267 @@
+//! Stage 7, checks: what a user should double-check about the phases, all
+//! judged locally. Rests (the signal still for at least `rest_min_s`) are
+//! found here (refinement keeps boundaries out of them); a phase much
+//! longer than its neighbours is flagged `long`, one spanning a rest is
+//! flagged `rest` with the rest's length, and every phase records the local
+//! threshold and period it was detected with.
+
+use super::threshold::Thresholds;
+use crate::config::RobustOptions;
+use crate::result::{Phase, PhaseFlag, PhaseLocal, Warning};
+
+/// Block length for judging stillness, in seconds.
+const STILL_BLOCK_S: f64 = 0.25;
+
+/// A block is still when it spans less than this fraction of the local range.
+const STILL_FRACTION: f64 = 0.15;
+
+/// How many phases on each side a phase is compared with.
+const LONG_NEIGHBOURS: usize = 3;
+
+/// A rest: samples `start..=end` where the signal stays still.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Rest {
+    /// First still sample.
+    pub start: usize,
+    /// Last still sample.
+    pub end: usize,
+}
+
+/// The rests of `y`: runs of still blocks lasting at least `rest_min_s`. A
+/// block with fewer than half its samples valid is not still (a gap is no
+/// rest).
+pub(super) fn rests(y: &[f64], th: &Thresholds, rate_hz: f64, o: &RobustOptions) -> Vec<Rest> {
+    let w = ((STILL_BLOCK_S * rate_hz).round() as usize).max(2);
+    let min_len = (o.rest_min_s * rate_hz).round() as usize;
+    let mut out = Vec::new();
+    let mut open: Option<usize> = None;
+    let close = |start: Option<usize>, end: usize, out: &mut Vec<Rest>| {
+        if let Some(s) = start {
+            if end + 1 - s >= min_len.max(1) {
+                out.push(Rest { start: s, end });
+            }
+        }
+    };
+    for (b, block) in y.chunks(w).enumerate() {
+        let start = b * w;
+        let (mut lo, mut hi, mut m) = (f64::INFINITY, f64::NEG_INFINITY, 0usize);
+        for v in block.iter().filter(|v| v.is_finite()) {
+            lo = lo.min(*v);
+            hi = hi.max(*v);
+            m += 1;
+        }
+        let range = th
+            .range
+            .get(start + block.len() / 2)
+            .copied()
+            .unwrap_or(f64::NAN);
+        let still = 2 * m >= block.len() && hi - lo < STILL_FRACTION * range;
+        match (still, open) {
+            (true, None) => open = Some(start),
+            (false, Some(_)) => {
+                close(open, start - 1, &mut out);
+                open = None;
+            }
+            _ => {}
+        }
+    }
+    close(open, y.len().saturating_sub(1), &mut out);
+    out
+}
+
+/// Flags each phase longer than `factor` times its neighbours: the larger
+/// of the median lengths of up to [`LONG_NEIGHBOURS`] phases before it and
+/// of as many after it, so the last slow stroke before a rate step is not
+/// long, while a rest or a lost boundary between strokes of one rate is.
+/// It needs two neighbours.
+pub(super) fn flag_long(phases: &mut [Phase], factor: f64, warnings: &mut Vec<Warning>) {
+    let lens: Vec<usize> = phases.iter().map(|p| p.frames).collect();
+    let median = |part: &[usize]| {
+        let mut v = part.to_vec();
+        v.sort_unstable();
+        v.get(v.len() / 2).copied()
+    };
+    let mut long = Vec::new();
+    for (k, p) in phases.iter_mut().enumerate() {
+        let before = lens
+            .get(k.saturating_sub(LONG_NEIGHBOURS)..k)
+            .unwrap_or(&[]);
+        let after = lens
+            .get(k + 1..(k + 1 + LONG_NEIGHBOURS).min(lens.len()))
+            .unwrap_or(&[]);
+        if before.len() + after.len() < 2 {
+            continue;
+        }
+        let Some(reference) = median(before).max(median(after)) else {
+            continue;
+        };
+        if p.frames as f64 > factor * reference as f64 {
+            p.flags.push(PhaseFlag::Long {
+                median_frames: reference,
+            });
+            long.push(p.phase);
+        }
+    }
+    if !long.is_empty() {
+        warnings.push(Warning::LongPhases { phases: long });
+    }
+}
+
+/// Flags each phase holding (part of) a rest with the longest such part.
+pub(super) fn flag_rests(
+    phases: &mut [Phase],
+    rests: &[Rest],
+    rate_hz: f64,
+    o: &RobustOptions,
+    warnings: &mut Vec<Warning>,
+) {
+    let min_len = (o.rest_min_s * rate_hz).round() as usize;
+    let mut flagged = Vec::new();
+    for p in phases.iter_mut() {
+        let longest = rests
+            .iter()
+            .filter(|r| r.start <= p.end && r.end >= p.start)
+            .map(|r| (r.start.max(p.start), r.end.min(p.end)))
+            .max_by_key(|(s, e)| e - s);
+        if let Some((start, end)) = longest.filter(|(s, e)| e + 1 - s >= min_len.max(1)) {
+            let frames = end + 1 - start;
+            p.flags.push(PhaseFlag::Rest {
+                start,
+                frames,
+                seconds: frames as f64 / rate_hz,
+            });
+            flagged.push(p.phase);
+        }
+    }
+    if !flagged.is_empty() {
+        warnings.push(Warning::Rests { phases: flagged });
+    }
+}
+
+/// Records in each phase the threshold at its opposite extreme and the
+/// local period and minimum duration at its boundaries (`periods` and
+/// `min_frames` are per boundary, in samples).
+pub(super) fn annotate(
+    phases: &mut [Phase],
+    th: &Thresholds,
+    sign: f64,
+    periods: &[f64],
+    min_frames: &[usize],
+    rate_hz: f64,
+) {
+    for (k, p) in phases.iter_mut().enumerate() {
+        let at = |v: &[f64]| v.get(p.opposite).copied().unwrap_or(f64::NAN);
+        let guard = match (min_frames.get(k), min_frames.get(k + 1)) {
+            (Some(a), Some(b)) => (*a).min(*b),
+            (Some(a), None) | (None, Some(a)) => *a,
+            (None, None) => 0,
+        };
+        p.local = Some(PhaseLocal {
+            midline: sign * at(&th.mid),
+            band: at(&th.band),
+            period_s: periods.get(k).copied().unwrap_or(f64::NAN) / rate_hz,
+            min_phase_s: guard as f64 / rate_hz,
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn flat_th(n: usize, range: f64) -> Thresholds {
+        Thresholds {
+            mid: vec![0.0; n],
+            range: vec![range; n],
+            band: vec![0.05 * range; n],
+            windows: 1,
+            rest_windows: 0,
+            cycles: 0,
+        }
+    }
+
+    #[test]
+    fn a_held_stretch_is_a_rest_and_motion_is_not() {
+        // 2 s of motion, 5 s held, 2 s of motion at 100 Hz.
+        let y: Vec<f64> = (0..900)
+            .map(|i| {
+                if (200..700).contains(&i) {
+                    1.0
+                } else {
+                    (i as f64 * 0.2).sin()
+                }
+            })
+            .collect();
+        let r = rests(&y, &flat_th(900, 2.0), 100.0, &RobustOptions::default());
+        assert_eq!(r.len(), 1);
+        assert!(
+            r[0].start >= 200 && r[0].start <= 225 && r[0].end >= 675 && r[0].end < 700,
+            "{r:?}"
+        );
+        let gap = vec![f64::NAN; 900];
+        assert!(rests(&gap, &flat_th(900, 2.0), 100.0, &RobustOptions::default()).is_empty());
+    }
+
+    fn phase(k: usize, start: usize, end: usize) -> Phase {
+        Phase {
+            phase: k,
+            start,
+            end,
+            frames: end - start + 1,
+            duration_s: 0.0,
+            max: 1.0,
+            min: 0.0,
+            mean: 0.5,
+            range: 1.0,
+            opposite: start,
+            drive_s: 0.0,
+            recovery_s: 0.0,
+            drive_recovery_ratio: None,
+            rate_per_min: None,
+            valid_frames: end - start + 1,
+            invalid_frames: 0,
+            longest_gap_frames: 0,
+            flags: Vec::new(),
+            local: None,
+        }
+    }
+
+    #[test]
+    fn long_is_judged_against_the_neighbours() {
+        // Slow strokes then fast ones: none is long; the rest phase is.
+        let bounds = [0, 300, 600, 900, 1050, 1200, 1350, 2500, 2650, 2800];
+        let mut phases: Vec<Phase> = bounds
+            .windows(2)
+            .enumerate()
+            .map(|(k, w)| phase(k + 1, w[0], w[1]))
+            .collect();
+        let mut w = Vec::new();
+        flag_long(&mut phases, 1.5, &mut w);
+        assert_eq!(w, vec![Warning::LongPhases { phases: vec![7] }]);
+        flag_rests(
+            &mut phases,
+            &[Rest {
+                start: 1400,
+                end: 2300,
+            }],
+            100.0,
+            &RobustOptions::default(),
+            &mut w,
+        );
+        assert!(phases[6].flags.contains(&PhaseFlag::Rest {
+            start: 1400,
+            frames: 901,
+            seconds: 9.01
+        }));
+        annotate(
+            &mut phases,
+            &flat_th(2801, 2.0),
+            -1.0,
+            &[300.0; 10],
+            &[150; 10],
+            100.0,
+        );
+        let l = phases[0].local.as_ref().unwrap();
+        assert_eq!((l.band, l.period_s, l.min_phase_s), (0.1, 3.0, 1.5));
+    }
+}

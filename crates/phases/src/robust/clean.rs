@@ -1,0 +1,158 @@
+//! Stage 1, clean and despike: work on `x = sign * d` (so boundaries are
+//! always minima), take the robust extremes, and mark as invalid every
+//! sample far from the median of its 5-sample neighbourhood.
+
+use crate::config::RobustOptions;
+use crate::result::Warning;
+use crate::{stats, Error};
+
+/// The signal after stage 1.
+pub(super) struct Cleaned {
+    /// `sign * d`, NaN where `d` is not finite (spikes keep their value here).
+    pub x: Vec<f64>,
+    /// Finite and not a spike.
+    pub valid: Vec<bool>,
+    /// Number of finite input samples.
+    pub finite: usize,
+    /// Robust low extreme (percentile `p`) of the valid samples.
+    pub lo: f64,
+    /// Robust high extreme (percentile `100 - p`) of the valid samples.
+    pub hi: f64,
+}
+
+/// Stage 1. Errors when nothing is valid or the signal is constant.
+pub(super) fn clean(
+    d: &[f64],
+    sign: f64,
+    o: &RobustOptions,
+    warnings: &mut Vec<Warning>,
+) -> Result<Cleaned, Error> {
+    let n = d.len();
+    let x: Vec<f64> = d
+        .iter()
+        .map(|v| if v.is_finite() { sign * v } else { f64::NAN })
+        .collect();
+    let mut valid: Vec<bool> = x.iter().map(|v| v.is_finite()).collect();
+    let finite = valid.iter().filter(|&&v| v).count();
+    let (raw_lo, raw_hi) = stats::min_max(&x).ok_or(Error::NoValidSamples { len: n })?;
+    if raw_lo >= raw_hi {
+        return Err(Error::Constant {
+            value: sign * raw_lo,
+        });
+    }
+    if finite < n {
+        warnings.push(Warning::InvalidSamples { count: n - finite });
+    }
+    let (mut lo, mut hi) = robust_extremes(&x, &valid, o.percentile).unwrap_or((raw_lo, raw_hi));
+    if let Some(f) = o.spike_fraction {
+        let spikes = find_spikes(&x, &valid, f * (hi - lo));
+        if !spikes.is_empty() {
+            for &s in &spikes {
+                if let Some(v) = valid.get_mut(s) {
+                    *v = false;
+                }
+            }
+            warnings.push(Warning::SpikesRemoved {
+                count: spikes.len(),
+                first: spikes.iter().copied().take(10).collect(),
+            });
+            let kept: Vec<f64> = x
+                .iter()
+                .zip(&valid)
+                .map(|(&v, &ok)| if ok { v } else { f64::NAN })
+                .collect();
+            let (a, b) = stats::min_max(&kept).ok_or(Error::NoValidSamples { len: n })?;
+            if a >= b {
+                return Err(Error::Constant { value: sign * a });
+            }
+            (lo, hi) = robust_extremes(&x, &valid, o.percentile).unwrap_or((a, b));
+        }
+    }
+    Ok(Cleaned {
+        x,
+        valid,
+        finite,
+        lo,
+        hi,
+    })
+}
+
+/// Percentiles `p` and `100 - p` of the samples marked valid.
+pub(super) fn robust_extremes(x: &[f64], valid: &[bool], p: f64) -> Option<(f64, f64)> {
+    let mut v: Vec<f64> = x
+        .iter()
+        .zip(valid)
+        .filter(|(v, &ok)| ok && v.is_finite())
+        .map(|(&v, _)| v)
+        .collect();
+    let lo = stats::percentile_in_place(&mut v, p)?;
+    let hi = stats::percentile_in_place(&mut v, 100.0 - p)?;
+    (hi > lo).then_some((lo, hi))
+}
+
+/// Samples further than `limit` from the median of the valid samples in
+/// their 5-sample neighbourhood (themselves included).
+pub(super) fn find_spikes(x: &[f64], valid: &[bool], limit: f64) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut buf = [0.0f64; 5];
+    for (i, (&v, &ok)) in x.iter().zip(valid).enumerate() {
+        if !ok {
+            continue;
+        }
+        let lo = i.saturating_sub(2);
+        let mut m = 0;
+        for (&w, &wok) in x.iter().zip(valid).skip(lo).take(i + 3 - lo) {
+            if wok {
+                if let Some(slot) = buf.get_mut(m) {
+                    *slot = w;
+                    m += 1;
+                }
+            }
+        }
+        if m < 3 {
+            continue;
+        }
+        if let Some(med) = buf.get_mut(..m).and_then(stats::small_median) {
+            if (v - med).abs() > limit {
+                out.push(i);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_spike_becomes_invalid_and_leaves_the_extremes_alone() {
+        let mut d: Vec<f64> = (0..200).map(|i| (i as f64 * 0.1).sin()).collect();
+        d[50] = 30.0;
+        d[60] = f64::NAN;
+        let mut w = Vec::new();
+        let c = clean(&d, 1.0, &RobustOptions::default(), &mut w).unwrap();
+        assert!(!c.valid[50] && !c.valid[60] && c.valid[51]);
+        assert_eq!(c.finite, 199);
+        assert!(c.hi < 1.0 && c.lo > -1.0);
+        assert!(w.contains(&Warning::InvalidSamples { count: 1 }));
+        assert!(w
+            .iter()
+            .any(|w| matches!(w, Warning::SpikesRemoved { first, .. } if first == &[50])));
+    }
+
+    #[test]
+    fn maxima_are_minima_of_the_negated_signal() {
+        let d = [1.0, 3.0, 2.0];
+        let o = RobustOptions {
+            spike_fraction: None,
+            ..RobustOptions::default()
+        };
+        let c = clean(&d, -1.0, &o, &mut Vec::new()).unwrap();
+        assert_eq!(c.x, vec![-1.0, -3.0, -2.0]);
+        assert!(matches!(
+            clean(&[2.0; 4], 1.0, &RobustOptions::default(), &mut Vec::new()),
+            Err(Error::Constant { value }) if value == 2.0
+        ));
+    }
+}

@@ -1,0 +1,295 @@
+//! The robust method, as a pipeline of small stages. Nothing global governs
+//! detection: every guard against chatter follows the signal locally.
+//!
+//! 1. [`clean`]: work on `sign * d` so boundaries are minima; take the
+//!    robust extremes; spikes become invalid samples.
+//! 2. [`bridge`]: interpolate short gaps (optionally low-pass); long gaps
+//!    stay invalid and hold the state.
+//! 3. [`threshold`]: a seed threshold from sliding windows sized by the
+//!    fundamental period, then rebuilt from the neighbouring cycles
+//!    ([`CYCLE_PASSES`] times): midline and band from the extremes and the
+//!    noise of each cycle and the cycle on each side.
+//! 4. [`runs`]: a Schmitt trigger on that threshold gives one run per
+//!    excursion.
+//! 5. [`extremes`]: one candidate per run, kept apart by a minimum phase
+//!    duration of half the local period (the median of the neighbouring
+//!    intervals).
+//! 6. [`refine`]: the boundary inside each run: the raw extreme on a clean
+//!    signal, a two-sided parabola on a noisy one, the start of a rest.
+//! 7. [`checks`]: rests, phases much longer than their neighbours, and the
+//!    local threshold and period behind each phase.
+
+mod bridge;
+mod checks;
+mod clean;
+mod extremes;
+mod refine;
+mod runs;
+mod threshold;
+
+use crate::config::{Boundary, Method, RobustOptions};
+use crate::metrics::{build_phases, SampleInfo};
+use crate::paper::near_gap;
+use crate::period::estimate_period;
+use crate::result::{
+    BoundaryInfo, LocalThreshold, Params, Reason, RobustParams, Segmentation, Warning,
+};
+use crate::{stats, Error};
+
+use bridge::Bridged;
+use checks::Rest;
+use clean::Cleaned;
+use threshold::Thresholds;
+
+/// How many times the threshold is rebuilt from the cycles found with the
+/// previous one (the first from the seed).
+pub(crate) const CYCLE_PASSES: usize = 2;
+
+/// The seed: the period (given, or the estimated fundamental) and the
+/// threshold windows it sizes.
+struct Seed {
+    period_s: Option<f64>,
+    source: &'static str,
+    window_frames: usize,
+}
+
+/// The accepted boundaries and what the final guard used at each.
+struct Placed {
+    boundaries: Vec<BoundaryInfo>,
+    rejected: Vec<BoundaryInfo>,
+    /// Minimum phase duration at each accepted boundary, in samples.
+    min_frames: Vec<usize>,
+}
+
+/// Runs the robust method on `d` (NaN = invalid) at `rate_hz`.
+pub(crate) fn detect(
+    d: &[f64],
+    rate_hz: f64,
+    boundary: Boundary,
+    o: &RobustOptions,
+) -> Result<Segmentation, Error> {
+    o.validate(rate_hz)?;
+    let sign = boundary.sign();
+    let mut warnings = Vec::new();
+    let c = clean::clean(d, sign, o, &mut warnings)?;
+    let b = bridge::bridge(&c, rate_hz, o, &mut warnings)?;
+    let seed = seed(&b, rate_hz, o, &mut warnings);
+    let th = local_threshold(&b, &c, &seed, rate_hz, o);
+    let rests = checks::rests(&b.y, &th, rate_hz, o);
+    let placed = place(d, &c, &b, &th, &rests, sign, rate_hz, o);
+    warnings.extend(Warning::about_boundaries(&placed.boundaries));
+    let info = SampleInfo {
+        d,
+        valid: &c.valid,
+        interpolated: &b.interpolated,
+        max_gap_frames: b.max_gap_frames,
+    };
+    let idx: Vec<usize> = placed.boundaries.iter().map(|b| b.index).collect();
+    let mut phases = build_phases(&info, &idx, rate_hz, boundary, None, &mut warnings);
+    checks::flag_rests(&mut phases, &rests, rate_hz, o, &mut warnings);
+    checks::flag_long(&mut phases, o.long_phase_factor, &mut warnings);
+    let periods = extremes::local_periods(&idx).unwrap_or_default();
+    checks::annotate(
+        &mut phases,
+        &th,
+        sign,
+        &periods,
+        &placed.min_frames,
+        rate_hz,
+    );
+    let params = params(o, &seed, &b, &placed.min_frames, &periods, rate_hz);
+    Ok(Segmentation {
+        method: Method::Robust,
+        boundary,
+        midline: sign * (c.lo + c.hi) / 2.0,
+        threshold: Some(summary(&c, &th, sign)),
+        samples: d.len(),
+        valid_samples: c.finite,
+        phases,
+        boundaries: placed.boundaries,
+        rejected: placed.rejected,
+        warnings,
+        params: Params {
+            method: Method::Robust,
+            boundary,
+            rate_hz,
+            robust: Some(params),
+        },
+    })
+}
+
+/// The seed period: given, or the estimated fundamental; it sizes the seed
+/// threshold windows (the whole signal without one).
+fn seed(b: &Bridged, rate_hz: f64, o: &RobustOptions, warnings: &mut Vec<Warning>) -> Seed {
+    let n = b.y.len();
+    let (period_s, source) = match o.period_s {
+        Some(p) => (Some(p), "given"),
+        None => match estimate_period(&b.filled(), rate_hz, o.max_period_s) {
+            Some(p) => (Some(p), "estimated"),
+            None => (None, "none"),
+        },
+    };
+    if period_s.is_none() {
+        warnings.push(Warning::NoPeriod);
+    }
+    let window_frames = o
+        .window_s
+        .or(period_s.map(|p| p * o.window_periods))
+        .map(|w| (w * rate_hz).round() as usize)
+        .unwrap_or(n)
+        .clamp(3, n.max(3));
+    Seed {
+        period_s,
+        source,
+        window_frames,
+    }
+}
+
+/// Stage 3 in full: the seed threshold, then [`CYCLE_PASSES`] rebuilds
+/// from the cycles between the separated candidates of the previous one.
+fn local_threshold(
+    b: &Bridged,
+    c: &Cleaned,
+    seed: &Seed,
+    rate_hz: f64,
+    o: &RobustOptions,
+) -> Thresholds {
+    let mut th = threshold::seed(&b.y, seed.window_frames, o, c.lo, c.hi);
+    let (windows, rest_windows) = (th.windows, th.rest_windows);
+    for _ in 0..CYCLE_PASSES {
+        let cuts = extremes::separated(&b.y, &runs::schmitt(&b.y, &th), rate_hz, o);
+        match threshold::from_cycles(&b.y, &cuts, o, &th) {
+            Some(next) => th = next,
+            None => break,
+        }
+    }
+    th.windows = windows;
+    th.rest_windows = rest_windows;
+    th
+}
+
+/// Stages 4 to 6 on the final threshold: runs, refined extremes, and the
+/// local minimum phase duration between them.
+#[allow(clippy::too_many_arguments)]
+fn place(
+    d: &[f64],
+    c: &Cleaned,
+    b: &Bridged,
+    th: &Thresholds,
+    rests: &[Rest],
+    sign: f64,
+    rate_hz: f64,
+    o: &RobustOptions,
+) -> Placed {
+    let locator = refine::Locator::new(c, b, th, rests, rate_hz, o);
+    let info = |index: usize, reason: Reason| BoundaryInfo {
+        index,
+        value: d.get(index).copied().unwrap_or(f64::NAN),
+        threshold: sign * th.mid.get(index).copied().unwrap_or(f64::NAN),
+        near_gap: near_gap(&c.valid, index),
+        reason,
+    };
+    let mut candidates = Vec::new();
+    let mut rejected = Vec::new();
+    for run in runs::schmitt(&b.y, th) {
+        let (run_start, run_end) = (run.start, run.end);
+        match (locator.locate(run), run.bounded) {
+            (None, _) => rejected.push(info(run_start, Reason::AllInvalid { run_start, run_end })),
+            (Some((i, _)), false) => rejected.push(info(i, Reason::EdgeRun { run_start, run_end })),
+            (Some((i, _)), true) if next_to_long_gap(&b.y, i) => {
+                rejected.push(info(i, Reason::HiddenInGap { run_start, run_end }))
+            }
+            (Some((i, located)), true) => candidates.push(info(
+                i,
+                Reason::Excursion {
+                    run_start,
+                    run_end,
+                    located,
+                },
+            )),
+        }
+    }
+    let idx: Vec<usize> = candidates.iter().map(|b| b.index).collect();
+    let values: Vec<(usize, f64)> = candidates
+        .iter()
+        .map(|b| (b.index, sign * b.value))
+        .collect();
+    let min = extremes::min_frames(&idx, rate_hz, o);
+    let (kept, drops) = extremes::keep_apart(&values, &min);
+    for drop in &drops {
+        if let (Some(loser), Some(winner)) = (candidates.get(drop.dropped), idx.get(drop.kept)) {
+            let mut loser = loser.clone();
+            loser.reason = Reason::TooClose {
+                kept: *winner,
+                min_frames: drop.min_frames,
+            };
+            rejected.push(loser);
+        }
+    }
+    rejected.sort_by_key(|b| b.index);
+    Placed {
+        min_frames: kept.iter().filter_map(|&k| min.get(k).copied()).collect(),
+        boundaries: kept
+            .iter()
+            .filter_map(|&k| candidates.get(k).cloned())
+            .collect(),
+        rejected,
+    }
+}
+
+/// True when a neighbour of `i` lies in a gap that was not bridged.
+fn next_to_long_gap(y: &[f64], i: usize) -> bool {
+    let nan = |k: Option<usize>| k.and_then(|k| y.get(k)).is_some_and(|v| v.is_nan());
+    nan(i.checked_sub(1)) || nan(Some(i + 1))
+}
+
+/// The summary of the threshold actually used, in the signal's own sign.
+fn summary(c: &Cleaned, th: &Thresholds, sign: f64) -> LocalThreshold {
+    let (lo, hi) = stats::min_max(&th.mid).unwrap_or((f64::NAN, f64::NAN));
+    let (midline_min, midline_max) = if sign > 0.0 { (lo, hi) } else { (-hi, -lo) };
+    let (band_min, band_max) = stats::min_max(&th.band).unwrap_or((f64::NAN, f64::NAN));
+    let (global_low, global_high) = if sign > 0.0 {
+        (c.lo, c.hi)
+    } else {
+        (-c.hi, -c.lo)
+    };
+    LocalThreshold {
+        global_low,
+        global_high,
+        midline_min,
+        midline_max,
+        band_min,
+        band_max,
+        windows: th.windows,
+        rest_windows: th.rest_windows,
+        cycles: th.cycles,
+    }
+}
+
+/// The options and the values derived from them.
+fn params(
+    o: &RobustOptions,
+    seed: &Seed,
+    b: &Bridged,
+    min_frames: &[usize],
+    periods: &[f64],
+    rate_hz: f64,
+) -> RobustParams {
+    let min_phase_frames = min_frames
+        .iter()
+        .copied()
+        .min()
+        .unwrap_or_else(|| o.min_phase_s.map_or(0, |s| (s * rate_hz).round() as usize));
+    let (plo, phi) = stats::min_max(periods).unwrap_or((f64::NAN, f64::NAN));
+    RobustParams {
+        options: o.clone(),
+        period_s: seed.period_s,
+        period_source: seed.source,
+        min_phase_s: min_phase_frames as f64 / rate_hz,
+        min_phase_frames,
+        local_period_s: plo.is_finite().then_some((plo / rate_hz, phi / rate_hz)),
+        window_frames: seed.window_frames,
+        max_gap_frames: b.max_gap_frames,
+        refine_frames: (o.refine_s * rate_hz).round() as usize,
+    }
+}

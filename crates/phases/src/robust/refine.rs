@@ -1,0 +1,320 @@
+//! Stage 6, refinement: where inside each run the boundary goes. The
+//! extreme is searched on a smoothed copy (the low-passed signal, or a
+//! short moving average sized from the run), a two-sided parabola is fitted
+//! to the raw samples up to `fit_level` of the local range above it, and
+//! the fit's residual decides: a clean signal keeps the raw extreme (the
+//! paper's choice, first frame of a flat bottom), a noisy one takes the
+//! fit's vertex. A run that holds a rest is cut where the rest begins.
+
+use super::bridge::Bridged;
+use super::checks::Rest;
+use super::clean::Cleaned;
+use super::extremes::raw_extreme;
+use super::threshold::{noise_sd, Thresholds};
+use crate::paper::Run;
+use crate::result::Located;
+
+/// Noise SD (from second differences), as a fraction of the local range,
+/// below which a signal counts as clean.
+const CLEAN_NOISE: f64 = 0.005;
+
+/// The fit never reaches further than this from the coarse extreme, in
+/// seconds, so a long flat excursion costs no more than a stroke.
+const MAX_FIT_S: f64 = 2.0;
+
+/// What refinement reads.
+pub(super) struct Locator<'a> {
+    /// `sign * d` (NaN = invalid), the raw samples.
+    x: &'a [f64],
+    /// Samples that are neither invalid nor spikes.
+    valid: &'a [bool],
+    /// The detection signal.
+    y: &'a [f64],
+    /// The local range.
+    range: &'a [f64],
+    /// Whether `y` is low-passed.
+    filtered: bool,
+    /// Search radius on the raw signal around a filtered extreme.
+    refine: usize,
+    /// Fit up to this fraction of the local range above the extreme.
+    fit_level: f64,
+    /// Longest fit half-width, in samples.
+    max_fit: usize,
+    /// The rests, sorted.
+    rests: &'a [Rest],
+}
+
+impl<'a> Locator<'a> {
+    /// A locator over the stages' outputs.
+    pub fn new(
+        c: &'a Cleaned,
+        b: &'a Bridged,
+        th: &'a Thresholds,
+        rests: &'a [Rest],
+        rate_hz: f64,
+        o: &crate::config::RobustOptions,
+    ) -> Self {
+        Locator {
+            x: &c.x,
+            valid: &c.valid,
+            y: &b.y,
+            range: &th.range,
+            filtered: b.filtered,
+            refine: (o.refine_s * rate_hz).round() as usize,
+            fit_level: o.fit_level,
+            max_fit: (MAX_FIT_S * rate_hz).round().max(8.0) as usize,
+            rests,
+        }
+    }
+
+    /// Where inside `run` the boundary goes; `None` when the run holds no
+    /// valid sample (it lies in a gap).
+    pub fn locate(&self, run: Run) -> Option<(usize, Located)> {
+        let raw = raw_extreme(self.x, self.valid, run.start, run.end)?;
+        if let Some(found) = self.at_rest(run, raw) {
+            return Some(found);
+        }
+        let smooth = ((run.end - run.start + 1) / 16).clamp(1, self.max_fit / 8);
+        let (c, cv) = self
+            .coarse(run, smooth)
+            .unwrap_or((raw, self.x.get(raw).copied().unwrap_or(f64::NAN)));
+        let range = self.range.get(c).copied().unwrap_or(0.0);
+        let level = cv + self.fit_level * range;
+        let (mut lo, mut hi) = (c, c);
+        let (min_lo, max_hi) = (
+            c.saturating_sub(self.max_fit),
+            (c + self.max_fit).min(self.x.len() - 1),
+        );
+        while lo > min_lo && self.within(lo - 1, level, smooth) {
+            lo -= 1;
+        }
+        while hi < max_hi && self.within(hi + 1, level, smooth) {
+            hi += 1;
+        }
+        let fit = fit_two_sided(self.x, self.valid, lo, hi);
+        let noise = fit
+            .and_then(|_| self.noise(lo, hi))
+            .map(|sigma| sigma / range)
+            .filter(|s| s.is_finite());
+        let noisy = noise.is_some_and(|s| s > CLEAN_NOISE);
+        match (fit, noisy) {
+            (Some((vertex, _)), true) => {
+                let index = nearest_valid(self.valid, vertex, lo.max(run.start), hi.min(run.end))
+                    .unwrap_or(raw);
+                let located = if self.filtered {
+                    Located::Refined {
+                        filtered: c,
+                        vertex: Some(vertex),
+                    }
+                } else {
+                    Located::ParabolaFit {
+                        vertex,
+                        raw,
+                        noise: noise.unwrap_or(0.0),
+                    }
+                };
+                Some((index, located))
+            }
+            _ if self.filtered => {
+                let a = c.saturating_sub(self.refine).max(run.start);
+                let b = (c + self.refine).min(run.end);
+                let index = raw_extreme(self.x, self.valid, a, b).unwrap_or(c);
+                Some((
+                    index,
+                    Located::Refined {
+                        filtered: c,
+                        vertex: None,
+                    },
+                ))
+            }
+            _ => Some((raw, Located::RawExtreme { noise })),
+        }
+    }
+
+    /// A run holding a rest is cut where the rest begins: at the raw extreme
+    /// when it lies before the rest's end and the signal is clean there,
+    /// otherwise at the rest's first still sample.
+    fn at_rest(&self, run: Run, raw: usize) -> Option<(usize, Located)> {
+        let rest = self
+            .rests
+            .iter()
+            .find(|r| r.start >= run.start && r.end <= run.end)?;
+        let part = self.x.get(rest.start..=rest.end)?;
+        let range = self.range.get(rest.start).copied().unwrap_or(0.0);
+        let clean = noise_sd(part, &mut Vec::new()).is_some_and(|s| s <= CLEAN_NOISE * range);
+        let index = if clean && raw <= rest.end {
+            raw
+        } else {
+            (rest.start..=rest.end)
+                .find(|&i| self.valid.get(i) == Some(&true))
+                .unwrap_or(raw)
+        };
+        let rest_frames = rest.end - rest.start + 1;
+        Some((index, Located::RestStart { rest_frames }))
+    }
+
+    /// The lowest smoothed value of `run` at a valid sample.
+    fn coarse(&self, run: Run, smooth: usize) -> Option<(usize, f64)> {
+        let mut best: Option<(usize, f64)> = None;
+        for i in run.start..=run.end {
+            if self.valid.get(i) != Some(&true) {
+                continue;
+            }
+            let v = self.smoothed(i, smooth);
+            if v.is_finite() && best.is_none_or(|(_, b)| v < b) {
+                best = Some((i, v));
+            }
+        }
+        best
+    }
+
+    /// The detection signal at `i`, or its moving average over `i ± smooth`.
+    fn smoothed(&self, i: usize, smooth: usize) -> f64 {
+        if self.filtered {
+            return self.y.get(i).copied().unwrap_or(f64::NAN);
+        }
+        let lo = i.saturating_sub(smooth);
+        let (mut sum, mut m) = (0.0, 0usize);
+        for v in self.y.iter().take(i + smooth + 1).skip(lo) {
+            if v.is_finite() {
+                sum += v;
+                m += 1;
+            }
+        }
+        if m == 0 {
+            f64::NAN
+        } else {
+            sum / m as f64
+        }
+    }
+
+    /// True while the fit window may grow over `i`: not above `level` (an
+    /// invalid sample does not stop it).
+    fn within(&self, i: usize, level: f64, smooth: usize) -> bool {
+        let v = self.smoothed(i, smooth);
+        v.is_nan() || v <= level
+    }
+
+    /// White-noise SD of the valid raw samples in `lo..=hi`.
+    fn noise(&self, lo: usize, hi: usize) -> Option<f64> {
+        let part: Vec<f64> = (lo..=hi)
+            .map(|i| match (self.x.get(i), self.valid.get(i)) {
+                (Some(&v), Some(true)) => v,
+                _ => f64::NAN,
+            })
+            .collect();
+        noise_sd(&part, &mut Vec::new())
+    }
+}
+
+/// The valid sample of `lo..=hi` nearest to `at`.
+fn nearest_valid(valid: &[bool], at: f64, lo: usize, hi: usize) -> Option<usize> {
+    if lo > hi || !at.is_finite() {
+        return None;
+    }
+    let target = at.round().clamp(lo as f64, hi as f64) as usize;
+    (0..=hi - lo).find_map(|k| {
+        [target.checked_sub(k), target.checked_add(k)]
+            .into_iter()
+            .flatten()
+            .find(|&i| i >= lo && i <= hi && valid.get(i) == Some(&true))
+    })
+}
+/// Least-squares vertex of `a + cl*(t-t0)^2` left of `t0` and
+/// `a + cr*(t-t0)^2` right of it (both curvatures positive), over the valid
+/// samples of `lo..=hi`. Two curvatures because a catch is rarely symmetric
+/// (a slow recovery, a fast drive); one parabola would be pulled to the
+/// flatter side.
+fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<(f64, f64)> {
+    let pts: Vec<(f64, f64)> = (lo..=hi)
+        .filter(|&i| valid.get(i) == Some(&true))
+        .filter_map(|i| x.get(i).map(|&v| ((i - lo) as f64, v)))
+        .collect();
+    if pts.len() < 7 {
+        return None;
+    }
+    let base = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let sse = |t0: f64| -> Option<f64> {
+        let (mut n, mut su, mut sw, mut suu, mut sww) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let (mut sy, mut suy, mut swy, mut syy) = (0.0, 0.0, 0.0, 0.0);
+        let (mut nl, mut nr) = (0, 0);
+        for &(t, v) in &pts {
+            let yv = v - base;
+            let q = (t - t0) * (t - t0);
+            n += 1.0;
+            sy += yv;
+            syy += yv * yv;
+            if t < t0 {
+                nl += 1;
+                su += q;
+                suu += q * q;
+                suy += q * yv;
+            } else {
+                nr += 1;
+                sw += q;
+                sww += q * q;
+                swy += q * yv;
+            }
+        }
+        if nl < 3 || nr < 3 || suu <= 0.0 || sww <= 0.0 {
+            return None;
+        }
+        let denom = n - su * su / suu - sw * sw / sww;
+        if denom.abs() < 1e-12 {
+            return None;
+        }
+        let a = (sy - su * suy / suu - sw * swy / sww) / denom;
+        let cl = (suy - su * a) / suu;
+        let cr = (swy - sw * a) / sww;
+        if cl <= 0.0 || cr <= 0.0 {
+            return None;
+        }
+        Some(syy - a * sy - cl * suy - cr * swy)
+    };
+    let span = (hi - lo) as f64;
+    let consider = |best: &mut Option<(f64, f64)>, t0: f64| {
+        if let Some(e) = sse(t0) {
+            if best.is_none_or(|(_, b)| e < b) {
+                *best = Some((t0, e));
+            }
+        }
+    };
+    let mut best: Option<(f64, f64)> = None;
+    let mut t = 0.0;
+    while t <= span {
+        consider(&mut best, t);
+        t += 1.0;
+    }
+    let (coarse, _) = best?;
+    for k in -20..=20 {
+        consider(&mut best, coarse + k as f64 * 0.05);
+    }
+    let dof = pts.len().saturating_sub(4).max(1) as f64;
+    best.map(|(t0, e)| (t0 + lo as f64, (e.max(0.0) / dof).sqrt()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_two_sided_fit_finds_an_asymmetric_vertex() {
+        // Steep on the left, flat on the right, vertex at 20.3.
+        let x: Vec<f64> = (0..60)
+            .map(|i| {
+                let t = i as f64 - 20.3;
+                if t < 0.0 {
+                    4.0 * t * t
+                } else {
+                    0.5 * t * t
+                }
+            })
+            .collect();
+        let valid = vec![true; x.len()];
+        let (v, sd) = fit_two_sided(&x, &valid, 5, 50).unwrap();
+        assert!((v - 20.3).abs() < 0.06, "{v}");
+        assert!(sd < 0.05, "{sd}");
+        assert_eq!(nearest_valid(&valid, v, 0, 59), Some(20));
+        assert_eq!(fit_two_sided(&x, &valid, 0, 4), None);
+    }
+}
