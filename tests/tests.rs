@@ -12,5 +12,6 @@ mod phases_corpus;
 mod readme;
 mod roundtrip;
 mod sample;
+mod sessions_cli;
 mod synthetic;
 mod truncation;

@@ -208,6 +208,9 @@ pub struct CutArgs {
     /// Report only; write no phase files.
     #[arg(long)]
     pub no_files: bool,
+    /// Write no file for a flagged phase (a rest, a long phase, a gap); it stays in the report.
+    #[arg(long)]
+    pub skip_flagged: bool,
     /// Overwrite existing phase files.
     #[arg(long)]
     pub force: bool,

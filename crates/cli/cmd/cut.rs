@@ -48,6 +48,9 @@ struct PhaseRow {
     rate_per_min: Option<f64>,
     valid_frames: usize,
     flags: Vec<motion_phases::PhaseFlag>,
+    /// Robust: the local threshold and period the detector used here.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    local: Option<motion_phases::PhaseLocal>,
     file: Option<String>,
 }
 
@@ -310,6 +313,9 @@ fn cut_one(
             }
         }
         for (k, (p, target)) in seg.phases.iter().zip(&targets).enumerate() {
+            if args.skip_flagged && !p.flags.is_empty() {
+                continue;
+            }
             let a = first + p.start as u64;
             let b = first + p.end as u64;
             let mut editor = c3d::Editor::new(&file);
@@ -350,6 +356,7 @@ fn cut_one(
             rate_per_min: p.rate_per_min,
             valid_frames: p.valid_frames,
             flags: p.flags.clone(),
+            local: p.local.clone(),
             file: f.map(|f| f.display().to_string()),
         })
         .collect();

@@ -240,19 +240,21 @@ pub enum Located {
     /// The raw extreme (first frame of a flat one), as the paper does: the
     /// signal is clean near it (or no fit could be made).
     RawExtreme {
-        /// Noise SD near the extreme (from second differences), as a
+        /// Noise SD near the extreme (from third differences), as a
         /// fraction of the local range.
         noise: Option<f64>,
     },
-    /// The signal is noisy around the extreme (noise SD above 0.5 % of
-    /// the local range), so the vertex of a two-sided parabola fitted to the
-    /// raw samples, rounded to a valid sample, is the boundary.
+    /// The signal is noisy around the extreme (noise SD, from third
+    /// differences, above half the fit's smaller curvature, so noise could
+    /// reorder the samples next to the extreme), so the vertex of a
+    /// two-sided parabola fitted to the raw samples, rounded to a valid
+    /// sample, is the boundary.
     ParabolaFit {
         /// The fitted vertex, in fractional samples.
         vertex: f64,
         /// Where the raw extreme was.
         raw: usize,
-        /// Noise SD near the extreme (from second differences), as a
+        /// Noise SD near the extreme (from third differences), as a
         /// fraction of the local range.
         noise: f64,
     },

@@ -161,6 +161,30 @@ fn one_hour_at_200_hz_with_1_percent_noise() {
 }
 
 #[test]
+fn ten_minutes_of_markers_with_1_5_mm_noise() {
+    // The measurement: 100 Hz, strokes of 1.9 to 2.2 s, the hand
+    // and the post each with 1.5 mm of noise on every coordinate.
+    let s = session::sample(100.0, &session::wandering(1.9, 2.2, 0.04, 600.0, 21), 0.35);
+    let mut rng = session::Noise::new(22);
+    let mut p = |v: f64| {
+        Some([
+            v + 1.5 * rng.normal(),
+            1.5 * rng.normal(),
+            1.5 * rng.normal(),
+        ])
+    };
+    let hand: Vec<_> = s.d.iter().map(|&d| p(d)).collect();
+    let post: Vec<_> = s.d.iter().map(|_| p(0.0)).collect();
+    let d = motion_phases::signal::distance(&hand, &post).expect("distance");
+    let r = detect(&d, s.rate_hz, &Config::robust()).expect("robust");
+    let worst = check(&s, &r.boundary_indices(), 3, "40 markers");
+    println!(
+        "10 min with 1.5 mm marker noise: {} catches, worst {worst} frames",
+        s.catches.len()
+    );
+}
+
+#[test]
 fn the_report_says_what_each_phase_used() {
     let strokes = session::rate_steps(&[20.0, 32.0], 30.0);
     let r = robust(&session::sample(100.0, &strokes, 0.35));
@@ -190,7 +214,7 @@ mod prop {
     use proptest::prelude::*;
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(96))]
+        #![proptest_config(ProptestConfig::with_cases(256))]
 
         /// On clean stroke signals the robust method gives exactly the
         /// paper method's boundaries, which are the true catches.

@@ -15,8 +15,14 @@ use crate::paper::Run;
 use crate::result::Located;
 
 /// Noise SD (from second differences), as a fraction of the local range,
-/// below which a signal counts as clean.
+/// below which a rest counts as clean.
 const CLEAN_NOISE: f64 = 0.005;
+
+/// A signal is noisy near an extreme when its noise SD (from third
+/// differences, which a smooth extreme barely has) exceeds this fraction of
+/// the fit's smaller curvature: noise can then reorder the samples next to
+/// the extreme, so the raw extreme is no longer trustworthy.
+const NOISY_CURVATURE: f64 = 0.5;
 
 /// The fit never reaches further than this from the coarse extreme, in
 /// seconds, so a long flat excursion costs no more than a stroke.
@@ -92,13 +98,13 @@ impl<'a> Locator<'a> {
             hi += 1;
         }
         let fit = fit_two_sided(self.x, self.valid, lo, hi);
-        let noise = fit
-            .and_then(|_| self.noise(lo, hi))
-            .map(|sigma| sigma / range)
-            .filter(|s| s.is_finite());
-        let noisy = noise.is_some_and(|s| s > CLEAN_NOISE);
-        match (fit, noisy) {
-            (Some((vertex, _)), true) => {
+        let sigma = fit.and_then(|_| self.noise(lo, hi));
+        let noise = sigma.map(|s| s / range).filter(|s| s.is_finite());
+        let noisy = fit
+            .zip(sigma)
+            .is_some_and(|(f, s)| s > NOISY_CURVATURE * f.curvature);
+        match (fit.map(|f| f.vertex), noisy) {
+            (Some(vertex), true) => {
                 let index = nearest_valid(self.valid, vertex, lo.max(run.start), hi.min(run.end))
                     .unwrap_or(raw);
                 let located = if self.filtered {
@@ -195,7 +201,9 @@ impl<'a> Locator<'a> {
         v.is_nan() || v <= level
     }
 
-    /// White-noise SD of the valid raw samples in `lo..=hi`.
+    /// White-noise SD of the valid raw samples in `lo..=hi`, from the
+    /// median absolute third difference (SD `sqrt(20) * sigma` for white
+    /// noise; a smooth extreme has almost none).
     fn noise(&self, lo: usize, hi: usize) -> Option<f64> {
         let part: Vec<f64> = (lo..=hi)
             .map(|i| match (self.x.get(i), self.valid.get(i)) {
@@ -203,7 +211,15 @@ impl<'a> Locator<'a> {
                 _ => f64::NAN,
             })
             .collect();
-        noise_sd(&part, &mut Vec::new())
+        let mut d3: Vec<f64> = part
+            .windows(4)
+            .map(|w| match w {
+                [a, b, c, d] => (d - 3.0 * c + 3.0 * b - a).abs(),
+                _ => f64::NAN,
+            })
+            .filter(|v| v.is_finite())
+            .collect();
+        crate::stats::small_median(&mut d3).map(|m| m / (0.6745 * 20f64.sqrt()))
     }
 }
 
@@ -224,8 +240,9 @@ fn nearest_valid(valid: &[bool], at: f64, lo: usize, hi: usize) -> Option<usize>
 /// `a + cr*(t-t0)^2` right of it (both curvatures positive), over the valid
 /// samples of `lo..=hi`. Two curvatures because a catch is rarely symmetric
 /// (a slow recovery, a fast drive); one parabola would be pulled to the
-/// flatter side.
-fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<(f64, f64)> {
+/// flatter side. Returns the vertex, the residual SD and the smaller
+/// curvature.
+fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<Fit> {
     let pts: Vec<(f64, f64)> = (lo..=hi)
         .filter(|&i| valid.get(i) == Some(&true))
         .filter_map(|i| x.get(i).map(|&v| ((i - lo) as f64, v)))
@@ -234,7 +251,7 @@ fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<(f64
         return None;
     }
     let base = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
-    let sse = |t0: f64| -> Option<f64> {
+    let sse = |t0: f64| -> Option<(f64, f64)> {
         let (mut n, mut su, mut sw, mut suu, mut sww) = (0.0, 0.0, 0.0, 0.0, 0.0);
         let (mut sy, mut suy, mut swy, mut syy) = (0.0, 0.0, 0.0, 0.0);
         let (mut nl, mut nr) = (0, 0);
@@ -269,28 +286,43 @@ fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<(f64
         if cl <= 0.0 || cr <= 0.0 {
             return None;
         }
-        Some(syy - a * sy - cl * suy - cr * swy)
+        Some((syy - a * sy - cl * suy - cr * swy, cl.min(cr)))
     };
     let span = (hi - lo) as f64;
-    let consider = |best: &mut Option<(f64, f64)>, t0: f64| {
-        if let Some(e) = sse(t0) {
-            if best.is_none_or(|(_, b)| e < b) {
-                *best = Some((t0, e));
+    let consider = |best: &mut Option<(f64, f64, f64)>, t0: f64| {
+        if let Some((e, c)) = sse(t0) {
+            if best.is_none_or(|(_, b, _)| e < b) {
+                *best = Some((t0, e, c));
             }
         }
     };
-    let mut best: Option<(f64, f64)> = None;
+    let mut best: Option<(f64, f64, f64)> = None;
     let mut t = 0.0;
     while t <= span {
         consider(&mut best, t);
         t += 1.0;
     }
-    let (coarse, _) = best?;
+    let (coarse, _, _) = best?;
     for k in -20..=20 {
         consider(&mut best, coarse + k as f64 * 0.05);
     }
     let dof = pts.len().saturating_sub(4).max(1) as f64;
-    best.map(|(t0, e)| (t0 + lo as f64, (e.max(0.0) / dof).sqrt()))
+    best.map(|(t0, e, curvature)| Fit {
+        vertex: t0 + lo as f64,
+        sd: (e.max(0.0) / dof).sqrt(),
+        curvature,
+    })
+}
+
+/// A two-sided parabola fitted to an extreme.
+#[derive(Debug, Clone, Copy)]
+struct Fit {
+    /// The vertex, in fractional samples.
+    vertex: f64,
+    /// Residual SD.
+    sd: f64,
+    /// The smaller of the two curvatures (per sample squared).
+    curvature: f64,
 }
 
 #[cfg(test)]
@@ -311,10 +343,12 @@ mod tests {
             })
             .collect();
         let valid = vec![true; x.len()];
-        let (v, sd) = fit_two_sided(&x, &valid, 5, 50).unwrap();
+        let f = fit_two_sided(&x, &valid, 5, 50).unwrap();
+        let (v, sd) = (f.vertex, f.sd);
         assert!((v - 20.3).abs() < 0.06, "{v}");
         assert!(sd < 0.05, "{sd}");
+        assert!((f.curvature - 0.5).abs() < 0.01, "{}", f.curvature);
         assert_eq!(nearest_valid(&valid, v, 0, 59), Some(20));
-        assert_eq!(fit_two_sided(&x, &valid, 0, 4), None);
+        assert!(fit_two_sided(&x, &valid, 0, 4).is_none());
     }
 }
