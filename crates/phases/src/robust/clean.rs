@@ -112,13 +112,34 @@ pub(super) fn find_spikes(x: &[f64], valid: &[bool], limit: f64) -> Vec<usize> {
         if m < 3 {
             continue;
         }
-        if let Some(med) = buf.get_mut(..m).and_then(stats::small_median) {
+        if let Some(med) = buf.get_mut(..m).and_then(median_of_few) {
             if (v - med).abs() > limit {
                 out.push(i);
             }
         }
     }
     out
+}
+
+/// The median of a handful of values by insertion sort (the middle two
+/// averaged as `a + (b - a) / 2`, like [`stats::small_median`]).
+fn median_of_few(v: &mut [f64]) -> Option<f64> {
+    for i in 1..v.len() {
+        let mut j = i;
+        while j > 0 && v.get(j - 1) > v.get(j) {
+            v.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    let m = v.len();
+    match m {
+        0 => None,
+        _ if m % 2 == 1 => v.get(m / 2).copied(),
+        _ => {
+            let (a, b) = (v.get(m / 2 - 1)?, v.get(m / 2)?);
+            Some(a + (b - a) * 0.5)
+        }
+    }
 }
 
 #[cfg(test)]
@@ -139,6 +160,19 @@ mod tests {
         assert!(w
             .iter()
             .any(|w| matches!(w, Warning::SpikesRemoved { first, .. } if first == &[50])));
+    }
+
+    #[test]
+    fn the_few_median_matches_the_percentile_median() {
+        for v in [
+            vec![3.0, 1.0, 2.0],
+            vec![4.0, -1.0, 2.5, 0.0],
+            vec![5.0, 1.0, 4.0, 2.0, 3.0],
+        ] {
+            let (mut a, mut b) = (v.clone(), v.clone());
+            assert_eq!(median_of_few(&mut a), stats::small_median(&mut b), "{v:?}");
+        }
+        assert_eq!(median_of_few(&mut []), None);
     }
 
     #[test]

@@ -48,6 +48,9 @@ pub(super) struct Locator<'a> {
     max_fit: usize,
     /// The rests, sorted.
     rests: &'a [Rest],
+    /// Prefix sums of the finite samples of `y` and their count, for
+    /// moving averages in O(1).
+    prefix: Vec<(f64, usize)>,
 }
 
 impl<'a> Locator<'a> {
@@ -70,6 +73,7 @@ impl<'a> Locator<'a> {
             fit_level: o.fit_level,
             max_fit: (MAX_FIT_S * rate_hz).round().max(8.0) as usize,
             rests,
+            prefix: prefix_sums(&b.y),
         }
     }
 
@@ -180,17 +184,10 @@ impl<'a> Locator<'a> {
             return self.y.get(i).copied().unwrap_or(f64::NAN);
         }
         let lo = i.saturating_sub(smooth);
-        let (mut sum, mut m) = (0.0, 0usize);
-        for v in self.y.iter().take(i + smooth + 1).skip(lo) {
-            if v.is_finite() {
-                sum += v;
-                m += 1;
-            }
-        }
-        if m == 0 {
-            f64::NAN
-        } else {
-            sum / m as f64
+        let hi = (i + smooth + 1).min(self.y.len());
+        match (self.prefix.get(lo), self.prefix.get(hi)) {
+            (Some(&(a, m)), Some(&(b, k))) if k > m => (b - a) / (k - m) as f64,
+            _ => f64::NAN,
         }
     }
 
@@ -223,6 +220,24 @@ impl<'a> Locator<'a> {
     }
 }
 
+/// `out[j]` = (sum, count) of the finite values among `y[..j]`. A moving
+/// average from two of them carries a rounding error near 1e-16 of the
+/// running sum, far below any signal's resolution; it only places the
+/// coarse extreme, never a clean boundary.
+fn prefix_sums(y: &[f64]) -> Vec<(f64, usize)> {
+    let mut out = Vec::with_capacity(y.len() + 1);
+    let (mut sum, mut m) = (0.0, 0usize);
+    out.push((sum, m));
+    for v in y {
+        if v.is_finite() {
+            sum += v;
+            m += 1;
+        }
+        out.push((sum, m));
+    }
+    out
+}
+
 /// The valid sample of `lo..=hi` nearest to `at`.
 fn nearest_valid(valid: &[bool], at: f64, lo: usize, hi: usize) -> Option<usize> {
     if lo > hi || !at.is_finite() {
@@ -240,8 +255,7 @@ fn nearest_valid(valid: &[bool], at: f64, lo: usize, hi: usize) -> Option<usize>
 /// `a + cr*(t-t0)^2` right of it (both curvatures positive), over the valid
 /// samples of `lo..=hi`. Two curvatures because a catch is rarely symmetric
 /// (a slow recovery, a fast drive); one parabola would be pulled to the
-/// flatter side. Returns the vertex, the residual SD and the smaller
-/// curvature.
+/// flatter side. Returns the vertex and the smaller curvature.
 fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<Fit> {
     let pts: Vec<(f64, f64)> = (lo..=hi)
         .filter(|&i| valid.get(i) == Some(&true))
@@ -251,46 +265,10 @@ fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<Fit>
         return None;
     }
     let base = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
-    let sse = |t0: f64| -> Option<(f64, f64)> {
-        let (mut n, mut su, mut sw, mut suu, mut sww) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        let (mut sy, mut suy, mut swy, mut syy) = (0.0, 0.0, 0.0, 0.0);
-        let (mut nl, mut nr) = (0, 0);
-        for &(t, v) in &pts {
-            let yv = v - base;
-            let q = (t - t0) * (t - t0);
-            n += 1.0;
-            sy += yv;
-            syy += yv * yv;
-            if t < t0 {
-                nl += 1;
-                su += q;
-                suu += q * q;
-                suy += q * yv;
-            } else {
-                nr += 1;
-                sw += q;
-                sww += q * q;
-                swy += q * yv;
-            }
-        }
-        if nl < 3 || nr < 3 || suu <= 0.0 || sww <= 0.0 {
-            return None;
-        }
-        let denom = n - su * su / suu - sw * sw / sww;
-        if denom.abs() < 1e-12 {
-            return None;
-        }
-        let a = (sy - su * suy / suu - sw * swy / sww) / denom;
-        let cl = (suy - su * a) / suu;
-        let cr = (swy - sw * a) / sww;
-        if cl <= 0.0 || cr <= 0.0 {
-            return None;
-        }
-        Some((syy - a * sy - cl * suy - cr * swy, cl.min(cr)))
-    };
+    let sums = Sums::new(&pts, base);
     let span = (hi - lo) as f64;
     let consider = |best: &mut Option<(f64, f64, f64)>, t0: f64| {
-        if let Some((e, c)) = sse(t0) {
+        if let Some((e, c)) = sums.sse(&pts, t0) {
             if best.is_none_or(|(_, b, _)| e < b) {
                 *best = Some((t0, e, c));
             }
@@ -306,12 +284,85 @@ fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<Fit>
     for k in -20..=20 {
         consider(&mut best, coarse + k as f64 * 0.05);
     }
-    let dof = pts.len().saturating_sub(4).max(1) as f64;
-    best.map(|(t0, e, curvature)| Fit {
+    best.map(|(t0, _, curvature)| Fit {
         vertex: t0 + lo as f64,
-        sd: (e.max(0.0) / dof).sqrt(),
         curvature,
     })
+}
+
+/// Prefix sums of `t^k` (k = 0..4) and `y t^k` (k = 0..2) over the fit's
+/// points, so the least-squares fit for any vertex `t0` costs O(1) (plus a
+/// binary search) instead of a pass over the points.
+struct Sums {
+    /// `p[j][k]`: sum of `t^k` over the first `j` points.
+    p: Vec<[f64; 5]>,
+    /// `q[j][k]`: sum of `y t^k` over the first `j` points.
+    q: Vec<[f64; 3]>,
+    /// Sum of `y^2` over all points.
+    yy: f64,
+}
+
+impl Sums {
+    fn new(pts: &[(f64, f64)], base: f64) -> Sums {
+        let mut p = Vec::with_capacity(pts.len() + 1);
+        let mut q = Vec::with_capacity(pts.len() + 1);
+        let (mut a, mut b, mut yy) = ([0.0; 5], [0.0; 3], 0.0);
+        p.push(a);
+        q.push(b);
+        for &(t, v) in pts {
+            let y = v - base;
+            let mut tk = 1.0;
+            for slot in a.iter_mut() {
+                *slot += tk;
+                tk *= t;
+            }
+            (b[0], b[1], b[2]) = (b[0] + y, b[1] + y * t, b[2] + y * t * t);
+            yy += y * y;
+            p.push(a);
+            q.push(b);
+        }
+        Sums { p, q, yy }
+    }
+
+    /// Sums of `(t - t0)^2`, `(t - t0)^4`, `(t - t0)^2 y` and the count over
+    /// points `from..to`.
+    fn side(&self, from: usize, to: usize, t0: f64) -> Option<(f64, f64, f64, f64)> {
+        let (pa, pb) = (self.p.get(from)?, self.p.get(to)?);
+        let (qa, qb) = (self.q.get(from)?, self.q.get(to)?);
+        let s = |k: usize| pb.get(k).zip(pa.get(k)).map_or(0.0, |(b, a)| b - a);
+        let r = |k: usize| qb.get(k).zip(qa.get(k)).map_or(0.0, |(b, a)| b - a);
+        let (t2, t3, t4) = (t0 * t0, t0 * t0 * t0, t0 * t0 * t0 * t0);
+        let q2 = s(2) - 2.0 * t0 * s(1) + t2 * s(0);
+        let q4 = s(4) - 4.0 * t0 * s(3) + 6.0 * t2 * s(2) - 4.0 * t3 * s(1) + t4 * s(0);
+        let qy = r(2) - 2.0 * t0 * r(1) + t2 * r(0);
+        Some((q2, q4, qy, s(0)))
+    }
+
+    /// The residual sum of squares of the best fit with its vertex at `t0`,
+    /// and the smaller curvature; `None` when either side has fewer than
+    /// three points or a curvature is not positive.
+    fn sse(&self, pts: &[(f64, f64)], t0: f64) -> Option<(f64, f64)> {
+        let m = pts.len();
+        let j = pts.partition_point(|p| p.0 < t0);
+        let (su, suu, suy, nl) = self.side(0, j, t0)?;
+        let (sw, sww, swy, nr) = self.side(j, m, t0)?;
+        if nl < 3.0 || nr < 3.0 || suu <= 0.0 || sww <= 0.0 {
+            return None;
+        }
+        let n = m as f64;
+        let sy = self.q.get(m).map_or(0.0, |q| q[0]);
+        let denom = n - su * su / suu - sw * sw / sww;
+        if denom.abs() < 1e-12 {
+            return None;
+        }
+        let a = (sy - su * suy / suu - sw * swy / sww) / denom;
+        let cl = (suy - su * a) / suu;
+        let cr = (swy - sw * a) / sww;
+        if cl <= 0.0 || cr <= 0.0 {
+            return None;
+        }
+        Some((self.yy - a * sy - cl * suy - cr * swy, cl.min(cr)))
+    }
 }
 
 /// A two-sided parabola fitted to an extreme.
@@ -319,8 +370,6 @@ fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<Fit>
 struct Fit {
     /// The vertex, in fractional samples.
     vertex: f64,
-    /// Residual SD.
-    sd: f64,
     /// The smaller of the two curvatures (per sample squared).
     curvature: f64,
 }
@@ -344,9 +393,8 @@ mod tests {
             .collect();
         let valid = vec![true; x.len()];
         let f = fit_two_sided(&x, &valid, 5, 50).unwrap();
-        let (v, sd) = (f.vertex, f.sd);
+        let v = f.vertex;
         assert!((v - 20.3).abs() < 0.06, "{v}");
-        assert!(sd < 0.05, "{sd}");
         assert!((f.curvature - 0.5).abs() < 0.01, "{}", f.curvature);
         assert_eq!(nearest_valid(&valid, v, 0, 59), Some(20));
         assert!(fit_two_sided(&x, &valid, 0, 4).is_none());

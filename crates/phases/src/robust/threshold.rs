@@ -49,13 +49,13 @@ fn band(o: &RobustOptions, range: f64, sigma: f64) -> f64 {
     (o.hysteresis * range).max(o.noise_band * sigma)
 }
 
-/// The seed: robust extremes over windows of `window` samples every quarter
+/// The seed: robust extremes over windows of `window` samples every half
 /// window, interpolated to every sample. Windows whose range is below
 /// `rest_fraction` of the global robust range (rests), or that hold too few
 /// valid samples, borrow their threshold from the nearest active windows.
 pub(super) fn seed(y: &[f64], window: usize, o: &RobustOptions, glo: f64, ghi: f64) -> Thresholds {
     let n = y.len();
-    let hop = (window / 4).max(1);
+    let hop = (window / 2).max(1);
     let half = window / 2;
     let mut centers: Vec<usize> = (0..n).step_by(hop).collect();
     if centers.last() != Some(&(n - 1)) {
@@ -180,42 +180,39 @@ pub(super) fn from_cycles(
         })
         .collect();
     let m = stats.len();
+    let n = y.len();
     let (mut mid, mut range, mut band_v) = (
-        fallback.mid.clone(),
-        fallback.range.clone(),
-        fallback.band.clone(),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
     );
     for k in 0..m {
         let near = stats
             .get(k.saturating_sub(1)..(k + 2).min(m))
             .unwrap_or(&[]);
-        let Some(c) = near.iter().flatten().copied().reduce(|a, b| CycleStats {
+        let to = if k + 1 == m {
+            n
+        } else {
+            bounds.get(k + 1).copied().unwrap_or(n).min(n)
+        }
+        .max(mid.len());
+        let from = mid.len().min(to);
+        match near.iter().flatten().copied().reduce(|a, b| CycleStats {
             lo: a.lo.min(b.lo),
             hi: a.hi.max(b.hi),
             sigma: a.sigma.max(b.sigma),
-        }) else {
-            continue;
-        };
-        let from = if k == 0 {
-            0
-        } else {
-            bounds.get(k).copied().unwrap_or(0)
-        };
-        let to = if k + 1 == m {
-            y.len()
-        } else {
-            bounds.get(k + 1).copied().unwrap_or(y.len())
-        };
-        let (mk, rk, bk) = (
-            (c.lo + c.hi) / 2.0,
-            c.hi - c.lo,
-            band(o, c.hi - c.lo, c.sigma),
-        );
-        for i in from..to.min(y.len()) {
-            if let (Some(a), Some(b), Some(d)) =
-                (mid.get_mut(i), range.get_mut(i), band_v.get_mut(i))
-            {
-                (*a, *b, *d) = (mk, rk, bk);
+        }) {
+            Some(c) => {
+                let r = c.hi - c.lo;
+                mid.resize(to, (c.lo + c.hi) / 2.0);
+                range.resize(to, r);
+                band_v.resize(to, band(o, r, c.sigma));
+            }
+            None => {
+                let part = |v: &[f64]| v.get(from..to).unwrap_or(&[]).to_vec();
+                mid.extend(part(&fallback.mid));
+                range.extend(part(&fallback.range));
+                band_v.extend(part(&fallback.band));
             }
         }
     }
