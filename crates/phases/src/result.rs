@@ -245,8 +245,9 @@ pub enum Located {
         noise: Option<f64>,
     },
     /// The signal is noisy around the extreme (noise SD, from third
-    /// differences, above half the fit's smaller curvature, so noise could
-    /// reorder the samples next to the extreme), so the vertex of a
+    /// differences, above 0.5 % of the local range, or above 0.1 % with the
+    /// raw extreme more than two samples from the fitted vertex), so the
+    /// vertex of a
     /// two-sided parabola fitted to the raw samples, rounded to a valid
     /// sample, is the boundary.
     ParabolaFit {

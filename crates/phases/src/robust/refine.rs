@@ -14,15 +14,20 @@ use super::threshold::{noise_sd, Thresholds};
 use crate::paper::Run;
 use crate::result::Located;
 
-/// Noise SD (from second differences), as a fraction of the local range,
-/// below which a rest counts as clean.
+/// Noise SD (from third differences near an extreme, second differences
+/// in a rest), as a fraction of the local range, below which a signal
+/// counts as clean.
 const CLEAN_NOISE: f64 = 0.005;
 
-/// A signal is noisy near an extreme when its noise SD (from third
-/// differences, which a smooth extreme barely has) exceeds this fraction of
-/// the fit's smaller curvature: noise can then reorder the samples next to
-/// the extreme, so the raw extreme is no longer trustworthy.
-const NOISY_CURVATURE: f64 = 0.5;
+/// Where the noise is between [`NOISE_FLOOR`] and [`CLEAN_NOISE`], the raw
+/// extreme is kept (the paper's choice) while it lies within this many
+/// samples of the fitted vertex; further away, noise has pulled it off and
+/// the vertex is used.
+const MAX_RAW_OFFSET: f64 = 2.0;
+
+/// Noise SD, as a fraction of the local range, below which the raw extreme
+/// is always kept: what a smooth extreme's own third differences reach.
+const NOISE_FLOOR: f64 = 0.001;
 
 /// The fit never reaches further than this from the coarse extreme, in
 /// seconds, so a long flat excursion costs no more than a stroke.
@@ -104,9 +109,8 @@ impl<'a> Locator<'a> {
         let fit = fit_two_sided(self.x, self.valid, lo, hi);
         let sigma = fit.and_then(|_| self.noise(lo, hi));
         let noise = sigma.map(|s| s / range).filter(|s| s.is_finite());
-        let noisy = fit
-            .zip(sigma)
-            .is_some_and(|(f, s)| s > NOISY_CURVATURE * f.curvature);
+        let pulled = fit.is_some_and(|f| (f.vertex - raw as f64).abs() > MAX_RAW_OFFSET);
+        let noisy = noise.is_some_and(|s| s > CLEAN_NOISE || (s > NOISE_FLOOR && pulled));
         match (fit.map(|f| f.vertex), noisy) {
             (Some(vertex), true) => {
                 let index = nearest_valid(self.valid, vertex, lo.max(run.start), hi.min(run.end))
@@ -255,7 +259,7 @@ fn nearest_valid(valid: &[bool], at: f64, lo: usize, hi: usize) -> Option<usize>
 /// `a + cr*(t-t0)^2` right of it (both curvatures positive), over the valid
 /// samples of `lo..=hi`. Two curvatures because a catch is rarely symmetric
 /// (a slow recovery, a fast drive); one parabola would be pulled to the
-/// flatter side. Returns the vertex and the smaller curvature.
+/// flatter side.
 fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<Fit> {
     let pts: Vec<(f64, f64)> = (lo..=hi)
         .filter(|&i| valid.get(i) == Some(&true))
@@ -284,9 +288,8 @@ fn fit_two_sided(x: &[f64], valid: &[bool], lo: usize, hi: usize) -> Option<Fit>
     for k in -20..=20 {
         consider(&mut best, coarse + k as f64 * 0.05);
     }
-    best.map(|(t0, _, curvature)| Fit {
+    best.map(|(t0, _, _)| Fit {
         vertex: t0 + lo as f64,
-        curvature,
     })
 }
 
@@ -370,8 +373,6 @@ impl Sums {
 struct Fit {
     /// The vertex, in fractional samples.
     vertex: f64,
-    /// The smaller of the two curvatures (per sample squared).
-    curvature: f64,
 }
 
 #[cfg(test)]
@@ -395,7 +396,6 @@ mod tests {
         let f = fit_two_sided(&x, &valid, 5, 50).unwrap();
         let v = f.vertex;
         assert!((v - 20.3).abs() < 0.06, "{v}");
-        assert!((f.curvature - 0.5).abs() < 0.01, "{}", f.curvature);
         assert_eq!(nearest_valid(&valid, v, 0, 59), Some(20));
         assert!(fit_two_sided(&x, &valid, 0, 4).is_none());
     }
