@@ -89,7 +89,7 @@ pub fn sample(rate_hz: f64, strokes: &[Stroke], drive: f64) -> Session {
     let mut catches = Vec::new();
     let len = |s: &Stroke| ((s.period_s * rate_hz).round() as usize).max(4);
     let catch_value = |s: &Stroke| FINISH - s.reach * RANGE;
-    let mut push_flank = |d: &mut Vec<f64>, a: f64, b: f64, m: usize| {
+    let push_flank = |d: &mut Vec<f64>, a: f64, b: f64, m: usize| {
         for j in 0..m {
             d.push(half_cosine(a, b, j, m));
         }
