@@ -193,10 +193,10 @@ pub struct CutArgs {
     /// refined on the raw signal.
     #[arg(long, value_name = "HZ")]
     pub lowpass: Option<f64>,
-    /// Robust: the shortest phase, in seconds (default: half the estimated period).
+    /// Robust: the shortest phase, in seconds (default: half the local period).
     #[arg(long, value_name = "S")]
     pub min_phase: Option<f64>,
-    /// Robust: hysteresis half-band as a fraction of the local range (default 0.15).
+    /// Robust: hysteresis half-band as a fraction of the local range (default 0.05).
     #[arg(long, value_name = "F")]
     pub hysteresis: Option<f64>,
     /// Robust: gaps up to this long (seconds) are interpolated for detection (default 0.25).
