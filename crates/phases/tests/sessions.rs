@@ -118,18 +118,26 @@ fn rests_at_the_catch_put_no_boundary_inside() {
     // Clean: the boundary is the arrival at the catch, the first frame of
     // the hold, as in the paper.
     check(&s, &r.boundary_indices(), 0, "catch rests");
-    let noisy = s.with_noise(0.01, 4);
-    let rn = robust(&noisy);
     // Noisy: one boundary per held catch, none inside the rest; it goes
-    // where the stillness begins (judged in quarter-second blocks), so it
-    // may sit up to half a second from the arrival.
-    let worst = check(&noisy, &rn.boundary_indices(), 50, "catch rests, noisy");
-    let rest_phases = rn
-        .phases
-        .iter()
-        .filter(|p| p.flags.iter().any(|f| matches!(f, PhaseFlag::Rest { .. })))
-        .count();
-    assert_eq!(rest_phases, rests.len());
+    // where the descent meets the rest's level.
+    let mut worst = 0;
+    for seed in 4..=7 {
+        let noisy = s.clone().with_noise(0.01, seed);
+        let rn = robust(&noisy);
+        worst = worst.max(check(
+            &noisy,
+            &rn.boundary_indices(),
+            3,
+            "catch rests, noisy",
+        ));
+        let rest_phases = rn
+            .phases
+            .iter()
+            .filter(|p| p.flags.iter().any(|f| matches!(f, PhaseFlag::Rest { .. })))
+            .count();
+        assert_eq!(rest_phases, rests.len());
+    }
+    let rest_phases = rests.len();
     println!("catch rests: clean exact, 1 % noise worst {worst} frames, {rest_phases} rest phases");
 }
 

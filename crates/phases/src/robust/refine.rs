@@ -29,6 +29,10 @@ const MAX_RAW_OFFSET: f64 = 2.0;
 /// is always kept: what a smooth extreme's own third differences reach.
 const NOISE_FLOOR: f64 = 0.001;
 
+/// The descent onto a rest is fitted from this fraction of the local range
+/// above the rest's level, where a parabola still matches it.
+const ARRIVAL_LEVEL: f64 = 0.1;
+
 /// The fit never reaches further than this from the coarse extreme, in
 /// seconds, so a long flat excursion costs no more than a stroke.
 const MAX_FIT_S: f64 = 2.0;
@@ -146,8 +150,9 @@ impl<'a> Locator<'a> {
     }
 
     /// A run holding a rest is cut where the rest begins: at the raw extreme
-    /// when it lies before the rest's end and the signal is clean there,
-    /// otherwise at the rest's first still sample.
+    /// when it lies before the rest's end and the signal is clean there;
+    /// otherwise where a parabola coming down onto the rest's level meets
+    /// it (see [`fit_arrival`]), or at the rest's first still sample.
     fn at_rest(&self, run: Run, raw: usize) -> Option<(usize, Located)> {
         let rest = self
             .rests
@@ -156,12 +161,25 @@ impl<'a> Locator<'a> {
         let part = self.x.get(rest.start..=rest.end)?;
         let range = self.range.get(rest.start).copied().unwrap_or(0.0);
         let clean = noise_sd(part, &mut Vec::new()).is_some_and(|s| s <= CLEAN_NOISE * range);
+        let first_still = (rest.start..=rest.end)
+            .find(|&i| self.valid.get(i) == Some(&true))
+            .unwrap_or(raw);
         let index = if clean && raw <= rest.end {
             raw
         } else {
-            (rest.start..=rest.end)
-                .find(|&i| self.valid.get(i) == Some(&true))
-                .unwrap_or(raw)
+            let mut still: Vec<f64> = part.iter().copied().filter(|v| v.is_finite()).collect();
+            let level = crate::stats::small_median(&mut still).unwrap_or(f64::NAN);
+            let top = level + ARRIVAL_LEVEL * range;
+            let mut lo = rest.start;
+            while lo > run.start.max(rest.start.saturating_sub(self.max_fit))
+                && self.x.get(lo - 1).is_none_or(|v| v.is_nan() || *v <= top)
+            {
+                lo -= 1;
+            }
+            let hi = (rest.start + self.max_fit / 4).min(rest.end);
+            fit_arrival(self.x, self.valid, lo, hi, level)
+                .and_then(|t| nearest_valid(self.valid, t, lo, hi))
+                .unwrap_or(first_still)
         };
         let rest_frames = rest.end - rest.start + 1;
         Some((index, Located::RestStart { rest_frames }))
@@ -222,6 +240,37 @@ impl<'a> Locator<'a> {
             .collect();
         crate::stats::small_median(&mut d3).map(|m| m / (0.6745 * 20f64.sqrt()))
     }
+}
+
+/// Where a descent onto a flat level ends: the `t0` of the least-squares
+/// fit of `level + c (t0 - t)^2` before `t0` and `level` from `t0` on, over
+/// the valid samples of `lo..=hi` (`c` free, at least 0). `None` with too
+/// few samples.
+fn fit_arrival(x: &[f64], valid: &[bool], lo: usize, hi: usize, level: f64) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = (lo..=hi)
+        .filter(|&i| valid.get(i) == Some(&true))
+        .filter_map(|i| x.get(i).map(|&v| (i as f64, v - level)))
+        .collect();
+    if pts.len() < 5 || !level.is_finite() {
+        return None;
+    }
+    let sse = |t0: f64| {
+        let (mut qq, mut qr, mut rr) = (0.0, 0.0, 0.0);
+        for &(t, r) in &pts {
+            rr += r * r;
+            if t < t0 {
+                let q = (t0 - t) * (t0 - t);
+                qq += q * q;
+                qr += q * r;
+            }
+        }
+        let c = if qq > 0.0 { (qr / qq).max(0.0) } else { 0.0 };
+        rr - 2.0 * c * qr + c * c * qq
+    };
+    (lo..=hi)
+        .map(|t| (t as f64, sse(t as f64)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(t, _)| t)
 }
 
 /// `out[j]` = (sum, count) of the finite values among `y[..j]`. A moving
@@ -378,6 +427,22 @@ struct Fit {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_arrival_on_a_rest_is_where_the_descent_ends() {
+        let x: Vec<f64> = (0..80)
+            .map(|i| {
+                if i < 30 {
+                    0.02 * (30 - i) as f64 * (30 - i) as f64
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let valid = vec![true; x.len()];
+        assert_eq!(fit_arrival(&x, &valid, 0, 60, 0.0), Some(30.0));
+        assert_eq!(fit_arrival(&x, &valid, 0, 2, 0.0), None);
+    }
 
     #[test]
     fn the_two_sided_fit_finds_an_asymmetric_vertex() {
