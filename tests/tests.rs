@@ -15,5 +15,6 @@ mod readme_examples;
 mod roundtrip;
 mod sample;
 mod sessions;
+mod sessions_cli;
 mod synthetic;
 mod truncation;

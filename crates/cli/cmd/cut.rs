@@ -71,6 +71,9 @@ struct PhaseRow {
     rms_from_mean: Option<f64>,
     /// Beyond the comparison's outlier rule.
     outlier: bool,
+    /// Robust: the local threshold and period the detector used here.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    local: Option<motion_phases::PhaseLocal>,
     file: Option<String>,
 }
 
@@ -471,6 +474,9 @@ fn cut_one(
             }
         }
         for (k, (p, target)) in cuts.iter().zip(&targets).enumerate() {
+            if args.skip_flagged && p.stats.as_ref().is_some_and(|s| !s.flags.is_empty()) {
+                continue;
+            }
             let a = first + p.start as u64;
             let b = first + p.end as u64;
             let mut editor = c3d::Editor::new(&file);
@@ -516,6 +522,7 @@ fn cut_one(
                 rate_per_min: (duration_s > 0.0).then(|| 60.0 / duration_s),
                 valid_frames: p.map(|p| p.valid_frames),
                 flags: p.map(|p| p.flags.clone()).unwrap_or_default(),
+                local: p.and_then(|p| p.local.clone()),
                 rms_from_mean: cmp.and_then(|x| x.rms_from_mean),
                 outlier: cmp.is_some_and(|x| x.outlier),
                 file: f.map(|f| f.display().to_string()),
