@@ -38,6 +38,8 @@ pub struct PlotPhase {
     pub end: usize,
     pub flagged: bool,
     pub outlier: bool,
+    /// Robust: the local midline and hysteresis half-band the detector used for this phase.
+    pub local: Option<(f64, f64)>,
 }
 
 /// Everything drawn.
@@ -224,7 +226,36 @@ fn signal_panel(
         chart.draw_series(LineSeries::new([(t0, m), (t1, m)], MIDLINE.stroke_width(1)))?;
         entries.push((Mark::Line(MIDLINE.to_rgba(), 1), "midline".to_string()));
     }
-    if input.thresholds.len() >= 2 {
+    let local: Vec<(&PlotPhase, f64, f64)> = input
+        .phases
+        .iter()
+        .filter_map(|p| p.local.map(|(m, b)| (p, m, b)))
+        .filter(|(_, m, b)| m.is_finite() && b.is_finite())
+        .collect();
+    if !local.is_empty() {
+        // The detector's own threshold: each phase's local midline, and the band the signal had
+        // to cross on both sides.
+        chart.draw_series(local.iter().map(|(p, m, b)| {
+            Rectangle::new(
+                [(t(p.start), (m - b).max(lo)), (t(p.end), (m + b).min(hi))],
+                THRESHOLD.mix(0.12).filled(),
+            )
+        }))?;
+        for (p, m, _) in &local {
+            chart.draw_series(LineSeries::new(
+                [(t(p.start), *m), (t(p.end), *m)],
+                THRESHOLD.stroke_width(1),
+            ))?;
+        }
+        entries.push((
+            Mark::Line(THRESHOLD.to_rgba(), 1),
+            "local midline".to_string(),
+        ));
+        entries.push((
+            Mark::Fill(THRESHOLD.mix(0.12).to_rgba()),
+            "hysteresis band".to_string(),
+        ));
+    } else if input.thresholds.len() >= 2 {
         chart.draw_series(LineSeries::new(
             input.thresholds.iter().map(|&(i, v)| (t(i), v)),
             THRESHOLD.stroke_width(1),

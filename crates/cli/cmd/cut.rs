@@ -565,6 +565,7 @@ fn cut_one(
                     end: c.end,
                     flagged: !r.flags.is_empty(),
                     outlier: r.outlier,
+                    local: r.local.as_ref().map(|l| (l.midline, l.band)),
                 })
                 .collect(),
             curves: comparison
