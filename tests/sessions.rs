@@ -775,6 +775,8 @@ fn plot_is_valid_svg_with_both_panels_and_every_boundary() {
             has("midline") && has("time (s)") && has("% of phase"),
             "{name}"
         );
+        // The robust method's own threshold, per phase.
+        assert!(has("local midline") && has("hysteresis band"), "{name}");
     }
     // --plot needs a signal.
     let o = run(&[
