@@ -12,7 +12,12 @@ pub fn run(args: &ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
     let file = data.parse()?;
     super::print_warnings(err, &args.file, &file);
     let selected = select_markers(&file, &args.markers, &args.file)?;
-    let rows = rows(&file, &selected, args.analog, &args.file, err);
+    let mut rows = rows(&file, &selected, args.analog, &args.file, err);
+    if let Some(range) = args.frames {
+        let only = frame_indices(&file, range, &args.file)?;
+        let start = rows.start.max(only.start);
+        rows = start..rows.end.min(only.end).max(start);
+    }
     let mut sink = sink(out, args.output.as_deref(), args.force, &[&args.file])?;
     let w = sink.writer();
     match (args.analog, args.format.json) {
@@ -23,6 +28,25 @@ pub fn run(args: &ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
     }
     sink.finish()?;
     Ok(0)
+}
+
+/// `--frames A..B` as frame indices: numbered as in the file, inclusive, an open end being the
+/// file's first or last frame; a range outside the file's frames is an error, as for `crop`.
+fn frame_indices(
+    file: &c3d::C3dFile<'_>,
+    range: crate::cli::FrameRange,
+    path: &std::path::Path,
+) -> Result<std::ops::Range<usize>, CliError> {
+    let (f0, f1) = (file.first_frame(), file.last_frame());
+    let first = range.first.unwrap_or(f0);
+    let last = range.last.unwrap_or(f1);
+    if file.frame_count() == 0 || first > last || first < f0 || last > f1 {
+        return Err(CliError::msg(format!(
+            "{}: frames {first}..{last} are not within the file's frames {f0}..{f1}",
+            path.display()
+        )));
+    }
+    Ok((first - f0) as usize..(last - f0) as usize + 1)
 }
 
 /// The frames (indices) to write rows for: all of them, or none where a row would hold no
@@ -70,7 +94,7 @@ pub fn select_markers(
     names
         .iter()
         .map(|n| {
-            file.point_index(n).ok_or_else(|| {
+            super::find_marker(file, n, path)?.ok_or_else(|| {
                 CliError::msg(format!(
                     "{}: no marker {n:?} (markers: {})",
                     path.display(),
