@@ -7,8 +7,9 @@
 #
 # Builds the release binary and the big trial (examples/make_trial.rs: 65,000 frames of 90
 # markers and 16 analog channels, 135 MB, 318 strokes) into target/bench/, then times each pair
-# in rounds: one hyperfine run per round with the two commands one after the other, so both
-# see the same machine; one warm-up round, then ROUNDS counted ones (default 11). It prints
+# in rounds: one hyperfine run per round with the two commands one after the other (in
+# alternating order), so both see the same machine; one warm-up round, then ROUNDS counted
+# ones (default 11). It prints
 # the median wall time of each command and the median of the per-round ratios (both ways), as
 # a Markdown table (also in target/bench/results.md).
 #
@@ -47,18 +48,27 @@ cut_args="--marker HAND --reference POST --method paper"
 times=$dir/times.tsv
 : >"$times"
 
-# pair NAME ROUNDS PREPARE A B: ROUNDS + 1 rounds of A then B (the first is a warm-up).
+# pair NAME ROUNDS PREPARE A B: ROUNDS + 1 rounds of A and B (the first is a warm-up). The
+# order alternates (A B, then B A), because the first command after the prepare step runs
+# measurably slower (by about a quarter for millisecond commands).
 pair() {
     local name=$1 n=$2 prep=$3 a=$4 b=$5 i
     echo "compare: $name ($n rounds)" >&2
     for ((i = 0; i <= n; i++)); do
-        hyperfine -N --runs 1 --warmup 0 --style none --prepare "$prep" \
-            --export-json "$dir/round.json" "$a" "$b" >/dev/null
+        if ((i % 2 == 0)); then
+            hyperfine -N --runs 1 --warmup 0 --style none --prepare "$prep" \
+                --export-json "$dir/round.json" "$a" "$b" >/dev/null
+        else
+            hyperfine -N --runs 1 --warmup 0 --style none --prepare "$prep" \
+                --export-json "$dir/round.json" "$b" "$a" >/dev/null
+        fi
         if ((i > 0)); then
-            python3 - "$dir/round.json" "$name" >>"$times" <<'EOF'
+            python3 - "$dir/round.json" "$name" "$((i % 2))" >>"$times" <<'EOF'
 import json, sys
-r = json.load(open(sys.argv[1]))["results"]
-print(sys.argv[2], r[0]["times"][0], r[1]["times"][0], sep="\t")
+r = [x["times"][0] for x in json.load(open(sys.argv[1]))["results"]]
+if sys.argv[3] == "1":
+    r.reverse()
+print(sys.argv[2], r[0], r[1], sep="\t")
 EOF
         fi
     done
@@ -71,7 +81,8 @@ pair "cut --method paper (318 phase files) | cp" "$rounds" "$clean" \
 pair "export (points CSV) | cp" "$rounds" "$clean" \
     "$bin export $big -o $out/points.csv" "cp $big $out/copy.c3d"
 pair "info | cp" "$rounds" "$clean" "$bin info $big" "cp $big $out/copy.c3d"
-pair "info, 135 MB | info, 1,000 frames" "$rounds" "$clean" "$bin info $big" "$bin info $small"
+# Milliseconds each, where one round is mostly noise: five times the rounds.
+pair "info, 135 MB | info, 1,000 frames" "$((5 * rounds))" "$clean" "$bin info $big" "$bin info $small"
 
 if [ -n "${BASELINE:-}" ]; then
     pair "cut --method paper | the same, BASELINE build" "$rounds" "$clean" \
