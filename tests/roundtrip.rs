@@ -16,18 +16,23 @@ pub const ENCODINGS: [(Processor, Storage); 6] = [
     (Processor::Mips, Storage::Float32),
 ];
 
-/// Compares two models' data: points (validity, cameras, residuals, coordinates within
-/// `tol`, residuals within `res_tol`), analog raw samples, labels, events, first frame.
+/// Compares a model `a` with `b`, read back from what was written from it: points (validity,
+/// cameras, residuals, coordinates within `tol`, residuals within `res_tol`), analog raw
+/// samples, labels, events, first frame.
 pub fn assert_same_data(a: &C3d, b: &C3d, tol: f32, res_tol: f32, what: &str) {
     assert_eq!(a.first_frame, b.first_frame, "{what}: first frame");
     assert_eq!(a.frame_count, b.frame_count, "{what}: frame count");
     assert_eq!(a.point_labels, b.point_labels, "{what}: point labels");
     assert_eq!(a.analog_labels, b.analog_labels, "{what}: analog labels");
     assert_eq!(a.point_rate, b.point_rate, "{what}: rate");
-    assert_eq!(
-        a.analog_samples_per_frame, b.analog_samples_per_frame,
-        "{what}: spf"
-    );
+    // `b` is what was written from `a`; without channels the writer writes no samples per
+    // frame (header word 10 = 0), whatever `a` claimed.
+    let written_spf = if a.analog_channels() == 0 {
+        0
+    } else {
+        a.analog_samples_per_frame
+    };
+    assert_eq!(written_spf, b.analog_samples_per_frame, "{what}: spf");
     if tol == 0.0 {
         assert_eq!(a.analog_scales, b.analog_scales, "{what}: analog scales");
         assert_eq!(a.analog_offsets, b.analog_offsets, "{what}: analog offsets");

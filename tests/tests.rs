@@ -14,3 +14,4 @@ mod roundtrip;
 mod sample;
 mod synthetic;
 mod truncation;
+mod writer_consistency;

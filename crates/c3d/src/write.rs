@@ -199,7 +199,7 @@ struct Plan {
     header_last: u16,
     analog_words: u16,
     /// Analog samples per channel per frame (header word 10; the model's value, at least 1,
-    /// when there are channels).
+    /// when there are channels; 0 without channels).
     spf: usize,
     /// Per channel, how int16 storage re-codes samples that do not fit (never for float).
     analog_recode: Vec<Option<Recode>>,
@@ -217,8 +217,10 @@ impl Plan {
                 m.points.len()
             )));
         }
+        // No channels: no samples, so header word 10 is 0 (and ANALOG:RATE absent), as
+        // py-c3d and ezc3d expect; the model's count then means nothing.
         let spf = if channels == 0 {
-            m.analog_samples_per_frame
+            0
         } else {
             m.analog_samples_per_frame.max(1)
         };
@@ -428,14 +430,20 @@ fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
 
     // Analog.
     records::set(r, "ANALOG", "USED", count16(channels));
-    // The rate agrees with header word 10 (the plan's samples per frame), also when there are
-    // no channels: py-c3d refuses a file whose ANALOG:RATE / POINT:RATE differs from it.
-    records::set(
-        r,
-        "ANALOG",
-        "RATE",
-        Value::float(m.point_rate * plan.spf as f32),
-    );
+    // The rate agrees with header word 10 (the plan's samples per frame): py-c3d refuses a
+    // file whose ANALOG:RATE / POINT:RATE differs from it. Without channels the rate is left
+    // out (absent means 0 to every reader, and header word 10 is 0): py-c3d 0.6 decodes a DEC
+    // scalar 0.0 as -1.7e38 and would refuse a DEC file with a zero rate.
+    if channels == 0 {
+        records::remove(r, "ANALOG", "RATE");
+    } else {
+        records::set(
+            r,
+            "ANALOG",
+            "RATE",
+            Value::float(m.point_rate * plan.spf as f32),
+        );
+    }
     set_strings(r, "ANALOG", "LABELS", &m.analog_labels);
     set_strings(r, "ANALOG", "DESCRIPTIONS", &m.analog_descriptions);
     let recode = |c: usize| plan.analog_recode.get(c).copied().flatten();
