@@ -13,6 +13,10 @@
 //! - `small-{intel,dec,mips}-{int16,float32}.c3d`: one small model (first frame 10, gaps,
 //!   4 analog channels × 4 samples per frame with offsets, scales and GEN_SCALE, events) in all
 //!   six encodings;
+//! - `rate-200.3x13-{intel-float32,dec-int16}.c3d`: 200.3 Hz with 13 analog samples per
+//!   frame, a rate whose product is no float32 multiple of it;
+//! - `points-only-{intel,dec,mips}-{int16,float32}.c3d`: the small model without analog
+//!   channels (but with 4 samples per frame in the model) in all six encodings;
 //! - `expected.json`: for each file (and for `long-70000-crop.c3d`, the crop to frames
 //!   1000..69000 that the test script makes with `c3dcut crop`), what a reader must find: frame
 //!   count, first frame, labels, and sampled point and analog values taken from the model, not
@@ -71,6 +75,26 @@ fn main() {
         for s in [Storage::Int16, Storage::Float32] {
             let name = format!("small-{}-{}.c3d", processor_name(p), storage_name(s));
             write(out, &name, &small, p, s, &[0, 3, 4, 25, 49], &mut manifest);
+        }
+    }
+
+    // (d) A rate whose product with the samples per frame is not a float32 multiple of it:
+    // 200.3 Hz × 13 (py-c3d divides ANALOG:RATE by POINT:RATE in float32 and wants 13).
+    let odd = odd_rate_model();
+    for (p, s) in [
+        (Processor::Intel, Storage::Float32),
+        (Processor::Dec, Storage::Int16),
+    ] {
+        let name = format!("rate-200.3x13-{}-{}.c3d", processor_name(p), storage_name(s));
+        write(out, &name, &odd, p, s, &[0, 1, 20, 39], &mut manifest);
+    }
+
+    // (e) Points only: no analog channel, though the model claims samples per frame.
+    let points = points_only_model();
+    for p in Processor::ALL {
+        for s in [Storage::Int16, Storage::Float32] {
+            let name = format!("points-only-{}-{}.c3d", processor_name(p), storage_name(s));
+            write(out, &name, &points, p, s, &[0, 3, 4, 25, 49], &mut manifest);
         }
     }
 
@@ -196,6 +220,32 @@ fn small_model() -> C3d {
             time_s: 0.4,
         },
     ];
+    m
+}
+
+/// The small model at 200.3 Hz with 13 analog samples per frame, 40 frames.
+fn odd_rate_model() -> C3d {
+    let mut m = small_model();
+    let frames = 40;
+    let keep: Vec<_> = m.points[..frames * m.point_count()].to_vec();
+    m.points = keep;
+    m.frame_count = frames;
+    m.point_rate = 200.3;
+    m.analog_samples_per_frame = 13;
+    m.analog = (0..frames * 13 * 4)
+        .map(|i| ((i * 37) % 4001) as f32 - 2000.0)
+        .collect();
+    m
+}
+
+/// The small model without its analog channels; it still says 4 samples per frame.
+fn points_only_model() -> C3d {
+    let mut m = small_model();
+    m.analog_labels.clear();
+    m.analog_descriptions.clear();
+    m.analog_scales.clear();
+    m.analog_offsets.clear();
+    m.analog.clear();
     m
 }
 

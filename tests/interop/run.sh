@@ -6,7 +6,9 @@
 # Installs the pinned readers into target/interop-venv (reused on later runs), writes synthetic
 # files with `cargo run --example interop_files`, makes crops and conversions with the given
 # c3dcut binary from the corpus ($C3D_CORPUS, default ../shared/c3d-corpus beside the repo) and
-# runs check.py on all of them. Exit status 0 when every check passed. See README.md here.
+# runs check.py on all of them; check.py then converts every corpus file that ezc3d or py-c3d
+# reads into the six encodings, crops it, and checks those too. Exit status 0 when every check
+# passed. See README.md here.
 set -euo pipefail
 
 if [ $# -ne 1 ]; then
@@ -75,4 +77,7 @@ run_c3dcut convert "$work/labels2-300.c3d" --processor dec --storage int16 \
 # Expected values for this one are in expected.json, from the model.
 run_c3dcut crop "$work/long-70000.c3d" --frames 1000..69000 -o "$work/long-70000-crop.c3d"
 
-"$py" "$here/check.py" --c3dcut "$bin" "$work"
+# Then every corpus file a peer reader reads, in the six encodings and cropped (--corpus).
+# numpy's thread pools only cost time on files this small.
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+"$py" "$here/check.py" --c3dcut "$bin" --corpus "$corpus" "$work"
