@@ -85,7 +85,11 @@ fn main() {
         (Processor::Intel, Storage::Float32),
         (Processor::Dec, Storage::Int16),
     ] {
-        let name = format!("rate-200.3x13-{}-{}.c3d", processor_name(p), storage_name(s));
+        let name = format!(
+            "rate-200.3x13-{}-{}.c3d",
+            processor_name(p),
+            storage_name(s)
+        );
         write(out, &name, &odd, p, s, &[0, 1, 20, 39], &mut manifest);
     }
 

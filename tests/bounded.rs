@@ -45,6 +45,10 @@ fn analog_samples_per_frame_without_channels_give_no_rows() {
     let dir = TempDir::new("bounded-spf");
     for spf in [32767, 65535] {
         let f = write(&dir, &format!("spf{spf}.c3d"), &no_channels(spf));
+        // The writer writes word 10 = 0 without channels: damage it as the file in the issue is.
+        let mut bytes = std::fs::read(&f).expect("read");
+        bytes[18..20].copy_from_slice(&(spf as u16).to_le_bytes());
+        std::fs::write(&f, bytes).expect("written");
         // The file is 2000 frames of one float point: about 32 KB.
         assert!(std::fs::metadata(&f).expect("meta").len() < 40_000);
         let info: Value =

@@ -366,13 +366,13 @@ fn unbacked_seed_files() -> Vec<(String, Vec<u8>)> {
     let intel_float = WriteOptions::new(Processor::Intel, Storage::Float32);
     let mut spf = seed_model(4, true, 0);
     spf.analog_samples_per_frame = 32767;
+    // The writer writes header word 10 = 0 without channels: damage it afterwards.
+    let mut spf = to_vec(&spf, &intel_float).expect("writes");
+    spf[18..20].copy_from_slice(&32767u16.to_le_bytes());
     let mut empty = C3d::new(100.0);
     empty.frame_count = 2_000_000_000;
     vec![
-        (
-            "no-channels-32767-samples-per-frame.c3d".into(),
-            to_vec(&spf, &intel_float).expect("writes"),
-        ),
+        ("no-channels-32767-samples-per-frame.c3d".into(), spf),
         (
             "two-billion-empty-frames.c3d".into(),
             to_vec(&empty, &intel_float).expect("writes"),
