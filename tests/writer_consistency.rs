@@ -165,3 +165,25 @@ fn derived_values_agree_in_every_encoding() {
         }
     }
 }
+
+/// No frames, numbered from 10: the header's range is empty, last = first − 1 = 9. The writer
+/// wrote last = 0, which py-c3d (last − first + 1, as a 16-bit count) took for 65527 frames.
+#[test]
+fn no_frames_is_an_empty_header_range_from_the_first_frame() {
+    for first in [1u32, 10, 65534] {
+        let mut m = points_only(0, 1);
+        m.first_frame = first;
+        for (p, s) in ENCODINGS {
+            let what = format!("first frame {first}, {p:?} {s:?}");
+            let bytes = to_vec(&m, &WriteOptions::new(p, s)).expect("write");
+            let f = C3dFile::parse(&bytes).unwrap_or_else(|e| panic!("{what}: {e}"));
+            let h = f.header();
+            assert_eq!(u32::from(h.first_frame), first, "{what}: word 4");
+            assert_eq!(u32::from(h.last_frame), first - 1, "{what}: word 5");
+            assert_eq!(f.frame_count(), 0, "{what}");
+            assert_eq!(f.first_frame(), first, "{what}");
+            let frames = f.parameters().get("POINT", "FRAMES");
+            assert_eq!(frames.and_then(|v| v.first_number()), Some(0.0), "{what}");
+        }
+    }
+}

@@ -289,13 +289,9 @@ impl Plan {
             first,
             last,
             header_first: u16::try_from(first).unwrap_or(u16::MAX),
-            header_last: if long {
-                u16::MAX
-            } else if frames == 0 {
-                0
-            } else {
-                last as u16
-            },
+            // (No frames: first − 1, an empty range whatever the first frame; py-c3d counts
+            // last − first + 1 frames.)
+            header_last: if long { u16::MAX } else { last as u16 },
             analog_words,
             spf,
             analog_recode,
