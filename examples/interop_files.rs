@@ -8,6 +8,8 @@
 //! Writes into OUT_DIR:
 //! - `long-70000.c3d`: 70000 frames (past the 16-bit header count), 2 points, 1 analog channel,
 //!   Intel float32, long frame counts written the default (`LongFrames::Compatible`) way;
+//! - `long-70000-{trial-only,long-frames-only,float-frames}.c3d`: the same model with the
+//!   other three long-frame styles (the first in int16);
 //! - `labels2-300.c3d`: 300 points and 300 analog channels, 20 frames, so that POINT:LABELS
 //!   and ANALOG:LABELS continue in LABELS2;
 //! - `small-{intel,dec,mips}-{int16,float32}.c3d`: one small model (first frame 10, gaps,
@@ -26,6 +28,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use c3d::model::ModelEvent;
+use c3d::write::LongFrames;
 use c3d::{C3d, Processor, Storage, WriteOptions};
 use serde_json::{json, Value};
 
@@ -48,6 +51,31 @@ fn main() {
         &[0, 1, 65534, 65535, 65536, 69999],
         &mut manifest,
     );
+    // The other ways to record more than 65535 frames.
+    for (style, name, storage) in [
+        (
+            LongFrames::TrialOnly,
+            "long-70000-trial-only.c3d",
+            Storage::Int16,
+        ),
+        (
+            LongFrames::LongFramesOnly,
+            "long-70000-long-frames-only.c3d",
+            Storage::Float32,
+        ),
+        (
+            LongFrames::FloatFrames,
+            "long-70000-float-frames.c3d",
+            Storage::Float32,
+        ),
+    ] {
+        let options = WriteOptions {
+            processor: Processor::Intel,
+            storage,
+            long_frames: style,
+        };
+        write_with(out, name, &long, options, &[0, 65535, 69999], &mut manifest);
+    }
     // The crop the script makes: frames 1000..69000 of the file (first frame 1).
     manifest.push(expected(
         "long-70000-crop.c3d",
@@ -101,6 +129,21 @@ fn main() {
             write(out, &name, &points, p, s, &[0, 3, 4, 25, 49], &mut manifest);
         }
     }
+
+    // (f) No frames at all, numbered from 10.
+    let mut empty = points_only_model();
+    empty.points.clear();
+    empty.frame_count = 0;
+    empty.events.clear();
+    write(
+        out,
+        "no-frames-first-10.c3d",
+        &empty,
+        Processor::Intel,
+        Storage::Float32,
+        &[],
+        &mut manifest,
+    );
 
     let text = serde_json::to_string_pretty(&json!({ "files": manifest })).expect("json");
     std::fs::write(out.join("expected.json"), text + "\n").expect("write expected.json");
@@ -279,8 +322,20 @@ fn write(
     sample: &[usize],
     manifest: &mut Vec<Value>,
 ) {
-    let bytes = c3d::write::to_vec(m, &WriteOptions::new(p, s))
-        .unwrap_or_else(|e| panic!("writing {name}: {e}"));
+    write_with(out, name, m, WriteOptions::new(p, s), sample, manifest);
+}
+
+/// As [`write`], with every write option (the long-frame styles).
+fn write_with(
+    out: &Path,
+    name: &str,
+    m: &C3d,
+    options: WriteOptions,
+    sample: &[usize],
+    manifest: &mut Vec<Value>,
+) {
+    let (p, s) = (options.processor, options.storage);
+    let bytes = c3d::write::to_vec(m, &options).unwrap_or_else(|e| panic!("writing {name}: {e}"));
     let file = c3d::C3dFile::parse(&bytes).unwrap_or_else(|e| panic!("reading {name}: {e}"));
     assert_eq!(file.frame_count(), m.frame_count, "{name}: frame count");
     assert_eq!(file.first_frame(), m.first_frame, "{name}: first frame");

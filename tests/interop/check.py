@@ -112,12 +112,15 @@ def facts(binary, path):
     fmt = param_values(params, "ANALOG", "FORMAT")
     start = param_values(params, "TRIAL", "ACTUAL_START_FIELD")
     flat = lambda v: v[0] if isinstance(v, list) else v  # noqa: E731
+    frames_type = next((q["type"] for g in params["groups"] if g["name"].upper() == "POINT"
+                        for q in g["parameters"] if q["name"].upper() == "FRAMES"), None)
     gen = float(flat(gen[0])) if gen else 1.0
     return {
         "point_scale": abs(float(flat(scale[0]))) if scale else 1.0,
         "analog_offsets": [as_int16(float(o)) for o in offsets],
         "analog_scales": [float(s) * gen for s in scales],
         "analog_unsigned": bool(fmt) and str(flat(fmt[0])).strip().upper() == "UNSIGNED",
+        "frames_float": frames_type == "float",
         "trial_start": ([int(start[0]) & 0xFFFF, int(start[1]) & 0xFFFF]
                         if start and len(start) > 1 else None),
     }
@@ -390,8 +393,6 @@ def read_pyc3d(path, exp, notes, unchecked=False):
             "POINT:DATA_START", "TRIAL:ACTUAL_START_FIELD", "TRIAL:ACTUAL_END_FIELD",
             "ANALOG:USED", "ANALOG:RATE")}
         ws = [str(w.message).split("\n")[0].strip() for w in caught]
-    if n != count:
-        notes.append(f"read_frames yielded {n} frames for frame_count {count}")
 
     def points(i):
         if i not in frames:
@@ -408,6 +409,8 @@ def read_pyc3d(path, exp, notes, unchecked=False):
     return {
         "first_frame": int(first),
         "frame_count": int(min(n, count)),
+        # What it says (frame_count) must be what it yields (read_frames).
+        "claimed_count": int(count),
         "point_labels": point_labels,
         "analog_labels": analog_labels,
         "points": points,
@@ -489,6 +492,9 @@ def compare(exp, got, f, reader, excused, geometry):
             excused.append(f"frame count {to_end} = the frames to the end of the file, padding "
                            f"included (known fault: ezc3d reads past 65535 frames to EOF)")
             want_n = to_end
+    if got.get("claimed_count", got["frame_count"]) != got["frame_count"]:
+        problems.append(Problem(("claimed_count",), f"frame_count {got['claimed_count']}, but "
+                                f"{got['frame_count']} frames read", got["claimed_count"]))
     if got["frame_count"] != want_n:
         problems.append(Problem(("frame_count",), f"frame count {got['frame_count']}, expected {n}",
                                 got["frame_count"]))
@@ -619,7 +625,8 @@ def consistency(got, exp, path, storage, written_by):
                 bad("trial", f"{name} {w} = {w[0] + 65536 * w[1]}, expected {want}")
     if "first" in H and H["first"] != min(first, 65535):
         bad("header-first", f"header first frame {H['first']}, expected {first}")
-    if "last" in H and H["last"] != (min(last, 65535) if n else 0) and not long:
+    # (No frames: last = first - 1, an empty range.)
+    if "last" in H and H["last"] != min(last, 65535) and not long:
         bad("header-last", f"header last frame {H['last']}, expected {last}")
     if "data_start" in H:
         if data_start is None or int(data_start) & 0xFFFF != H["data_start"]:
@@ -752,6 +759,12 @@ def check_file(tally, binary, path, exp, tag_of, written_by, source_reads=None):
                 continue
         except Exception as e:
             err = f"{type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}"
+            if reader == "ezc3d" and f["frames_float"] and "FRAMES parameter is not an INT" in err:
+                # The FloatFrames style (opt-in); long-70000-long-frames-only.c3d differs from
+                # it only in POINT:FRAMES (int16 65535 + LONG_FRAMES) and ezc3d reads that one.
+                tally.line(tag, "skipped", f"ezc3d takes only an int16 POINT:FRAMES, this one "
+                           f"is a float ({err})")
+                continue
             if src is not None and src[0] is not None:
                 tally.line(tag, "skipped", f"{reader} fails on the source too ({src[0]}); "
                            f"on ours: {err}")
