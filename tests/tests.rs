@@ -13,6 +13,7 @@ mod phases_corpus;
 mod readme;
 mod roundtrip;
 mod sample;
+mod sessions_cli;
 mod synthetic;
 mod truncation;
 mod writer_consistency;
