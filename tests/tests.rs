@@ -18,3 +18,4 @@ mod sessions;
 mod sessions_cli;
 mod synthetic;
 mod truncation;
+mod writer_consistency;
