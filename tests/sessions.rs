@@ -72,6 +72,12 @@ fn outliers(report: &Value) -> Vec<u64> {
 /// The sample session with every catch marked as an event, and optionally one stroke (the
 /// `odd`-th, 1-based) rowed at half the reach: the hand travels half as far from the catch.
 fn session(odd: Option<usize>) -> Vec<u8> {
+    session_with_travel(odd, 0.5)
+}
+
+/// The sample session with stroke `odd` rowed at `travel` of the others' travel beyond the
+/// catch, and a Catch event at every catch.
+fn session_with_travel(odd: Option<usize>, travel: f32) -> Vec<u8> {
     let mut m = make_sample::rowing();
     let labels = m.point_labels.len();
     let lfin = m
@@ -84,8 +90,8 @@ fn session(odd: Option<usize>) -> Vec<u8> {
         for i in a..=b {
             let p = &mut m.points[i * labels + lfin];
             if p.residual >= 0.0 {
-                // At the catch the hand is 380 mm from the post; halve the travel beyond it.
-                p.x = 380.0 + 0.5 * (p.x - 380.0);
+                // At the catch the hand is 380 mm from the post; scale the travel beyond it.
+                p.x = 380.0 + travel * (p.x - 380.0);
             }
         }
     }
@@ -104,6 +110,36 @@ fn session(odd: Option<usize>) -> Vec<u8> {
         &c3d::WriteOptions::new(c3d::Processor::Intel, c3d::Storage::Float32),
     )
     .expect("the session writes")
+}
+
+/// The same with the detector instead of the events: a stroke rowed at 70% of the travel
+/// still crosses the midline, so the default method finds every catch, and that stroke, and
+/// only that one, is the outlier.
+#[test]
+fn a_short_stroke_the_detector_finds_is_the_only_outlier() {
+    let dir = TempDir::new("odd-detected");
+    let path = dir.path("short.c3d");
+    std::fs::write(&path, session_with_travel(Some(5), 0.7)).expect("write session");
+    let o = run(&[
+        "cut",
+        s(&path),
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+        "--json",
+    ]);
+    assert_exit(&o, 0);
+    let r = json(&o);
+    // The detector's boundaries are the true catches (frame numbers from 1), within ±3 frames.
+    let found = boundaries(&r);
+    let truth: Vec<u64> = make_sample::CATCHES.iter().map(|&c| c as u64 + 1).collect();
+    assert_eq!(found.len(), truth.len(), "found {found:?}, truth {truth:?}");
+    for (b, t) in found.iter().zip(&truth) {
+        assert!(b.abs_diff(*t) <= 3, "found {found:?}, truth {truth:?}");
+    }
+    assert_eq!(outliers(&r), [5], "{}", r["comparison"]);
 }
 
 /// The treadmill walk: `--at-events "Foot Strike" --context Left` puts the boundaries exactly
