@@ -504,6 +504,35 @@ mod tests {
             }
         }
 
+        /// The slice decoders give what the one-value decoders give, bit for bit (DEC's
+        /// subnormal fix-up and reserved operands included), and stop at the shorter side.
+        #[test]
+        fn slices_decode_as_single_values(
+            words in proptest::collection::vec(any::<[u8; 4]>(), 0..40),
+            room in 0usize..48,
+        ) {
+            fn check<E: Encoding>(bytes: &[u8], room: usize) -> Result<(), TestCaseError> {
+                let mut out = vec![0f32; room];
+                let n = E::f32_slice(bytes, &mut out);
+                prop_assert_eq!(n, room.min(bytes.len() / 4));
+                for (o, c) in out.iter().zip(bytes.chunks_exact(4)).take(n) {
+                    let one = E::f32([c[0], c[1], c[2], c[3]]);
+                    prop_assert!(o.to_bits() == one.to_bits() || (o.is_nan() && one.is_nan()));
+                }
+                let mut ints = vec![0i16; room];
+                let n = E::i16_slice(bytes, &mut ints);
+                prop_assert_eq!(n, room.min(bytes.len() / 2));
+                for (o, c) in ints.iter().zip(bytes.chunks_exact(2)).take(n) {
+                    prop_assert_eq!(*o, E::i16([c[0], c[1]]));
+                }
+                Ok(())
+            }
+            let bytes: Vec<u8> = words.concat();
+            check::<Intel>(&bytes, room)?;
+            check::<Dec>(&bytes, room)?;
+            check::<Mips>(&bytes, room)?;
+        }
+
         #[test]
         fn integer_encodings_round_trip(v in any::<u16>()) {
             for p in Processor::ALL {
