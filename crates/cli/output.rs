@@ -192,7 +192,8 @@ impl AtomicFile {
     /// files, where a sync per file would cost more than the writing. The rename still happens
     /// only once the file is whole, so a failed or killed run never leaves a partial file under
     /// the target's name; after a power loss or an operating-system crash the file system may
-    /// (see the README's performance section).
+    /// lose a file written in the last seconds, or leave it empty or incomplete (see the
+    /// README's performance section).
     pub fn commit_unsynced(self) -> Result<(), CliError> {
         self.finish(false)
     }

@@ -145,11 +145,11 @@ pub fn run(args: &CutArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<u
     }
     if let Some(mut f) = summary.take() {
         compare::write_summary(f.writer(), &reports)?;
-        f.commit()?;
+        f.commit_unsynced()?;
     }
     if let Some(mut f) = curves.take() {
         compare::write_curves(f.writer(), &reports)?;
-        f.commit()?;
+        f.commit_unsynced()?;
     }
     if failures > 0 {
         if n > 1 {
@@ -585,7 +585,9 @@ fn cut_one(
         let svg = crate::plot::svg(&input).map_err(|e| fail(format!("plot: {e}")))?;
         let mut af = AtomicFile::create(target, args.force, &[path])?;
         af.writer().write_all(svg.as_bytes())?;
-        af.commit()?;
+        // Like the phase files: a batch writes one per input, and a sync each would cost more
+        // than the drawing.
+        af.commit_unsynced()?;
     }
     let totals = Totals::of(&phases);
     let (signal, units) = match signal {
