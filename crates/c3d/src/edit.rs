@@ -12,6 +12,7 @@ use crate::encoding::Processor;
 use crate::file::C3dFile;
 use crate::model::Value;
 use crate::params::{name_eq, DataType, Parameter, Record};
+use crate::record::{self, RecordFields};
 use crate::spec;
 use crate::write::{encode_value, WriteError};
 
@@ -481,6 +482,7 @@ impl Changes {
             q.name,
             &body,
             q.description,
+            f.processor(),
         )?);
         self.touched = true;
         Ok(())
@@ -514,15 +516,10 @@ impl Changes {
             Some(id) => id,
             None => {
                 // A number no group and no (orphan) parameter has, so the new group adopts none.
-                let used: Vec<u8> = ps
-                    .records
-                    .iter()
-                    .map(|r| match r {
-                        Record::Group(g) => g.id,
-                        Record::Parameter(q) => q.group_id,
-                    })
-                    .collect();
-                let id = (1..=127u8).find(|i| !used.contains(i)).unwrap_or(127);
+                let id = record::free_group_id(ps.records.iter().map(|r| match r {
+                    Record::Group(g) => g.id,
+                    Record::Parameter(q) => q.group_id,
+                }));
                 if !self
                     .added
                     .iter()
@@ -534,6 +531,7 @@ impl Changes {
                         group.to_ascii_uppercase().as_bytes(),
                         &[],
                         b"",
+                        f.processor(),
                     )?;
                     self.added.push((group.to_string(), g));
                 }
@@ -548,6 +546,7 @@ impl Changes {
             name.to_ascii_uppercase().as_bytes(),
             &enc,
             b"",
+            f.processor(),
         )?;
         self.added.push((group.to_string(), rec));
         self.touched = true;
@@ -835,7 +834,7 @@ impl Changes {
                 Some(b) => out.push(Out::New(b.clone())),
                 // A damaged record whose fields run into the next one cannot be copied on its
                 // own: it is written whole, as the reader read it, so both keep their values.
-                None if span.overlaps_next() => out.push(Out::New(reencode(r)?)),
+                None if span.overlaps_next() => out.push(Out::New(reencode(r, f.processor())?)),
                 None => {
                     let (name_len, next_at) = match r {
                         Record::Group(g) => (g.name.len(), 2 + g.name.len()),
@@ -893,47 +892,35 @@ fn rotation_block(
 }
 
 /// A record re-encoded from its parsed fields, self-contained.
-fn reencode(r: &Record<'_>) -> Result<Vec<u8>, WriteError> {
+fn reencode(r: &Record<'_>, p: Processor) -> Result<Vec<u8>, WriteError> {
     match r {
-        Record::Group(g) => record_bytes(g.locked, -(g.id as i8), g.name, &[], g.description),
+        Record::Group(g) => record_bytes(g.locked, -(g.id as i8), g.name, &[], g.description, p),
         Record::Parameter(q) => {
             let mut body = vec![q.data_type.code() as u8, q.dims.len() as u8];
             body.extend_from_slice(q.dims);
             body.extend_from_slice(q.data);
-            record_bytes(q.locked, q.group_id as i8, q.name, &body, q.description)
+            record_bytes(q.locked, q.group_id as i8, q.name, &body, q.description, p)
         }
     }
 }
 
-/// A record's bytes with a placeholder next-record offset (set by [`Out::finish`]).
+/// A record's bytes from [`record::encode`]; [`Out::finish`] sets its next-record offset.
 fn record_bytes(
     locked: bool,
     id: i8,
     name: &[u8],
     body: &[u8],
     description: &[u8],
+    p: Processor,
 ) -> Result<Vec<u8>, WriteError> {
-    let text = String::from_utf8_lossy(name).into_owned();
-    if name.is_empty() || name.len() > 127 {
-        return Err(WriteError::NameTooLong {
-            name: text,
-            len: name.len(),
-        });
-    }
-    let len = name.len() as i8;
-    let mut b = vec![if locked { (-len) as u8 } else { len as u8 }, id as u8];
-    b.extend_from_slice(name);
-    b.extend([0, 0]);
-    b.extend_from_slice(body);
-    b.push(description.len().min(255) as u8);
-    b.extend_from_slice(description.get(..255).unwrap_or(description));
-    if b.len() - name.len() - 2 > 32767 {
-        return Err(WriteError::RecordTooLarge {
-            name: text,
-            size: b.len(),
-        });
-    }
-    Ok(b)
+    let fields = RecordFields {
+        locked,
+        id,
+        name,
+        body,
+        description,
+    };
+    record::encode(fields, p, false)
 }
 
 /// Keeps the header's events that fall in `first..=last`, compacted; unused slots are cleared.

@@ -64,6 +64,7 @@ mod limits;
 pub mod model;
 mod open;
 pub mod params;
+mod record;
 pub mod spec;
 pub mod write;
 

@@ -513,14 +513,10 @@ pub(crate) mod records {
         if let Some(id) = group_id(records, name) {
             return id;
         }
-        let used: Vec<u8> = records
-            .iter()
-            .map(|r| match r {
-                ModelRecord::Group { id, .. } => *id,
-                ModelRecord::Parameter { group_id, .. } => *group_id,
-            })
-            .collect();
-        let id = (1..=127u8).find(|i| !used.contains(i)).unwrap_or(127);
+        let id = crate::record::free_group_id(records.iter().map(|r| match r {
+            ModelRecord::Group { id, .. } => *id,
+            ModelRecord::Parameter { group_id, .. } => *group_id,
+        }));
         records.push(ModelRecord::Group {
             id,
             name: name.to_ascii_uppercase(),

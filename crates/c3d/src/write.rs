@@ -10,6 +10,7 @@ use std::io::Write;
 use crate::encoding::{FloatRangeError, Processor, Storage};
 use crate::frames::Point;
 use crate::model::{records, C3d, ModelRecord, Value};
+use crate::record::{self, RecordFields, MAX_GROUP_ID};
 use crate::spec;
 
 /// How a file of more than 65535 frames records its frame count (the header cannot).
@@ -548,69 +549,50 @@ fn encode_section(recs: &[ModelRecord], p: Processor, blocks: u8) -> Result<Vec<
     Ok(out)
 }
 
-/// Encodes one record; `last` writes a zero next-record offset, which ends the list.
+/// Encodes one record with [`record::encode`]; `last` writes a zero next-record offset, which
+/// ends the list.
 pub(crate) fn encode_record(
     r: &ModelRecord,
     p: Processor,
     last: bool,
 ) -> Result<Vec<u8>, WriteError> {
-    let (name, locked, description) = match r {
+    let mut body = Vec::new();
+    let (name, locked, description, id) = match r {
         ModelRecord::Group {
             name,
             locked,
             description,
-            ..
-        }
-        | ModelRecord::Parameter {
+            id,
+        } => (
+            name,
+            *locked,
+            description,
+            -((*id).clamp(1, MAX_GROUP_ID) as i8),
+        ),
+        ModelRecord::Parameter {
             name,
             locked,
             description,
-            ..
-        } => (name, *locked, description),
-    };
-    let nb = name.as_bytes();
-    if nb.is_empty() || nb.len() > 127 {
-        return Err(WriteError::NameTooLong {
-            name: name.clone(),
-            len: nb.len(),
-        });
-    }
-    let db = description.as_bytes();
-    if db.len() > 255 {
-        return Err(WriteError::DescriptionTooLong {
-            name: name.clone(),
-            len: db.len(),
-        });
-    }
-    let len_byte = if locked {
-        -(nb.len() as i8)
-    } else {
-        nb.len() as i8
-    };
-    let mut out = vec![len_byte as u8];
-    let mut body = Vec::new();
-    match r {
-        ModelRecord::Group { id, .. } => {
-            out.push((-(i16::from((*id).clamp(1, 127)))) as i8 as u8);
-        }
-        ModelRecord::Parameter {
-            group_id, value, ..
+            group_id,
+            value,
         } => {
-            out.push((*group_id).clamp(1, 127));
             encode_value(&mut body, name, value, p)?;
+            (
+                name,
+                *locked,
+                description,
+                (*group_id).clamp(1, MAX_GROUP_ID) as i8,
+            )
         }
-    }
-    out.extend_from_slice(nb);
-    body.push(db.len() as u8);
-    body.extend_from_slice(db);
-    let next = if last { 0 } else { body.len() + 2 };
-    let next = i16::try_from(next).map_err(|_| WriteError::RecordTooLarge {
-        name: name.clone(),
-        size: body.len() + 2,
-    })?;
-    out.extend(p.put_u16(next as u16));
-    out.extend(body);
-    Ok(out)
+    };
+    let fields = RecordFields {
+        locked,
+        id,
+        name: name.as_bytes(),
+        body: &body,
+        description: description.as_bytes(),
+    };
+    record::encode(fields, p, last)
 }
 
 pub(crate) fn encode_value(
