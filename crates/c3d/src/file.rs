@@ -53,465 +53,38 @@ impl<'a> C3dFile<'a> {
     /// As [`C3dFile::parse`], and [`ReadError::LimitExceeded`] when a size passes `limits`.
     pub fn parse_with(data: &'a [u8], limits: &Limits) -> Result<C3dFile<'a>, ReadError> {
         let mut warnings = Vec::new();
-        let block: &[u8; spec::HEADER_SIZE] = data
-            .get(..spec::HEADER_SIZE)
-            .and_then(|b| b.try_into().ok())
-            .ok_or_else(|| {
-                ReadError::at(
-                    data.len(),
-                    Malformed::UnexpectedEof {
-                        what: "the 512-byte header",
-                        needed: spec::HEADER_SIZE as u64,
-                    },
-                )
-            })?;
-        if block[1] != spec::KEY {
-            return Err(ReadError::at(1, Malformed::BadKey { found: block[1] }));
-        }
-        let param_block = block[0];
-        if param_block == 0 {
-            return Err(ReadError::at(
-                0,
-                Malformed::ZeroBlock {
-                    what: "the parameter section (header byte 0)",
-                },
-            ));
-        }
-        let param_offset = (usize::from(param_block) - 1) * spec::BLOCK_SIZE;
-        // The header's data start bounds the parameter list; its value is decoded properly
-        // below, but either byte order gives a block past the parameters in a sound file.
-        let data_start_hint = match data
-            .get(param_offset + 3)
-            .copied()
-            .and_then(Processor::from_code)
-        {
-            Some(proc_) => usize::from(proc_.u16([block[16], block[17]])),
-            None => 0,
-        };
-        let data_hint = (data_start_hint > usize::from(param_block))
-            .then(|| (data_start_hint - 1) * spec::BLOCK_SIZE);
-        let parameters = params::parse(data, param_offset, data_hint, limits, &mut warnings)?;
+        let w = &mut warnings;
+        let (block, param_block) = header_block(data)?;
+        let parameters = read_parameters(data, block, param_block, limits, w)?;
         let processor = parameters.processor;
         let header = Header::decode(block, processor);
-        // Data section: where it starts decides which records are records at all.
+        let start = data_start(&header, &parameters, param_block, w)?;
+        let parameters = bound_by_data(parameters, start.offset, w);
         let p = &parameters;
-        let header_start = u32::from(header.data_start);
-        let param_start = p.get("POINT", "DATA_START").and_then(|q| q.first_count());
-        let data_start_block = if header_start > 0 {
-            if let Some(ps) = param_start {
-                if ps != header_start && ps != 0 {
-                    warn(
-                        &mut warnings,
-                        WarningCode::DataStart,
-                        format!("POINT:DATA_START is {ps} but header word 9 says {header_start}; using the header"),
-                        Some(spec::header::DATA_START),
-                    );
-                }
-            }
-            header_start
-        } else if let Some(ps) = param_start.filter(|&s| s > 0) {
-            warn(
-                &mut warnings,
-                WarningCode::DataStart,
-                format!("header word 9 is 0; using POINT:DATA_START = {ps}"),
-                Some(spec::header::DATA_START),
-            );
-            ps
-        } else {
-            return Err(ReadError::at(
-                spec::header::DATA_START,
-                Malformed::ZeroBlock {
-                    what: "the data section (header word 9 and POINT:DATA_START)",
-                },
-            ));
-        };
-        if data_start_block <= u32::from(param_block) {
-            return Err(ReadError::at(
-                spec::header::DATA_START,
-                Malformed::DataStartOverlaps {
-                    block: data_start_block,
-                    parameters: u32::from(param_block),
-                },
-            ));
-        }
-        let data_offset = (data_start_block as usize - 1) * spec::BLOCK_SIZE;
-        let parameters = bound_by_data(parameters, data_offset, &mut warnings);
-        let p = &parameters;
-
-        // Scale and storage: the sign of POINT:SCALE (the header copy when it is missing).
-        let param_scale = p.get("POINT", "SCALE").and_then(|q| q.first_number());
-        let scale = match param_scale {
-            Some(s) => {
-                let s = s as f32;
-                if s != header.scale && header.scale.is_finite() {
-                    warn(
-                        &mut warnings,
-                        WarningCode::HeaderMismatch,
-                        format!(
-                            "POINT:SCALE is {s} but the header says {}; using POINT:SCALE",
-                            header.scale
-                        ),
-                        Some(spec::header::SCALE),
-                    );
-                }
-                s
-            }
-            None => header.scale,
-        };
-        if !scale.is_finite() {
-            return Err(ReadError::at(
-                spec::header::SCALE,
-                Malformed::BadScale { value: scale },
-            ));
-        }
-        let storage = if scale < 0.0 {
-            Storage::Float32
-        } else {
-            Storage::Int16
-        };
-
-        // Points.
-        let point_count = usize::from(header.point_count);
-        if point_count > limits.max_points {
-            return Err(ReadError::LimitExceeded {
-                what: "3-D points per frame",
-                requested: point_count as u64,
-                limit: limits.max_points as u64,
-            });
-        }
-        if let Some(used) = p.get("POINT", "USED").and_then(|q| q.first_count()) {
-            if used as usize != point_count {
-                warn(
-                    &mut warnings,
-                    WarningCode::HeaderMismatch,
-                    format!("POINT:USED is {used} but the header says {point_count} points; the header sets the data layout"),
-                    Some(spec::header::POINT_COUNT),
-                );
-            }
-        }
-        let point_rate = match p.get("POINT", "RATE").and_then(|q| q.first_number()) {
-            Some(r) if r.is_finite() && r > 0.0 => r,
-            _ => f64::from(header.frame_rate),
-        };
-
-        // Analog layout.
-        let analog_words = usize::from(header.analog_per_frame);
-        let used_param = p.get("ANALOG", "USED").and_then(|q| q.first_count());
-        let (channels, samples_per_frame) = match used_param {
-            Some(used) if used > 0 => {
-                let used = used as usize;
-                if analog_words % used != 0 {
-                    return Err(ReadError::at(
-                        spec::header::ANALOG_PER_FRAME,
-                        Malformed::AnalogNotMultiple {
-                            words: analog_words as u32,
-                            used: used as u32,
-                        },
-                    ));
-                }
-                (used, analog_words / used)
-            }
-            // No analog data: keep the header's samples per frame, which sets the analog
-            // rate when ANALOG:RATE is missing.
-            _ if analog_words == 0 => (0, usize::from(header.analog_samples_per_frame)),
-            _ => {
-                let spf = usize::from(header.analog_samples_per_frame).max(1);
-                let ch = analog_words / spf;
-                warn(
-                    &mut warnings,
-                    WarningCode::Analog,
-                    format!("ANALOG:USED is missing or 0 but the header has {analog_words} analog words per frame; reading {ch} channels"),
-                    Some(spec::header::ANALOG_PER_FRAME),
-                );
-                (ch, analog_words.checked_div(ch).unwrap_or(0))
-            }
-        };
-        if channels > limits.max_analog_channels {
-            return Err(ReadError::LimitExceeded {
-                what: "analog channels",
-                requested: channels as u64,
-                limit: limits.max_analog_channels as u64,
-            });
-        }
-        if channels > 0
-            && header.analog_samples_per_frame != 0
-            && usize::from(header.analog_samples_per_frame) != samples_per_frame
-        {
-            warn(
-                &mut warnings,
-                WarningCode::HeaderMismatch,
-                format!(
-                    "header word 10 says {} analog samples per frame, words per frame / ANALOG:USED gives {samples_per_frame}",
-                    header.analog_samples_per_frame
-                ),
-                Some(spec::header::ANALOG_SAMPLES_PER_FRAME),
-            );
-        }
-        let analog_rate = match p.get("ANALOG", "RATE").and_then(|q| q.first_number()) {
-            Some(r) if r.is_finite() && r > 0.0 => {
-                let expect = point_rate * samples_per_frame as f64;
-                if channels > 0 && (r - expect).abs() > 1e-3 * expect.max(1.0) {
-                    warn(
-                        &mut warnings,
-                        WarningCode::Analog,
-                        format!("ANALOG:RATE is {r} Hz but point rate × samples per frame is {expect} Hz"),
-                        None,
-                    );
-                }
-                r
-            }
-            _ => point_rate * samples_per_frame as f64,
-        };
-
-        if parameters.end > data_offset {
-            warn(
-                &mut warnings,
-                WarningCode::ParameterCorrupt,
-                format!(
-                    "the parameter records run {} bytes into the data section",
-                    parameters.end - data_offset
-                ),
-                Some(data_offset),
-            );
-        }
-        let word = storage.word_size();
-        let frame_words = point_count * 4 + analog_words;
-        let frame_size = frame_words * word;
-        let available_bytes = data.len().saturating_sub(data_offset);
-        if data_offset > data.len() {
-            return Err(ReadError::at(
-                spec::header::DATA_START,
-                Malformed::DataStartPastEnd {
-                    block: data_start_block,
-                },
-            ));
-        }
-        let frames_in_data = available_bytes.checked_div(frame_size).unwrap_or(0);
-
-        // Frame count and first frame.
-        let (first_frame, claimed) = frame_range(&header, p, &mut warnings);
-        if claimed > 0 && frame_size > 0 && frames_in_data == 0 {
-            return Err(ReadError::at(
-                data_offset,
-                Malformed::NoFrames {
-                    claimed: claimed as u64,
-                    frame_size: frame_size as u64,
-                    available: available_bytes as u64,
-                },
-            ));
-        }
-        let frame_count = if frame_size == 0 {
-            // No points and no analog: frames hold nothing, so all claimed frames are there,
-            // up to a limit, since no data bounds their count.
-            if claimed > limits.max_empty_frames {
-                warn(
-                    &mut warnings,
-                    WarningCode::FrameCount,
-                    format!("the file claims {claimed} frames, which hold no data (no points, no analog channels); reading {}", limits.max_empty_frames),
-                    Some(data_offset),
-                );
-            }
-            claimed.min(limits.max_empty_frames)
-        } else if claimed > frames_in_data {
-            warn(
-                &mut warnings,
-                WarningCode::FrameCount,
-                format!("the file claims {claimed} frames but the data section holds {frames_in_data}; reading {frames_in_data}"),
-                Some(data_offset),
-            );
-            frames_in_data
-        } else {
-            if frames_in_data > claimed {
-                let extra_bytes = available_bytes - claimed * frame_size;
-                // Padding to the next block is normal; more than that is worth saying.
-                if extra_bytes >= spec::BLOCK_SIZE.max(frame_size) {
-                    warn(
-                        &mut warnings,
-                        WarningCode::FrameCount,
-                        format!("the data section holds {frames_in_data} whole frames, {} more than the {claimed} claimed; reading {claimed}", frames_in_data - claimed),
-                        None,
-                    );
-                }
-            }
-            claimed
-        };
-
-        // Labels.
-        let labels_for = |group: &str, name: &str, n: usize, what: &str, w: &mut Vec<Warning>| {
-            let mut v = p.strings_continued(group, name).unwrap_or_default();
-            if v.len() < n {
-                if n > 0 {
-                    warn(
-                        w,
-                        WarningCode::MissingLabels,
-                        format!(
-                            "{group}:{name} has {} entries for {n} {what}; the rest are numbered",
-                            v.len()
-                        ),
-                        None,
-                    );
-                }
-                let start = v.len();
-                v.extend((start..n).map(|i| {
-                    format!(
-                        "{}{}",
-                        if group == "POINT" {
-                            "uname*"
-                        } else {
-                            "channel"
-                        },
-                        i + 1
-                    )
-                }));
-            }
-            v.truncate(n);
-            v
-        };
-        let plain = |group: &str, name: &str, n: usize| {
-            let mut v = p.strings_continued(group, name).unwrap_or_default();
-            v.resize(n, String::new());
-            v
-        };
-        let point_labels = labels_for("POINT", "LABELS", point_count, "points", &mut warnings);
-        let points = PointInfo {
-            count: point_count,
-            scale,
-            rate: point_rate,
-            labels: point_labels,
-            descriptions: plain("POINT", "DESCRIPTIONS", point_count),
-            units: p
-                .get("POINT", "UNITS")
-                .and_then(|q| q.string())
-                .unwrap_or_default(),
-        };
-
-        let unsigned = p
-            .get("ANALOG", "FORMAT")
-            .and_then(|q| q.string())
-            .is_some_and(|f| f.trim().eq_ignore_ascii_case("UNSIGNED"));
-        let mut scales = p.numbers_continued("ANALOG", "SCALE").unwrap_or_default();
-        if channels > 0 && scales.len() < channels {
-            warn(
-                &mut warnings,
-                WarningCode::MissingLabels,
-                format!(
-                    "ANALOG:SCALE has {} entries for {channels} channels; the rest are 1",
-                    scales.len()
-                ),
-                None,
-            );
-        }
-        scales.resize(channels, 1.0);
-        let offsets_param = p.get("ANALOG", "OFFSET");
-        if offsets_param.is_some_and(|q| q.data_type == params::DataType::Float) {
-            warn(
-                &mut warnings,
-                WarningCode::ParameterType,
-                "ANALOG:OFFSET is stored as float, not int16; using its values".into(),
-                offsets_param.map(|q| q.span.start),
-            );
-        }
-        let mut offsets: Vec<f64> = Vec::new();
-        if let Some(first) = offsets_param {
-            let mut all = vec![first];
-            for n in 2.. {
-                match p.get("ANALOG", &format!("OFFSET{n}")) {
-                    Some(q) => all.push(q),
-                    None => break,
-                }
-            }
-            for q in all {
-                match (q.data_type, unsigned) {
-                    (params::DataType::Int16, true) => {
-                        offsets.extend(q.u16s().unwrap_or_default().into_iter().map(f64::from))
-                    }
-                    _ => offsets.extend(q.numbers().unwrap_or_default()),
-                }
-            }
-        }
-        if channels > 0 && offsets.len() < channels {
-            warn(
-                &mut warnings,
-                WarningCode::MissingLabels,
-                format!(
-                    "ANALOG:OFFSET has {} entries for {channels} channels; the rest are 0",
-                    offsets.len()
-                ),
-                None,
-            );
-        }
-        offsets.resize(channels, 0.0);
-        let gen_scale = match p.get("ANALOG", "GEN_SCALE").and_then(|q| q.first_number()) {
-            Some(g) if g != 0.0 && g.is_finite() => g,
-            Some(g) => {
-                warn(
-                    &mut warnings,
-                    WarningCode::Analog,
-                    format!("ANALOG:GEN_SCALE is {g}; using 1"),
-                    None,
-                );
-                1.0
-            }
-            None => 1.0,
-        };
-        let analog = AnalogInfo {
-            channels,
-            samples_per_frame,
-            rate: analog_rate,
-            labels: labels_for("ANALOG", "LABELS", channels, "channels", &mut warnings),
-            descriptions: plain("ANALOG", "DESCRIPTIONS", channels),
-            units: plain("ANALOG", "UNITS", channels),
-            scales,
-            offsets,
-            gen_scale,
-            unsigned,
-        };
-
-        if !unsigned
-            && p.get("ANALOG", "FORMAT").is_none()
-            && analog.offsets.iter().any(|&o| o < 0.0)
-        {
-            warn(
-                &mut warnings,
-                WarningCode::Analog,
-                "ANALOG:FORMAT is missing and ANALOG:OFFSET holds negative values: read as SIGNED, as the specification says; if the converter was unsigned, the file needs ANALOG:FORMAT = UNSIGNED".into(),
-                None,
-            );
-        }
-        let events = events::collect(&header, p, point_rate, &mut warnings);
+        let (scale, storage) = scale_and_storage(&header, p, w)?;
+        let (point_count, point_rate) = point_layout(&header, p, limits, w)?;
+        let shape = analog_layout(&header, p, point_rate, limits, w)?;
+        let frame_words = point_count * 4 + shape.words;
+        let section = data_section(data, p, start, frame_words * storage.word_size(), w)?;
+        let (first_frame, claimed) = frame_range(&header, p, w);
+        let frame_count = frame_count(claimed, &section, limits, w)?;
+        let points = point_info(p, point_count, scale, point_rate, w);
+        let analog = analog_info(p, &shape, w);
+        let events = events::collect(&header, p, point_rate, w);
         let rotation = rotation_info(p, point_rate);
         let layout = Layout {
             processor,
             storage,
-            data_start_block,
-            data_offset,
-            frame_size,
+            data_start_block: start.block,
+            data_offset: start.offset,
+            frame_size: section.frame_size,
             first_frame,
             frame_count,
             claimed_frame_count: claimed,
-            frames_in_data,
+            frames_in_data: section.frames_in_data,
         };
         let decoder = Decoder::new(&layout, &points, &analog);
-        if storage == Storage::Float32 && frame_count > 0 && point_count > 0 {
-            let first = data
-                .get(data_offset..data_offset + point_count * 16)
-                .unwrap_or(&[]);
-            let odd = first
-                .chunks_exact(16)
-                .filter(|b| {
-                    let v = processor.f32([b[12], b[13], b[14], b[15]]);
-                    v.is_finite() && !(-32768.0..=65535.0).contains(&v)
-                })
-                .count();
-            if odd > 0 {
-                warn(
-                    &mut warnings,
-                    WarningCode::PointWord,
-                    format!("{odd} point(s) of the first frame store their fourth word as a 16-bit integer, not as a float; read as such"),
-                    Some(data_offset),
-                );
-            }
-        }
+        check_point_words(data, &layout, point_count, w);
         Ok(C3dFile {
             data,
             header,
@@ -684,6 +257,610 @@ impl<'a> C3dFile<'a> {
             }
         }
         out
+    }
+}
+
+/// The 512-byte header block and the parameter section's block number (header byte 0), checked
+/// for the key byte and a non-zero block.
+fn header_block(data: &[u8]) -> Result<(&[u8; spec::HEADER_SIZE], u8), ReadError> {
+    let block: &[u8; spec::HEADER_SIZE] = data
+        .get(..spec::HEADER_SIZE)
+        .and_then(|b| b.try_into().ok())
+        .ok_or_else(|| {
+            ReadError::at(
+                data.len(),
+                Malformed::UnexpectedEof {
+                    what: "the 512-byte header",
+                    needed: spec::HEADER_SIZE as u64,
+                },
+            )
+        })?;
+    if block[1] != spec::KEY {
+        return Err(ReadError::at(1, Malformed::BadKey { found: block[1] }));
+    }
+    let param_block = block[0];
+    if param_block == 0 {
+        return Err(ReadError::at(
+            0,
+            Malformed::ZeroBlock {
+                what: "the parameter section (header byte 0)",
+            },
+        ));
+    }
+    Ok((block, param_block))
+}
+
+/// Parses the parameter section at `param_block`, bounded by the header's data start.
+fn read_parameters<'a>(
+    data: &'a [u8],
+    block: &[u8; spec::HEADER_SIZE],
+    param_block: u8,
+    limits: &Limits,
+    warnings: &mut Vec<Warning>,
+) -> Result<Parameters<'a>, ReadError> {
+    let param_offset = (usize::from(param_block) - 1) * spec::BLOCK_SIZE;
+    // The header's data start bounds the parameter list; its value is decoded properly
+    // later, but either byte order gives a block past the parameters in a sound file.
+    let data_start_hint = match data
+        .get(param_offset + 3)
+        .copied()
+        .and_then(Processor::from_code)
+    {
+        Some(processor) => usize::from(processor.u16([block[16], block[17]])),
+        None => 0,
+    };
+    let data_hint = (data_start_hint > usize::from(param_block))
+        .then(|| (data_start_hint - 1) * spec::BLOCK_SIZE);
+    params::parse(data, param_offset, data_hint, limits, warnings)
+}
+
+/// Where the data section starts.
+#[derive(Clone, Copy, Debug)]
+struct DataStart {
+    /// The 1-based block number.
+    block: u32,
+    /// The byte offset.
+    offset: usize,
+}
+
+/// Data section: where it starts decides which records are records at all. Header word 9,
+/// else POINT:DATA_START; it must lie past the parameter section.
+fn data_start(
+    header: &Header,
+    p: &Parameters<'_>,
+    param_block: u8,
+    warnings: &mut Vec<Warning>,
+) -> Result<DataStart, ReadError> {
+    let header_start = u32::from(header.data_start);
+    let param_start = p.get("POINT", "DATA_START").and_then(|q| q.first_count());
+    let data_start_block = if header_start > 0 {
+        if let Some(ps) = param_start {
+            if ps != header_start && ps != 0 {
+                warn(
+                    warnings,
+                    WarningCode::DataStart,
+                    format!("POINT:DATA_START is {ps} but header word 9 says {header_start}; using the header"),
+                    Some(spec::header::DATA_START),
+                );
+            }
+        }
+        header_start
+    } else if let Some(ps) = param_start.filter(|&s| s > 0) {
+        warn(
+            warnings,
+            WarningCode::DataStart,
+            format!("header word 9 is 0; using POINT:DATA_START = {ps}"),
+            Some(spec::header::DATA_START),
+        );
+        ps
+    } else {
+        return Err(ReadError::at(
+            spec::header::DATA_START,
+            Malformed::ZeroBlock {
+                what: "the data section (header word 9 and POINT:DATA_START)",
+            },
+        ));
+    };
+    if data_start_block <= u32::from(param_block) {
+        return Err(ReadError::at(
+            spec::header::DATA_START,
+            Malformed::DataStartOverlaps {
+                block: data_start_block,
+                parameters: u32::from(param_block),
+            },
+        ));
+    }
+    Ok(DataStart {
+        block: data_start_block,
+        offset: (data_start_block as usize - 1) * spec::BLOCK_SIZE,
+    })
+}
+
+/// Scale and storage: the sign of POINT:SCALE (the header copy when it is missing).
+fn scale_and_storage(
+    header: &Header,
+    p: &Parameters<'_>,
+    warnings: &mut Vec<Warning>,
+) -> Result<(f32, Storage), ReadError> {
+    let param_scale = p.get("POINT", "SCALE").and_then(|q| q.first_number());
+    let scale = match param_scale {
+        Some(s) => {
+            let s = s as f32;
+            if s != header.scale && header.scale.is_finite() {
+                warn(
+                    warnings,
+                    WarningCode::HeaderMismatch,
+                    format!(
+                        "POINT:SCALE is {s} but the header says {}; using POINT:SCALE",
+                        header.scale
+                    ),
+                    Some(spec::header::SCALE),
+                );
+            }
+            s
+        }
+        None => header.scale,
+    };
+    if !scale.is_finite() {
+        return Err(ReadError::at(
+            spec::header::SCALE,
+            Malformed::BadScale { value: scale },
+        ));
+    }
+    let storage = if scale < 0.0 {
+        Storage::Float32
+    } else {
+        Storage::Int16
+    };
+    Ok((scale, storage))
+}
+
+/// Points: the count per frame (the header's, checked against the limit and POINT:USED) and
+/// the frame rate (POINT:RATE, else the header's).
+fn point_layout(
+    header: &Header,
+    p: &Parameters<'_>,
+    limits: &Limits,
+    warnings: &mut Vec<Warning>,
+) -> Result<(usize, f64), ReadError> {
+    let point_count = usize::from(header.point_count);
+    if point_count > limits.max_points {
+        return Err(ReadError::LimitExceeded {
+            what: "3-D points per frame",
+            requested: point_count as u64,
+            limit: limits.max_points as u64,
+        });
+    }
+    if let Some(used) = p.get("POINT", "USED").and_then(|q| q.first_count()) {
+        if used as usize != point_count {
+            warn(
+                warnings,
+                WarningCode::HeaderMismatch,
+                format!("POINT:USED is {used} but the header says {point_count} points; the header sets the data layout"),
+                Some(spec::header::POINT_COUNT),
+            );
+        }
+    }
+    let point_rate = match p.get("POINT", "RATE").and_then(|q| q.first_number()) {
+        Some(r) if r.is_finite() && r > 0.0 => r,
+        _ => f64::from(header.frame_rate),
+    };
+    Ok((point_count, point_rate))
+}
+
+/// The analog data's shape in a frame.
+#[derive(Clone, Copy, Debug)]
+struct AnalogShape {
+    /// Analog words per frame (header word 3).
+    words: usize,
+    /// Channels.
+    channels: usize,
+    /// Samples of each channel per frame.
+    samples_per_frame: usize,
+    /// Samples per second.
+    rate: f64,
+}
+
+/// Analog layout: channels from ANALOG:USED (else the header), samples per frame, and the rate.
+fn analog_layout(
+    header: &Header,
+    p: &Parameters<'_>,
+    point_rate: f64,
+    limits: &Limits,
+    warnings: &mut Vec<Warning>,
+) -> Result<AnalogShape, ReadError> {
+    let analog_words = usize::from(header.analog_per_frame);
+    let used_param = p.get("ANALOG", "USED").and_then(|q| q.first_count());
+    let (channels, samples_per_frame) = match used_param {
+        Some(used) if used > 0 => {
+            let used = used as usize;
+            if analog_words % used != 0 {
+                return Err(ReadError::at(
+                    spec::header::ANALOG_PER_FRAME,
+                    Malformed::AnalogNotMultiple {
+                        words: analog_words as u32,
+                        used: used as u32,
+                    },
+                ));
+            }
+            (used, analog_words / used)
+        }
+        // No analog data: keep the header's samples per frame, which sets the analog
+        // rate when ANALOG:RATE is missing.
+        _ if analog_words == 0 => (0, usize::from(header.analog_samples_per_frame)),
+        _ => {
+            let spf = usize::from(header.analog_samples_per_frame).max(1);
+            let ch = analog_words / spf;
+            warn(
+                warnings,
+                WarningCode::Analog,
+                format!("ANALOG:USED is missing or 0 but the header has {analog_words} analog words per frame; reading {ch} channels"),
+                Some(spec::header::ANALOG_PER_FRAME),
+            );
+            (ch, analog_words.checked_div(ch).unwrap_or(0))
+        }
+    };
+    if channels > limits.max_analog_channels {
+        return Err(ReadError::LimitExceeded {
+            what: "analog channels",
+            requested: channels as u64,
+            limit: limits.max_analog_channels as u64,
+        });
+    }
+    if channels > 0
+        && header.analog_samples_per_frame != 0
+        && usize::from(header.analog_samples_per_frame) != samples_per_frame
+    {
+        warn(
+            warnings,
+            WarningCode::HeaderMismatch,
+            format!(
+                "header word 10 says {} analog samples per frame, words per frame / ANALOG:USED gives {samples_per_frame}",
+                header.analog_samples_per_frame
+            ),
+            Some(spec::header::ANALOG_SAMPLES_PER_FRAME),
+        );
+    }
+    let rate = analog_rate(p, point_rate, channels, samples_per_frame, warnings);
+    Ok(AnalogShape {
+        words: analog_words,
+        channels,
+        samples_per_frame,
+        rate,
+    })
+}
+
+/// ANALOG:RATE, checked against the point rate × samples per frame (which it is when missing).
+fn analog_rate(
+    p: &Parameters<'_>,
+    point_rate: f64,
+    channels: usize,
+    samples_per_frame: usize,
+    warnings: &mut Vec<Warning>,
+) -> f64 {
+    match p.get("ANALOG", "RATE").and_then(|q| q.first_number()) {
+        Some(r) if r.is_finite() && r > 0.0 => {
+            let expect = point_rate * samples_per_frame as f64;
+            if channels > 0 && (r - expect).abs() > 1e-3 * expect.max(1.0) {
+                warn(
+                    warnings,
+                    WarningCode::Analog,
+                    format!(
+                        "ANALOG:RATE is {r} Hz but point rate × samples per frame is {expect} Hz"
+                    ),
+                    None,
+                );
+            }
+            r
+        }
+        _ => point_rate * samples_per_frame as f64,
+    }
+}
+
+/// How many frames the data section holds.
+#[derive(Clone, Copy, Debug)]
+struct DataSection {
+    /// Where it starts.
+    offset: usize,
+    /// Bytes of one frame.
+    frame_size: usize,
+    /// Bytes from its start to the end of the file.
+    available_bytes: usize,
+    /// Whole frames in those bytes.
+    frames_in_data: usize,
+}
+
+/// The data section's extent: it must start inside the file; parameters running into it are
+/// reported.
+fn data_section(
+    data: &[u8],
+    p: &Parameters<'_>,
+    start: DataStart,
+    frame_size: usize,
+    warnings: &mut Vec<Warning>,
+) -> Result<DataSection, ReadError> {
+    let data_offset = start.offset;
+    if p.end > data_offset {
+        warn(
+            warnings,
+            WarningCode::ParameterCorrupt,
+            format!(
+                "the parameter records run {} bytes into the data section",
+                p.end - data_offset
+            ),
+            Some(data_offset),
+        );
+    }
+    let available_bytes = data.len().saturating_sub(data_offset);
+    if data_offset > data.len() {
+        return Err(ReadError::at(
+            spec::header::DATA_START,
+            Malformed::DataStartPastEnd { block: start.block },
+        ));
+    }
+    Ok(DataSection {
+        offset: data_offset,
+        frame_size,
+        available_bytes,
+        frames_in_data: available_bytes.checked_div(frame_size).unwrap_or(0),
+    })
+}
+
+/// Frame count: the claimed count, cut to the whole frames the data section holds (to the limit
+/// for frames that hold nothing); none at all of a claimed non-empty count is an error.
+fn frame_count(
+    claimed: usize,
+    s: &DataSection,
+    limits: &Limits,
+    warnings: &mut Vec<Warning>,
+) -> Result<usize, ReadError> {
+    let (frame_size, frames_in_data) = (s.frame_size, s.frames_in_data);
+    if claimed > 0 && frame_size > 0 && frames_in_data == 0 {
+        return Err(ReadError::at(
+            s.offset,
+            Malformed::NoFrames {
+                claimed: claimed as u64,
+                frame_size: frame_size as u64,
+                available: s.available_bytes as u64,
+            },
+        ));
+    }
+    let count = if frame_size == 0 {
+        // No points and no analog: frames hold nothing, so all claimed frames are there,
+        // up to a limit, since no data bounds their count.
+        if claimed > limits.max_empty_frames {
+            warn(
+                warnings,
+                WarningCode::FrameCount,
+                format!("the file claims {claimed} frames, which hold no data (no points, no analog channels); reading {}", limits.max_empty_frames),
+                Some(s.offset),
+            );
+        }
+        claimed.min(limits.max_empty_frames)
+    } else if claimed > frames_in_data {
+        warn(
+            warnings,
+            WarningCode::FrameCount,
+            format!("the file claims {claimed} frames but the data section holds {frames_in_data}; reading {frames_in_data}"),
+            Some(s.offset),
+        );
+        frames_in_data
+    } else {
+        if frames_in_data > claimed {
+            let extra_bytes = s.available_bytes - claimed * frame_size;
+            // Padding to the next block is normal; more than that is worth saying.
+            if extra_bytes >= spec::BLOCK_SIZE.max(frame_size) {
+                warn(
+                    warnings,
+                    WarningCode::FrameCount,
+                    format!("the data section holds {frames_in_data} whole frames, {} more than the {claimed} claimed; reading {claimed}", frames_in_data - claimed),
+                    None,
+                );
+            }
+        }
+        claimed
+    };
+    Ok(count)
+}
+
+/// Labels: `group:name` (with its continuations) for `n` items, numbered past its end.
+fn labels(
+    p: &Parameters<'_>,
+    group: &str,
+    name: &str,
+    n: usize,
+    what: &str,
+    warnings: &mut Vec<Warning>,
+) -> Vec<String> {
+    let mut v = p.strings_continued(group, name).unwrap_or_default();
+    if v.len() < n {
+        if n > 0 {
+            warn(
+                warnings,
+                WarningCode::MissingLabels,
+                format!(
+                    "{group}:{name} has {} entries for {n} {what}; the rest are numbered",
+                    v.len()
+                ),
+                None,
+            );
+        }
+        let start = v.len();
+        let prefix = if group == "POINT" {
+            "uname*"
+        } else {
+            "channel"
+        };
+        v.extend((start..n).map(|i| format!("{prefix}{}", i + 1)));
+    }
+    v.truncate(n);
+    v
+}
+
+/// `group:name` (with its continuations) for `n` items, empty past its end.
+fn plain(p: &Parameters<'_>, group: &str, name: &str, n: usize) -> Vec<String> {
+    let mut v = p.strings_continued(group, name).unwrap_or_default();
+    v.resize(n, String::new());
+    v
+}
+
+/// The points' description: labels, descriptions and units.
+fn point_info(
+    p: &Parameters<'_>,
+    count: usize,
+    scale: f32,
+    rate: f64,
+    warnings: &mut Vec<Warning>,
+) -> PointInfo {
+    PointInfo {
+        count,
+        scale,
+        rate,
+        labels: labels(p, "POINT", "LABELS", count, "points", warnings),
+        descriptions: plain(p, "POINT", "DESCRIPTIONS", count),
+        units: p
+            .get("POINT", "UNITS")
+            .and_then(|q| q.string())
+            .unwrap_or_default(),
+    }
+}
+
+/// The analog channels' description: format, scales, offsets, general scale and labels.
+fn analog_info(p: &Parameters<'_>, shape: &AnalogShape, warnings: &mut Vec<Warning>) -> AnalogInfo {
+    let channels = shape.channels;
+    let unsigned = p
+        .get("ANALOG", "FORMAT")
+        .and_then(|q| q.string())
+        .is_some_and(|f| f.trim().eq_ignore_ascii_case("UNSIGNED"));
+    let mut scales = p.numbers_continued("ANALOG", "SCALE").unwrap_or_default();
+    if channels > 0 && scales.len() < channels {
+        warn(
+            warnings,
+            WarningCode::MissingLabels,
+            format!(
+                "ANALOG:SCALE has {} entries for {channels} channels; the rest are 1",
+                scales.len()
+            ),
+            None,
+        );
+    }
+    scales.resize(channels, 1.0);
+    let offsets = analog_offsets(p, channels, unsigned, warnings);
+    let gen_scale = match p.get("ANALOG", "GEN_SCALE").and_then(|q| q.first_number()) {
+        Some(g) if g != 0.0 && g.is_finite() => g,
+        Some(g) => {
+            warn(
+                warnings,
+                WarningCode::Analog,
+                format!("ANALOG:GEN_SCALE is {g}; using 1"),
+                None,
+            );
+            1.0
+        }
+        None => 1.0,
+    };
+    let analog = AnalogInfo {
+        channels,
+        samples_per_frame: shape.samples_per_frame,
+        rate: shape.rate,
+        labels: labels(p, "ANALOG", "LABELS", channels, "channels", warnings),
+        descriptions: plain(p, "ANALOG", "DESCRIPTIONS", channels),
+        units: plain(p, "ANALOG", "UNITS", channels),
+        scales,
+        offsets,
+        gen_scale,
+        unsigned,
+    };
+    if !unsigned && p.get("ANALOG", "FORMAT").is_none() && analog.offsets.iter().any(|&o| o < 0.0) {
+        warn(
+            warnings,
+            WarningCode::Analog,
+            "ANALOG:FORMAT is missing and ANALOG:OFFSET holds negative values: read as SIGNED, as the specification says; if the converter was unsigned, the file needs ANALOG:FORMAT = UNSIGNED".into(),
+            None,
+        );
+    }
+    analog
+}
+
+/// ANALOG:OFFSET with its continuations (`OFFSET2` …), read unsigned for an unsigned
+/// converter, 0 past its end.
+fn analog_offsets(
+    p: &Parameters<'_>,
+    channels: usize,
+    unsigned: bool,
+    warnings: &mut Vec<Warning>,
+) -> Vec<f64> {
+    let offsets_param = p.get("ANALOG", "OFFSET");
+    if offsets_param.is_some_and(|q| q.data_type == params::DataType::Float) {
+        warn(
+            warnings,
+            WarningCode::ParameterType,
+            "ANALOG:OFFSET is stored as float, not int16; using its values".into(),
+            offsets_param.map(|q| q.span.start),
+        );
+    }
+    let mut offsets: Vec<f64> = Vec::new();
+    if let Some(first) = offsets_param {
+        let mut all = vec![first];
+        for n in 2.. {
+            match p.get("ANALOG", &format!("OFFSET{n}")) {
+                Some(q) => all.push(q),
+                None => break,
+            }
+        }
+        for q in all {
+            match (q.data_type, unsigned) {
+                (params::DataType::Int16, true) => {
+                    offsets.extend(q.u16s().unwrap_or_default().into_iter().map(f64::from))
+                }
+                _ => offsets.extend(q.numbers().unwrap_or_default()),
+            }
+        }
+    }
+    if channels > 0 && offsets.len() < channels {
+        warn(
+            warnings,
+            WarningCode::MissingLabels,
+            format!(
+                "ANALOG:OFFSET has {} entries for {channels} channels; the rest are 0",
+                offsets.len()
+            ),
+            None,
+        );
+    }
+    offsets.resize(channels, 0.0);
+    offsets
+}
+
+/// Float storage: warns when points of the first frame store their fourth word as a 16-bit
+/// integer rather than a float (the decoder reads them as such).
+fn check_point_words(
+    data: &[u8],
+    layout: &Layout,
+    point_count: usize,
+    warnings: &mut Vec<Warning>,
+) {
+    if layout.storage != Storage::Float32 || layout.frame_count == 0 || point_count == 0 {
+        return;
+    }
+    let data_offset = layout.data_offset;
+    let first = data
+        .get(data_offset..data_offset + point_count * 16)
+        .unwrap_or(&[]);
+    let odd = first
+        .chunks_exact(16)
+        .filter(|b| {
+            let v = layout.processor.f32([b[12], b[13], b[14], b[15]]);
+            v.is_finite() && !(-32768.0..=65535.0).contains(&v)
+        })
+        .count();
+    if odd > 0 {
+        warn(
+            warnings,
+            WarningCode::PointWord,
+            format!("{odd} point(s) of the first frame store their fourth word as a 16-bit integer, not as a float; read as such"),
+            Some(data_offset),
+        );
     }
 }
 
