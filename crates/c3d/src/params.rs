@@ -429,6 +429,74 @@ pub(crate) fn parse<'a>(
     warnings: &mut Vec<Warning>,
 ) -> Result<Parameters<'a>, ReadError> {
     let cur = Cursor { data };
+    let (prefix, processor) = read_prefix(&cur, offset, warnings)?;
+    let declared_end = offset + usize::from(prefix[2]).max(1) * spec::BLOCK_SIZE;
+    let mut records: Vec<Record<'a>> = Vec::new();
+    let mut pos = offset + 4;
+    let mut end = pos;
+    let mut warned_past = false;
+    while let Some((name_len, id)) = record_start(&cur, pos, warnings) {
+        if records.len() >= limits.max_parameter_records {
+            return Err(ReadError::LimitExceeded {
+                what: "parameter records",
+                requested: records.len() as u64 + 1,
+                limit: limits.max_parameter_records as u64,
+            });
+        }
+        if pos >= declared_end && !warned_past {
+            warned_past = true;
+            warnings.push(Warning {
+                code: WarningCode::ParametersPastBlockCount,
+                message: format!(
+                    "parameter records continue past the {} block(s) the section declares",
+                    prefix[2]
+                ),
+                offset: Some(pos as u64),
+            });
+        }
+        let head = read_head(&cur, pos, name_len, processor)?;
+        let (mut record, fields_end) = if id < 0 {
+            read_group(&cur, &head, id, warnings)?
+        } else {
+            read_parameter(&cur, &head, id, processor, warnings)?
+        };
+        end = head.next_pos.unwrap_or(fields_end).min(data.len());
+        let span = span_mut(&mut record);
+        span.end = end;
+        span.fields_end = fields_end.min(data.len());
+        records.push(record);
+        match head.next_pos {
+            Some(np) if data_offset.is_some_and(|d| np >= d && pos < d) => {
+                end = stop_at_data(
+                    &mut records,
+                    &head,
+                    np,
+                    fields_end.min(data.len()),
+                    warnings,
+                );
+                break;
+            }
+            Some(np) => pos = np,
+            None => break,
+        }
+    }
+    check_duplicates(&records, warnings);
+    Ok(Parameters {
+        offset,
+        prefix,
+        records,
+        end: end.max(offset + 4),
+        processor,
+    })
+}
+
+/// The section's 4-byte prefix and the processor its byte 3 names; warns on a byte 1 that is
+/// neither the key (0x50) nor 0.
+fn read_prefix(
+    cur: &Cursor<'_>,
+    offset: usize,
+    warnings: &mut Vec<Warning>,
+) -> Result<([u8; 4], Processor), ReadError> {
     let prefix: [u8; 4] = cur
         .bytes(offset, 4)
         .and_then(|b| b.try_into().ok())
@@ -454,180 +522,210 @@ pub(crate) fn parse<'a>(
             offset: Some(offset as u64 + 1),
         });
     }
-    let declared_end = offset + usize::from(prefix[2]).max(1) * spec::BLOCK_SIZE;
-    let mut records: Vec<Record<'a>> = Vec::new();
-    let mut pos = offset + 4;
-    let mut end = pos;
-    let mut warned_past = false;
-    loop {
-        let (Some(len_byte), Some(id_byte)) = (cur.byte(pos), cur.byte(pos + 1)) else {
-            warnings.push(Warning {
-                code: WarningCode::ParametersUnterminated,
-                message: "the parameter list runs to the end of the file without a last record"
-                    .into(),
-                offset: Some(pos as u64),
-            });
-            break;
-        };
-        let name_len = len_byte as i8;
-        let id = id_byte as i8;
-        if name_len == 0 || id == 0 {
-            // A zero name length or group number ends the list.
-            break;
+    Ok((prefix, processor))
+}
+
+/// The signed name length and group number of the record at `pos`, or `None` where the list
+/// ends: a zero in either, or the end of the file (warned: no last record).
+fn record_start(cur: &Cursor<'_>, pos: usize, warnings: &mut Vec<Warning>) -> Option<(i8, i8)> {
+    let (Some(len_byte), Some(id_byte)) = (cur.byte(pos), cur.byte(pos + 1)) else {
+        warnings.push(Warning {
+            code: WarningCode::ParametersUnterminated,
+            message: "the parameter list runs to the end of the file without a last record".into(),
+            offset: Some(pos as u64),
+        });
+        return None;
+    };
+    let (name_len, id) = (len_byte as i8, id_byte as i8);
+    // A zero name length or group number ends the list.
+    (name_len != 0 && id != 0).then_some((name_len, id))
+}
+
+/// What every record starts with: its name and where the next record is.
+#[derive(Clone, Copy, Debug)]
+struct Head<'a> {
+    /// The record's first byte.
+    pos: usize,
+    /// The name's bytes.
+    name: &'a [u8],
+    /// Whether the name length was negative.
+    locked: bool,
+    /// Where the next-record offset is.
+    off_at: usize,
+    /// Where the record's data (a group's description) begins.
+    body: usize,
+    /// Where the next record starts; `None` for a zero offset, which ends the list.
+    next_pos: Option<usize>,
+}
+
+impl Head<'_> {
+    /// The record does not fit the file.
+    fn truncated(&self) -> ReadError {
+        truncated(self.pos, self.name)
+    }
+}
+
+/// A record that runs past the end of the file, named as far as it could be read.
+fn truncated(pos: usize, name: &[u8]) -> ReadError {
+    ReadError::at(
+        pos,
+        Malformed::RecordTruncated {
+            name: trim_text(name),
+        },
+    )
+}
+
+/// Reads the name and the next-record offset, which must move forward.
+fn read_head<'a>(
+    cur: &Cursor<'a>,
+    pos: usize,
+    name_len: i8,
+    processor: Processor,
+) -> Result<Head<'a>, ReadError> {
+    let n = usize::from(name_len.unsigned_abs());
+    let name = cur.bytes(pos + 2, n).ok_or_else(|| truncated(pos, b""))?;
+    let off_at = pos + 2 + n;
+    let next = cur
+        .bytes(off_at, 2)
+        .map(|b| processor.i16([b[0], b[1]]))
+        .ok_or_else(|| truncated(pos, name))?;
+    let body = off_at + 2;
+    let next_pos = if next == 0 {
+        None
+    } else {
+        let np = off_at as i64 + i64::from(next);
+        if np < body as i64 {
+            return Err(ReadError::at(off_at, Malformed::OffsetNotForward { next }));
         }
-        if records.len() >= limits.max_parameter_records {
-            return Err(ReadError::LimitExceeded {
-                what: "parameter records",
-                requested: records.len() as u64 + 1,
-                limit: limits.max_parameter_records as u64,
-            });
-        }
-        if pos >= declared_end && !warned_past {
-            warned_past = true;
+        Some(np as usize)
+    };
+    Ok(Head {
+        pos,
+        name,
+        locked: name_len < 0,
+        off_at,
+        body,
+        next_pos,
+    })
+}
+
+/// A span starting at `start`, its ends set once the record is read.
+fn open_span(start: usize) -> Span {
+    Span {
+        start,
+        end: 0,
+        fields_end: 0,
+    }
+}
+
+fn span_mut<'r>(r: &'r mut Record<'_>) -> &'r mut Span {
+    match r {
+        Record::Group(g) => &mut g.span,
+        Record::Parameter(p) => &mut p.span,
+    }
+}
+
+/// A group record (negative number `id`): its description. Returns it with its fields' end.
+fn read_group<'a>(
+    cur: &Cursor<'a>,
+    head: &Head<'a>,
+    id: i8,
+    warnings: &mut Vec<Warning>,
+) -> Result<(Record<'a>, usize), ReadError> {
+    let (description, fields_end) =
+        read_description(cur, head.body, head.next_pos, head.name, warnings)
+            .ok_or_else(|| head.truncated())?;
+    let g = Group {
+        span: open_span(head.pos),
+        id: id.unsigned_abs(),
+        name: head.name,
+        locked: head.locked,
+        description,
+    };
+    Ok((Record::Group(g), fields_end))
+}
+
+/// A parameter record (of group `id`): type, dimensions, data and description; data running
+/// into the next record is warned. Returns it with its fields' end.
+fn read_parameter<'a>(
+    cur: &Cursor<'a>,
+    head: &Head<'a>,
+    id: i8,
+    processor: Processor,
+    warnings: &mut Vec<Warning>,
+) -> Result<(Record<'a>, usize), ReadError> {
+    let body = head.body;
+    let type_byte = cur.byte(body).ok_or_else(|| head.truncated())? as i8;
+    let data_type = DataType::from_code(type_byte)
+        .ok_or_else(|| ReadError::at(body, Malformed::BadDataType { found: type_byte }))?;
+    let ndims = usize::from(cur.byte(body + 1).ok_or_else(|| head.truncated())?);
+    let dims = cur.bytes(body + 2, ndims).ok_or_else(|| head.truncated())?;
+    let count = dims
+        .iter()
+        .try_fold(1usize, |acc, &d| acc.checked_mul(usize::from(d)))
+        .ok_or_else(|| head.truncated())?;
+    let size = count
+        .checked_mul(data_type.size())
+        .ok_or_else(|| head.truncated())?;
+    let data_offset = body + 2 + ndims;
+    let pdata = cur
+        .bytes(data_offset, size)
+        .ok_or_else(|| head.truncated())?;
+    let after = data_offset + size;
+    if let Some(np) = head.next_pos {
+        if after > np {
             warnings.push(Warning {
-                code: WarningCode::ParametersPastBlockCount,
+                code: WarningCode::ParameterCorrupt,
                 message: format!(
-                    "parameter records continue past the {} block(s) the section declares",
-                    prefix[2]
+                    "parameter {:?} holds {} data bytes, running {} bytes into the next record",
+                    trim_text(head.name),
+                    size,
+                    after - np
                 ),
-                offset: Some(pos as u64),
+                offset: Some(head.pos as u64),
             });
-        }
-        let n = usize::from(name_len.unsigned_abs());
-        let truncated = |name: &[u8]| {
-            ReadError::at(
-                pos,
-                Malformed::RecordTruncated {
-                    name: trim_text(name),
-                },
-            )
-        };
-        let name = cur.bytes(pos + 2, n).ok_or_else(|| truncated(b""))?;
-        let off_at = pos + 2 + n;
-        let next = cur
-            .bytes(off_at, 2)
-            .map(|b| processor.i16([b[0], b[1]]))
-            .ok_or_else(|| truncated(name))?;
-        let body = off_at + 2;
-        let next_pos = if next == 0 {
-            None
-        } else {
-            let np = off_at as i64 + i64::from(next);
-            if np < body as i64 {
-                return Err(ReadError::at(off_at, Malformed::OffsetNotForward { next }));
-            }
-            Some(np as usize)
-        };
-        let locked = name_len < 0;
-        let (record, fields_end) = if id < 0 {
-            let (description, fe) = read_description(&cur, body, next_pos, name, warnings)
-                .ok_or_else(|| truncated(name))?;
-            let g = Group {
-                span: Span {
-                    start: pos,
-                    end: 0,
-                    fields_end: 0,
-                },
-                id: id.unsigned_abs(),
-                name,
-                locked,
-                description,
-            };
-            (Record::Group(g), fe)
-        } else {
-            let type_byte = cur.byte(body).ok_or_else(|| truncated(name))? as i8;
-            let data_type = DataType::from_code(type_byte)
-                .ok_or_else(|| ReadError::at(body, Malformed::BadDataType { found: type_byte }))?;
-            let ndims = usize::from(cur.byte(body + 1).ok_or_else(|| truncated(name))?);
-            let dims = cur.bytes(body + 2, ndims).ok_or_else(|| truncated(name))?;
-            let count = dims
-                .iter()
-                .try_fold(1usize, |acc, &d| acc.checked_mul(usize::from(d)))
-                .ok_or_else(|| truncated(name))?;
-            let size = count
-                .checked_mul(data_type.size())
-                .ok_or_else(|| truncated(name))?;
-            let data_offset = body + 2 + ndims;
-            let pdata = cur
-                .bytes(data_offset, size)
-                .ok_or_else(|| truncated(name))?;
-            let after = data_offset + size;
-            if let Some(np) = next_pos {
-                if after > np {
-                    warnings.push(Warning {
-                        code: WarningCode::ParameterCorrupt,
-                        message: format!(
-                            "parameter {:?} holds {} data bytes, running {} bytes into the next record",
-                            trim_text(name),
-                            size,
-                            after - np
-                        ),
-                        offset: Some(pos as u64),
-                    });
-                }
-            }
-            let (description, fe) = read_description(&cur, after, next_pos, name, warnings)
-                .ok_or_else(|| truncated(name))?;
-            let p = Parameter {
-                span: Span {
-                    start: pos,
-                    end: 0,
-                    fields_end: 0,
-                },
-                group_id: id as u8,
-                name,
-                locked,
-                data_type,
-                dims,
-                data: pdata,
-                description,
-                data_offset,
-                processor,
-            };
-            (Record::Parameter(p), fe)
-        };
-        let span_end = next_pos.unwrap_or(fields_end).min(data.len());
-        let mut record = record;
-        let span = match &mut record {
-            Record::Group(g) => &mut g.span,
-            Record::Parameter(p) => &mut p.span,
-        };
-        span.end = span_end;
-        span.fields_end = fields_end.min(data.len());
-        records.push(record);
-        end = span_end;
-        match next_pos {
-            Some(np) if data_offset.is_some_and(|d| np >= d && pos < d) => {
-                warnings.push(Warning {
-                    code: WarningCode::ParameterCorrupt,
-                    message: format!(
-                        "the record {:?} points to a next record at byte {np}, inside the data section; the parameter list ends there",
-                        trim_text(name)
-                    ),
-                    offset: Some(off_at as u64),
-                });
-                let fields_end = fields_end.min(data.len());
-                if let Some(last) = records.last_mut() {
-                    match last {
-                        Record::Group(g) => g.span.end = fields_end.max(g.span.start),
-                        Record::Parameter(p) => p.span.end = fields_end.max(p.span.start),
-                    }
-                }
-                end = fields_end;
-                break;
-            }
-            Some(np) => pos = np,
-            None => break,
         }
     }
-    check_duplicates(&records, warnings);
-    Ok(Parameters {
-        offset,
-        prefix,
-        records,
-        end: end.max(offset + 4),
+    let (description, fields_end) =
+        read_description(cur, after, head.next_pos, head.name, warnings)
+            .ok_or_else(|| head.truncated())?;
+    let p = Parameter {
+        span: open_span(head.pos),
+        group_id: id as u8,
+        name: head.name,
+        locked: head.locked,
+        data_type,
+        dims,
+        data: pdata,
+        description,
+        data_offset,
         processor,
-    })
+    };
+    Ok((Record::Parameter(p), fields_end))
+}
+
+/// The last record points to a next record at `np`, inside the data section: warns, ends the
+/// last record at its own fields (`fields_end`) and returns that as the list's end.
+fn stop_at_data(
+    records: &mut [Record<'_>],
+    head: &Head<'_>,
+    np: usize,
+    fields_end: usize,
+    warnings: &mut Vec<Warning>,
+) -> usize {
+    warnings.push(Warning {
+        code: WarningCode::ParameterCorrupt,
+        message: format!(
+            "the record {:?} points to a next record at byte {np}, inside the data section; the parameter list ends there",
+            trim_text(head.name)
+        ),
+        offset: Some(head.off_at as u64),
+    });
+    if let Some(last) = records.last_mut() {
+        let span = span_mut(last);
+        span.end = fields_end.max(span.start);
+    }
+    fields_end
 }
 
 /// Reads a description (length byte, then text) at `at`; tolerates a missing length byte when
@@ -740,5 +838,171 @@ fn check_duplicates(records: &[Record<'_>], warnings: &mut Vec<Warning>) {
             message: format!("{orphans} parameter(s) belong to no group"),
             offset: None,
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(data: &[u8]) -> (Result<Parameters<'_>, ReadError>, Vec<Warning>) {
+        let mut warnings = Vec::new();
+        let r = parse(data, 0, None, &Limits::default(), &mut warnings);
+        (r, warnings)
+    }
+
+    #[rustfmt::skip]
+    const MINIMAL: &[u8] = &[
+        // Section prefix.
+        1, 0x50,                    // first-block pointer, key
+        1,                          // one block
+        84,                         // processor: Intel
+        // Group POINT, number 1.
+        5, (-1i8) as u8,            // name length 5, group number -1
+        b'P', b'O', b'I', b'N', b'T',
+        3, 0,                       // next record 3 bytes past this field
+        0,                          // empty description
+        // POINT:USED, int16 scalar 7, the last record.
+        4, 1,                       // name length 4, group 1
+        b'U', b'S', b'E', b'D',
+        0, 0,                       // next: 0, the last record
+        2, 0,                       // int16, no dimensions
+        7, 0,                       // 7
+        1, b'n',                    // description "n"
+    ];
+
+    #[test]
+    fn minimal_section() {
+        let (r, warnings) = run(MINIMAL);
+        let p = r.expect("parses");
+        assert!(warnings.is_empty(), "{warnings:?}");
+        assert_eq!(p.processor, Processor::Intel);
+        assert_eq!(p.prefix, [1, 0x50, 1, 84]);
+        assert_eq!(p.records.len(), 2);
+        match &p.records[0] {
+            Record::Group(g) => {
+                assert_eq!((g.id, g.name, g.locked), (1, &b"POINT"[..], false));
+                assert_eq!(
+                    g.span,
+                    Span {
+                        start: 4,
+                        end: 14,
+                        fields_end: 14
+                    }
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+        match &p.records[1] {
+            Record::Parameter(q) => {
+                assert_eq!(
+                    (q.group_id, q.name, q.data_type),
+                    (1, &b"USED"[..], DataType::Int16)
+                );
+                assert_eq!((q.dims, q.data, q.data_offset), (&[][..], &[7, 0][..], 24));
+                assert_eq!(
+                    q.span,
+                    Span {
+                        start: 14,
+                        end: 28,
+                        fields_end: 28
+                    }
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(p.end, MINIMAL.len());
+        assert_eq!(
+            p.get("point", "used").and_then(|q| q.first_count()),
+            Some(7)
+        );
+    }
+
+    #[test]
+    fn truncated_record_names_its_start() {
+        // Cut inside POINT:USED's data: the error is at the record's first byte (14).
+        let (r, _) = run(&MINIMAL[..25]);
+        match r {
+            Err(ReadError::Malformed {
+                offset: 14,
+                kind: Malformed::RecordTruncated { name },
+            }) => assert_eq!(name, "USED"),
+            other => panic!("{other:?}"),
+        }
+        // Cut inside the name: the name is unknown.
+        let (r, _) = run(&MINIMAL[..17]);
+        assert!(matches!(
+            r,
+            Err(ReadError::Malformed { offset: 14, kind: Malformed::RecordTruncated { ref name } })
+                if name.is_empty()
+        ));
+    }
+
+    #[test]
+    fn short_prefix_and_unknown_processor() {
+        let (r, _) = run(&MINIMAL[..3]);
+        assert!(matches!(
+            r,
+            Err(ReadError::Malformed {
+                offset: 0,
+                kind: Malformed::UnexpectedEof { needed: 4, .. }
+            })
+        ));
+        let mut bad = MINIMAL.to_vec();
+        bad[3] = 83;
+        let (r, _) = run(&bad);
+        assert!(matches!(
+            r,
+            Err(ReadError::Malformed {
+                offset: 3,
+                kind: Malformed::UnknownProcessor { found: 83 }
+            })
+        ));
+    }
+
+    #[test]
+    fn next_pointer_past_the_end() {
+        let mut data = MINIMAL.to_vec();
+        data[20] = 100; // POINT:USED's next: byte 20 + 100, past the 28-byte file
+        let (r, warnings) = run(&data);
+        let p = r.expect("the records read are kept");
+        assert_eq!(p.records.len(), 2);
+        assert_eq!(p.records[1].span().end, data.len());
+        assert_eq!(p.end, data.len());
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert_eq!(warnings[0].code, WarningCode::ParametersUnterminated);
+        assert_eq!(warnings[0].offset, Some(120));
+    }
+
+    #[test]
+    fn backward_next_pointer() {
+        let mut data = MINIMAL.to_vec();
+        data[11] = 1; // POINT's next: 1, before its own body
+        let (r, _) = run(&data);
+        assert!(matches!(
+            r,
+            Err(ReadError::Malformed {
+                offset: 11,
+                kind: Malformed::OffsetNotForward { next: 1 }
+            })
+        ));
+    }
+
+    #[test]
+    fn record_limit() {
+        let limits = Limits {
+            max_parameter_records: 1,
+            ..Limits::default()
+        };
+        let mut warnings = Vec::new();
+        let r = parse(MINIMAL, 0, None, &limits, &mut warnings);
+        assert!(matches!(
+            r,
+            Err(ReadError::LimitExceeded {
+                requested: 2,
+                limit: 1,
+                ..
+            })
+        ));
     }
 }
