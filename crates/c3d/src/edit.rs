@@ -115,39 +115,57 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// # Errors
     /// A [`WriteError`] when an index is out of range, a new value cannot be encoded, the
     /// parameter section would outgrow 255 blocks, or writing fails.
-    pub fn write_to<W: Write>(&self, mut w: W) -> Result<(), WriteError> {
-        let f = self.file;
-        let data = f.bytes();
-        let layout = *f.layout();
-        let p = f.processor();
+    pub fn write_to<W: Write>(&self, w: W) -> Result<(), WriteError> {
+        EditPlan::new(self)?.emit(self.file, w)
+    }
+}
+
+/// Which points, channels and frames an edit keeps.
+#[derive(Clone, Debug)]
+struct Selection {
+    /// Per input point: whether it is kept.
+    keep_point: Vec<bool>,
+    /// Per input channel: whether it is kept.
+    keep_analog: Vec<bool>,
+    /// Points kept.
+    new_points: usize,
+    /// Channels kept.
+    new_channels: usize,
+    /// Whether any point or channel is dropped.
+    drops: bool,
+    /// The kept frame range, numbered as in the file.
+    first: u32,
+    /// The last kept frame.
+    last: u32,
+    /// The first kept frame's 0-based index.
+    i0: usize,
+    /// Frames kept.
+    count: usize,
+    /// Whether the frame count changes.
+    range_changed: bool,
+}
+
+impl Selection {
+    /// Checks the dropped indices and works out what is kept.
+    fn new(e: &Editor<'_, '_>) -> Result<Selection, WriteError> {
+        let f = e.file;
         let n_points = f.points().count;
         let channels = f.analog().channels;
-        let spf = f.analog().samples_per_frame;
-        for &i in &self.drop_points {
-            if i >= n_points {
-                return Err(WriteError::Edit(format!(
-                    "no point {i} to drop (the file has {n_points})"
-                )));
-            }
+        if let Some(i) = e.drop_points.iter().find(|&&i| i >= n_points) {
+            return Err(WriteError::Edit(format!(
+                "no point {i} to drop (the file has {n_points})"
+            )));
         }
-        for &i in &self.drop_analog {
-            if i >= channels {
-                return Err(WriteError::Edit(format!(
-                    "no analog channel {i} to drop (the file has {channels})"
-                )));
-            }
+        if let Some(i) = e.drop_analog.iter().find(|&&i| i >= channels) {
+            return Err(WriteError::Edit(format!(
+                "no analog channel {i} to drop (the file has {channels})"
+            )));
         }
-        let keep_point: Vec<bool> = (0..n_points)
-            .map(|i| !self.drop_points.contains(&i))
-            .collect();
-        let keep_analog: Vec<bool> = (0..channels)
-            .map(|i| !self.drop_analog.contains(&i))
-            .collect();
+        let keep_point: Vec<bool> = (0..n_points).map(|i| !e.drop_points.contains(&i)).collect();
+        let keep_analog: Vec<bool> = (0..channels).map(|i| !e.drop_analog.contains(&i)).collect();
         let new_points = keep_point.iter().filter(|&&k| k).count();
         let new_channels = keep_analog.iter().filter(|&&k| k).count();
-        let drops = new_points != n_points || new_channels != channels;
-
-        let (first, last) = self.range.unwrap_or((f.first_frame(), f.last_frame()));
+        let (first, last) = e.range.unwrap_or((f.first_frame(), f.last_frame()));
         let (i0, count) = if f.frame_count() == 0 {
             (0, 0)
         } else {
@@ -156,222 +174,293 @@ impl<'f, 'a> Editor<'f, 'a> {
                 (last - first) as usize + 1,
             )
         };
-        let range_changed = count != f.frame_count();
+        Ok(Selection {
+            drops: new_points != n_points || new_channels != channels,
+            keep_point,
+            keep_analog,
+            new_points,
+            new_channels,
+            first,
+            last,
+            i0,
+            count,
+            range_changed: count != f.frame_count(),
+        })
+    }
 
-        // Parameter records: changed values keyed by record index.
+    /// Whether the frame records change: a new range or dropped columns.
+    fn frames_changed(&self) -> bool {
+        self.range_changed || self.drops
+    }
+
+    /// The size of an output frame.
+    fn frame_size(&self, f: &C3dFile<'_>) -> usize {
+        let spf = f.analog().samples_per_frame;
+        (self.new_points * 4 + self.new_channels * spf) * f.storage().word_size()
+    }
+}
+
+/// What an edit writes, worked out from the editor and the file before any byte is written:
+/// the selection, the new header block, the parameter region and where the data now starts.
+#[derive(Clone, Debug)]
+struct EditPlan {
+    /// What is kept.
+    sel: Selection,
+    /// The 512-byte header.
+    header: Vec<u8>,
+    /// The parameter section, from its first block to the data section.
+    region: Vec<u8>,
+    /// Whether the parameter section was rebuilt rather than copied.
+    rebuilt: bool,
+    /// The output's data offset.
+    data_offset: usize,
+}
+
+impl EditPlan {
+    /// Plans the edit: selection, parameter changes, the parameter region, then the header.
+    fn new(e: &Editor<'_, '_>) -> Result<EditPlan, WriteError> {
+        let f = e.file;
+        let sel = Selection::new(e)?;
+        let changes = EditPlan::changes(e, &sel)?;
+        let (region, data_offset, rebuilt) = EditPlan::region(f, changes, &sel)?;
+        let mut plan = EditPlan {
+            sel,
+            header: Vec::new(),
+            region,
+            rebuilt,
+            data_offset,
+        };
+        plan.header = plan.header_block(f)?;
+        Ok(plan)
+    }
+
+    /// The parameter records the edit changes, keyed by record index.
+    fn changes(e: &Editor<'_, '_>, sel: &Selection) -> Result<Changes, WriteError> {
+        let f = e.file;
+        let n_points = f.points().count;
+        let channels = f.analog().channels;
         let mut changes = Changes::new(f);
         // A full-range crop changes nothing, even where the file's own counts disagree.
-        if range_changed {
-            changes.frame_count(f, first, last, count)?;
+        if sel.range_changed {
+            changes.frame_count(f, sel.first, sel.last, sel.count)?;
+            changes.events(f, sel.first, sel.last)?;
         }
-        if range_changed {
-            changes.events(f, first, last)?;
+        if let Some((i, _)) = e.point_names.iter().find(|(i, _)| *i >= n_points) {
+            return Err(WriteError::Edit(format!(
+                "no point {i} to rename (the file has {n_points})"
+            )));
         }
-        for (i, _) in &self.point_names {
-            if *i >= n_points {
-                return Err(WriteError::Edit(format!(
-                    "no point {i} to rename (the file has {n_points})"
-                )));
-            }
+        if let Some((i, _)) = e.analog_names.iter().find(|(i, _)| *i >= channels) {
+            return Err(WriteError::Edit(format!(
+                "no analog channel {i} to rename (the file has {channels})"
+            )));
         }
-        for (i, _) in &self.analog_names {
-            if *i >= channels {
-                return Err(WriteError::Edit(format!(
-                    "no analog channel {i} to rename (the file has {channels})"
-                )));
-            }
+        let (keep_point, keep_analog) = (&sel.keep_point, &sel.keep_analog);
+        if sel.drops || !e.point_names.is_empty() || !e.analog_names.is_empty() {
+            changes.entries(f, "POINT", "LABELS", &e.point_names, keep_point, n_points)?;
+            let names = &e.analog_names;
+            changes.entries(f, "ANALOG", "LABELS", names, keep_analog, channels)?;
         }
-        if drops || !self.point_names.is_empty() || !self.analog_names.is_empty() {
-            changes.entries(
-                f,
-                "POINT",
-                "LABELS",
-                &self.point_names,
-                &keep_point,
-                n_points,
-            )?;
-            changes.entries(
-                f,
-                "ANALOG",
-                "LABELS",
-                &self.analog_names,
-                &keep_analog,
-                channels,
-            )?;
-        }
-        if drops {
-            changes.count(f, "POINT", "USED", new_points)?;
-            changes.entries(f, "POINT", "DESCRIPTIONS", &[], &keep_point, n_points)?;
-            changes.count(f, "ANALOG", "USED", new_channels)?;
+        if sel.drops {
+            changes.count(f, "POINT", "USED", sel.new_points)?;
+            changes.entries(f, "POINT", "DESCRIPTIONS", &[], keep_point, n_points)?;
+            changes.count(f, "ANALOG", "USED", sel.new_channels)?;
             for name in ["DESCRIPTIONS", "SCALE", "OFFSET", "UNITS"] {
-                changes.entries(f, "ANALOG", name, &[], &keep_analog, channels)?;
+                changes.entries(f, "ANALOG", name, &[], keep_analog, channels)?;
             }
         }
-        for (g, n, v) in &self.params {
+        for (g, n, v) in &e.params {
             changes.set(f, g, n, v)?;
         }
-
-        let frames_changed = range_changed || drops;
-        let new_frame_size = (new_points * 4 + new_channels * spf) * layout.storage.word_size();
-        if frames_changed {
-            if let Some(block) = rotation_block(f, layout.data_offset, true, count, new_frame_size)
-            {
+        let data_offset = f.layout().data_offset;
+        if sel.frames_changed() {
+            let size = sel.frame_size(f);
+            if let Some(block) = rotation_block(f, data_offset, true, sel.count, size) {
                 changes.rotation_start(f, block)?;
             }
-            changes.rotation_frames(f, count)?;
+            changes.rotation_frames(f, sel.count)?;
         }
         // A damaged record that reaches into the data section reads frame bytes as its own: when
         // the frames change it must be written whole, from what was read.
-        if frames_changed
+        if sel.frames_changed()
             && f.parameters()
                 .records
                 .iter()
-                .any(|r| r.span().fields_end > layout.data_offset)
+                .any(|r| r.span().fields_end > data_offset)
         {
             changes.touched = true;
         }
-        // The parameter region: verbatim when no record changed, rebuilt otherwise.
+        Ok(changes)
+    }
+
+    /// The parameter region: verbatim when no record changed, rebuilt otherwise (growing by
+    /// whole blocks when it must). Returns it, the new data offset and whether it was rebuilt.
+    fn region(
+        f: &C3dFile<'_>,
+        mut changes: Changes,
+        sel: &Selection,
+    ) -> Result<(Vec<u8>, usize, bool), WriteError> {
         let params = f.parameters();
         let region_start = params.offset;
-        let old_data_offset = layout.data_offset;
-        let mut region: Vec<u8>;
-        let mut data_offset = old_data_offset;
-        let rebuilt = !changes.is_empty();
+        let old_data_offset = f.layout().data_offset;
         if changes.is_empty() {
-            region = data
-                .get(region_start..old_data_offset)
-                .unwrap_or(&[])
-                .to_vec();
-        } else {
-            let mut recs = changes.output(f)?;
-            // Data start may move; encode its new value once the section's size is known.
-            let size: usize = recs.iter().map(|r| r.len()).sum::<usize>() + 4;
-            let old_len = old_data_offset.saturating_sub(region_start);
-            // The list must end inside the region: a zero next-record offset on the last record,
-            // or a zero byte after it. A last record that does not end the list itself needs
-            // that byte.
-            let self_terminated = recs.last().is_none_or(Out::ends_list);
-            let needed = if self_terminated { size } else { size + 1 };
-            let new_len = if needed <= old_len {
-                old_len
-            } else {
-                needed.next_multiple_of(spec::BLOCK_SIZE)
-            };
-            data_offset = region_start + new_len;
-            if data_offset != old_data_offset {
-                changes.data_start(f, data_offset)?;
-            }
-            if let Some(block) =
-                rotation_block(f, data_offset, frames_changed, count, new_frame_size)
-            {
-                changes.rotation_start(f, block)?;
-            }
-            recs = changes.output(f)?;
-            let blocks = new_len.div_ceil(spec::BLOCK_SIZE);
-            let mut prefix = params.prefix;
-            if new_len != old_len {
-                prefix[2] =
-                    u8::try_from(blocks).map_err(|_| WriteError::TooManyBlocks { blocks })?;
-            }
-            region = prefix.to_vec();
-            let n = recs.len();
-            for (k, r) in recs.into_iter().enumerate() {
-                region.extend(r.finish(k + 1 == n, p));
-            }
-            region.resize(new_len, 0);
+            let region = f.bytes().get(region_start..old_data_offset).unwrap_or(&[]);
+            return Ok((region.to_vec(), old_data_offset, false));
         }
+        let recs = changes.output(f)?;
+        // Data start may move; encode its new value once the section's size is known.
+        let size: usize = recs.iter().map(|r| r.len()).sum::<usize>() + 4;
+        let old_len = old_data_offset.saturating_sub(region_start);
+        // The list must end inside the region: a zero next-record offset on the last record,
+        // or a zero byte after it. A last record that does not end the list itself needs
+        // that byte.
+        let self_terminated = recs.last().is_none_or(Out::ends_list);
+        let needed = if self_terminated { size } else { size + 1 };
+        let new_len = if needed <= old_len {
+            old_len
+        } else {
+            needed.next_multiple_of(spec::BLOCK_SIZE)
+        };
+        let data_offset = region_start + new_len;
+        if data_offset != old_data_offset {
+            changes.data_start(f, data_offset)?;
+        }
+        let size = sel.frame_size(f);
+        if let Some(block) = rotation_block(f, data_offset, sel.frames_changed(), sel.count, size) {
+            changes.rotation_start(f, block)?;
+        }
+        let recs = changes.output(f)?;
+        let blocks = new_len.div_ceil(spec::BLOCK_SIZE);
+        let mut prefix = params.prefix;
+        if new_len != old_len {
+            prefix[2] = u8::try_from(blocks).map_err(|_| WriteError::TooManyBlocks { blocks })?;
+        }
+        let mut region = prefix.to_vec();
+        let n = recs.len();
+        for (k, r) in recs.into_iter().enumerate() {
+            region.extend(r.finish(k + 1 == n, f.processor()));
+        }
+        region.resize(new_len, 0);
+        Ok((region, data_offset, true))
+    }
 
-        // Header.
-        let mut header = data.get(..spec::HEADER_SIZE).unwrap_or(&[]).to_vec();
+    /// The header block: the frame range, data start, counts and header events the edit moves.
+    fn header_block(&self, f: &C3dFile<'_>) -> Result<Vec<u8>, WriteError> {
+        let p = f.processor();
+        let sel = &self.sel;
+        let mut header = f.bytes().get(..spec::HEADER_SIZE).unwrap_or(&[]).to_vec();
         let put16 =
             |h: &mut Vec<u8>, at: usize, v: u16| h[at..at + 2].copy_from_slice(&p.put_u16(v));
         let hdr = f.header();
-        if range_changed {
-            put16(
-                &mut header,
-                spec::header::FIRST_FRAME,
-                u16::try_from(first).unwrap_or(u16::MAX),
-            );
-            let capped = last > 65535 || hdr.last_frame == u16::MAX && count > 65535;
-            put16(
-                &mut header,
-                spec::header::LAST_FRAME,
-                if capped { u16::MAX } else { last as u16 },
-            );
+        if sel.range_changed {
+            let first = u16::try_from(sel.first).unwrap_or(u16::MAX);
+            put16(&mut header, spec::header::FIRST_FRAME, first);
+            let capped = sel.last > 65535 || hdr.last_frame == u16::MAX && sel.count > 65535;
+            let last = if capped { u16::MAX } else { sel.last as u16 };
+            put16(&mut header, spec::header::LAST_FRAME, last);
         }
         // Header word 9 follows the data; where the input left it zero (DATA_START only in a
         // parameter, which a rebuilt section or changed frames may no longer hold) an edited
         // file gets it too.
-        if data_offset != old_data_offset || ((rebuilt || frames_changed) && hdr.data_start == 0) {
-            let block = data_offset / spec::BLOCK_SIZE + 1;
+        let moved = self.data_offset != f.layout().data_offset;
+        if moved || ((self.rebuilt || sel.frames_changed()) && hdr.data_start == 0) {
+            let block = self.data_offset / spec::BLOCK_SIZE + 1;
+            let block = u16::try_from(block).unwrap_or(u16::MAX);
+            put16(&mut header, spec::header::DATA_START, block);
+        }
+        if sel.drops {
+            let words = sel.new_channels * f.analog().samples_per_frame;
             put16(
                 &mut header,
-                spec::header::DATA_START,
-                u16::try_from(block).unwrap_or(u16::MAX),
+                spec::header::POINT_COUNT,
+                sel.new_points as u16,
             );
+            put16(&mut header, spec::header::ANALOG_PER_FRAME, words as u16);
         }
-        if drops {
-            put16(&mut header, spec::header::POINT_COUNT, new_points as u16);
-            put16(
-                &mut header,
-                spec::header::ANALOG_PER_FRAME,
-                (new_channels * spf) as u16,
-            );
+        if sel.range_changed {
+            header_events(&mut header, f, sel.first, sel.last, p)?;
         }
-        if range_changed {
-            header_events(&mut header, f, first, last, p)?;
-        }
+        Ok(header)
+    }
 
-        w.write_all(&header)?;
+    /// Writes the planned file: header, the bytes before the parameters, the parameter region,
+    /// the kept frames, then what follows them.
+    fn emit<W: Write>(&self, f: &C3dFile<'_>, mut w: W) -> Result<(), WriteError> {
+        let data = f.bytes();
+        w.write_all(&self.header)?;
+        let region_start = f.parameters().offset;
         w.write_all(data.get(spec::HEADER_SIZE..region_start).unwrap_or(&[]))?;
-        w.write_all(&region)?;
+        w.write_all(&self.region)?;
+        let written = self.emit_frames(f, &mut w)?;
+        self.emit_after_frames(f, written, &mut w)
+    }
 
-        // Frames: raw records, whole or with columns dropped.
+    /// Frames: raw records, whole or with columns dropped. Returns the output offset after them.
+    fn emit_frames<W: Write>(&self, f: &C3dFile<'_>, w: &mut W) -> Result<usize, WriteError> {
+        let sel = &self.sel;
+        let layout = f.layout();
+        let n_points = f.points().count;
+        let channels = f.analog().channels;
+        let spf = f.analog().samples_per_frame;
         let fs = layout.frame_size;
-        let frames = data
-            .get(old_data_offset + i0 * fs..old_data_offset + (i0 + count) * fs)
+        let old = layout.data_offset;
+        let frames = f
+            .bytes()
+            .get(old + sel.i0 * fs..old + (sel.i0 + sel.count) * fs)
             .unwrap_or(&[]);
-        let mut written = data_offset + frames.len();
-        if !drops {
+        if !sel.drops {
             w.write_all(frames)?;
-        } else {
-            let word = layout.storage.word_size();
-            let mut buf = Vec::with_capacity(fs);
-            written = data_offset;
-            for frame in frames.chunks_exact(fs.max(1)) {
-                buf.clear();
-                for (j, chunk) in frame.chunks_exact(4 * word).take(n_points).enumerate() {
-                    if keep_point[j] {
-                        buf.extend_from_slice(chunk);
-                    }
-                }
-                let analog = frame.get(n_points * 4 * word..).unwrap_or(&[]);
-                for (i, v) in analog.chunks_exact(word).take(channels * spf).enumerate() {
-                    if keep_analog[i % channels] {
-                        buf.extend_from_slice(v);
-                    }
-                }
-                w.write_all(&buf)?;
-                written += buf.len();
-            }
+            return Ok(self.data_offset + frames.len());
         }
-        // What follows the frames (rotation data, vendor blocks, padding): verbatim when the
-        // frames are, moved with them when the parameter section grew. Otherwise the kept
-        // frames' rotation data follows on the next block.
-        if !frames_changed {
-            let end = old_data_offset + f.frame_count() * fs;
-            w.write_all(data.get(end..).unwrap_or(&[]))?;
-        } else {
-            let pad = written.next_multiple_of(spec::BLOCK_SIZE) - written;
-            w.write_all(&vec![0u8; pad])?;
-            if let Some(r) = f.rotation() {
-                let size = r.frame_size();
-                let start = r.data_offset + i0 * size;
-                let bytes = data.get(start..start + count * size).unwrap_or(&[]);
-                w.write_all(bytes)?;
-                let pad = bytes.len().next_multiple_of(spec::BLOCK_SIZE) - bytes.len();
-                w.write_all(&vec![0u8; pad])?;
+        let word = layout.storage.word_size();
+        let mut buf = Vec::with_capacity(fs);
+        let mut written = self.data_offset;
+        for frame in frames.chunks_exact(fs.max(1)) {
+            buf.clear();
+            for (j, chunk) in frame.chunks_exact(4 * word).take(n_points).enumerate() {
+                if sel.keep_point[j] {
+                    buf.extend_from_slice(chunk);
+                }
             }
+            let analog = frame.get(n_points * 4 * word..).unwrap_or(&[]);
+            for (i, v) in analog.chunks_exact(word).take(channels * spf).enumerate() {
+                if sel.keep_analog[i % channels] {
+                    buf.extend_from_slice(v);
+                }
+            }
+            w.write_all(&buf)?;
+            written += buf.len();
+        }
+        Ok(written)
+    }
+
+    /// What follows the frames (rotation data, vendor blocks, padding): verbatim when the
+    /// frames are, moved with them when the parameter section grew. Otherwise the kept
+    /// frames' rotation data follows on the next block.
+    fn emit_after_frames<W: Write>(
+        &self,
+        f: &C3dFile<'_>,
+        written: usize,
+        w: &mut W,
+    ) -> Result<(), WriteError> {
+        let data = f.bytes();
+        if !self.sel.frames_changed() {
+            let layout = f.layout();
+            let end = layout.data_offset + f.frame_count() * layout.frame_size;
+            w.write_all(data.get(end..).unwrap_or(&[]))?;
+            return Ok(());
+        }
+        let pad = written.next_multiple_of(spec::BLOCK_SIZE) - written;
+        w.write_all(&vec![0u8; pad])?;
+        if let Some(r) = f.rotation() {
+            let size = r.frame_size();
+            let start = r.data_offset + self.sel.i0 * size;
+            let bytes = data
+                .get(start..start + self.sel.count * size)
+                .unwrap_or(&[]);
+            w.write_all(bytes)?;
+            let pad = bytes.len().next_multiple_of(spec::BLOCK_SIZE) - bytes.len();
+            w.write_all(&vec![0u8; pad])?;
         }
         Ok(())
     }
@@ -963,4 +1052,107 @@ fn header_events(
         header[h::EVENT_LABELS + 4 * i..h::EVENT_LABELS + 4 * i + 4].copy_from_slice(&label);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::C3d;
+    use crate::write::{to_vec, WriteOptions};
+
+    /// 30 frames from 1 at 100 Hz, two points, Intel float.
+    fn sample() -> Vec<u8> {
+        let mut m = C3d::new(100.0);
+        let path: Vec<Option<[f32; 3]>> = (0..30).map(|i| Some([i as f32, 0.0, 1.0])).collect();
+        m.add_point("A", &path);
+        m.add_point("B", &path);
+        to_vec(&m, &WriteOptions::default()).unwrap()
+    }
+
+    fn word(h: &[u8], at: usize) -> u16 {
+        u16::from_le_bytes([h[at], h[at + 1]])
+    }
+
+    #[test]
+    fn no_edit_plans_the_input() {
+        let bytes = sample();
+        let f = C3dFile::parse(&bytes).unwrap();
+        let plan = EditPlan::new(&Editor::new(&f)).unwrap();
+        assert_eq!(plan.header, bytes[..spec::HEADER_SIZE]);
+        let (start, data) = (f.parameters().offset, f.layout().data_offset);
+        assert_eq!(plan.region, bytes[start..data]);
+        assert!(!plan.rebuilt);
+        assert_eq!(plan.data_offset, data);
+        assert_eq!((plan.sel.i0, plan.sel.count), (0, 30));
+        assert!(!plan.sel.range_changed && !plan.sel.drops && !plan.sel.frames_changed());
+    }
+
+    #[test]
+    fn crop_plans_range_and_header() {
+        let bytes = sample();
+        let f = C3dFile::parse(&bytes).unwrap();
+        let mut e = Editor::new(&f);
+        e.frames(11, 20).unwrap();
+        let plan = EditPlan::new(&e).unwrap();
+        assert_eq!((plan.sel.first, plan.sel.last), (11, 20));
+        assert_eq!((plan.sel.i0, plan.sel.count), (10, 10));
+        assert!(plan.sel.range_changed && plan.sel.frames_changed());
+        assert_eq!(word(&plan.header, spec::header::FIRST_FRAME), 11);
+        assert_eq!(word(&plan.header, spec::header::LAST_FRAME), 20);
+        // POINT:FRAMES changes in place: the section keeps its size.
+        assert!(plan.rebuilt);
+        assert_eq!(plan.data_offset, f.layout().data_offset);
+        assert_eq!(plan.region.len(), plan.data_offset - f.parameters().offset);
+    }
+
+    #[test]
+    fn drop_plans_columns_and_counts() {
+        let bytes = sample();
+        let f = C3dFile::parse(&bytes).unwrap();
+        let mut e = Editor::new(&f);
+        e.drop_points(&[0]);
+        let plan = EditPlan::new(&e).unwrap();
+        assert_eq!(plan.sel.keep_point, [false, true]);
+        assert_eq!(plan.sel.new_points, 1);
+        assert!(plan.sel.drops && !plan.sel.range_changed);
+        assert_eq!(plan.sel.frame_size(&f), 16);
+        assert_eq!(word(&plan.header, spec::header::POINT_COUNT), 1);
+    }
+
+    #[test]
+    fn out_of_range_indices_are_edit_errors() {
+        let bytes = sample();
+        let f = C3dFile::parse(&bytes).unwrap();
+        let mut e = Editor::new(&f);
+        e.drop_points(&[2]);
+        assert!(matches!(EditPlan::new(&e), Err(WriteError::Edit(_))));
+        let mut e = Editor::new(&f);
+        e.rename_analog(0, "X");
+        assert!(matches!(EditPlan::new(&e), Err(WriteError::Edit(_))));
+    }
+
+    #[test]
+    fn growing_parameters_move_the_data() {
+        let bytes = sample();
+        let f = C3dFile::parse(&bytes).unwrap();
+        let mut e = Editor::new(&f);
+        let big = Value::Float {
+            dims: vec![255, 4],
+            data: vec![0.0; 1020],
+        };
+        e.set_parameter("VENDOR", "BIG", big);
+        let plan = EditPlan::new(&e).unwrap();
+        let old = f.layout().data_offset;
+        assert!(plan.rebuilt && plan.data_offset > old);
+        assert_eq!(plan.data_offset % spec::BLOCK_SIZE, 0);
+        let start = f.parameters().offset;
+        assert_eq!(plan.region.len(), plan.data_offset - start);
+        let blocks = (plan.data_offset - start) / spec::BLOCK_SIZE;
+        assert_eq!(usize::from(plan.region[2]), blocks);
+        let block = plan.data_offset / spec::BLOCK_SIZE + 1;
+        assert_eq!(
+            usize::from(word(&plan.header, spec::header::DATA_START)),
+            block
+        );
+    }
 }
