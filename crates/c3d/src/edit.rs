@@ -9,12 +9,13 @@
 use std::io::Write;
 
 use crate::encoding::Processor;
+use crate::error::WriteError;
 use crate::file::C3dFile;
 use crate::model::Value;
 use crate::params::{name_eq, DataType, Parameter, Record};
 use crate::record::{self, RecordFields};
 use crate::spec;
-use crate::write::{encode_value, WriteError};
+use crate::write::encode_value;
 
 /// An edit of a parsed file, written with [`Editor::write_to`].
 #[derive(Clone, Debug)]
@@ -60,9 +61,12 @@ impl<'f, 'a> Editor<'f, 'a> {
     pub fn frames(&mut self, first: u32, last: u32) -> Result<&mut Self, WriteError> {
         let (f0, f1) = (self.file.first_frame(), self.file.last_frame());
         if self.file.frame_count() == 0 || first > last || first < f0 || last > f1 {
-            return Err(WriteError::Edit(format!(
-                "frames {first}..{last} are not within the file's frames {f0}..{f1}"
-            )));
+            return Err(WriteError::FramesOutOfRange {
+                first,
+                last,
+                file_first: f0,
+                file_last: f1,
+            });
         }
         self.range = Some((first, last));
         Ok(self)
@@ -152,14 +156,18 @@ impl Selection {
         let n_points = f.points().count;
         let channels = f.analog().channels;
         if let Some(i) = e.drop_points.iter().find(|&&i| i >= n_points) {
-            return Err(WriteError::Edit(format!(
-                "no point {i} to drop (the file has {n_points})"
-            )));
+            return Err(WriteError::NoSuchPoint {
+                index: *i,
+                count: n_points,
+                action: "drop",
+            });
         }
         if let Some(i) = e.drop_analog.iter().find(|&&i| i >= channels) {
-            return Err(WriteError::Edit(format!(
-                "no analog channel {i} to drop (the file has {channels})"
-            )));
+            return Err(WriteError::NoSuchChannel {
+                index: *i,
+                count: channels,
+                action: "drop",
+            });
         }
         let keep_point: Vec<bool> = (0..n_points).map(|i| !e.drop_points.contains(&i)).collect();
         let keep_analog: Vec<bool> = (0..channels).map(|i| !e.drop_analog.contains(&i)).collect();
@@ -246,14 +254,18 @@ impl EditPlan {
             changes.events(f, sel.first, sel.last)?;
         }
         if let Some((i, _)) = e.point_names.iter().find(|(i, _)| *i >= n_points) {
-            return Err(WriteError::Edit(format!(
-                "no point {i} to rename (the file has {n_points})"
-            )));
+            return Err(WriteError::NoSuchPoint {
+                index: *i,
+                count: n_points,
+                action: "rename",
+            });
         }
         if let Some((i, _)) = e.analog_names.iter().find(|(i, _)| *i >= channels) {
-            return Err(WriteError::Edit(format!(
-                "no analog channel {i} to rename (the file has {channels})"
-            )));
+            return Err(WriteError::NoSuchChannel {
+                index: *i,
+                count: channels,
+                action: "rename",
+            });
         }
         let (keep_point, keep_analog) = (&sel.keep_point, &sel.keep_analog);
         if sel.drops || !e.point_names.is_empty() || !e.analog_names.is_empty() {
@@ -881,8 +893,10 @@ impl Changes {
                     .max()
                     .unwrap_or(0)
                     .max(usize::from(dims[0]));
-                dims[0] = u8::try_from(width).map_err(|_| {
-                    WriteError::Edit(format!("a {group}:{name} entry is over 255 bytes"))
+                dims[0] = u8::try_from(width).map_err(|_| WriteError::EntryTooLong {
+                    group: group.to_string(),
+                    name: name.to_string(),
+                    len: width,
                 })?;
                 for e in &mut take {
                     e.resize(width, b' ');
@@ -1125,10 +1139,34 @@ mod tests {
         let f = C3dFile::parse(&bytes).unwrap();
         let mut e = Editor::new(&f);
         e.drop_points(&[2]);
-        assert!(matches!(EditPlan::new(&e), Err(WriteError::Edit(_))));
+        assert!(matches!(
+            EditPlan::new(&e),
+            Err(WriteError::NoSuchPoint {
+                index: 2,
+                count: 2,
+                action: "drop"
+            })
+        ));
         let mut e = Editor::new(&f);
         e.rename_analog(0, "X");
-        assert!(matches!(EditPlan::new(&e), Err(WriteError::Edit(_))));
+        assert!(matches!(
+            EditPlan::new(&e),
+            Err(WriteError::NoSuchChannel {
+                index: 0,
+                count: 0,
+                action: "rename"
+            })
+        ));
+        let mut e = Editor::new(&f);
+        assert!(matches!(
+            e.frames(5, 31),
+            Err(WriteError::FramesOutOfRange {
+                first: 5,
+                last: 31,
+                file_first: 1,
+                file_last: 30
+            })
+        ));
     }
 
     #[test]

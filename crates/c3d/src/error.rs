@@ -6,6 +6,8 @@
 
 use std::path::PathBuf;
 
+use crate::encoding::FloatRangeError;
+
 /// Why a C3D file could not be read.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -232,4 +234,175 @@ warning_codes! {
     PointWord => "point-word",
     /// Event information that could not be fully interpreted.
     Event => "event",
+}
+
+/// Why a model could not be written.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum WriteError {
+    /// A group or parameter name longer than 127 bytes.
+    #[error("name {name:?} is {len} bytes; C3D names hold at most 127")]
+    NameTooLong {
+        /// The name.
+        name: String,
+        /// Its length.
+        len: usize,
+    },
+    /// A description longer than 255 bytes.
+    #[error("the description of {name:?} is {len} bytes; C3D descriptions hold at most 255")]
+    DescriptionTooLong {
+        /// The record's name.
+        name: String,
+        /// Its length.
+        len: usize,
+    },
+    /// A record whose size does not fit the 16-bit next-record offset.
+    #[error("parameter {name:?} needs {size} bytes; a C3D record holds at most 32767")]
+    RecordTooLarge {
+        /// The parameter's name.
+        name: String,
+        /// Its size.
+        size: usize,
+    },
+    /// A value whose element count does not match its dimensions, or dimensions over 255.
+    #[error("parameter {name:?}: {problem}")]
+    BadValue {
+        /// The parameter's name.
+        name: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The parameter section needs more than 255 blocks.
+    #[error("the parameter section needs {blocks} blocks; C3D allows at most 255")]
+    TooManyBlocks {
+        /// Blocks needed.
+        blocks: usize,
+    },
+    /// The model's points are not one per label per frame.
+    #[error("the model is inconsistent: {points} points for {frames} frames × {labels} labels")]
+    PointsShape {
+        /// Points in the model.
+        points: usize,
+        /// Its frame count.
+        frames: usize,
+        /// Its point labels.
+        labels: usize,
+    },
+    /// The model's analog samples are not `frames × samples_per_frame × channels`.
+    #[error("the model is inconsistent: {samples} analog samples for {frames} frames × {samples_per_frame} samples × {channels} channels")]
+    AnalogShape {
+        /// Samples in the model.
+        samples: usize,
+        /// Its frame count.
+        frames: usize,
+        /// Samples per channel per frame.
+        samples_per_frame: usize,
+        /// Analog channels.
+        channels: usize,
+    },
+    /// The model's analog scales or offsets are not one per channel.
+    #[error("the model is inconsistent: {scales} scales and {offsets} offsets for {channels} analog channels")]
+    AnalogCalibration {
+        /// Scales in the model.
+        scales: usize,
+        /// Offsets in the model.
+        offsets: usize,
+        /// Analog channels.
+        channels: usize,
+    },
+    /// More points than the header's 16-bit count holds.
+    #[error("the model is inconsistent: {points} points; the header holds at most 65535")]
+    TooManyPoints {
+        /// Points per frame.
+        points: usize,
+    },
+    /// More analog words per frame than the header's 16-bit count holds.
+    #[error("the model is inconsistent: {channels} channels × {samples_per_frame} samples exceed 65535 words per frame")]
+    TooManyAnalogWords {
+        /// Analog channels.
+        channels: usize,
+        /// Samples per channel per frame.
+        samples_per_frame: usize,
+    },
+    /// The parameter section changed size after it was laid out: a writer bug, reported rather
+    /// than written as a truncated section.
+    #[error("the model is inconsistent: the parameter section changed size after DATA_START was set ({size} bytes for {blocks} blocks)")]
+    SectionResized {
+        /// Bytes encoded.
+        size: usize,
+        /// Blocks planned.
+        blocks: u8,
+    },
+    /// A number the target encoding cannot represent.
+    #[error("{what}: {source}")]
+    FloatRange {
+        /// Where the number is.
+        what: String,
+        /// The failing value.
+        #[source]
+        source: FloatRangeError,
+    },
+    /// A valid point with a coordinate that is not a finite number.
+    #[error("frame {frame}, point {point}: a valid point has a non-finite coordinate")]
+    NonFinite {
+        /// 0-based frame index.
+        frame: usize,
+        /// Point index.
+        point: usize,
+    },
+    /// An analog sample outside the 16-bit range of int16 storage.
+    #[error("frame {frame}: analog sample {value} does not fit {kind} 16-bit storage")]
+    AnalogOverflow {
+        /// 0-based frame index.
+        frame: usize,
+        /// The raw value.
+        value: f32,
+        /// `signed` or `unsigned`.
+        kind: &'static str,
+    },
+    /// An edit's frame range is empty or outside the file's frames.
+    #[error("frames {first}..{last} are not within the file's frames {file_first}..{file_last}")]
+    FramesOutOfRange {
+        /// The first frame asked for.
+        first: u32,
+        /// The last frame asked for.
+        last: u32,
+        /// The file's first frame.
+        file_first: u32,
+        /// The file's last frame.
+        file_last: u32,
+    },
+    /// An edit names a point the file does not have.
+    #[error("no point {index} to {action} (the file has {count})")]
+    NoSuchPoint {
+        /// The 0-based index asked for.
+        index: usize,
+        /// Points in the file.
+        count: usize,
+        /// `drop` or `rename`.
+        action: &'static str,
+    },
+    /// An edit names an analog channel the file does not have.
+    #[error("no analog channel {index} to {action} (the file has {count})")]
+    NoSuchChannel {
+        /// The 0-based index asked for.
+        index: usize,
+        /// Channels in the file.
+        count: usize,
+        /// `drop` or `rename`.
+        action: &'static str,
+    },
+    /// A string entry (a renamed label, say) longer than a CHAR parameter's 255-byte width.
+    #[error("a {group}:{name} entry is {len} bytes; C3D string entries hold at most 255")]
+    EntryTooLong {
+        /// The parameter's group.
+        group: String,
+        /// The parameter's name.
+        name: String,
+        /// The longest entry's length.
+        len: usize,
+    },
+    /// Writing failed.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
 }

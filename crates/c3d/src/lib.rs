@@ -70,7 +70,7 @@ pub mod write;
 
 pub use edit::Editor;
 pub use encoding::{Processor, Storage};
-pub use error::{Malformed, OpenError, ReadError, Warning, WarningCode};
+pub use error::{Malformed, OpenError, ReadError, Warning, WarningCode, WriteError};
 pub use events::{Event, EventSource};
 pub use file::C3dFile;
 pub use frames::{Frame, Frames, Point};
@@ -80,7 +80,7 @@ pub use limits::Limits;
 pub use model::C3d;
 pub use open::FileData;
 pub use params::{DataType, Group, Parameter, Parameters};
-pub use write::{WriteError, WriteOptions};
+pub use write::WriteOptions;
 
 /// The README's example, compiled and run as a doctest.
 #[cfg(doctest)]

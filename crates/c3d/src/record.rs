@@ -7,7 +7,7 @@
 //! parameter's data (empty for a group), then a description length byte and the description.
 
 use crate::encoding::Processor;
-use crate::write::WriteError;
+use crate::error::WriteError;
 
 /// The longest group or parameter name, in bytes.
 pub(crate) const MAX_NAME: usize = 127;

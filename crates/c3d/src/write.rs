@@ -8,6 +8,7 @@
 use std::io::Write;
 
 use crate::encoding::{FloatRangeError, Processor, Storage};
+pub use crate::error::WriteError;
 use crate::frames::Point;
 use crate::model::{records, C3d, ModelRecord, Value};
 use crate::record::{self, RecordFields, MAX_GROUP_ID};
@@ -59,86 +60,6 @@ impl WriteOptions {
             long_frames: LongFrames::Compatible,
         }
     }
-}
-
-/// Why a model could not be written.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum WriteError {
-    /// A group or parameter name longer than 127 bytes.
-    #[error("name {name:?} is {len} bytes; C3D names hold at most 127")]
-    NameTooLong {
-        /// The name.
-        name: String,
-        /// Its length.
-        len: usize,
-    },
-    /// A description longer than 255 bytes.
-    #[error("the description of {name:?} is {len} bytes; C3D descriptions hold at most 255")]
-    DescriptionTooLong {
-        /// The record's name.
-        name: String,
-        /// Its length.
-        len: usize,
-    },
-    /// A record whose size does not fit the 16-bit next-record offset.
-    #[error("parameter {name:?} needs {size} bytes; a C3D record holds at most 32767")]
-    RecordTooLarge {
-        /// The parameter's name.
-        name: String,
-        /// Its size.
-        size: usize,
-    },
-    /// A value whose element count does not match its dimensions, or dimensions over 255.
-    #[error("parameter {name:?}: {problem}")]
-    BadValue {
-        /// The parameter's name.
-        name: String,
-        /// What is wrong.
-        problem: String,
-    },
-    /// The parameter section needs more than 255 blocks.
-    #[error("the parameter section needs {blocks} blocks; C3D allows at most 255")]
-    TooManyBlocks {
-        /// Blocks needed.
-        blocks: usize,
-    },
-    /// The model's arrays disagree with its counts.
-    #[error("the model is inconsistent: {0}")]
-    Shape(String),
-    /// A number the target encoding cannot represent.
-    #[error("{what}: {source}")]
-    FloatRange {
-        /// Where the number is.
-        what: String,
-        /// The failing value.
-        #[source]
-        source: FloatRangeError,
-    },
-    /// A valid point with a coordinate that is not a finite number.
-    #[error("frame {frame}, point {point}: a valid point has a non-finite coordinate")]
-    NonFinite {
-        /// 0-based frame index.
-        frame: usize,
-        /// Point index.
-        point: usize,
-    },
-    /// An analog sample outside the 16-bit range of int16 storage.
-    #[error("frame {frame}: analog sample {value} does not fit {kind} 16-bit storage")]
-    AnalogOverflow {
-        /// 0-based frame index.
-        frame: usize,
-        /// The raw value.
-        value: f32,
-        /// `signed` or `unsigned`.
-        kind: &'static str,
-    },
-    /// An edit asks for something the file does not have.
-    #[error("{0}")]
-    Edit(String),
-    /// Writing failed.
-    #[error(transparent)]
-    Io(#[from] std::io::Error),
 }
 
 /// Writes the model to a new vector.
@@ -213,10 +134,11 @@ impl Plan {
         let frames = m.frame_count;
         let expect_points = frames.checked_mul(n_points);
         if expect_points != Some(m.points.len()) {
-            return Err(WriteError::Shape(format!(
-                "{} points for {frames} frames × {n_points} labels",
-                m.points.len()
-            )));
+            return Err(WriteError::PointsShape {
+                points: m.points.len(),
+                frames,
+                labels: n_points,
+            });
         }
         // No channels: no samples, so header word 10 is 0 (and ANALOG:RATE absent), as
         // py-c3d and ezc3d expect; the model's count then means nothing.
@@ -229,28 +151,28 @@ impl Plan {
             .checked_mul(spf)
             .and_then(|v| v.checked_mul(channels));
         if expect_analog != Some(m.analog.len()) {
-            return Err(WriteError::Shape(format!(
-                "{} analog samples for {frames} frames × {spf} samples × {channels} channels",
-                m.analog.len()
-            )));
+            return Err(WriteError::AnalogShape {
+                samples: m.analog.len(),
+                frames,
+                samples_per_frame: spf,
+                channels,
+            });
         }
         if m.analog_scales.len() != channels || m.analog_offsets.len() != channels {
-            return Err(WriteError::Shape(format!(
-                "{} scales and {} offsets for {channels} analog channels",
-                m.analog_scales.len(),
-                m.analog_offsets.len()
-            )));
+            return Err(WriteError::AnalogCalibration {
+                scales: m.analog_scales.len(),
+                offsets: m.analog_offsets.len(),
+                channels,
+            });
         }
         if n_points > 65535 {
-            return Err(WriteError::Shape(format!(
-                "{n_points} points; the header holds at most 65535"
-            )));
+            return Err(WriteError::TooManyPoints { points: n_points });
         }
-        let analog_words = u16::try_from(channels * spf).map_err(|_| {
-            WriteError::Shape(format!(
-                "{channels} channels × {spf} samples exceed 65535 words per frame"
-            ))
-        })?;
+        let analog_words =
+            u16::try_from(channels * spf).map_err(|_| WriteError::TooManyAnalogWords {
+                channels,
+                samples_per_frame: spf,
+            })?;
         let scale = match o.storage {
             Storage::Float32 => {
                 let s = m.point_scale.abs();
@@ -541,9 +463,10 @@ fn encode_section(recs: &[ModelRecord], p: Processor, blocks: u8) -> Result<Vec<
     if out.len() > len {
         // Setting DATA_START replaces a scalar in place, so the sized section still fits;
         // anything else is a writer bug, which must not become a truncated section.
-        return Err(WriteError::Shape(
-            "the parameter section changed size after DATA_START was set".into(),
-        ));
+        return Err(WriteError::SectionResized {
+            size: out.len(),
+            blocks,
+        });
     }
     out.resize(len, 0);
     Ok(out)
