@@ -292,18 +292,31 @@ fn int16_scale(m: &C3d) -> Result<f32, WriteError> {
     }
 }
 
+/// The parameters the model's fields decide, set over its records: POINT, the frame count,
+/// ANALOG and EVENT, in that order.
 fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
     let mut recs = m.records.clone();
     let r = &mut recs;
-    let n_points = m.point_count();
-    let channels = m.analog_channels();
-    let count16 = |n: usize| Value::int16(u16::try_from(n).unwrap_or(u16::MAX) as i16);
-    records::set(r, "POINT", "USED", count16(n_points));
+    records::set(r, "POINT", "USED", count16(m.point_count()));
     records::set(r, "POINT", "SCALE", Value::float(plan.scale));
     records::set(r, "POINT", "RATE", Value::float(m.point_rate));
     records::set_after(r, "POINT", "DATA_START", Value::int16(0), Some("SCALE"));
+    frame_records(r, m, o, plan);
+    set_strings(r, "POINT", "LABELS", &m.point_labels);
+    set_strings(r, "POINT", "DESCRIPTIONS", &m.point_descriptions);
+    analog_records(r, m, plan);
+    event_records(r, m);
+    recs
+}
 
-    // Frame count.
+/// A count as an int16 scalar, capped at 65535.
+fn count16(n: usize) -> Value {
+    Value::int16(u16::try_from(n).unwrap_or(u16::MAX) as i16)
+}
+
+/// Frame count: POINT:FRAMES, and for long files POINT:LONG_FRAMES and the TRIAL fields as
+/// the options ask.
+fn frame_records(r: &mut Vec<ModelRecord>, m: &C3d, o: &WriteOptions, plan: &Plan) {
     let frames = m.frame_count;
     let long = plan.header_last == u16::MAX && (plan.last >= 65535 || frames >= 65535);
     let split = |v: u64| {
@@ -343,11 +356,12 @@ fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
         records::remove(r, "TRIAL", "ACTUAL_START_FIELD");
         records::remove(r, "TRIAL", "ACTUAL_END_FIELD");
     }
+}
 
-    set_strings(r, "POINT", "LABELS", &m.point_labels);
-    set_strings(r, "POINT", "DESCRIPTIONS", &m.point_descriptions);
-
-    // Analog.
+/// Analog: ANALOG:USED, RATE, the label arrays, SCALE and OFFSET (re-coded where int16 storage
+/// needs it), GEN_SCALE and FORMAT.
+fn analog_records(r: &mut Vec<ModelRecord>, m: &C3d, plan: &Plan) {
+    let channels = m.analog_channels();
     records::set(r, "ANALOG", "USED", count16(channels));
     // The rate agrees with header word 10 (the plan's samples per frame): py-c3d refuses a
     // file whose ANALOG:RATE / POINT:RATE differs from it. Without channels the rate is left
@@ -403,8 +417,10 @@ fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
     } else if records::get(r, "ANALOG", "FORMAT").is_some() {
         records::set(r, "ANALOG", "FORMAT", Value::string("SIGNED"));
     }
+}
 
-    // Events.
+/// Events: the EVENT group, when the model has events or the records already had one.
+fn event_records(r: &mut Vec<ModelRecord>, m: &C3d) {
     if !m.events.is_empty() || records::get(r, "EVENT", "USED").is_some() {
         let ev = &m.events;
         records::set(r, "EVENT", "USED", count16(ev.len()));
@@ -429,7 +445,6 @@ fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
             set_strings(r, "EVENT", "SUBJECTS", &col(|e| &e.subject));
         }
     }
-    recs
 }
 
 /// Sets a string array, 255 entries per parameter (`NAME`, `NAME2` …), keeping an existing
