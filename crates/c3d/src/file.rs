@@ -68,21 +68,12 @@ impl<'a> C3dFile<'a> {
         let section = data_section(data, p, start, frame_words * storage.word_size(), w)?;
         let (first_frame, claimed) = frame_range(&header, p, w);
         let frame_count = frame_count(claimed, &section, limits, w)?;
+        let frames = (first_frame, claimed, frame_count);
+        let layout = layout(processor, storage, start, &section, frames);
         let points = point_info(p, point_count, scale, point_rate, w);
         let analog = analog_info(p, &shape, w);
         let events = events::collect(&header, p, point_rate, w);
         let rotation = rotation_info(p, point_rate);
-        let layout = Layout {
-            processor,
-            storage,
-            data_start_block: start.block,
-            data_offset: start.offset,
-            frame_size: section.frame_size,
-            first_frame,
-            frame_count,
-            claimed_frame_count: claimed,
-            frames_in_data: section.frames_in_data,
-        };
         let decoder = Decoder::new(&layout, &points, &analog);
         check_point_words(data, &layout, point_count, w);
         Ok(C3dFile {
@@ -661,6 +652,29 @@ fn frame_count(
         claimed
     };
     Ok(count)
+}
+
+/// The layout: encoding, where the data starts, the frame size, and `frames` = (first frame,
+/// claimed count, count read).
+fn layout(
+    processor: Processor,
+    storage: Storage,
+    start: DataStart,
+    section: &DataSection,
+    frames: (u32, usize, usize),
+) -> Layout {
+    let (first_frame, claimed_frame_count, frame_count) = frames;
+    Layout {
+        processor,
+        storage,
+        data_start_block: start.block,
+        data_offset: start.offset,
+        frame_size: section.frame_size,
+        first_frame,
+        frame_count,
+        claimed_frame_count,
+        frames_in_data: section.frames_in_data,
+    }
 }
 
 /// Labels: `group:name` (with its continuations) for `n` items, numbered past its end.
