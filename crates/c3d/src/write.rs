@@ -769,3 +769,40 @@ fn encode_point(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_long_description_is_a_typed_error() {
+        let mut m = C3d::new(100.0);
+        m.set_parameter("VENDOR", "NOTE", Value::int16(1));
+        for r in &mut m.records {
+            if let ModelRecord::Parameter { description, .. } = r {
+                *description = "d".repeat(256);
+            }
+        }
+        match to_vec(&m, &WriteOptions::default()) {
+            Err(WriteError::DescriptionTooLong { name, len }) => {
+                assert_eq!((name.as_str(), len), ("NOTE", 256));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn inconsistent_shapes_name_their_counts() {
+        let mut m = C3d::new(100.0);
+        m.add_point("A", &[Some([0.0; 3]); 3]);
+        m.points.pop();
+        assert!(matches!(
+            to_vec(&m, &WriteOptions::default()),
+            Err(WriteError::PointsShape {
+                points: 2,
+                frames: 3,
+                labels: 1
+            })
+        ));
+    }
+}
