@@ -8,8 +8,10 @@
 use std::io::Write;
 
 use crate::encoding::{FloatRangeError, Processor, Storage};
+pub use crate::error::WriteError;
 use crate::frames::Point;
 use crate::model::{records, C3d, ModelRecord, Value};
+use crate::record::{self, RecordFields, MAX_GROUP_ID};
 use crate::spec;
 
 /// How a file of more than 65535 frames records its frame count (the header cannot).
@@ -58,86 +60,6 @@ impl WriteOptions {
             long_frames: LongFrames::Compatible,
         }
     }
-}
-
-/// Why a model could not be written.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum WriteError {
-    /// A group or parameter name longer than 127 bytes.
-    #[error("name {name:?} is {len} bytes; C3D names hold at most 127")]
-    NameTooLong {
-        /// The name.
-        name: String,
-        /// Its length.
-        len: usize,
-    },
-    /// A description longer than 255 bytes.
-    #[error("the description of {name:?} is {len} bytes; C3D descriptions hold at most 255")]
-    DescriptionTooLong {
-        /// The record's name.
-        name: String,
-        /// Its length.
-        len: usize,
-    },
-    /// A record whose size does not fit the 16-bit next-record offset.
-    #[error("parameter {name:?} needs {size} bytes; a C3D record holds at most 32767")]
-    RecordTooLarge {
-        /// The parameter's name.
-        name: String,
-        /// Its size.
-        size: usize,
-    },
-    /// A value whose element count does not match its dimensions, or dimensions over 255.
-    #[error("parameter {name:?}: {problem}")]
-    BadValue {
-        /// The parameter's name.
-        name: String,
-        /// What is wrong.
-        problem: String,
-    },
-    /// The parameter section needs more than 255 blocks.
-    #[error("the parameter section needs {blocks} blocks; C3D allows at most 255")]
-    TooManyBlocks {
-        /// Blocks needed.
-        blocks: usize,
-    },
-    /// The model's arrays disagree with its counts.
-    #[error("the model is inconsistent: {0}")]
-    Shape(String),
-    /// A number the target encoding cannot represent.
-    #[error("{what}: {source}")]
-    FloatRange {
-        /// Where the number is.
-        what: String,
-        /// The failing value.
-        #[source]
-        source: FloatRangeError,
-    },
-    /// A valid point with a coordinate that is not a finite number.
-    #[error("frame {frame}, point {point}: a valid point has a non-finite coordinate")]
-    NonFinite {
-        /// 0-based frame index.
-        frame: usize,
-        /// Point index.
-        point: usize,
-    },
-    /// An analog sample outside the 16-bit range of int16 storage.
-    #[error("frame {frame}: analog sample {value} does not fit {kind} 16-bit storage")]
-    AnalogOverflow {
-        /// 0-based frame index.
-        frame: usize,
-        /// The raw value.
-        value: f32,
-        /// `signed` or `unsigned`.
-        kind: &'static str,
-    },
-    /// An edit asks for something the file does not have.
-    #[error("{0}")]
-    Edit(String),
-    /// Writing failed.
-    #[error(transparent)]
-    Io(#[from] std::io::Error),
 }
 
 /// Writes the model to a new vector.
@@ -212,10 +134,11 @@ impl Plan {
         let frames = m.frame_count;
         let expect_points = frames.checked_mul(n_points);
         if expect_points != Some(m.points.len()) {
-            return Err(WriteError::Shape(format!(
-                "{} points for {frames} frames × {n_points} labels",
-                m.points.len()
-            )));
+            return Err(WriteError::PointsShape {
+                points: m.points.len(),
+                frames,
+                labels: n_points,
+            });
         }
         // No channels: no samples, so header word 10 is 0 (and ANALOG:RATE absent), as
         // py-c3d and ezc3d expect; the model's count then means nothing.
@@ -228,28 +151,28 @@ impl Plan {
             .checked_mul(spf)
             .and_then(|v| v.checked_mul(channels));
         if expect_analog != Some(m.analog.len()) {
-            return Err(WriteError::Shape(format!(
-                "{} analog samples for {frames} frames × {spf} samples × {channels} channels",
-                m.analog.len()
-            )));
+            return Err(WriteError::AnalogShape {
+                samples: m.analog.len(),
+                frames,
+                samples_per_frame: spf,
+                channels,
+            });
         }
         if m.analog_scales.len() != channels || m.analog_offsets.len() != channels {
-            return Err(WriteError::Shape(format!(
-                "{} scales and {} offsets for {channels} analog channels",
-                m.analog_scales.len(),
-                m.analog_offsets.len()
-            )));
+            return Err(WriteError::AnalogCalibration {
+                scales: m.analog_scales.len(),
+                offsets: m.analog_offsets.len(),
+                channels,
+            });
         }
         if n_points > 65535 {
-            return Err(WriteError::Shape(format!(
-                "{n_points} points; the header holds at most 65535"
-            )));
+            return Err(WriteError::TooManyPoints { points: n_points });
         }
-        let analog_words = u16::try_from(channels * spf).map_err(|_| {
-            WriteError::Shape(format!(
-                "{channels} channels × {spf} samples exceed 65535 words per frame"
-            ))
-        })?;
+        let analog_words =
+            u16::try_from(channels * spf).map_err(|_| WriteError::TooManyAnalogWords {
+                channels,
+                samples_per_frame: spf,
+            })?;
         let scale = match o.storage {
             Storage::Float32 => {
                 let s = m.point_scale.abs();
@@ -369,18 +292,31 @@ fn int16_scale(m: &C3d) -> Result<f32, WriteError> {
     }
 }
 
+/// The parameters the model's fields decide, set over its records: POINT, the frame count,
+/// ANALOG and EVENT, in that order.
 fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
     let mut recs = m.records.clone();
     let r = &mut recs;
-    let n_points = m.point_count();
-    let channels = m.analog_channels();
-    let count16 = |n: usize| Value::int16(u16::try_from(n).unwrap_or(u16::MAX) as i16);
-    records::set(r, "POINT", "USED", count16(n_points));
+    records::set(r, "POINT", "USED", count16(m.point_count()));
     records::set(r, "POINT", "SCALE", Value::float(plan.scale));
     records::set(r, "POINT", "RATE", Value::float(m.point_rate));
     records::set_after(r, "POINT", "DATA_START", Value::int16(0), Some("SCALE"));
+    frame_records(r, m, o, plan);
+    set_strings(r, "POINT", "LABELS", &m.point_labels);
+    set_strings(r, "POINT", "DESCRIPTIONS", &m.point_descriptions);
+    analog_records(r, m, plan);
+    event_records(r, m);
+    recs
+}
 
-    // Frame count.
+/// A count as an int16 scalar, capped at 65535.
+fn count16(n: usize) -> Value {
+    Value::int16(u16::try_from(n).unwrap_or(u16::MAX) as i16)
+}
+
+/// Frame count: POINT:FRAMES, and for long files POINT:LONG_FRAMES and the TRIAL fields as
+/// the options ask.
+fn frame_records(r: &mut Vec<ModelRecord>, m: &C3d, o: &WriteOptions, plan: &Plan) {
     let frames = m.frame_count;
     let long = plan.header_last == u16::MAX && (plan.last >= 65535 || frames >= 65535);
     let split = |v: u64| {
@@ -420,11 +356,12 @@ fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
         records::remove(r, "TRIAL", "ACTUAL_START_FIELD");
         records::remove(r, "TRIAL", "ACTUAL_END_FIELD");
     }
+}
 
-    set_strings(r, "POINT", "LABELS", &m.point_labels);
-    set_strings(r, "POINT", "DESCRIPTIONS", &m.point_descriptions);
-
-    // Analog.
+/// Analog: ANALOG:USED, RATE, the label arrays, SCALE and OFFSET (re-coded where int16 storage
+/// needs it), GEN_SCALE and FORMAT.
+fn analog_records(r: &mut Vec<ModelRecord>, m: &C3d, plan: &Plan) {
+    let channels = m.analog_channels();
     records::set(r, "ANALOG", "USED", count16(channels));
     // The rate agrees with header word 10 (the plan's samples per frame): py-c3d refuses a
     // file whose ANALOG:RATE / POINT:RATE differs from it. Without channels the rate is left
@@ -480,8 +417,10 @@ fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
     } else if records::get(r, "ANALOG", "FORMAT").is_some() {
         records::set(r, "ANALOG", "FORMAT", Value::string("SIGNED"));
     }
+}
 
-    // Events.
+/// Events: the EVENT group, when the model has events or the records already had one.
+fn event_records(r: &mut Vec<ModelRecord>, m: &C3d) {
     if !m.events.is_empty() || records::get(r, "EVENT", "USED").is_some() {
         let ev = &m.events;
         records::set(r, "EVENT", "USED", count16(ev.len()));
@@ -506,7 +445,6 @@ fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
             set_strings(r, "EVENT", "SUBJECTS", &col(|e| &e.subject));
         }
     }
-    recs
 }
 
 /// Sets a string array, 255 entries per parameter (`NAME`, `NAME2` …), keeping an existing
@@ -540,77 +478,59 @@ fn encode_section(recs: &[ModelRecord], p: Processor, blocks: u8) -> Result<Vec<
     if out.len() > len {
         // Setting DATA_START replaces a scalar in place, so the sized section still fits;
         // anything else is a writer bug, which must not become a truncated section.
-        return Err(WriteError::Shape(
-            "the parameter section changed size after DATA_START was set".into(),
-        ));
+        return Err(WriteError::SectionResized {
+            size: out.len(),
+            blocks,
+        });
     }
     out.resize(len, 0);
     Ok(out)
 }
 
-/// Encodes one record; `last` writes a zero next-record offset, which ends the list.
+/// Encodes one record with [`record::encode`]; `last` writes a zero next-record offset, which
+/// ends the list.
 pub(crate) fn encode_record(
     r: &ModelRecord,
     p: Processor,
     last: bool,
 ) -> Result<Vec<u8>, WriteError> {
-    let (name, locked, description) = match r {
+    let mut body = Vec::new();
+    let (name, locked, description, id) = match r {
         ModelRecord::Group {
             name,
             locked,
             description,
-            ..
-        }
-        | ModelRecord::Parameter {
+            id,
+        } => (
+            name,
+            *locked,
+            description,
+            -((*id).clamp(1, MAX_GROUP_ID) as i8),
+        ),
+        ModelRecord::Parameter {
             name,
             locked,
             description,
-            ..
-        } => (name, *locked, description),
-    };
-    let nb = name.as_bytes();
-    if nb.is_empty() || nb.len() > 127 {
-        return Err(WriteError::NameTooLong {
-            name: name.clone(),
-            len: nb.len(),
-        });
-    }
-    let db = description.as_bytes();
-    if db.len() > 255 {
-        return Err(WriteError::DescriptionTooLong {
-            name: name.clone(),
-            len: db.len(),
-        });
-    }
-    let len_byte = if locked {
-        -(nb.len() as i8)
-    } else {
-        nb.len() as i8
-    };
-    let mut out = vec![len_byte as u8];
-    let mut body = Vec::new();
-    match r {
-        ModelRecord::Group { id, .. } => {
-            out.push((-(i16::from((*id).clamp(1, 127)))) as i8 as u8);
-        }
-        ModelRecord::Parameter {
-            group_id, value, ..
+            group_id,
+            value,
         } => {
-            out.push((*group_id).clamp(1, 127));
             encode_value(&mut body, name, value, p)?;
+            (
+                name,
+                *locked,
+                description,
+                (*group_id).clamp(1, MAX_GROUP_ID) as i8,
+            )
         }
-    }
-    out.extend_from_slice(nb);
-    body.push(db.len() as u8);
-    body.extend_from_slice(db);
-    let next = if last { 0 } else { body.len() + 2 };
-    let next = i16::try_from(next).map_err(|_| WriteError::RecordTooLarge {
-        name: name.clone(),
-        size: body.len() + 2,
-    })?;
-    out.extend(p.put_u16(next as u16));
-    out.extend(body);
-    Ok(out)
+    };
+    let fields = RecordFields {
+        locked,
+        id,
+        name: name.as_bytes(),
+        body: &body,
+        description: description.as_bytes(),
+    };
+    record::encode(fields, p, last)
 }
 
 pub(crate) fn encode_value(
@@ -848,4 +768,41 @@ fn encode_point(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_long_description_is_a_typed_error() {
+        let mut m = C3d::new(100.0);
+        m.set_parameter("VENDOR", "NOTE", Value::int16(1));
+        for r in &mut m.records {
+            if let ModelRecord::Parameter { description, .. } = r {
+                *description = "d".repeat(256);
+            }
+        }
+        match to_vec(&m, &WriteOptions::default()) {
+            Err(WriteError::DescriptionTooLong { name, len }) => {
+                assert_eq!((name.as_str(), len), ("NOTE", 256));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn inconsistent_shapes_name_their_counts() {
+        let mut m = C3d::new(100.0);
+        m.add_point("A", &[Some([0.0; 3]); 3]);
+        m.points.pop();
+        assert!(matches!(
+            to_vec(&m, &WriteOptions::default()),
+            Err(WriteError::PointsShape {
+                points: 2,
+                frames: 3,
+                labels: 1
+            })
+        ));
+    }
 }
