@@ -44,42 +44,50 @@
 //! # Ok::<(), c3d::OpenError>(())
 //! ```
 //!
-//! The crate has three layers: [`C3dFile`] (borrowed, lazy views over the bytes), [`model::C3d`]
-//! (an owned, editable file, written in any encoding by [`mod@write`]), and [`Editor`] (edits that
-//! keep every untouched byte). It has no Cargo features and no unsafe code outside the one
+//! The crate has three layers, which its folders show: `read/` gives [`C3dFile`] (borrowed,
+//! lazy views over the bytes); [`model::C3d`] is an owned, editable file; `write/` writes a
+//! model in any encoding ([`mod@write`]) and edits a read file keeping every untouched byte
+//! ([`Editor`]). It has no Cargo features and no unsafe code outside the one
 //! memory-map call in [`FileData::open`].
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 #![deny(missing_debug_implementations)]
 
-pub mod edit;
+// The layers, each using only those above it in this list:
+// - `spec`, `encoding`, `error`, `limits`, `record`: the format's constants, the three
+//   processors' number encodings, the error and warning types, the reader's bounds, and the
+//   parameter record's bytes (the one encoder and group-id allocator that the model, the
+//   writer and the editor share);
+// - `read/`: the borrowed, lazy reader (header → parameters → layout → file → frames, events;
+//   `open` maps a file);
+// - `model`: the owned file, built from a `read::file::C3dFile` or from scratch;
+// - `write/`: the writer of a model (`write`, with its `plan`) and the byte-preserving editor
+//   of a read file (`edit`).
+// No module imports one below it.
 pub mod encoding;
 mod error;
-mod events;
-mod file;
-mod frames;
-mod header;
-mod layout;
 mod limits;
 pub mod model;
-mod open;
-pub mod params;
+mod read;
 mod record;
 pub mod spec;
 pub mod write;
 
-pub use edit::Editor;
+pub use read::params;
+pub use write::edit;
+
 pub use encoding::{Processor, Storage};
 pub use error::{Malformed, OpenError, ReadError, Warning, WarningCode, WriteError};
-pub use events::{Event, EventSource};
-pub use file::C3dFile;
-pub use frames::{Frame, Frames, Point};
-pub use header::{Header, HeaderEvent};
-pub use layout::{AnalogInfo, Layout, PointInfo, RotationInfo};
 pub use limits::Limits;
 pub use model::C3d;
-pub use open::FileData;
-pub use params::{DataType, Group, Parameter, Parameters};
+pub use read::events::{Event, EventSource};
+pub use read::file::C3dFile;
+pub use read::frames::{Frame, Frames, Point};
+pub use read::header::{Header, HeaderEvent};
+pub use read::layout::{AnalogInfo, Layout, PointInfo, RotationInfo};
+pub use read::open::FileData;
+pub use read::params::{DataType, Group, Parameter, Parameters};
+pub use write::edit::Editor;
 pub use write::WriteOptions;
 
 /// The README's example, compiled and run as a doctest.

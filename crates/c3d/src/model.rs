@@ -5,10 +5,10 @@
 //! rates, events) as typed fields, and every parameter record of the file in file order, so
 //! that groups and parameters the model does not interpret survive conversion unchanged.
 
-use crate::events::EventSource;
-use crate::file::C3dFile;
-use crate::frames::Point;
-use crate::params::{DataType, Record};
+use crate::read::events::EventSource;
+use crate::read::file::C3dFile;
+use crate::read::frames::Point;
+use crate::read::params::{DataType, Record};
 
 /// A parameter's value: its type, dimensions and elements.
 #[derive(Clone, Debug, PartialEq)]
@@ -148,7 +148,7 @@ impl Value {
         }
     }
 
-    pub(crate) fn from_parameter(p: &crate::params::Parameter<'_>) -> Value {
+    pub(crate) fn from_parameter(p: &crate::read::params::Parameter<'_>) -> Value {
         let dims = p.dims.to_vec();
         match p.data_type {
             DataType::Char => Value::Char {

@@ -1,5 +1,5 @@
 //! The parameter record's encoding and the group-number allocator, shared by the writer
-//! ([`crate::write`]) and the editor ([`crate::edit`]), so both give one answer.
+//! ([`crate::write`]) and the editor ([`crate::write::edit`]), so both give one answer.
 //!
 //! A record is laid out as the reader expects it (`params::parse`): a signed name length
 //! (negative when locked), a signed group number (negative for a group, the owning group's

@@ -10,9 +10,9 @@ use std::io::Write;
 
 use crate::encoding::Processor;
 use crate::error::WriteError;
-use crate::file::C3dFile;
 use crate::model::Value;
-use crate::params::{name_eq, DataType, Parameter, Record};
+use crate::read::file::C3dFile;
+use crate::read::params::{name_eq, DataType, Parameter, Record};
 use crate::record::{self, RecordFields};
 use crate::spec;
 use crate::write::encode_value;
@@ -781,10 +781,10 @@ impl Changes {
     /// Keeps the EVENT group's events whose frame lies in `first..=last`, filtering every EVENT
     /// parameter that has one entry per event.
     fn events(&mut self, f: &C3dFile<'_>, first: u32, last: u32) -> Result<(), WriteError> {
-        let param_events: Vec<&crate::events::Event> = f
+        let param_events: Vec<&crate::read::events::Event> = f
             .events()
             .iter()
-            .filter(|e| e.source == crate::events::EventSource::Parameters)
+            .filter(|e| e.source == crate::read::events::EventSource::Parameters)
             .collect();
         if param_events.is_empty() {
             return Ok(());
@@ -945,7 +945,7 @@ impl Changes {
                 Record::Parameter(q) => (q.group_id, q.name),
             };
             if let Some(name) = ps.group_name(id) {
-                let n = crate::params::trim_text(name);
+                let n = crate::read::params::trim_text(name);
                 match last_of_group
                     .iter_mut()
                     .find(|(g, _)| g.eq_ignore_ascii_case(&n))
@@ -1062,10 +1062,10 @@ fn header_events(
     let hdr = f.header();
     let rate = f.points().rate;
     let used = hdr.used_events();
-    let kept: Vec<&crate::header::HeaderEvent> = used
+    let kept: Vec<&crate::read::header::HeaderEvent> = used
         .iter()
         .filter(|e| {
-            let fr = crate::events::frame_of(f64::from(e.time), rate);
+            let fr = crate::read::events::frame_of(f64::from(e.time), rate);
             fr >= i64::from(first) && fr <= i64::from(last)
         })
         .collect();

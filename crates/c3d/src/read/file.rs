@@ -2,12 +2,12 @@
 
 use crate::encoding::{Processor, Storage};
 use crate::error::{Malformed, ReadError, Warning, WarningCode};
-use crate::events::{self, Event};
-use crate::frames::{Decoder, Frame, Frames};
-use crate::header::Header;
-use crate::layout::{AnalogInfo, Layout, PointInfo, RotationInfo};
 use crate::limits::Limits;
-use crate::params::{self, Parameters};
+use crate::read::events::{self, Event};
+use crate::read::frames::{Decoder, Frame, Frames};
+use crate::read::header::Header;
+use crate::read::layout::{AnalogInfo, Layout, PointInfo, RotationInfo};
+use crate::read::params::{self, Parameters};
 use crate::spec;
 
 /// A C3D file parsed from bytes it borrows.
@@ -881,7 +881,7 @@ fn check_point_words(
 /// Cuts the parameter list at the data section once its start is known (when header word 9 is
 /// zero it is known only from POINT:DATA_START): records starting inside it are frame bytes,
 /// not records, and a record's span ends there at the latest (its fields may run on, which
-/// [`Span::overlaps_next`](crate::params::Span::overlaps_next) then says).
+/// [`Span::overlaps_next`](crate::read::params::Span::overlaps_next) then says).
 fn bound_by_data<'a>(
     mut p: Parameters<'a>,
     data_offset: usize,

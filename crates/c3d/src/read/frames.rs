@@ -1,7 +1,7 @@
 //! Frames: lazy, borrowed views of one frame's bytes that decode on access.
 
 use crate::encoding::{Encoding, EncodingFn, Processor, Storage};
-use crate::layout::{AnalogInfo, Layout, PointInfo};
+use crate::read::layout::{AnalogInfo, Layout, PointInfo};
 
 /// A 3-D point sample as stored: coordinates in file units, and the fourth word decoded per the
 /// specification (high byte: camera mask; low byte: residual in units of |POINT:SCALE|).

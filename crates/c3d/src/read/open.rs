@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::OpenError;
-use crate::file::C3dFile;
 use crate::limits::Limits;
+use crate::read::file::C3dFile;
 
 /// A file's bytes, memory-mapped or read, that [`C3dFile`] borrows from.
 #[derive(Debug)]

@@ -1,8 +1,8 @@
 //! Events from the header's 18 slots and from the EVENT group, as one list.
 
 use crate::error::{Warning, WarningCode};
-use crate::header::Header;
-use crate::params::Parameters;
+use crate::read::header::Header;
+use crate::read::params::Parameters;
 
 /// Where an event was read from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -1,0 +1,188 @@
+//! What the writer decides once, before it writes a byte: the scale, the frame numbering and
+//! the analog layout (with the re-coding of channels whose samples do not fit int16).
+
+use crate::encoding::{FloatRangeError, Storage};
+use crate::model::C3d;
+
+use super::{WriteError, WriteOptions};
+
+/// What the writer decides once: scale, frame numbering, analog layout.
+pub(super) struct Plan {
+    /// The POINT:SCALE to write (negative for float storage).
+    pub(super) scale: f32,
+    pub(super) first: u64,
+    pub(super) last: u64,
+    pub(super) header_first: u16,
+    pub(super) header_last: u16,
+    pub(super) analog_words: u16,
+    /// Analog samples per channel per frame (header word 10; the model's value, at least 1,
+    /// when there are channels; 0 without channels).
+    pub(super) spf: usize,
+    /// Per channel, how int16 storage re-codes samples that do not fit (never for float).
+    pub(super) analog_recode: Vec<Option<Recode>>,
+}
+
+impl Plan {
+    pub(super) fn new(m: &C3d, o: &WriteOptions) -> Result<Plan, WriteError> {
+        let n_points = m.point_count();
+        let channels = m.analog_channels();
+        let frames = m.frame_count;
+        let expect_points = frames.checked_mul(n_points);
+        if expect_points != Some(m.points.len()) {
+            return Err(WriteError::PointsShape {
+                points: m.points.len(),
+                frames,
+                labels: n_points,
+            });
+        }
+        // No channels: no samples, so header word 10 is 0 (and ANALOG:RATE absent), as
+        // py-c3d and ezc3d expect; the model's count then means nothing.
+        let spf = if channels == 0 {
+            0
+        } else {
+            m.analog_samples_per_frame.max(1)
+        };
+        let expect_analog = frames
+            .checked_mul(spf)
+            .and_then(|v| v.checked_mul(channels));
+        if expect_analog != Some(m.analog.len()) {
+            return Err(WriteError::AnalogShape {
+                samples: m.analog.len(),
+                frames,
+                samples_per_frame: spf,
+                channels,
+            });
+        }
+        if m.analog_scales.len() != channels || m.analog_offsets.len() != channels {
+            return Err(WriteError::AnalogCalibration {
+                scales: m.analog_scales.len(),
+                offsets: m.analog_offsets.len(),
+                channels,
+            });
+        }
+        if n_points > 65535 {
+            return Err(WriteError::TooManyPoints { points: n_points });
+        }
+        let analog_words =
+            u16::try_from(channels * spf).map_err(|_| WriteError::TooManyAnalogWords {
+                channels,
+                samples_per_frame: spf,
+            })?;
+        let scale = match o.storage {
+            Storage::Float32 => {
+                let s = m.point_scale.abs();
+                -(if s > 0.0 && s.is_finite() { s } else { 1.0 })
+            }
+            Storage::Int16 => int16_scale(m)?,
+        };
+        let analog_recode = match o.storage {
+            Storage::Float32 => vec![None; channels],
+            Storage::Int16 => analog_recoding(m),
+        };
+        // DEC cannot hold the tiniest floats: a scale flushed to zero would flip the storage.
+        let stored = o
+            .processor
+            .f32(
+                o.processor
+                    .put_f32(scale)
+                    .map_err(|source| WriteError::FloatRange {
+                        what: "POINT:SCALE".into(),
+                        source,
+                    })?,
+            );
+        if stored == 0.0 && scale != 0.0 {
+            return Err(WriteError::FloatRange {
+                what: "POINT:SCALE".into(),
+                source: FloatRangeError { value: scale },
+            });
+        }
+        let first = u64::from(m.first_frame.max(1));
+        // No frames: the header's range is empty (last = first − 1), as C3D writes it.
+        let last = (first + frames as u64).saturating_sub(1);
+        // 65535 itself is ambiguous (POINT:FRAMES = 0xFFFF is how files say "more"), so it
+        // is written the long way too.
+        let long = last >= 65535 || frames >= 65535;
+        Ok(Plan {
+            scale,
+            first,
+            last,
+            header_first: u16::try_from(first).unwrap_or(u16::MAX),
+            // (No frames: first − 1, an empty range whatever the first frame; py-c3d counts
+            // last − first + 1 frames.)
+            header_last: if long { u16::MAX } else { last as u16 },
+            analog_words,
+            spf,
+            analog_recode,
+        })
+    }
+}
+
+/// How one analog channel is re-coded for int16 storage when its raw samples or offset do not
+/// fit 16 bits: value = (raw − OFFSET) × SCALE is kept by a new offset, and, when the values
+/// span more than 65536 counts, by a coarser step (SCALE × `step`), rounding to half a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Recode {
+    pub(super) step: f64,
+    pub(super) offset: i32,
+}
+
+/// Per channel, `None` when the stored samples and offset already fit; otherwise the re-coding.
+fn analog_recoding(m: &C3d) -> Vec<Option<Recode>> {
+    let ch = m.analog_channels();
+    let (lo, hi) = if m.analog_unsigned {
+        (0f64, 65535f64)
+    } else {
+        (-32768f64, 32767f64)
+    };
+    (0..ch)
+        .map(|c| {
+            let offset = f64::from(m.analog_offsets.get(c).copied().unwrap_or(0));
+            let samples = m
+                .analog
+                .iter()
+                .skip(c)
+                .step_by(ch)
+                .map(|&v| f64::from(v).round());
+            let (mut min, mut max) = (offset, offset);
+            for r in samples.clone() {
+                min = min.min(r);
+                max = max.max(r);
+            }
+            if min >= lo && max <= hi {
+                return None;
+            }
+            // Counts relative to the offset, with 0 in the range so the new offset fits too.
+            let (cmin, cmax) = ((min - offset).min(0.0), (max - offset).max(0.0));
+            let step = ((cmax - cmin) / (hi - lo)).ceil().max(1.0);
+            let new_min = (cmin / step).round();
+            let offset = (lo - new_min.min(0.0)) as i32;
+            Some(Recode { step, offset })
+        })
+        .collect()
+}
+
+/// The int16 scale: the model's when no coordinate overflows with it, otherwise the smallest
+/// that fits the largest coordinate.
+fn int16_scale(m: &C3d) -> Result<f32, WriteError> {
+    let n = m.point_count().max(1);
+    let mut max_abs = 0f32;
+    for (i, p) in m.points.iter().enumerate() {
+        if p.is_valid() {
+            if !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()) {
+                return Err(WriteError::NonFinite {
+                    frame: i / n,
+                    point: i % n,
+                });
+            }
+            max_abs = max_abs.max(p.x.abs()).max(p.y.abs()).max(p.z.abs());
+        }
+    }
+    let s = m.point_scale.abs();
+    let s = if s > 0.0 && s.is_finite() { s } else { 1.0 };
+    if (f64::from(max_abs) / f64::from(s)).round() <= 32767.0 {
+        Ok(s)
+    } else {
+        // Leave headroom so that rounding can never reach 32768.
+        Ok(max_abs / 32000.0)
+    }
+}
