@@ -175,6 +175,21 @@ pub struct Warning {
     pub offset: Option<u64>,
 }
 
+/// Adds a warning: the one way every reader module records a quirk, so that each is built and
+/// serialised the same way (`code`, `message`, `offset`).
+pub(crate) fn warn(
+    warnings: &mut Vec<Warning>,
+    code: WarningCode,
+    message: impl Into<String>,
+    offset: Option<usize>,
+) {
+    warnings.push(Warning {
+        code,
+        message: message.into(),
+        offset: offset.map(|o| o as u64),
+    });
+}
+
 impl std::fmt::Display for Warning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self.offset {

@@ -1,6 +1,6 @@
 //! Events from the header's 18 slots and from the EVENT group, as one list.
 
-use crate::error::{Warning, WarningCode};
+use crate::error::{warn, Warning, WarningCode};
 use crate::read::header::Header;
 use crate::read::params::Parameters;
 
@@ -89,11 +89,12 @@ pub(crate) fn collect(
         .and_then(|p| p.first_count())
         .map_or(available, |u| u as usize);
     if used > available {
-        warnings.push(Warning {
-            code: WarningCode::Event,
-            message: format!("EVENT:USED is {used} but EVENT:TIMES holds {available} times"),
-            offset: None,
-        });
+        warn(
+            warnings,
+            WarningCode::Event,
+            format!("EVENT:USED is {used} but EVENT:TIMES holds {available} times"),
+            None,
+        );
     }
     let strings = |name: &str| params.strings_continued("EVENT", name).unwrap_or_default();
     let labels = strings("LABELS");

@@ -1,7 +1,7 @@
 //! [`C3dFile`]: a parsed, borrowed view of a whole C3D file.
 
 use crate::encoding::{Processor, Storage};
-use crate::error::{Malformed, ReadError, Warning, WarningCode};
+use crate::error::{warn, Malformed, ReadError, Warning, WarningCode};
 use crate::limits::Limits;
 use crate::read::events::{self, Event};
 use crate::read::frames::{Decoder, Frame, Frames};
@@ -27,14 +27,6 @@ pub struct C3dFile<'a> {
     rotation: Option<RotationInfo>,
     decoder: Decoder,
     warnings: Vec<Warning>,
-}
-
-fn warn(warnings: &mut Vec<Warning>, code: WarningCode, message: String, offset: Option<usize>) {
-    warnings.push(Warning {
-        code,
-        message,
-        offset: offset.map(|o| o as u64),
-    });
 }
 
 impl<'a> C3dFile<'a> {
@@ -789,7 +781,7 @@ fn analog_info(p: &Parameters<'_>, shape: &AnalogShape, warnings: &mut Vec<Warni
         warn(
             warnings,
             WarningCode::Analog,
-            "ANALOG:FORMAT is missing and ANALOG:OFFSET holds negative values: read as SIGNED, as the specification says; if the converter was unsigned, the file needs ANALOG:FORMAT = UNSIGNED".into(),
+            "ANALOG:FORMAT is missing and ANALOG:OFFSET holds negative values: read as SIGNED, as the specification says; if the converter was unsigned, the file needs ANALOG:FORMAT = UNSIGNED",
             None,
         );
     }
@@ -809,7 +801,7 @@ fn analog_offsets(
         warn(
             warnings,
             WarningCode::ParameterType,
-            "ANALOG:OFFSET is stored as float, not int16; using its values".into(),
+            "ANALOG:OFFSET is stored as float, not int16; using its values",
             offsets_param.map(|q| q.span.start),
         );
     }

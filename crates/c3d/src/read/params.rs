@@ -6,7 +6,7 @@
 use std::borrow::Cow;
 
 use crate::encoding::Processor;
-use crate::error::{Malformed, ReadError, Warning, WarningCode};
+use crate::error::{warn, Malformed, ReadError, Warning, WarningCode};
 use crate::limits::Limits;
 use crate::spec;
 
@@ -445,14 +445,15 @@ pub(crate) fn parse<'a>(
         }
         if pos >= declared_end && !warned_past {
             warned_past = true;
-            warnings.push(Warning {
-                code: WarningCode::ParametersPastBlockCount,
-                message: format!(
+            warn(
+                warnings,
+                WarningCode::ParametersPastBlockCount,
+                format!(
                     "parameter records continue past the {} block(s) the section declares",
                     prefix[2]
                 ),
-                offset: Some(pos as u64),
-            });
+                Some(pos),
+            );
         }
         let head = read_head(&cur, pos, name_len, processor)?;
         let (mut record, fields_end) = if id < 0 {
@@ -513,14 +514,15 @@ fn read_prefix(
         ReadError::at(offset + 3, Malformed::UnknownProcessor { found: prefix[3] })
     })?;
     if prefix[1] != spec::KEY && prefix[1] != 0 {
-        warnings.push(Warning {
-            code: WarningCode::ParameterKey,
-            message: format!(
+        warn(
+            warnings,
+            WarningCode::ParameterKey,
+            format!(
                 "parameter section byte 1 is {:#04x}, expected 0x50",
                 prefix[1]
             ),
-            offset: Some(offset as u64 + 1),
-        });
+            Some(offset + 1),
+        );
     }
     Ok((prefix, processor))
 }
@@ -529,11 +531,12 @@ fn read_prefix(
 /// ends: a zero in either, or the end of the file (warned: no last record).
 fn record_start(cur: &Cursor<'_>, pos: usize, warnings: &mut Vec<Warning>) -> Option<(i8, i8)> {
     let (Some(len_byte), Some(id_byte)) = (cur.byte(pos), cur.byte(pos + 1)) else {
-        warnings.push(Warning {
-            code: WarningCode::ParametersUnterminated,
-            message: "the parameter list runs to the end of the file without a last record".into(),
-            offset: Some(pos as u64),
-        });
+        warn(
+            warnings,
+            WarningCode::ParametersUnterminated,
+            "the parameter list runs to the end of the file without a last record",
+            Some(pos),
+        );
         return None;
     };
     let (name_len, id) = (len_byte as i8, id_byte as i8);
@@ -674,16 +677,17 @@ fn read_parameter<'a>(
     let after = data_offset + size;
     if let Some(np) = head.next_pos {
         if after > np {
-            warnings.push(Warning {
-                code: WarningCode::ParameterCorrupt,
-                message: format!(
+            warn(
+                warnings,
+                WarningCode::ParameterCorrupt,
+                format!(
                     "parameter {:?} holds {} data bytes, running {} bytes into the next record",
                     trim_text(head.name),
                     size,
                     after - np
                 ),
-                offset: Some(head.pos as u64),
-            });
+                Some(head.pos),
+            );
         }
     }
     let (description, fields_end) =
@@ -713,14 +717,10 @@ fn stop_at_data(
     fields_end: usize,
     warnings: &mut Vec<Warning>,
 ) -> usize {
-    warnings.push(Warning {
-        code: WarningCode::ParameterCorrupt,
-        message: format!(
+    warn(warnings, WarningCode::ParameterCorrupt, format!(
             "the record {:?} points to a next record at byte {np}, inside the data section; the parameter list ends there",
             trim_text(head.name)
-        ),
-        offset: Some(head.off_at as u64),
-    });
+        ), Some(head.off_at));
     if let Some(last) = records.last_mut() {
         let span = span_mut(last);
         span.end = fields_end.max(span.start);
@@ -739,42 +739,45 @@ fn read_description<'a>(
     warnings: &mut Vec<Warning>,
 ) -> Option<(&'a [u8], usize)> {
     if next_pos.is_some_and(|np| at >= np) {
-        warnings.push(Warning {
-            code: WarningCode::DescriptionTruncated,
-            message: format!(
+        warn(
+            warnings,
+            WarningCode::DescriptionTruncated,
+            format!(
                 "record {:?} has no description length byte before the next record",
                 trim_text(name)
             ),
-            offset: Some(at as u64),
-        });
+            Some(at),
+        );
         return Some((&[], at));
     }
     let len = usize::from(cur.byte(at)?);
     let mut len = len;
     if let Some(np) = next_pos {
         if at + 1 + len > np {
-            warnings.push(Warning {
-                code: WarningCode::DescriptionTruncated,
-                message: format!(
+            warn(
+                warnings,
+                WarningCode::DescriptionTruncated,
+                format!(
                     "the description of {:?} runs into the next record; cut at it",
                     trim_text(name)
                 ),
-                offset: Some(at as u64),
-            });
+                Some(at),
+            );
             len = np - at - 1;
         }
     }
     let text = match cur.bytes(at + 1, len) {
         Some(t) => t,
         None => {
-            warnings.push(Warning {
-                code: WarningCode::DescriptionTruncated,
-                message: format!(
+            warn(
+                warnings,
+                WarningCode::DescriptionTruncated,
+                format!(
                     "the description of {:?} runs past the end of the file",
                     trim_text(name)
                 ),
-                offset: Some(at as u64),
-            });
+                Some(at),
+            );
             cur.data.get(at + 1..).unwrap_or(&[])
         }
     };
@@ -810,34 +813,27 @@ fn check_duplicates(records: &[Record<'_>], warnings: &mut Vec<Warning>) {
             .map(|(k, _)| trim_text(k))
             .collect();
         names.sort();
-        warnings.push(Warning {
-            code: WarningCode::Duplicate,
-            message: format!(
+        warn(warnings, WarningCode::Duplicate, format!(
                 "{dup_groups} group name(s) appear more than once ({}); all are kept, the first is used",
                 names.join(", ")
-            ),
-            offset: None,
-        });
+            ), None);
     }
     if dup_params > 0 {
-        warnings.push(Warning {
-            code: WarningCode::Duplicate,
-            message: format!(
+        warn(warnings, WarningCode::Duplicate, format!(
                 "{dup_params} duplicate parameter record(s); all are kept in file order, the first is used"
-            ),
-            offset: None,
-        });
+            ), None);
     }
     let orphans = params
         .keys()
         .filter(|(id, _)| !group_ids.contains_key(id))
         .count();
     if orphans > 0 {
-        warnings.push(Warning {
-            code: WarningCode::OrphanParameter,
-            message: format!("{orphans} parameter(s) belong to no group"),
-            offset: None,
-        });
+        warn(
+            warnings,
+            WarningCode::OrphanParameter,
+            format!("{orphans} parameter(s) belong to no group"),
+            None,
+        );
     }
 }
 
