@@ -13,9 +13,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::cli::{BoundaryArg, CutArgs, MethodArg};
+use crate::cli::{axis_name, plane_name, BoundaryArg, CutArgs, MethodArg, SignalSpec};
 use crate::output::{diag, AtomicFile, CliError};
-use motion_phases::signal::{self, Axis, Plane};
+use motion_phases::signal;
 use motion_phases::{Boundary, Config};
 
 use self::compare::{ComparisonReport, Totals};
@@ -200,42 +200,23 @@ fn config(args: &CutArgs) -> Result<Config, CliError> {
     Ok(c)
 }
 
+/// A signal's values, its description and its units.
+type Signal = (Vec<f64>, String, String);
+
 /// The signal named by `--signal`, with a description and its units.
-fn build_signal(
-    args: &CutArgs,
-    file: &c3d::C3dFile<'_>,
-    path: &Path,
-) -> Result<(Vec<f64>, String, String), CliError> {
-    let fail = |m: String| CliError::msg(format!("{}: {m}", path.display()));
-    let marker =
-        |name: &Option<String>, what: &str| -> Result<Option<Vec<signal::Point>>, CliError> {
-            let Some(name) = name else { return Ok(None) };
-            let j = super::find_marker(file, name, path)?.ok_or_else(|| {
-                fail(format!(
-                    "no {what} marker {name:?} (markers: {})",
-                    file.points().labels.join(", ")
-                ))
-            })?;
-            Ok(Some(
-                file.trajectory(j)
-                    .into_iter()
-                    .map(|p| p.map(|c| c.map(f64::from)))
-                    .collect(),
-            ))
-        };
+fn build_signal(args: &CutArgs, file: &c3d::C3dFile<'_>, path: &Path) -> Result<Signal, CliError> {
+    let m = trajectory(file, args.marker.as_deref(), "moving", path)?;
+    let r = trajectory(file, args.reference.as_deref(), "reference", path)?;
     let units = marker_units(file, args.marker.as_deref());
-    let m = marker(&args.marker, "moving")?;
-    let r = marker(&args.reference, "reference")?;
     let need = |v: Option<Vec<signal::Point>>, flag: &str| {
-        v.ok_or_else(|| fail(format!("--signal {} needs {flag}", args.signal)))
+        v.ok_or_else(|| fail(path, format!("--signal {} needs {flag}", args.signal)))
     };
     let name = |s: &str| {
         args.marker.clone().unwrap_or_default() + s + &args.reference.clone().unwrap_or_default()
     };
-    let ph = |e: motion_phases::Error| fail(e.to_string());
-    let s = args.signal.to_ascii_lowercase();
-    let (values, what, units) = match s.as_str() {
-        "distance" => {
+    let ph = |e: motion_phases::Error| fail(path, e.to_string());
+    Ok(match &args.signal {
+        SignalSpec::Distance => {
             let (m, r) = (need(m, "--marker")?, need(r, "--reference")?);
             (
                 signal::distance(&m, &r).map_err(ph)?,
@@ -243,40 +224,31 @@ fn build_signal(
                 units,
             )
         }
-        "planar:xy" | "planar:xz" | "planar:yz" => {
-            let plane = match &s[7..] {
-                "xy" => Plane::Xy,
-                "xz" => Plane::Xz,
-                _ => Plane::Yz,
-            };
+        SignalSpec::Planar(plane) => {
             let (m, r) = (need(m, "--marker")?, need(r, "--reference")?);
             (
-                signal::planar_distance(&m, &r, plane).map_err(ph)?,
-                format!("{} distance {}", &s[7..], name("–")),
+                signal::planar_distance(&m, &r, *plane).map_err(ph)?,
+                format!("{} distance {}", plane_name(*plane), name("–")),
                 units,
             )
         }
-        "x" | "y" | "z" => {
-            let axis = match s.as_str() {
-                "x" => Axis::X,
-                "y" => Axis::Y,
-                _ => Axis::Z,
-            };
+        SignalSpec::Coordinate(axis) => {
             let m = need(m, "--marker")?;
+            let axis_name = axis_name(*axis);
             match r {
                 Some(r) => (
-                    signal::coordinate_difference(&m, &r, axis).map_err(ph)?,
-                    format!("{s} of {}", name(" − ")),
+                    signal::coordinate_difference(&m, &r, *axis).map_err(ph)?,
+                    format!("{axis_name} of {}", name(" − ")),
                     units,
                 ),
                 None => (
-                    signal::coordinate(&m, axis),
-                    format!("{s} of {}", name("")),
+                    signal::coordinate(&m, *axis),
+                    format!("{axis_name} of {}", name("")),
                     units,
                 ),
             }
         }
-        "speed" => {
+        SignalSpec::Speed => {
             let m = need(m, "--marker")?;
             (
                 signal::speed(&m, file.points().rate).map_err(ph)?,
@@ -284,38 +256,67 @@ fn build_signal(
                 format!("{units}/s"),
             )
         }
-        other if other.starts_with("analog:") => {
-            let channel = &args.signal[7..];
-            let c = file.analog_index(channel).ok_or_else(|| {
-                fail(format!(
-                    "no analog channel {channel:?} (channels: {})",
-                    file.analog().labels.join(", ")
-                ))
-            })?;
-            let spf = file.analog().samples_per_frame.max(1);
-            let values: Vec<f64> = file
-                .frames()
-                .map(|f| {
-                    let (sum, n) = (0..spf)
-                        .filter_map(|s| f.analog(s, c).filter(|v| v.is_finite()))
-                        .fold((0.0, 0), |(a, n), v| (a + v, n + 1));
-                    if n == 0 {
-                        f64::NAN
-                    } else {
-                        sum / f64::from(n)
-                    }
-                })
-                .collect();
-            let units = file.analog().units.get(c).cloned().unwrap_or_default();
-            (values, format!("analog {channel} (mean per frame)"), units)
-        }
-        other => {
-            return Err(fail(format!(
-            "unknown --signal {other:?} (distance, planar:xy|xz|yz, x|y|z, speed, analog:CHANNEL)"
-        )))
-        }
-    };
-    Ok((values, what, units))
+        SignalSpec::Analog(channel) => analog_signal(file, channel, path)?,
+    })
+}
+
+/// An error about the file at `path`.
+fn fail(path: &Path, m: String) -> CliError {
+    CliError::msg(format!("{}: {m}", path.display()))
+}
+
+/// The trajectory of the marker `name` (`what`: moving or reference), if one is named.
+fn trajectory(
+    file: &c3d::C3dFile<'_>,
+    name: Option<&str>,
+    what: &str,
+    path: &Path,
+) -> Result<Option<Vec<signal::Point>>, CliError> {
+    let Some(name) = name else { return Ok(None) };
+    let j = super::find_marker(file, name, path)?.ok_or_else(|| {
+        fail(
+            path,
+            format!(
+                "no {what} marker {name:?} (markers: {})",
+                file.points().labels.join(", ")
+            ),
+        )
+    })?;
+    Ok(Some(
+        file.trajectory(j)
+            .into_iter()
+            .map(|p| p.map(|c| c.map(f64::from)))
+            .collect(),
+    ))
+}
+
+/// The analog channel `channel`, averaged over each frame's samples (NaN where none is finite).
+fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str, path: &Path) -> Result<Signal, CliError> {
+    let c = file.analog_index(channel).ok_or_else(|| {
+        fail(
+            path,
+            format!(
+                "no analog channel {channel:?} (channels: {})",
+                file.analog().labels.join(", ")
+            ),
+        )
+    })?;
+    let spf = file.analog().samples_per_frame.max(1);
+    let values: Vec<f64> = file
+        .frames()
+        .map(|f| {
+            let (sum, n) = (0..spf)
+                .filter_map(|s| f.analog(s, c).filter(|v| v.is_finite()))
+                .fold((0.0, 0), |(a, n), v| (a + v, n + 1));
+            if n == 0 {
+                f64::NAN
+            } else {
+                sum / f64::from(n)
+            }
+        })
+        .collect();
+    let units = file.analog().units.get(c).cloned().unwrap_or_default();
+    Ok((values, format!("analog {channel} (mean per frame)"), units))
 }
 
 /// Whether the report has a signal: always when detecting; with `--at-events`, when a marker
@@ -323,7 +324,7 @@ fn build_signal(
 fn wants_signal(args: &CutArgs) -> bool {
     args.at_events.is_none()
         || args.marker.is_some()
-        || args.signal.to_ascii_lowercase().starts_with("analog:")
+        || matches!(args.signal, SignalSpec::Analog(_))
 }
 
 /// A phase's place and, with a signal, its statistics.
