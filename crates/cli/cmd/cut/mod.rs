@@ -2,80 +2,26 @@
 //!
 //! The phases come from a signal (`detect`) or from the file's own events (`--at-events`);
 //! either way every report compares them (`compare`), and several inputs are cut in parallel
-//! (`batch`) with the output in input order.
+//! (`batch`) with the output in input order. This module holds the configuration, the run
+//! and the cut of one file; `signal` builds what is segmented and `report` writes the
+//! text table, JSON and CSV.
 
 mod batch;
 mod compare;
 mod events;
+mod report;
+mod signal;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use serde::Serialize;
-
-use crate::cli::{axis_name, plane_name, BoundaryArg, CutArgs, MethodArg, SignalSpec};
+use crate::cli::{BoundaryArg, CutArgs, MethodArg};
 use crate::output::{diag, AtomicFile, CliError};
-use motion_phases::signal;
 use motion_phases::{Boundary, Config};
 
-use self::compare::{ComparisonReport, Totals};
-use self::events::EventsUsed;
-
-/// What was segmented, ready to report.
-#[derive(Debug, Serialize)]
-struct Report {
-    file: String,
-    /// What the statistics are of; `None` for `--at-events` without a signal.
-    signal: Option<String>,
-    units: String,
-    rate_hz: f64,
-    /// `paper`, `robust`, or `events` for `--at-events`.
-    method: &'static str,
-    boundary: Boundary,
-    /// The detector's midline; `None` for `--at-events`.
-    midline: Option<f64>,
-    /// `--at-events`: the events cut at.
-    at_events: Option<EventsUsed>,
-    first_frame: u32,
-    frame_count: usize,
-    phases: Vec<PhaseRow>,
-    comparison: Option<ComparisonReport>,
-    totals: Totals,
-    warnings: Vec<String>,
-    params: Option<motion_phases::Params>,
-    out_dir: Option<String>,
-}
-
-/// One phase, frames numbered as in the original file. The statistics of the signal are
-/// `None` for `--at-events` without a signal.
-#[derive(Debug, Serialize)]
-struct PhaseRow {
-    phase: usize,
-    start_frame: u64,
-    end_frame: u64,
-    frames: usize,
-    max: Option<f64>,
-    min: Option<f64>,
-    mean: Option<f64>,
-    range: Option<f64>,
-    duration_s: f64,
-    /// The opposite extreme: in rowing, the finish between two catches.
-    finish_frame: Option<u64>,
-    drive_s: Option<f64>,
-    recovery_s: Option<f64>,
-    drive_recovery_ratio: Option<f64>,
-    rate_per_min: Option<f64>,
-    valid_frames: Option<usize>,
-    flags: Vec<motion_phases::PhaseFlag>,
-    /// RMS distance of the normalised phase from the mean curve (see `comparison`).
-    rms_from_mean: Option<f64>,
-    /// Beyond the comparison's outlier rule.
-    outlier: bool,
-    /// Robust: the local threshold and period the detector used here.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    local: Option<motion_phases::PhaseLocal>,
-    file: Option<String>,
-}
+use self::compare::Totals;
+use self::report::{PhaseRow, Report};
+use self::signal::{build_signal, wants_signal};
 
 pub fn run(args: &CutArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, CliError> {
     let config = config(args)?;
@@ -119,7 +65,7 @@ pub fn run(args: &CutArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<u
                     empty += 1;
                 }
                 if !args.format.json && !args.format.csv {
-                    write_text(out, &r)?;
+                    report::write_text(out, &r)?;
                 }
                 reports.push(r);
             }
@@ -131,17 +77,9 @@ pub fn run(args: &CutArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<u
         }
     }
     if args.format.json {
-        if n == 1 {
-            if let Some(r) = reports.first() {
-                serde_json::to_writer_pretty(&mut *out, r)?;
-                writeln!(out)?;
-            }
-        } else {
-            serde_json::to_writer_pretty(&mut *out, &reports)?;
-            writeln!(out)?;
-        }
+        report::write_json(out, &reports, n == 1)?;
     } else if args.format.csv {
-        write_csv(out, &reports)?;
+        report::write_csv(out, &reports)?;
     }
     if let Some(mut f) = summary.take() {
         compare::write_summary(f.writer(), &reports)?;
@@ -200,133 +138,6 @@ fn config(args: &CutArgs) -> Result<Config, CliError> {
     Ok(c)
 }
 
-/// A signal's values, its description and its units.
-type Signal = (Vec<f64>, String, String);
-
-/// The signal named by `--signal`, with a description and its units.
-fn build_signal(args: &CutArgs, file: &c3d::C3dFile<'_>, path: &Path) -> Result<Signal, CliError> {
-    let m = trajectory(file, args.marker.as_deref(), "moving", path)?;
-    let r = trajectory(file, args.reference.as_deref(), "reference", path)?;
-    let units = marker_units(file, args.marker.as_deref());
-    let need = |v: Option<Vec<signal::Point>>, flag: &str| {
-        v.ok_or_else(|| fail(path, format!("--signal {} needs {flag}", args.signal)))
-    };
-    let name = |s: &str| {
-        args.marker.clone().unwrap_or_default() + s + &args.reference.clone().unwrap_or_default()
-    };
-    let ph = |e: motion_phases::Error| fail(path, e.to_string());
-    Ok(match &args.signal {
-        SignalSpec::Distance => {
-            let (m, r) = (need(m, "--marker")?, need(r, "--reference")?);
-            (
-                signal::distance(&m, &r).map_err(ph)?,
-                format!("3-D distance {}", name("–")),
-                units,
-            )
-        }
-        SignalSpec::Planar(plane) => {
-            let (m, r) = (need(m, "--marker")?, need(r, "--reference")?);
-            (
-                signal::planar_distance(&m, &r, *plane).map_err(ph)?,
-                format!("{} distance {}", plane_name(*plane), name("–")),
-                units,
-            )
-        }
-        SignalSpec::Coordinate(axis) => {
-            let m = need(m, "--marker")?;
-            let axis_name = axis_name(*axis);
-            match r {
-                Some(r) => (
-                    signal::coordinate_difference(&m, &r, *axis).map_err(ph)?,
-                    format!("{axis_name} of {}", name(" − ")),
-                    units,
-                ),
-                None => (
-                    signal::coordinate(&m, *axis),
-                    format!("{axis_name} of {}", name("")),
-                    units,
-                ),
-            }
-        }
-        SignalSpec::Speed => {
-            let m = need(m, "--marker")?;
-            (
-                signal::speed(&m, file.points().rate).map_err(ph)?,
-                format!("speed of {}", name("")),
-                format!("{units}/s"),
-            )
-        }
-        SignalSpec::Analog(channel) => analog_signal(file, channel, path)?,
-    })
-}
-
-/// An error about the file at `path`.
-fn fail(path: &Path, m: String) -> CliError {
-    CliError::msg(format!("{}: {m}", path.display()))
-}
-
-/// The trajectory of the marker `name` (`what`: moving or reference), if one is named.
-fn trajectory(
-    file: &c3d::C3dFile<'_>,
-    name: Option<&str>,
-    what: &str,
-    path: &Path,
-) -> Result<Option<Vec<signal::Point>>, CliError> {
-    let Some(name) = name else { return Ok(None) };
-    let j = super::find_marker(file, name, path)?.ok_or_else(|| {
-        fail(
-            path,
-            format!(
-                "no {what} marker {name:?} (markers: {})",
-                file.points().labels.join(", ")
-            ),
-        )
-    })?;
-    Ok(Some(
-        file.trajectory(j)
-            .into_iter()
-            .map(|p| p.map(|c| c.map(f64::from)))
-            .collect(),
-    ))
-}
-
-/// The analog channel `channel`, averaged over each frame's samples (NaN where none is finite).
-fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str, path: &Path) -> Result<Signal, CliError> {
-    let c = file.analog_index(channel).ok_or_else(|| {
-        fail(
-            path,
-            format!(
-                "no analog channel {channel:?} (channels: {})",
-                file.analog().labels.join(", ")
-            ),
-        )
-    })?;
-    let spf = file.analog().samples_per_frame.max(1);
-    let values: Vec<f64> = file
-        .frames()
-        .map(|f| {
-            let (sum, n) = (0..spf)
-                .filter_map(|s| f.analog(s, c).filter(|v| v.is_finite()))
-                .fold((0.0, 0), |(a, n), v| (a + v, n + 1));
-            if n == 0 {
-                f64::NAN
-            } else {
-                sum / f64::from(n)
-            }
-        })
-        .collect();
-    let units = file.analog().units.get(c).cloned().unwrap_or_default();
-    Ok((values, format!("analog {channel} (mean per frame)"), units))
-}
-
-/// Whether the report has a signal: always when detecting; with `--at-events`, when a marker
-/// or an analog channel is named.
-fn wants_signal(args: &CutArgs) -> bool {
-    args.at_events.is_none()
-        || args.marker.is_some()
-        || matches!(args.signal, SignalSpec::Analog(_))
-}
-
 /// A phase's place and, with a signal, its statistics.
 struct Cut {
     phase: usize,
@@ -334,39 +145,6 @@ struct Cut {
     start: usize,
     end: usize,
     stats: Option<motion_phases::Phase>,
-}
-
-/// The units of a marker's coordinates: POINT:UNITS, except for the modelled outputs a lab's
-/// software stores as points (listed in POINT:ANGLES, FORCES, MOMENTS or POWERS), whose units
-/// are POINT:ANGLE_UNITS and so on.
-fn marker_units(file: &c3d::C3dFile<'_>, marker: Option<&str>) -> String {
-    let base = file.points().units.clone();
-    let Some(j) = marker.and_then(|m| file.point_index(m)) else {
-        return base;
-    };
-    let Some(label) = file.points().labels.get(j) else {
-        return base;
-    };
-    let p = file.parameters();
-    for (list, units) in [
-        ("ANGLES", "ANGLE_UNITS"),
-        ("FORCES", "FORCE_UNITS"),
-        ("MOMENTS", "MOMENT_UNITS"),
-        ("POWERS", "POWER_UNITS"),
-    ] {
-        let listed = p
-            .strings_continued("POINT", list)
-            .is_some_and(|v| v.iter().any(|l| l.trim() == label.trim()));
-        if listed {
-            if let Some(u) = p.get("POINT", units).and_then(|u| u.string()) {
-                let u = u.trim().to_string();
-                if !u.is_empty() {
-                    return u;
-                }
-            }
-        }
-    }
-    base
 }
 
 fn cut_one(
@@ -632,145 +410,4 @@ fn cut_bounds(cuts: &[Cut]) -> Vec<usize> {
     let mut b: Vec<usize> = cuts.iter().map(|c| c.start).collect();
     b.extend(cuts.last().map(|c| c.end));
     b
-}
-
-fn write_text(out: &mut dyn Write, r: &Report) -> Result<(), CliError> {
-    let units = if r.units.is_empty() {
-        "no units"
-    } else {
-        &r.units
-    };
-    match (&r.at_events, &r.signal) {
-        (Some(e), signal) => writeln!(
-            out,
-            "{}: {} phases between {} events{}",
-            r.file,
-            r.phases.len(),
-            e.describe(),
-            signal.as_ref().map_or_else(String::new, |s| format!(
-                ", statistics of the {s} ({units})"
-            ))
-        )?,
-        (None, signal) => writeln!(
-            out,
-            "{}: {} phases of the {} ({units}), {} method, midline {:.2}",
-            r.file,
-            r.phases.len(),
-            signal.as_deref().unwrap_or("signal"),
-            r.method,
-            r.midline.unwrap_or(f64::NAN)
-        )?,
-    }
-    if r.phases.is_empty() {
-        return Ok(());
-    }
-    writeln!(
-        out,
-        "{:>5} {:>6} {:>10} {:>10} {:>10} {:>7} {:>7} {:>8} {:>7} {:>9} {:>7}  file",
-        "phase",
-        "frames",
-        "max",
-        "min",
-        "mean",
-        "start",
-        "end",
-        "time_s",
-        "per_min",
-        "rms_mean",
-        "outlier"
-    )?;
-    let num = |v: Option<f64>, width: usize| match v {
-        Some(v) => format!("{v:>width$.2}"),
-        None => format!("{:>width$}", "-"),
-    };
-    for p in &r.phases {
-        writeln!(
-            out,
-            "{:>5} {:>6} {} {} {} {:>7} {:>7} {:>8.3} {:>7} {} {:>7}  {}{}",
-            p.phase,
-            p.frames,
-            num(p.max, 10),
-            num(p.min, 10),
-            num(p.mean, 10),
-            p.start_frame,
-            p.end_frame,
-            p.duration_s,
-            p.rate_per_min
-                .map_or_else(|| "-".into(), |v| format!("{v:.1}")),
-            num(p.rms_from_mean, 9),
-            if p.outlier { "yes" } else { "-" },
-            p.file.as_deref().unwrap_or("-"),
-            if p.flags.is_empty() {
-                ""
-            } else {
-                "  (flagged)"
-            }
-        )?;
-    }
-    if let Some(c) = &r.comparison {
-        compare::write_text_summary(out, c, &r.units)?;
-    }
-    for w in &r.warnings {
-        writeln!(out, "  warning: {w}")?;
-    }
-    Ok(())
-}
-
-fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
-    let mut w = csv::Writer::from_writer(out);
-    w.write_record([
-        "file",
-        "phase",
-        "frames",
-        "max",
-        "min",
-        "mean",
-        "start_frame",
-        "end_frame",
-        "duration_s",
-        "finish_frame",
-        "drive_s",
-        "recovery_s",
-        "drive_recovery_ratio",
-        "rate_per_min",
-        "valid_frames",
-        "flags",
-        "phase_file",
-        "rms_from_mean",
-        "outlier",
-    ])?;
-    for r in reports {
-        for p in &r.phases {
-            let opt = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
-            let flags: Vec<String> = p
-                .flags
-                .iter()
-                .map(|f| serde_json::to_string(f).unwrap_or_default())
-                .collect();
-            let num = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
-            w.write_record([
-                r.file.clone(),
-                p.phase.to_string(),
-                p.frames.to_string(),
-                num(p.max),
-                num(p.min),
-                num(p.mean),
-                p.start_frame.to_string(),
-                p.end_frame.to_string(),
-                p.duration_s.to_string(),
-                p.finish_frame.map_or_else(String::new, |v| v.to_string()),
-                num(p.drive_s),
-                num(p.recovery_s),
-                opt(p.drive_recovery_ratio),
-                opt(p.rate_per_min),
-                p.valid_frames.map_or_else(String::new, |v| v.to_string()),
-                flags.join(";"),
-                p.file.clone().unwrap_or_default(),
-                num(p.rms_from_mean),
-                p.outlier.to_string(),
-            ])?;
-        }
-    }
-    w.flush()?;
-    Ok(())
 }

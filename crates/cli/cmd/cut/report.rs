@@ -1,0 +1,228 @@
+//! The report of a cut: what was segmented, and the text table, JSON and CSV it is written as.
+
+use std::io::Write;
+
+use serde::Serialize;
+
+use crate::output::CliError;
+use motion_phases::Boundary;
+
+use super::compare::{self, ComparisonReport, Totals};
+use super::events::EventsUsed;
+
+/// What was segmented, ready to report.
+#[derive(Debug, Serialize)]
+pub(super) struct Report {
+    pub(super) file: String,
+    /// What the statistics are of; `None` for `--at-events` without a signal.
+    pub(super) signal: Option<String>,
+    pub(super) units: String,
+    pub(super) rate_hz: f64,
+    /// `paper`, `robust`, or `events` for `--at-events`.
+    pub(super) method: &'static str,
+    pub(super) boundary: Boundary,
+    /// The detector's midline; `None` for `--at-events`.
+    pub(super) midline: Option<f64>,
+    /// `--at-events`: the events cut at.
+    pub(super) at_events: Option<EventsUsed>,
+    pub(super) first_frame: u32,
+    pub(super) frame_count: usize,
+    pub(super) phases: Vec<PhaseRow>,
+    pub(super) comparison: Option<ComparisonReport>,
+    pub(super) totals: Totals,
+    pub(super) warnings: Vec<String>,
+    pub(super) params: Option<motion_phases::Params>,
+    pub(super) out_dir: Option<String>,
+}
+
+/// One phase, frames numbered as in the original file. The statistics of the signal are
+/// `None` for `--at-events` without a signal.
+#[derive(Debug, Serialize)]
+pub(super) struct PhaseRow {
+    pub(super) phase: usize,
+    pub(super) start_frame: u64,
+    pub(super) end_frame: u64,
+    pub(super) frames: usize,
+    pub(super) max: Option<f64>,
+    pub(super) min: Option<f64>,
+    pub(super) mean: Option<f64>,
+    pub(super) range: Option<f64>,
+    pub(super) duration_s: f64,
+    /// The opposite extreme: in rowing, the finish between two catches.
+    pub(super) finish_frame: Option<u64>,
+    pub(super) drive_s: Option<f64>,
+    pub(super) recovery_s: Option<f64>,
+    pub(super) drive_recovery_ratio: Option<f64>,
+    pub(super) rate_per_min: Option<f64>,
+    pub(super) valid_frames: Option<usize>,
+    pub(super) flags: Vec<motion_phases::PhaseFlag>,
+    /// RMS distance of the normalised phase from the mean curve (see `comparison`).
+    pub(super) rms_from_mean: Option<f64>,
+    /// Beyond the comparison's outlier rule.
+    pub(super) outlier: bool,
+    /// Robust: the local threshold and period the detector used here.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) local: Option<motion_phases::PhaseLocal>,
+    pub(super) file: Option<String>,
+}
+
+/// The JSON report: one object for a single input, otherwise an array in input order.
+pub(super) fn write_json(
+    out: &mut dyn Write,
+    reports: &[Report],
+    single: bool,
+) -> Result<(), CliError> {
+    if single {
+        if let Some(r) = reports.first() {
+            serde_json::to_writer_pretty(&mut *out, r)?;
+            writeln!(out)?;
+        }
+    } else {
+        serde_json::to_writer_pretty(&mut *out, reports)?;
+        writeln!(out)?;
+    }
+    Ok(())
+}
+
+/// The text report: a header line, the phase table, the comparison and the warnings.
+pub(super) fn write_text(out: &mut dyn Write, r: &Report) -> Result<(), CliError> {
+    let units = if r.units.is_empty() {
+        "no units"
+    } else {
+        &r.units
+    };
+    match (&r.at_events, &r.signal) {
+        (Some(e), signal) => writeln!(
+            out,
+            "{}: {} phases between {} events{}",
+            r.file,
+            r.phases.len(),
+            e.describe(),
+            signal.as_ref().map_or_else(String::new, |s| format!(
+                ", statistics of the {s} ({units})"
+            ))
+        )?,
+        (None, signal) => writeln!(
+            out,
+            "{}: {} phases of the {} ({units}), {} method, midline {:.2}",
+            r.file,
+            r.phases.len(),
+            signal.as_deref().unwrap_or("signal"),
+            r.method,
+            r.midline.unwrap_or(f64::NAN)
+        )?,
+    }
+    if r.phases.is_empty() {
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "{:>5} {:>6} {:>10} {:>10} {:>10} {:>7} {:>7} {:>8} {:>7} {:>9} {:>7}  file",
+        "phase",
+        "frames",
+        "max",
+        "min",
+        "mean",
+        "start",
+        "end",
+        "time_s",
+        "per_min",
+        "rms_mean",
+        "outlier"
+    )?;
+    let num = |v: Option<f64>, width: usize| match v {
+        Some(v) => format!("{v:>width$.2}"),
+        None => format!("{:>width$}", "-"),
+    };
+    for p in &r.phases {
+        writeln!(
+            out,
+            "{:>5} {:>6} {} {} {} {:>7} {:>7} {:>8.3} {:>7} {} {:>7}  {}{}",
+            p.phase,
+            p.frames,
+            num(p.max, 10),
+            num(p.min, 10),
+            num(p.mean, 10),
+            p.start_frame,
+            p.end_frame,
+            p.duration_s,
+            p.rate_per_min
+                .map_or_else(|| "-".into(), |v| format!("{v:.1}")),
+            num(p.rms_from_mean, 9),
+            if p.outlier { "yes" } else { "-" },
+            p.file.as_deref().unwrap_or("-"),
+            if p.flags.is_empty() {
+                ""
+            } else {
+                "  (flagged)"
+            }
+        )?;
+    }
+    if let Some(c) = &r.comparison {
+        compare::write_text_summary(out, c, &r.units)?;
+    }
+    for w in &r.warnings {
+        writeln!(out, "  warning: {w}")?;
+    }
+    Ok(())
+}
+
+/// The CSV report: one row per phase of every file.
+pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record([
+        "file",
+        "phase",
+        "frames",
+        "max",
+        "min",
+        "mean",
+        "start_frame",
+        "end_frame",
+        "duration_s",
+        "finish_frame",
+        "drive_s",
+        "recovery_s",
+        "drive_recovery_ratio",
+        "rate_per_min",
+        "valid_frames",
+        "flags",
+        "phase_file",
+        "rms_from_mean",
+        "outlier",
+    ])?;
+    for r in reports {
+        for p in &r.phases {
+            let opt = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
+            let flags: Vec<String> = p
+                .flags
+                .iter()
+                .map(|f| serde_json::to_string(f).unwrap_or_default())
+                .collect();
+            let num = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
+            w.write_record([
+                r.file.clone(),
+                p.phase.to_string(),
+                p.frames.to_string(),
+                num(p.max),
+                num(p.min),
+                num(p.mean),
+                p.start_frame.to_string(),
+                p.end_frame.to_string(),
+                p.duration_s.to_string(),
+                p.finish_frame.map_or_else(String::new, |v| v.to_string()),
+                num(p.drive_s),
+                num(p.recovery_s),
+                opt(p.drive_recovery_ratio),
+                opt(p.rate_per_min),
+                p.valid_frames.map_or_else(String::new, |v| v.to_string()),
+                flags.join(";"),
+                p.file.clone().unwrap_or_default(),
+                num(p.rms_from_mean),
+                p.outlier.to_string(),
+            ])?;
+        }
+    }
+    w.flush()?;
+    Ok(())
+}

@@ -1,0 +1,171 @@
+//! Building the signal `--signal` names: from marker trajectories or an analog channel.
+
+use std::path::Path;
+
+use crate::cli::{axis_name, plane_name, CutArgs, SignalSpec};
+use crate::output::CliError;
+use motion_phases::signal;
+
+/// A signal's values, its description and its units.
+pub(super) type Signal = (Vec<f64>, String, String);
+
+/// The signal named by `--signal`, with a description and its units.
+pub(super) fn build_signal(
+    args: &CutArgs,
+    file: &c3d::C3dFile<'_>,
+    path: &Path,
+) -> Result<Signal, CliError> {
+    let m = trajectory(file, args.marker.as_deref(), "moving", path)?;
+    let r = trajectory(file, args.reference.as_deref(), "reference", path)?;
+    let units = marker_units(file, args.marker.as_deref());
+    let need = |v: Option<Vec<signal::Point>>, flag: &str| {
+        v.ok_or_else(|| fail(path, format!("--signal {} needs {flag}", args.signal)))
+    };
+    let name = |s: &str| {
+        args.marker.clone().unwrap_or_default() + s + &args.reference.clone().unwrap_or_default()
+    };
+    let ph = |e: motion_phases::Error| fail(path, e.to_string());
+    Ok(match &args.signal {
+        SignalSpec::Distance => {
+            let (m, r) = (need(m, "--marker")?, need(r, "--reference")?);
+            (
+                signal::distance(&m, &r).map_err(ph)?,
+                format!("3-D distance {}", name("–")),
+                units,
+            )
+        }
+        SignalSpec::Planar(plane) => {
+            let (m, r) = (need(m, "--marker")?, need(r, "--reference")?);
+            (
+                signal::planar_distance(&m, &r, *plane).map_err(ph)?,
+                format!("{} distance {}", plane_name(*plane), name("–")),
+                units,
+            )
+        }
+        SignalSpec::Coordinate(axis) => {
+            let m = need(m, "--marker")?;
+            let axis_name = axis_name(*axis);
+            match r {
+                Some(r) => (
+                    signal::coordinate_difference(&m, &r, *axis).map_err(ph)?,
+                    format!("{axis_name} of {}", name(" − ")),
+                    units,
+                ),
+                None => (
+                    signal::coordinate(&m, *axis),
+                    format!("{axis_name} of {}", name("")),
+                    units,
+                ),
+            }
+        }
+        SignalSpec::Speed => {
+            let m = need(m, "--marker")?;
+            (
+                signal::speed(&m, file.points().rate).map_err(ph)?,
+                format!("speed of {}", name("")),
+                format!("{units}/s"),
+            )
+        }
+        SignalSpec::Analog(channel) => analog_signal(file, channel, path)?,
+    })
+}
+
+/// An error about the file at `path`.
+pub(super) fn fail(path: &Path, m: String) -> CliError {
+    CliError::msg(format!("{}: {m}", path.display()))
+}
+
+/// The trajectory of the marker `name` (`what`: moving or reference), if one is named.
+fn trajectory(
+    file: &c3d::C3dFile<'_>,
+    name: Option<&str>,
+    what: &str,
+    path: &Path,
+) -> Result<Option<Vec<signal::Point>>, CliError> {
+    let Some(name) = name else { return Ok(None) };
+    let j = super::super::find_marker(file, name, path)?.ok_or_else(|| {
+        fail(
+            path,
+            format!(
+                "no {what} marker {name:?} (markers: {})",
+                file.points().labels.join(", ")
+            ),
+        )
+    })?;
+    Ok(Some(
+        file.trajectory(j)
+            .into_iter()
+            .map(|p| p.map(|c| c.map(f64::from)))
+            .collect(),
+    ))
+}
+
+/// The analog channel `channel`, averaged over each frame's samples (NaN where none is finite).
+fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str, path: &Path) -> Result<Signal, CliError> {
+    let c = file.analog_index(channel).ok_or_else(|| {
+        fail(
+            path,
+            format!(
+                "no analog channel {channel:?} (channels: {})",
+                file.analog().labels.join(", ")
+            ),
+        )
+    })?;
+    let spf = file.analog().samples_per_frame.max(1);
+    let values: Vec<f64> = file
+        .frames()
+        .map(|f| {
+            let (sum, n) = (0..spf)
+                .filter_map(|s| f.analog(s, c).filter(|v| v.is_finite()))
+                .fold((0.0, 0), |(a, n), v| (a + v, n + 1));
+            if n == 0 {
+                f64::NAN
+            } else {
+                sum / f64::from(n)
+            }
+        })
+        .collect();
+    let units = file.analog().units.get(c).cloned().unwrap_or_default();
+    Ok((values, format!("analog {channel} (mean per frame)"), units))
+}
+
+/// Whether the report has a signal: always when detecting; with `--at-events`, when a marker
+/// or an analog channel is named.
+pub(super) fn wants_signal(args: &CutArgs) -> bool {
+    args.at_events.is_none()
+        || args.marker.is_some()
+        || matches!(args.signal, SignalSpec::Analog(_))
+}
+
+/// The units of a marker's coordinates: POINT:UNITS, except for the modelled outputs a lab's
+/// software stores as points (listed in POINT:ANGLES, FORCES, MOMENTS or POWERS), whose units
+/// are POINT:ANGLE_UNITS and so on.
+fn marker_units(file: &c3d::C3dFile<'_>, marker: Option<&str>) -> String {
+    let base = file.points().units.clone();
+    let Some(j) = marker.and_then(|m| file.point_index(m)) else {
+        return base;
+    };
+    let Some(label) = file.points().labels.get(j) else {
+        return base;
+    };
+    let p = file.parameters();
+    for (list, units) in [
+        ("ANGLES", "ANGLE_UNITS"),
+        ("FORCES", "FORCE_UNITS"),
+        ("MOMENTS", "MOMENT_UNITS"),
+        ("POWERS", "POWER_UNITS"),
+    ] {
+        let listed = p
+            .strings_continued("POINT", list)
+            .is_some_and(|v| v.iter().any(|l| l.trim() == label.trim()));
+        if listed {
+            if let Some(u) = p.get("POINT", units).and_then(|u| u.string()) {
+                let u = u.trim().to_string();
+                if !u.is_empty() {
+                    return u;
+                }
+            }
+        }
+    }
+    base
+}
