@@ -226,3 +226,53 @@ fn csv_report_and_plot() {
         "one line per boundary"
     );
 }
+
+#[test]
+fn cut_json_warnings_are_objects_like_info_gives() {
+    let dir = TempDir::new("cut-warnings");
+    let short = dir.path("short.c3d");
+    let short = short.to_str().expect("utf-8");
+    assert!(run(&["crop", SAMPLE, "--frames", "1..300", "-o", short])
+        .status
+        .success());
+    let out = run(&[
+        "cut",
+        short,
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let warnings = v["warnings"].as_array().expect("warnings");
+    let few = warnings
+        .iter()
+        .find(|w| w["code"] == "few-boundaries")
+        .unwrap_or_else(|| panic!("{warnings:?}"));
+    assert!(few["message"]
+        .as_str()
+        .is_some_and(|m| m.contains("boundaries")));
+    assert!(few["offset"].is_null(), "{few}");
+    // The text report keeps the message on stderr, as before.
+    let text = run(&["cut", short, "-m", "LFIN", "-r", "ERGO", "--no-files"]);
+    let err = String::from_utf8_lossy(&text.stderr);
+    assert!(
+        err.contains("no phases found (") && err.contains("at least 2 are needed"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_bad_signal_is_a_usage_error() {
+    let out = run(&["cut", SAMPLE, "-m", "LFIN", "--signal", "planar:xx"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("invalid value 'planar:xx' for '--signal <SIGNAL>'") && err.contains("--help"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+}

@@ -38,11 +38,37 @@ pub struct EventInfo {
     pub source: &'static str,
 }
 
+/// A warning as every command's JSON gives it: a stable kebab-case code, the message, and
+/// the byte offset in the file when the warning is about one place.
 #[derive(Debug, Serialize)]
 pub struct WarningInfo {
-    pub code: &'static str,
+    pub code: String,
     pub message: String,
     pub offset: Option<u64>,
+}
+
+impl WarningInfo {
+    /// A reader's warning about a C3D file.
+    pub fn of_file(w: &c3d::Warning) -> WarningInfo {
+        WarningInfo {
+            code: w.code.as_str().to_string(),
+            message: w.message.clone(),
+            offset: w.offset,
+        }
+    }
+
+    /// A detector's warning about the signal: its serde `kind`, in kebab case, is the code.
+    pub fn of_phases(w: &motion_phases::Warning) -> WarningInfo {
+        let kind = serde_json::to_value(w)
+            .ok()
+            .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_owned))
+            .unwrap_or_default();
+        WarningInfo {
+            code: kind.replace('_', "-"),
+            message: w.to_string(),
+            offset: None,
+        }
+    }
 }
 
 impl Info {
@@ -73,15 +99,7 @@ impl Info {
                     source: e.source.name(),
                 })
                 .collect(),
-            warnings: f
-                .warnings()
-                .iter()
-                .map(|w| WarningInfo {
-                    code: w.code.as_str(),
-                    message: w.message.clone(),
-                    offset: w.offset,
-                })
-                .collect(),
+            warnings: f.warnings().iter().map(WarningInfo::of_file).collect(),
         }
     }
 }

@@ -15,6 +15,7 @@ mod signal;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use super::info::WarningInfo;
 use crate::cli::{BoundaryArg, CutArgs, MethodArg};
 use crate::output::{diag, AtomicFile, CliError};
 use motion_phases::{Boundary, Config};
@@ -59,7 +60,11 @@ pub fn run(args: &CutArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<u
                         format_args!(
                             "{}: no phases found ({})",
                             path.display(),
-                            r.warnings.join("; ")
+                            r.warnings
+                                .iter()
+                                .map(|w| w.message.as_str())
+                                .collect::<Vec<_>>()
+                                .join("; ")
                         ),
                     );
                     empty += 1;
@@ -173,7 +178,11 @@ fn cut_one(
     let (cuts, seg) = match &args.at_events {
         Some(label) => {
             let used = events::select(&file, label, args.context.as_deref());
-            warnings.extend(used.problem.clone());
+            warnings.extend(used.problem.clone().map(|message| WarningInfo {
+                code: "too-few-events".into(),
+                message,
+                offset: None,
+            }));
             let bounds: Vec<usize> = used
                 .frames
                 .iter()
@@ -212,7 +221,7 @@ fn cut_one(
             let values = signal.as_ref().map(|s| s.0.as_slice()).unwrap_or_default();
             let seg =
                 motion_phases::detect(values, rate, config).map_err(|e| fail(e.to_string()))?;
-            warnings.extend(seg.warnings.iter().map(|w| w.to_string()));
+            warnings.extend(seg.warnings.iter().map(WarningInfo::of_phases));
             let cuts = seg
                 .phases
                 .iter()

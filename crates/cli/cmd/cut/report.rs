@@ -4,6 +4,7 @@ use std::io::Write;
 
 use serde::Serialize;
 
+use crate::cmd::info::WarningInfo;
 use crate::output::CliError;
 use motion_phases::Boundary;
 
@@ -30,7 +31,8 @@ pub(super) struct Report {
     pub(super) phases: Vec<PhaseRow>,
     pub(super) comparison: Option<ComparisonReport>,
     pub(super) totals: Totals,
-    pub(super) warnings: Vec<String>,
+    /// As `info --json` gives them: `{code, message, offset}`.
+    pub(super) warnings: Vec<WarningInfo>,
     pub(super) params: Option<motion_phases::Params>,
     pub(super) out_dir: Option<String>,
 }
@@ -162,7 +164,7 @@ pub(super) fn write_text(out: &mut dyn Write, r: &Report) -> Result<(), CliError
         compare::write_text_summary(out, c, &r.units)?;
     }
     for w in &r.warnings {
-        writeln!(out, "  warning: {w}")?;
+        writeln!(out, "  warning: {}", w.message)?;
     }
     Ok(())
 }
