@@ -9,6 +9,7 @@
 //! The boundary lines are the only elements stroked in [`BOUNDARY`], so a reader (or a test)
 //! can find them.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -99,6 +100,7 @@ pub fn svg(input: &PlotInput<'_>) -> Result<String, String> {
     Ok(buf)
 }
 
+/// Both panels and their legends into `buf`.
 fn draw(buf: &mut String, input: &PlotInput<'_>) -> DrawResult<()> {
     let root = SVGBackend::with_string(buf, (WIDTH, UPPER + LOWER)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -140,12 +142,24 @@ fn y_label(units: &str) -> String {
     }
 }
 
+/// A panel's chart: seconds or percent across, the signal's value up.
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A panel's legend entries, in order.
+type Legend = Vec<(Mark, String)>;
+
+/// Sample `i`'s time in seconds from the start of the capture (frame 1 is time 0).
+fn time(input: &PlotInput<'_>, i: usize) -> f64 {
+    (input.first + i as u64 - 1) as f64 / input.rate
+}
+
+/// The upper panel: the signal over time, its shading, thresholds and boundaries.
 fn signal_panel(
     area: &DrawingArea<SVGBackend<'_>, Shift>,
     input: &PlotInput<'_>,
-) -> DrawResult<Vec<(Mark, String)>> {
+) -> DrawResult<Legend> {
     let mut entries = Vec::new();
-    let t = |i: usize| (input.first + i as u64 - 1) as f64 / input.rate;
+    let t = |i: usize| time(input, i);
     let n = input.values.len();
     let (t0, t1) = (t(0), t(n.saturating_sub(1)).max(t(0) + 1.0 / input.rate));
     let (lo, hi) = min_max(input.values.iter().copied());
@@ -170,8 +184,29 @@ fn signal_panel(
         .y_desc(y_label(input.units))
         .light_line_style(WHITE)
         .draw()?;
+    shade_phases_and_gaps(&mut chart, input, (lo, hi), &mut entries)?;
+    draw_signal(&mut chart, input)?;
+    entries.insert(0, (Mark::Line(SIGNAL.to_rgba(), 1), "signal".to_string()));
+    if let Some(m) = input
+        .midline
+        .filter(|m| m.is_finite() && (lo..=hi).contains(m))
+    {
+        chart.draw_series(LineSeries::new([(t0, m), (t1, m)], MIDLINE.stroke_width(1)))?;
+        entries.push((Mark::Line(MIDLINE.to_rgba(), 1), "midline".to_string()));
+    }
+    draw_thresholds(&mut chart, input, (lo, hi), &mut entries)?;
+    draw_boundaries(&mut chart, input, (lo, hi), &mut entries)?;
+    Ok(entries)
+}
 
-    // Flagged phases, then gaps, shaded under everything else.
+/// Flagged phases, outlier phases, then gaps, shaded under everything else.
+fn shade_phases_and_gaps(
+    chart: &mut Chart<'_, '_>,
+    input: &PlotInput<'_>,
+    (lo, hi): (f64, f64),
+    entries: &mut Legend,
+) -> DrawResult<()> {
+    let t = |i: usize| time(input, i);
     let flagged: Vec<&PlotPhase> = input.phases.iter().filter(|p| p.flagged).collect();
     if !flagged.is_empty() {
         chart.draw_series(flagged.iter().map(|p| {
@@ -210,22 +245,29 @@ fn signal_panel(
             "gap (no data)".to_string(),
         ));
     }
+    Ok(())
+}
 
-    // The signal, broken at gaps.
+/// The signal, broken at gaps.
+fn draw_signal(chart: &mut Chart<'_, '_>, input: &PlotInput<'_>) -> DrawResult<()> {
     for (a, b) in runs(input.values, true) {
         chart.draw_series(LineSeries::new(
-            (a..=b).filter_map(|i| input.values.get(i).map(|&v| (t(i), v))),
+            (a..=b).filter_map(|i| input.values.get(i).map(|&v| (time(input, i), v))),
             SIGNAL.stroke_width(1),
         ))?;
     }
-    entries.insert(0, (Mark::Line(SIGNAL.to_rgba(), 1), "signal".to_string()));
-    if let Some(m) = input
-        .midline
-        .filter(|m| m.is_finite() && (lo..=hi).contains(m))
-    {
-        chart.draw_series(LineSeries::new([(t0, m), (t1, m)], MIDLINE.stroke_width(1)))?;
-        entries.push((Mark::Line(MIDLINE.to_rgba(), 1), "midline".to_string()));
-    }
+    Ok(())
+}
+
+/// The detector's thresholds: the robust method's local midline and hysteresis band per
+/// phase, or else its local threshold at each boundary.
+fn draw_thresholds(
+    chart: &mut Chart<'_, '_>,
+    input: &PlotInput<'_>,
+    (lo, hi): (f64, f64),
+    entries: &mut Legend,
+) -> DrawResult<()> {
+    let t = |i: usize| time(input, i);
     let local: Vec<(&PlotPhase, f64, f64)> = input
         .phases
         .iter()
@@ -265,8 +307,17 @@ fn signal_panel(
             "local threshold".to_string(),
         ));
     }
+    Ok(())
+}
 
-    // The boundaries, numbered from 1 along the top.
+/// The boundaries, numbered from 1 along the top.
+fn draw_boundaries(
+    chart: &mut Chart<'_, '_>,
+    input: &PlotInput<'_>,
+    (lo, hi): (f64, f64),
+    entries: &mut Legend,
+) -> DrawResult<()> {
+    let t = |i: usize| time(input, i);
     entries.push((
         Mark::Bar(BOUNDARY.to_rgba()),
         "boundary (numbered)".to_string(),
@@ -284,13 +335,14 @@ fn signal_panel(
             ("sans-serif", 11).into_font().color(&BOUNDARY_TEXT),
         )
     }))?;
-    Ok(entries)
+    Ok(())
 }
 
+/// The lower panel: every phase normalised to 0–100 %, the mean ± SD, the outliers on top.
 fn phases_panel(
     area: &DrawingArea<SVGBackend<'_>, Shift>,
     input: &PlotInput<'_>,
-) -> DrawResult<Vec<(Mark, String)>> {
+) -> DrawResult<Legend> {
     let mut entries = Vec::new();
     let outliers: Vec<usize> = input
         .phases
@@ -335,58 +387,86 @@ fn phases_panel(
         .y_desc(y_label(input.units))
         .light_line_style(WHITE)
         .draw()?;
-    let pct = |k: usize, n: usize| 100.0 * k as f64 / (n.max(2) - 1) as f64;
-    if !input.mean.is_empty() && input.sd.len() == input.mean.len() {
-        let n = input.mean.len();
-        let upper = input
-            .mean
-            .iter()
-            .zip(input.sd)
-            .enumerate()
-            .map(|(k, (m, s))| (pct(k, n), m + s));
-        let lower: Vec<(f64, f64)> = input
-            .mean
-            .iter()
-            .zip(input.sd)
-            .enumerate()
-            .map(|(k, (m, s))| (pct(k, n), m - s))
-            .collect();
-        let outline: Vec<(f64, f64)> = upper.chain(lower.into_iter().rev()).collect();
-        chart.draw_series([Polygon::new(outline, MEAN.mix(0.18).filled())])?;
-        entries.push((
-            Mark::Fill(MEAN.mix(0.18).to_rgba()),
-            "mean ± SD".to_string(),
-        ));
+    draw_sd_band(&mut chart, input, &mut entries)?;
+    draw_curves(&mut chart, input, &outliers, &mut entries)?;
+    Ok(entries)
+}
+
+/// Sample `k` of `n`'s place along a normalised phase, in percent.
+fn percent(k: usize, n: usize) -> f64 {
+    100.0 * k as f64 / (n.max(2) - 1) as f64
+}
+
+/// The mean ± SD band, when there is one.
+fn draw_sd_band(
+    chart: &mut Chart<'_, '_>,
+    input: &PlotInput<'_>,
+    entries: &mut Legend,
+) -> DrawResult<()> {
+    if input.mean.is_empty() || input.sd.len() != input.mean.len() {
+        return Ok(());
     }
+    let n = input.mean.len();
+    let upper = input
+        .mean
+        .iter()
+        .zip(input.sd)
+        .enumerate()
+        .map(|(k, (m, s))| (percent(k, n), m + s));
+    let lower: Vec<(f64, f64)> = input
+        .mean
+        .iter()
+        .zip(input.sd)
+        .enumerate()
+        .map(|(k, (m, s))| (percent(k, n), m - s))
+        .collect();
+    let outline: Vec<(f64, f64)> = upper.chain(lower.into_iter().rev()).collect();
+    chart.draw_series([Polygon::new(outline, MEAN.mix(0.18).filled())])?;
+    entries.push((
+        Mark::Fill(MEAN.mix(0.18).to_rgba()),
+        "mean ± SD".to_string(),
+    ));
+    Ok(())
+}
+
+/// The phases' curves, then the mean over them, then the outliers on top, each in the legend
+/// by number.
+fn draw_curves(
+    chart: &mut Chart<'_, '_>,
+    input: &PlotInput<'_>,
+    outliers: &[usize],
+    entries: &mut Legend,
+) -> DrawResult<()> {
+    let curve_points = |curve: &[f64]| -> Vec<(f64, f64)> {
+        let n = curve.len();
+        curve
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| (percent(k, n), v))
+            .collect()
+    };
     for (phase, curve) in input.curves {
         if outliers.contains(phase) {
             continue;
         }
-        let n = curve.len();
-        chart.draw_series(LineSeries::new(
-            curve.iter().enumerate().map(|(k, &v)| (pct(k, n), v)),
-            PHASE.stroke_width(1),
-        ))?;
+        chart.draw_series(LineSeries::new(curve_points(curve), PHASE.stroke_width(1)))?;
     }
     if input.curves.len() > outliers.len() {
         entries.push((Mark::Line(PHASE.to_rgba(), 1), "phase".to_string()));
     }
     if !input.mean.is_empty() {
-        let n = input.mean.len();
         chart.draw_series(LineSeries::new(
-            input.mean.iter().enumerate().map(|(k, &v)| (pct(k, n), v)),
+            curve_points(input.mean),
             MEAN.stroke_width(2),
         ))?;
         entries.push((Mark::Line(MEAN.to_rgba(), 2), "mean".to_string()));
     }
-    // Outliers last, on top, each in the legend by number.
     for (phase, curve) in input.curves {
         if !outliers.contains(phase) {
             continue;
         }
-        let n = curve.len();
         chart.draw_series(LineSeries::new(
-            curve.iter().enumerate().map(|(k, &v)| (pct(k, n), v)),
+            curve_points(curve),
             OUTLIER.stroke_width(3),
         ))?;
         entries.push((
@@ -394,7 +474,7 @@ fn phases_panel(
             format!("phase {phase} (outlier)"),
         ));
     }
-    Ok(entries)
+    Ok(())
 }
 
 /// The runs of valid (`valid = true`) or invalid samples, as inclusive index ranges.
