@@ -20,9 +20,10 @@ use crate::cli::{BoundaryArg, CutArgs, MethodArg};
 use crate::output::{diag, AtomicFile, CliError};
 use motion_phases::{Boundary, Config};
 
-use self::compare::Totals;
+use self::compare::{ComparisonReport, Totals};
+use self::events::EventsUsed;
 use self::report::{PhaseRow, Report};
-use self::signal::{build_signal, wants_signal};
+use self::signal::{build_signal, wants_signal, Signal};
 
 pub fn run(args: &CutArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, CliError> {
     let config = config(args)?;
@@ -173,209 +174,46 @@ fn cut_one(
         return Err(fail(format!("the point rate {rate} Hz is not usable")));
     }
     let first = u64::from(file.first_frame());
-    let mut warnings = Vec::new();
-    let mut at_events = None;
-    let (cuts, seg) = match &args.at_events {
-        Some(label) => {
-            let used = events::select(&file, label, args.context.as_deref());
-            warnings.extend(used.problem.clone().map(|message| WarningInfo {
-                code: "too-few-events".into(),
-                message,
-                offset: None,
-            }));
-            let bounds: Vec<usize> = used
-                .frames
-                .iter()
-                .map(|&f| (u64::from(f) - first) as usize)
-                .collect();
-            let stats = match &signal {
-                Some((values, _, _)) => {
-                    let max_gap = (config.robust.max_gap_s * rate).round().max(0.0) as usize;
-                    motion_phases::compare::phases_between(
-                        values,
-                        rate,
-                        &bounds,
-                        config.boundary,
-                        max_gap,
-                    )
-                }
-                None => Vec::new(),
-            };
-            let cuts: Vec<Cut> = bounds
-                .windows(2)
-                .zip(1..)
-                .filter_map(|(w, phase)| match w {
-                    [a, b] => Some(Cut {
-                        phase,
-                        start: *a,
-                        end: *b,
-                        stats: stats.iter().find(|p| p.phase == phase).cloned(),
-                    }),
-                    _ => None,
-                })
-                .collect();
-            at_events = Some(used);
-            (cuts, None)
-        }
-        None => {
-            let values = signal.as_ref().map(|s| s.0.as_slice()).unwrap_or_default();
-            let seg =
-                motion_phases::detect(values, rate, config).map_err(|e| fail(e.to_string()))?;
-            warnings.extend(seg.warnings.iter().map(WarningInfo::of_phases));
-            let cuts = seg
-                .phases
-                .iter()
-                .map(|p| Cut {
-                    phase: p.phase,
-                    start: p.start,
-                    end: p.end,
-                    stats: Some(p.clone()),
-                })
-                .collect();
-            (cuts, Some(seg))
-        }
+    let values = signal.as_ref().map(|s| s.0.as_slice());
+    let found = match &args.at_events {
+        Some(label) => cuts_at_events(args, config, &file, label, values, rate),
+        None => cuts_detected(config, values.unwrap_or_default(), rate).map_err(fail)?,
     };
-
-    let stem = path
-        .file_stem()
-        .map_or_else(|| "c3d".into(), |s| s.to_string_lossy().into_owned());
+    let Found {
+        cuts,
+        seg,
+        at_events,
+        warnings,
+    } = found;
     let out_dir = (!args.no_files).then(|| {
         args.out_dir
             .clone()
-            .unwrap_or_else(|| path.with_file_name(format!("{stem}_phases")))
+            .unwrap_or_else(|| path.with_file_name(format!("{}_phases", stem(path))))
     });
-    let mut phase_files: Vec<Option<PathBuf>> = vec![None; cuts.len()];
-    if let (Some(dir), false) = (&out_dir, cuts.is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| fail(format!("{}: {e}", dir.display())))?;
-        let width = cuts.len().to_string().len().max(2);
-        // Check every target first, so a refusal leaves nothing half-written.
-        let targets: Vec<PathBuf> = cuts
-            .iter()
-            .map(|p| dir.join(format!("{stem}_phase{:0width$}.c3d", p.phase)))
-            .collect();
-        if !args.force {
-            if let Some(t) = targets.iter().find(|t| t.exists()) {
-                return Err(CliError::msg(format!(
-                    "{}: already exists (use --force to overwrite)",
-                    t.display()
-                )));
-            }
-        }
-        for (k, (p, target)) in cuts.iter().zip(&targets).enumerate() {
-            if args.skip_flagged && p.stats.as_ref().is_some_and(|s| !s.flags.is_empty()) {
-                continue;
-            }
-            let a = first + p.start as u64;
-            let b = first + p.end as u64;
-            let mut editor = c3d::Editor::new(&file);
-            editor
-                .frames(a as u32, b as u32)
-                .map_err(|e| fail(e.to_string()))?;
-            let mut af = AtomicFile::create(target, args.force, &[path])?;
-            editor
-                .write_to_file(af.file()?)
-                .map_err(|e| fail(e.to_string()))?;
-            af.commit_unsynced()?;
-            phase_files[k] = Some(target.clone());
-        }
-    }
+    let phase_files = match &out_dir {
+        Some(dir) if !cuts.is_empty() => write_phase_files(args, &file, path, dir, &cuts)?,
+        _ => vec![None; cuts.len()],
+    };
     let stats: Vec<motion_phases::Phase> = cuts.iter().filter_map(|c| c.stats.clone()).collect();
     let comparison = (!cuts.is_empty())
-        .then(|| {
-            let values = signal.as_ref().map(|s| s.0.as_slice());
-            compare::build(values, &stats, &cuts_durations(&cuts, rate))
-        })
+        .then(|| compare::build(values, &stats, &cuts_durations(&cuts, rate)))
         .transpose()
         .map_err(|e| fail(e.to_string()))?;
-    let phases: Vec<PhaseRow> = cuts
-        .iter()
-        .zip(phase_files)
-        .map(|(c, f)| {
-            let p = c.stats.as_ref();
-            let cmp = comparison.as_ref().and_then(|x| x.phase(c.phase));
-            let duration_s = (c.end - c.start) as f64 / rate;
-            PhaseRow {
-                phase: c.phase,
-                start_frame: first + c.start as u64,
-                end_frame: first + c.end as u64,
-                frames: c.end - c.start + 1,
-                max: p.map(|p| p.max),
-                min: p.map(|p| p.min),
-                mean: p.map(|p| p.mean),
-                range: p.map(|p| p.range),
-                duration_s,
-                finish_frame: p.map(|p| first + p.opposite as u64),
-                drive_s: p.map(|p| p.drive_s),
-                recovery_s: p.map(|p| p.recovery_s),
-                drive_recovery_ratio: p.and_then(|p| p.drive_recovery_ratio),
-                rate_per_min: (duration_s > 0.0).then(|| 60.0 / duration_s),
-                valid_frames: p.map(|p| p.valid_frames),
-                flags: p.map(|p| p.flags.clone()).unwrap_or_default(),
-                local: p.and_then(|p| p.local.clone()),
-                rms_from_mean: cmp.and_then(|x| x.rms_from_mean),
-                outlier: cmp.is_some_and(|x| x.outlier),
-                file: f.map(|f| f.display().to_string()),
-            }
-        })
-        .collect();
+    let phases = phase_rows(&cuts, phase_files, comparison.as_ref(), rate, first);
     if let Some(target) = plot {
-        let Some((values, what, units)) = &signal else {
+        let Some(signal) = &signal else {
             return Err(fail("--plot needs a signal: give --marker".into()));
         };
-        let input = crate::plot::PlotInput {
-            title: &format!(
-                "{}: {what}",
-                path.file_name().map_or_else(
-                    || path.display().to_string(),
-                    |n| n.to_string_lossy().into_owned()
-                )
-            ),
-            units,
-            values,
+        let drawn = Drawn {
+            signal,
+            seg: seg.as_ref(),
+            cuts: &cuts,
+            phases: &phases,
+            comparison: comparison.as_ref(),
             rate,
             first,
-            midline: seg.as_ref().map(|s| s.midline),
-            thresholds: seg
-                .as_ref()
-                .map(|s| {
-                    s.boundaries
-                        .iter()
-                        .map(|b| (b.index, b.threshold))
-                        .collect()
-                })
-                .unwrap_or_default(),
-            boundaries: cut_bounds(&cuts),
-            phases: phases
-                .iter()
-                .zip(&cuts)
-                .map(|(r, c)| crate::plot::PlotPhase {
-                    phase: r.phase,
-                    start: c.start,
-                    end: c.end,
-                    flagged: !r.flags.is_empty(),
-                    outlier: r.outlier,
-                    local: r.local.as_ref().map(|l| (l.midline, l.band)),
-                })
-                .collect(),
-            curves: comparison
-                .as_ref()
-                .map(|c| c.curves.as_slice())
-                .unwrap_or_default(),
-            mean: comparison
-                .as_ref()
-                .map(|c| c.mean.as_slice())
-                .unwrap_or_default(),
-            sd: comparison
-                .as_ref()
-                .map(|c| c.sd.as_slice())
-                .unwrap_or_default(),
         };
-        let svg = crate::plot::svg(&input).map_err(|e| fail(format!("plot: {e}")))?;
-        let mut af = AtomicFile::create(target, args.force, &[path])?;
-        af.writer().write_all(svg.as_bytes())?;
-        // Like the phase files: a batch writes one per input, and a sync each would cost more
-        // than the drawing.
-        af.commit_unsynced()?;
+        write_plot(args, path, target, &drawn)?;
     }
     let totals = Totals::of(&phases);
     let (signal, units) = match signal {
@@ -405,6 +243,257 @@ fn cut_one(
         params: seg.map(|s| s.params),
         out_dir: out_dir.map(|d| d.display().to_string()),
     })
+}
+
+/// The phases found in one file, how, and what to warn about.
+struct Found {
+    cuts: Vec<Cut>,
+    /// The detector's result; `None` for `--at-events`.
+    seg: Option<motion_phases::Segmentation>,
+    /// `--at-events`: the events cut at.
+    at_events: Option<EventsUsed>,
+    warnings: Vec<WarningInfo>,
+}
+
+/// `--at-events`: phase k runs from event k to event k+1, with the signal's statistics when
+/// there is a signal.
+fn cuts_at_events(
+    args: &CutArgs,
+    config: &Config,
+    file: &c3d::C3dFile<'_>,
+    label: &str,
+    values: Option<&[f64]>,
+    rate: f64,
+) -> Found {
+    let first = u64::from(file.first_frame());
+    let used = events::select(file, label, args.context.as_deref());
+    let warnings = used
+        .problem
+        .clone()
+        .map(|message| WarningInfo {
+            code: "too-few-events".into(),
+            message,
+            offset: None,
+        })
+        .into_iter()
+        .collect();
+    let bounds: Vec<usize> = used
+        .frames
+        .iter()
+        .map(|&f| (u64::from(f) - first) as usize)
+        .collect();
+    let stats = match values {
+        Some(values) => {
+            let max_gap = (config.robust.max_gap_s * rate).round().max(0.0) as usize;
+            motion_phases::compare::phases_between(values, rate, &bounds, config.boundary, max_gap)
+        }
+        None => Vec::new(),
+    };
+    let cuts: Vec<Cut> = bounds
+        .windows(2)
+        .zip(1..)
+        .filter_map(|(w, phase)| match w {
+            [a, b] => Some(Cut {
+                phase,
+                start: *a,
+                end: *b,
+                stats: stats.iter().find(|p| p.phase == phase).cloned(),
+            }),
+            _ => None,
+        })
+        .collect();
+    Found {
+        cuts,
+        seg: None,
+        at_events: Some(used),
+        warnings,
+    }
+}
+
+/// The detector's phases in the signal; an error as its message.
+fn cuts_detected(config: &Config, values: &[f64], rate: f64) -> Result<Found, String> {
+    let seg = motion_phases::detect(values, rate, config).map_err(|e| e.to_string())?;
+    let warnings = seg.warnings.iter().map(WarningInfo::of_phases).collect();
+    let cuts = seg
+        .phases
+        .iter()
+        .map(|p| Cut {
+            phase: p.phase,
+            start: p.start,
+            end: p.end,
+            stats: Some(p.clone()),
+        })
+        .collect();
+    Ok(Found {
+        cuts,
+        seg: Some(seg),
+        at_events: None,
+        warnings,
+    })
+}
+
+/// The input's file name without its extension (`c3d` when it has none).
+fn stem(path: &Path) -> String {
+    path.file_stem()
+        .map_or_else(|| "c3d".into(), |s| s.to_string_lossy().into_owned())
+}
+
+/// Writes each phase to `dir/<stem>_phaseNN.c3d` (none when one exists, without --force;
+/// none for a flagged phase with --skip-flagged); the file written for each phase.
+fn write_phase_files(
+    args: &CutArgs,
+    file: &c3d::C3dFile<'_>,
+    path: &Path,
+    dir: &Path,
+    cuts: &[Cut],
+) -> Result<Vec<Option<PathBuf>>, CliError> {
+    let fail = |m: String| CliError::msg(format!("{}: {m}", path.display()));
+    let stem = stem(path);
+    let first = u64::from(file.first_frame());
+    let mut phase_files: Vec<Option<PathBuf>> = vec![None; cuts.len()];
+    std::fs::create_dir_all(dir).map_err(|e| fail(format!("{}: {e}", dir.display())))?;
+    let width = cuts.len().to_string().len().max(2);
+    // Check every target first, so a refusal leaves nothing half-written.
+    let targets: Vec<PathBuf> = cuts
+        .iter()
+        .map(|p| dir.join(format!("{stem}_phase{:0width$}.c3d", p.phase)))
+        .collect();
+    if !args.force {
+        if let Some(t) = targets.iter().find(|t| t.exists()) {
+            return Err(CliError::msg(format!(
+                "{}: already exists (use --force to overwrite)",
+                t.display()
+            )));
+        }
+    }
+    for (k, (p, target)) in cuts.iter().zip(&targets).enumerate() {
+        if args.skip_flagged && p.stats.as_ref().is_some_and(|s| !s.flags.is_empty()) {
+            continue;
+        }
+        let a = first + p.start as u64;
+        let b = first + p.end as u64;
+        let mut editor = c3d::Editor::new(file);
+        editor
+            .frames(a as u32, b as u32)
+            .map_err(|e| fail(e.to_string()))?;
+        let mut af = AtomicFile::create(target, args.force, &[path])?;
+        editor
+            .write_to_file(af.file()?)
+            .map_err(|e| fail(e.to_string()))?;
+        af.commit_unsynced()?;
+        phase_files[k] = Some(target.clone());
+    }
+    Ok(phase_files)
+}
+
+/// The report's rows: each phase's frames, statistics, comparison and file.
+fn phase_rows(
+    cuts: &[Cut],
+    phase_files: Vec<Option<PathBuf>>,
+    comparison: Option<&ComparisonReport>,
+    rate: f64,
+    first: u64,
+) -> Vec<PhaseRow> {
+    cuts.iter()
+        .zip(phase_files)
+        .map(|(c, f)| {
+            let p = c.stats.as_ref();
+            let cmp = comparison.and_then(|x| x.phase(c.phase));
+            let duration_s = (c.end - c.start) as f64 / rate;
+            PhaseRow {
+                phase: c.phase,
+                start_frame: first + c.start as u64,
+                end_frame: first + c.end as u64,
+                frames: c.end - c.start + 1,
+                max: p.map(|p| p.max),
+                min: p.map(|p| p.min),
+                mean: p.map(|p| p.mean),
+                range: p.map(|p| p.range),
+                duration_s,
+                finish_frame: p.map(|p| first + p.opposite as u64),
+                drive_s: p.map(|p| p.drive_s),
+                recovery_s: p.map(|p| p.recovery_s),
+                drive_recovery_ratio: p.and_then(|p| p.drive_recovery_ratio),
+                rate_per_min: (duration_s > 0.0).then(|| 60.0 / duration_s),
+                valid_frames: p.map(|p| p.valid_frames),
+                flags: p.map(|p| p.flags.clone()).unwrap_or_default(),
+                local: p.and_then(|p| p.local.clone()),
+                rms_from_mean: cmp.and_then(|x| x.rms_from_mean),
+                outlier: cmp.is_some_and(|x| x.outlier),
+                file: f.map(|f| f.display().to_string()),
+            }
+        })
+        .collect()
+}
+
+/// What the plot of one file draws.
+struct Drawn<'a> {
+    signal: &'a Signal,
+    seg: Option<&'a motion_phases::Segmentation>,
+    cuts: &'a [Cut],
+    phases: &'a [PhaseRow],
+    comparison: Option<&'a ComparisonReport>,
+    rate: f64,
+    first: u64,
+}
+
+/// Draws the signal and the normalised phases to the SVG `target`.
+fn write_plot(
+    args: &CutArgs,
+    path: &Path,
+    target: &Path,
+    drawn: &Drawn<'_>,
+) -> Result<(), CliError> {
+    let (values, what, units) = drawn.signal;
+    let seg = drawn.seg;
+    let comparison = drawn.comparison;
+    let input = crate::plot::PlotInput {
+        title: &format!(
+            "{}: {what}",
+            path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into_owned()
+            )
+        ),
+        units,
+        values,
+        rate: drawn.rate,
+        first: drawn.first,
+        midline: seg.map(|s| s.midline),
+        thresholds: seg
+            .map(|s| {
+                s.boundaries
+                    .iter()
+                    .map(|b| (b.index, b.threshold))
+                    .collect()
+            })
+            .unwrap_or_default(),
+        boundaries: cut_bounds(drawn.cuts),
+        phases: drawn
+            .phases
+            .iter()
+            .zip(drawn.cuts)
+            .map(|(r, c)| crate::plot::PlotPhase {
+                phase: r.phase,
+                start: c.start,
+                end: c.end,
+                flagged: !r.flags.is_empty(),
+                outlier: r.outlier,
+                local: r.local.as_ref().map(|l| (l.midline, l.band)),
+            })
+            .collect(),
+        curves: comparison.map(|c| c.curves.as_slice()).unwrap_or_default(),
+        mean: comparison.map(|c| c.mean.as_slice()).unwrap_or_default(),
+        sd: comparison.map(|c| c.sd.as_slice()).unwrap_or_default(),
+    };
+    let svg = crate::plot::svg(&input)
+        .map_err(|e| CliError::msg(format!("{}: plot: {e}", path.display())))?;
+    let mut af = AtomicFile::create(target, args.force, &[path])?;
+    af.writer().write_all(svg.as_bytes())?;
+    // Like the phase files: a batch writes one per input, and a sync each would cost more
+    // than the drawing.
+    af.commit_unsynced()?;
+    Ok(())
 }
 
 /// Every phase's duration in seconds, in order.
