@@ -472,40 +472,54 @@ impl C3d {
 pub(crate) mod records {
     use super::{ModelRecord, Value};
 
-    /// The number of the first group of that name that owns its number: a group whose number
-    /// an earlier group of another name already has owns no parameters, as the reader sees it.
-    pub(crate) fn group_id(records: &[ModelRecord], group: &str) -> Option<u8> {
+    /// The numbers of the groups of that name that own their number, in file order: a group
+    /// whose number an earlier group of another name already has owns no parameters, as the
+    /// reader sees it. A damaged file can have several (two TRIAL groups, say); the reader
+    /// looks through all of them for a parameter, and so do [`get`] and [`remove`].
+    fn owning_ids(records: &[ModelRecord], group: &str) -> Vec<u8> {
         let owner = |id: u8| {
             records.iter().find_map(|r| match r {
                 ModelRecord::Group { id: i, name, .. } if *i == id => Some(name),
                 _ => None,
             })
         };
-        records.iter().find_map(|r| match r {
-            ModelRecord::Group { id, name, .. }
-                if name.eq_ignore_ascii_case(group)
-                    && owner(*id).is_some_and(|o| o.eq_ignore_ascii_case(group)) =>
-            {
-                Some(*id)
-            }
-            _ => None,
-        })
+        let mut ids: Vec<u8> = records
+            .iter()
+            .filter_map(|r| match r {
+                ModelRecord::Group { id, name, .. }
+                    if name.eq_ignore_ascii_case(group)
+                        && owner(*id).is_some_and(|o| o.eq_ignore_ascii_case(group)) =>
+                {
+                    Some(*id)
+                }
+                _ => None,
+            })
+            .collect();
+        ids.dedup();
+        ids
     }
 
+    /// The number of the first group of that name that owns its number.
+    pub(crate) fn group_id(records: &[ModelRecord], group: &str) -> Option<u8> {
+        owning_ids(records, group).first().copied()
+    }
+
+    /// The first `group:name` in any group of that name, as the reader finds it.
     pub(crate) fn get<'r>(
         records: &'r [ModelRecord],
         group: &str,
         name: &str,
     ) -> Option<&'r Value> {
-        let id = group_id(records, group)?;
-        records.iter().find_map(|r| match r {
-            ModelRecord::Parameter {
-                group_id,
-                name: n,
-                value,
-                ..
-            } if *group_id == id && n.eq_ignore_ascii_case(name) => Some(value),
-            _ => None,
+        owning_ids(records, group).into_iter().find_map(|id| {
+            records.iter().find_map(|r| match r {
+                ModelRecord::Parameter {
+                    group_id,
+                    name: n,
+                    value,
+                    ..
+                } if *group_id == id && n.eq_ignore_ascii_case(name) => Some(value),
+                _ => None,
+            })
         })
     }
 
@@ -578,13 +592,14 @@ pub(crate) mod records {
         set_after(records, group, name, value, None);
     }
 
+    /// Removes `group:name` from every group of that name, so that the reader cannot find a
+    /// copy of it in a second group of the name.
     pub(crate) fn remove(records: &mut Vec<ModelRecord>, group: &str, name: &str) {
-        if let Some(id) = group_id(records, group) {
-            records.retain(|r| {
-                !matches!(r, ModelRecord::Parameter { group_id, name: n, .. }
-                    if *group_id == id && n.eq_ignore_ascii_case(name))
-            });
-        }
+        let ids = owning_ids(records, group);
+        records.retain(|r| {
+            !matches!(r, ModelRecord::Parameter { group_id, name: n, .. }
+                if ids.contains(group_id) && n.eq_ignore_ascii_case(name))
+        });
     }
 
     /// Sets `base`, `base2`, `base3` … to `chunks` (removing any further continuations), as
