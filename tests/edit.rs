@@ -148,6 +148,7 @@ fn set_parameter_changes_one_record_only() {
 /// columns dropped.
 #[test]
 fn write_to_file_writes_what_to_vec_does() {
+    crate::util::require_corpus!();
     let dir = crate::util::TempDir::new("write-to-file");
     let out_path = dir.0.join("out.c3d");
     let mut n = 0;
