@@ -1054,4 +1054,23 @@ mod tests {
         assert_eq!(find_label(&labels, "Another:T1"), None);
         assert_eq!(find_label(&labels, "NOPE"), None);
     }
+
+    #[test]
+    fn frames_skip_lands_on_the_frame_that_frame_gives() {
+        let mut m = crate::C3d::new(100.0);
+        let t: Vec<Option<[f32; 3]>> = (0..10).map(|i| Some([i as f32, 0.0, 0.0])).collect();
+        m.add_point("M", &t);
+        let bytes = crate::write::to_vec(&m, &crate::WriteOptions::default()).expect("writes");
+        let f = super::C3dFile::parse(&bytes).expect("parses");
+        let x = |fr: Option<crate::Frame<'_>>| fr.and_then(|fr| fr.point(0)).map(|p| p.x);
+        for k in 0..12 {
+            assert_eq!(x(f.frames().nth(k)), x(f.frame(k)), "frame {k}");
+            assert_eq!(f.frames().skip(k).count(), 10usize.saturating_sub(k));
+        }
+        let mut it = f.frames();
+        assert_eq!(x(it.nth(3)), Some(3.0));
+        assert_eq!(x(it.next()), Some(4.0));
+        assert_eq!(x(it.nth(usize::MAX)), None);
+        assert_eq!(x(it.next()), None);
+    }
 }

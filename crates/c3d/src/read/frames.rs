@@ -474,6 +474,11 @@ impl<'f> Iterator for Frames<'f> {
         let n = self.end_index - self.next_index;
         (n, Some(n))
     }
+    /// Jumps straight to the frame: `skip(n)` (as `export --frames` does) costs nothing.
+    fn nth(&mut self, n: usize) -> Option<Frame<'f>> {
+        self.next_index = self.next_index.saturating_add(n).min(self.end_index);
+        self.next()
+    }
 }
 
 impl DoubleEndedIterator for Frames<'_> {
