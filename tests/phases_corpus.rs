@@ -4,29 +4,20 @@
 
 use serde_json::Value;
 
-use crate::util::{corpus_file, run};
+use crate::util::{boundary_frames, corpus_file, run_json};
 
 fn cut(file: &str, args: &[&str]) -> Value {
     let path = corpus_file(file);
     let mut a = vec!["cut", path.to_str().expect("utf-8"), "--no-files", "--json"];
     a.extend_from_slice(args);
-    let out = run(&a);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("json")
+    run_json(&a)
 }
 
 fn boundaries(report: &Value) -> Vec<i64> {
-    let phases = report["phases"].as_array().expect("phases");
-    let mut b: Vec<i64> = phases
-        .iter()
-        .map(|p| p["start_frame"].as_i64().expect("start"))
-        .collect();
-    b.extend(phases.last().map(|p| p["end_frame"].as_i64().expect("end")));
-    b
+    boundary_frames(report)
+        .into_iter()
+        .map(|b| b as i64)
+        .collect()
 }
 
 #[test]

@@ -7,7 +7,7 @@ use std::process::Output;
 
 use serde_json::Value;
 
-use crate::util::{corpus_file, run, TempDir};
+use crate::util::{boundary_frames, corpus_file, run, TempDir};
 
 // The sample's generator, also compiled into `sample.rs`: a second copy keeps the two test
 // modules independent.
@@ -47,17 +47,6 @@ fn json(o: &Output) -> Value {
                 .collect::<String>()
         )
     })
-}
-
-/// The boundary frames of a report: each phase's start and the last phase's end.
-fn boundaries(report: &Value) -> Vec<u64> {
-    let phases = report["phases"].as_array().expect("phases");
-    let mut b: Vec<u64> = phases
-        .iter()
-        .map(|p| p["start_frame"].as_u64().expect("start"))
-        .collect();
-    b.extend(phases.last().map(|p| p["end_frame"].as_u64().expect("end")));
-    b
 }
 
 fn outliers(report: &Value) -> Vec<u64> {
@@ -133,7 +122,7 @@ fn a_short_stroke_the_detector_finds_is_the_only_outlier() {
     assert_exit(&o, 0);
     let r = json(&o);
     // The detector's boundaries are the true catches (frame numbers from 1), within ±3 frames.
-    let found = boundaries(&r);
+    let found = boundary_frames(&r);
     let truth: Vec<u64> = make_sample::CATCHES.iter().map(|&c| c as u64 + 1).collect();
     assert_eq!(found.len(), truth.len(), "found {found:?}, truth {truth:?}");
     for (b, t) in found.iter().zip(&truth) {
@@ -195,7 +184,7 @@ fn treadmill_cut_at_left_foot_strikes() {
     // The knee angle is a modelled output: its units are POINT:ANGLE_UNITS, not mm.
     assert_eq!(r["units"], "deg");
     assert_eq!(
-        boundaries(&r),
+        boundary_frames(&r),
         strikes,
         "boundaries are the Left Foot Strikes"
     );
@@ -263,7 +252,7 @@ fn treadmill_cut_at_left_foot_strikes() {
         let o = run(&a);
         assert_exit(&o, 0);
         let r = json(&o);
-        assert_eq!(boundaries(&r), strikes, "{signal:?}");
+        assert_eq!(boundary_frames(&r), strikes, "{signal:?}");
         assert_eq!(outliers(&r), Vec::<u64>::new(), "{signal:?}");
     }
 
@@ -280,7 +269,7 @@ fn treadmill_cut_at_left_foot_strikes() {
     ]);
     assert_exit(&o, 0);
     let r = json(&o);
-    assert_eq!(boundaries(&r), strikes);
+    assert_eq!(boundary_frames(&r), strikes);
     assert!(r["signal"].is_null() && r["phases"][0]["max"].is_null());
     let d = &r["comparison"]["spread"]["duration_s"];
     assert!(d["mean"].as_f64().expect("mean") > 1.0 && d["cv"].as_f64().expect("cv") < 0.05);
@@ -327,7 +316,7 @@ fn the_sample_is_cut_at_its_catch_events() {
         "--json",
     ]);
     assert_exit(&o, 0);
-    assert_eq!(boundaries(&json(&o)), [106, 356, 606]);
+    assert_eq!(boundary_frames(&json(&o)), [106, 356, 606]);
     let o = run(&["cut", SAMPLE, "--at-events", "Finish", "--no-files"]);
     assert_exit(&o, 1);
     assert!(
@@ -360,7 +349,7 @@ fn the_half_reach_stroke_is_the_only_outlier() {
     ]);
     assert_exit(&o, 0);
     let r = json(&o);
-    assert_eq!(boundaries(&r), catches);
+    assert_eq!(boundary_frames(&r), catches);
     assert_eq!(outliers(&r), [5], "{}", r["comparison"]);
     let phases = r["phases"].as_array().expect("phases");
     for p in phases {
@@ -726,7 +715,7 @@ fn plot_is_valid_svg_with_both_panels_and_every_boundary() {
     ]);
     assert_exit(&o, 0);
     let report = json(&o);
-    let bounds = boundaries(&report);
+    let bounds = boundary_frames(&report);
     assert_eq!(bounds.len(), 10);
     let text = std::fs::read_to_string(&svg).expect("plot written");
     let doc = svg_doc(&text);
@@ -801,7 +790,7 @@ fn plot_is_valid_svg_with_both_panels_and_every_boundary() {
             .descendants()
             .filter(|n| n.attribute("stroke") == Some("#D62728"))
             .count();
-        assert_eq!(marks, boundaries(report).len(), "{name}");
+        assert_eq!(marks, boundary_frames(report).len(), "{name}");
         let has = |want: &str| {
             doc.root_element()
                 .descendants()

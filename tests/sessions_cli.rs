@@ -12,7 +12,7 @@ use c3d::C3d;
 use serde_json::Value;
 use session::{Noise, Session};
 
-use crate::util::{run, TempDir};
+use crate::util::{boundary_frames, run_json, TempDir};
 
 /// Where the erg post is, mm.
 const POST: [f32; 3] = [1200.0, 300.0, 900.0];
@@ -82,22 +82,15 @@ fn cut(path: &std::path::Path, args: &[&str]) -> Value {
         "--json",
     ];
     a.extend_from_slice(args);
-    let out = run(&a);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("json")
+    run_json(&a)
 }
 
 /// Boundaries as 0-based samples (the file's first frame is 1).
 fn boundaries(report: &Value) -> Vec<usize> {
-    let phases = report["phases"].as_array().expect("phases");
-    let frame = |v: &Value| v.as_u64().expect("frame") as usize - 1;
-    let mut b: Vec<usize> = phases.iter().map(|p| frame(&p["start_frame"])).collect();
-    b.extend(phases.last().map(|p| frame(&p["end_frame"])));
-    b
+    boundary_frames(report)
+        .into_iter()
+        .map(|b| b as usize - 1)
+        .collect()
 }
 
 /// Worst distance to a true catch; panics on a missed or false boundary.

@@ -98,6 +98,30 @@ pub fn c3dcut(args: &[&std::ffi::OsStr]) -> Output {
         .expect("c3dcut runs")
 }
 
+/// Runs `c3dcut` with `args` (a `cut … --json`, say), which must succeed, and parses its
+/// stdout as JSON.
+pub fn run_json(args: &[&str]) -> serde_json::Value {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("json")
+}
+
+/// The boundary frames of a `cut --json` report, numbered as in the file: each phase's start
+/// and the last phase's end.
+pub fn boundary_frames(report: &serde_json::Value) -> Vec<u64> {
+    let phases = report["phases"].as_array().expect("phases");
+    let mut b: Vec<u64> = phases
+        .iter()
+        .map(|p| p["start_frame"].as_u64().expect("start"))
+        .collect();
+    b.extend(phases.last().map(|p| p["end_frame"].as_u64().expect("end")));
+    b
+}
+
 /// Shorthand for string arguments.
 pub fn run(args: &[&str]) -> Output {
     let a: Vec<&std::ffi::OsStr> = args.iter().map(std::ffi::OsStr::new).collect();
