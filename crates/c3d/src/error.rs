@@ -7,6 +7,7 @@
 use std::path::PathBuf;
 
 use crate::encoding::FloatRangeError;
+use crate::spec;
 
 /// Why a C3D file could not be read.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -255,16 +256,16 @@ warning_codes! {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum WriteError {
-    /// A group or parameter name longer than 127 bytes.
-    #[error("name {name:?} is {len} bytes; C3D names hold at most 127")]
+    /// An empty group or parameter name, or one longer than [`spec::MAX_NAME`] bytes.
+    #[error("name {name:?} is {len} bytes; C3D names hold at most {max}", max = spec::MAX_NAME)]
     NameTooLong {
         /// The name.
         name: String,
         /// Its length.
         len: usize,
     },
-    /// A description longer than 255 bytes.
-    #[error("the description of {name:?} is {len} bytes; C3D descriptions hold at most 255")]
+    /// A description longer than [`spec::MAX_DESCRIPTION`] bytes.
+    #[error("the description of {name:?} is {len} bytes; C3D descriptions hold at most {max}", max = spec::MAX_DESCRIPTION)]
     DescriptionTooLong {
         /// The record's name.
         name: String,
@@ -272,14 +273,15 @@ pub enum WriteError {
         len: usize,
     },
     /// A record whose size does not fit the 16-bit next-record offset.
-    #[error("parameter {name:?} needs {size} bytes; a C3D record holds at most 32767")]
+    #[error("parameter {name:?} needs {size} bytes; a C3D record holds at most {max}", max = spec::MAX_RECORD)]
     RecordTooLarge {
         /// The parameter's name.
         name: String,
         /// Its size.
         size: usize,
     },
-    /// A value whose element count does not match its dimensions, or dimensions over 255.
+    /// A value whose element count does not match its dimensions, or more than
+    /// [`spec::MAX_DIMENSIONS`] dimensions.
     #[error("parameter {name:?}: {problem}")]
     BadValue {
         /// The parameter's name.
@@ -287,8 +289,8 @@ pub enum WriteError {
         /// What is wrong.
         problem: String,
     },
-    /// The parameter section needs more than 255 blocks.
-    #[error("the parameter section needs {blocks} blocks; C3D allows at most 255")]
+    /// The parameter section needs more than [`spec::MAX_PARAMETER_BLOCKS`] blocks.
+    #[error("the parameter section needs {blocks} blocks; C3D allows at most {max}", max = spec::MAX_PARAMETER_BLOCKS)]
     TooManyBlocks {
         /// Blocks needed.
         blocks: usize,
@@ -326,13 +328,13 @@ pub enum WriteError {
         channels: usize,
     },
     /// More points than the header's 16-bit count holds.
-    #[error("the model is inconsistent: {points} points; the header holds at most 65535")]
+    #[error("the model is inconsistent: {points} points; the header holds at most {max}", max = spec::MAX_HEADER_COUNT)]
     TooManyPoints {
         /// Points per frame.
         points: usize,
     },
     /// More analog words per frame than the header's 16-bit count holds.
-    #[error("the model is inconsistent: {channels} channels × {samples_per_frame} samples exceed 65535 words per frame")]
+    #[error("the model is inconsistent: {channels} channels × {samples_per_frame} samples exceed {max} words per frame", max = spec::MAX_HEADER_COUNT)]
     TooManyAnalogWords {
         /// Analog channels.
         channels: usize,
@@ -407,8 +409,9 @@ pub enum WriteError {
         /// `drop` or `rename`.
         action: &'static str,
     },
-    /// A string entry (a renamed label, say) longer than a CHAR parameter's 255-byte width.
-    #[error("a {group}:{name} entry is {len} bytes; C3D string entries hold at most 255")]
+    /// A string entry (a renamed label, say) longer than a CHAR parameter's widest entry,
+    /// [`spec::MAX_STRING_ENTRY`] bytes.
+    #[error("a {group}:{name} entry is {len} bytes; C3D string entries hold at most {max}", max = spec::MAX_STRING_ENTRY)]
     EntryTooLong {
         /// The parameter's group.
         group: String,

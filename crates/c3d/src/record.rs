@@ -8,15 +8,7 @@
 
 use crate::encoding::Processor;
 use crate::error::WriteError;
-
-/// The longest group or parameter name, in bytes.
-pub(crate) const MAX_NAME: usize = 127;
-/// The longest description, in bytes.
-pub(crate) const MAX_DESCRIPTION: usize = 255;
-/// The largest next-record offset (a signed 16-bit number).
-pub(crate) const MAX_NEXT: usize = 32767;
-/// The highest group number.
-pub(crate) const MAX_GROUP_ID: u8 = 127;
+use crate::spec::{MAX_DESCRIPTION, MAX_GROUP_ID, MAX_NAME, MAX_RECORD};
 
 /// The fields of one record, already in the file's encoding.
 #[derive(Debug, Clone, Copy)]
@@ -25,11 +17,11 @@ pub(crate) struct RecordFields<'a> {
     pub locked: bool,
     /// The group-number byte: `-id` for a group, the owner's `id` for a parameter.
     pub id: i8,
-    /// The name's bytes, 1 to 127 of them.
+    /// The name's bytes, 1 to [`MAX_NAME`] of them.
     pub name: &'a [u8],
     /// A parameter's type, dimensions and data; empty for a group.
     pub body: &'a [u8],
-    /// The description's bytes, at most 255.
+    /// The description's bytes, at most [`MAX_DESCRIPTION`].
     pub description: &'a [u8],
 }
 
@@ -37,45 +29,54 @@ pub(crate) struct RecordFields<'a> {
 /// `last` (which ends the list).
 ///
 /// # Errors
-/// [`WriteError::NameTooLong`] for an empty name or one over 127 bytes,
-/// [`WriteError::DescriptionTooLong`] for a description over 255 bytes, and
-/// [`WriteError::RecordTooLarge`] when the record past its name does not fit the offset.
-pub(crate) fn encode(r: RecordFields<'_>, p: Processor, last: bool) -> Result<Vec<u8>, WriteError> {
-    let lossy = || String::from_utf8_lossy(r.name).into_owned();
-    if r.name.is_empty() || r.name.len() > MAX_NAME {
+/// [`WriteError::NameTooLong`] for an empty name or one over [`MAX_NAME`] bytes,
+/// [`WriteError::DescriptionTooLong`] for a description over [`MAX_DESCRIPTION`] bytes, and
+/// [`WriteError::RecordTooLarge`] when the record past its name does not fit the offset
+/// ([`MAX_RECORD`] bytes).
+pub(crate) fn encode(
+    fields: RecordFields<'_>,
+    processor: Processor,
+    last: bool,
+) -> Result<Vec<u8>, WriteError> {
+    let lossy = || String::from_utf8_lossy(fields.name).into_owned();
+    if fields.name.is_empty() || fields.name.len() > MAX_NAME {
         return Err(WriteError::NameTooLong {
             name: lossy(),
-            len: r.name.len(),
+            len: fields.name.len(),
         });
     }
-    if r.description.len() > MAX_DESCRIPTION {
+    if fields.description.len() > MAX_DESCRIPTION {
         return Err(WriteError::DescriptionTooLong {
             name: lossy(),
-            len: r.description.len(),
+            len: fields.description.len(),
         });
     }
     // The offset counts itself, the data and the description with its length byte.
-    let size = 2 + r.body.len() + 1 + r.description.len();
-    if size > MAX_NEXT {
+    let size = 2 + fields.body.len() + 1 + fields.description.len();
+    if size > MAX_RECORD {
         return Err(WriteError::RecordTooLarge {
             name: lossy(),
             size,
         });
     }
-    let len = r.name.len() as i8; // <= 127
-    let mut out = Vec::with_capacity(2 + r.name.len() + size);
-    out.push(if r.locked { (-len) as u8 } else { len as u8 });
-    out.push(r.id as u8);
-    out.extend_from_slice(r.name);
-    out.extend(p.put_u16(if last { 0 } else { size as u16 }));
-    out.extend_from_slice(r.body);
-    out.push(r.description.len() as u8);
-    out.extend_from_slice(r.description);
+    let len = fields.name.len() as i8; // <= MAX_NAME, which fits i8
+    let mut out = Vec::with_capacity(2 + fields.name.len() + size);
+    out.push(if fields.locked {
+        (-len) as u8
+    } else {
+        len as u8
+    });
+    out.push(fields.id as u8);
+    out.extend_from_slice(fields.name);
+    out.extend(processor.put_u16(if last { 0 } else { size as u16 }));
+    out.extend_from_slice(fields.body);
+    out.push(fields.description.len() as u8);
+    out.extend_from_slice(fields.description);
     Ok(out)
 }
 
-/// The lowest group number (1 to 127) that no record in `used` has, so a new group adopts no
-/// orphan parameters; 127 when all are taken.
+/// The lowest group number (1 to [`MAX_GROUP_ID`]) that no record in `used` has, so a new
+/// group adopts no orphan parameters; [`MAX_GROUP_ID`] when all are taken.
 pub(crate) fn free_group_id(used: impl IntoIterator<Item = u8>) -> u8 {
     let mut taken = [false; MAX_GROUP_ID as usize + 1];
     for id in used {

@@ -30,6 +30,40 @@ pub const TYPE_INT16: i8 = 2;
 /// Parameter data type code: 32-bit floats in the file's encoding.
 pub const TYPE_FLOAT: i8 = 4;
 
+/// The longest group or parameter name, in bytes: the record's first byte is a signed name
+/// length (negative when the record is locked), so 127 at most; 0 ends the parameter list.
+pub const MAX_NAME: usize = 127;
+
+/// The longest group or parameter description, in bytes: its length is one unsigned byte.
+pub const MAX_DESCRIPTION: usize = 255;
+
+/// The largest next-record offset, a signed 16-bit number counted from the offset's own first
+/// byte: so a record past its name (the offset, a parameter's type, dimensions and data, and
+/// the description with its length byte) holds at most 32767 bytes.
+pub const MAX_RECORD: usize = 32767;
+
+/// The highest group number. A record's second byte is a signed group number: negative for a
+/// group, the owning group's number for a parameter; 0 ends the list.
+pub const MAX_GROUP_ID: u8 = 127;
+
+/// The most 512-byte blocks a parameter section declares (its byte 2, one unsigned byte).
+pub const MAX_PARAMETER_BLOCKS: usize = 255;
+
+/// The most dimensions a parameter's dimension-count byte holds.
+pub const MAX_DIMENSIONS: usize = 255;
+
+/// The largest size of one dimension (a byte). A parameter therefore holds at most 255 entries
+/// along its last dimension, which is why POINT:LABELS2 continues POINT:LABELS, and so on.
+pub const MAX_DIMENSION_SIZE: usize = 255;
+
+/// The longest string entry of a character array: its first dimension, so
+/// [`MAX_DIMENSION_SIZE`] bytes.
+pub const MAX_STRING_ENTRY: usize = MAX_DIMENSION_SIZE;
+
+/// The largest count a header word holds (3-D points per frame, analog words per frame, the
+/// last frame number), an unsigned 16-bit number.
+pub const MAX_HEADER_COUNT: usize = 65535;
+
 /// Header words 148 and 150 hold this value when the label-and-range section exists and when
 /// event labels are four characters long.
 pub const HEADER_MAGIC_12345: u16 = 12345;

@@ -142,7 +142,7 @@ impl<'f, 'a> Editor<'f, 'a> {
     ///
     /// # Errors
     /// A [`WriteError`] when an index is out of range, a new value cannot be encoded, the
-    /// parameter section would outgrow 255 blocks, or writing fails.
+    /// parameter section would outgrow [`spec::MAX_PARAMETER_BLOCKS`] blocks, or writing fails.
     pub fn write_to<W: Write>(&self, w: W) -> Result<(), WriteError> {
         EditPlan::new(self)?.emit(self.file, w)
     }
@@ -369,7 +369,10 @@ impl EditPlan {
         let blocks = new_len.div_ceil(spec::BLOCK_SIZE);
         let mut prefix = params.prefix;
         if new_len != old_len {
-            prefix[2] = u8::try_from(blocks).map_err(|_| WriteError::TooManyBlocks { blocks })?;
+            if blocks > spec::MAX_PARAMETER_BLOCKS {
+                return Err(WriteError::TooManyBlocks { blocks });
+            }
+            prefix[2] = blocks as u8;
         }
         let mut region = prefix.to_vec();
         let n = recs.len();
@@ -917,11 +920,14 @@ impl Changes {
                     .max()
                     .unwrap_or(0)
                     .max(usize::from(dims[0]));
-                dims[0] = u8::try_from(width).map_err(|_| WriteError::EntryTooLong {
-                    group: group.to_string(),
-                    name: name.to_string(),
-                    len: width,
-                })?;
+                if width > spec::MAX_STRING_ENTRY {
+                    return Err(WriteError::EntryTooLong {
+                        group: group.to_string(),
+                        name: name.to_string(),
+                        len: width,
+                    });
+                }
+                dims[0] = width as u8;
                 for e in &mut take {
                     e.resize(width, b' ');
                 }

@@ -11,8 +11,8 @@ use crate::encoding::{Processor, Storage};
 pub use crate::error::WriteError;
 use crate::model::{records, C3d, ModelRecord, Value};
 use crate::read::frames::Point;
-use crate::record::{self, RecordFields, MAX_GROUP_ID};
-use crate::spec;
+use crate::record::{self, RecordFields};
+use crate::spec::{self, MAX_GROUP_ID};
 
 use plan::Plan;
 
@@ -80,8 +80,9 @@ pub fn to_vec(model: &C3d, options: &WriteOptions) -> Result<Vec<u8>, WriteError
 /// Writes the model.
 ///
 /// # Errors
-/// A [`WriteError`] when the model is inconsistent or a value cannot be encoded (names over 127
-/// bytes, DEC-unrepresentable floats, analog samples outside int16 …), or when writing fails.
+/// A [`WriteError`] when the model is inconsistent or a value cannot be encoded (names over
+/// [`spec::MAX_NAME`] bytes, DEC-unrepresentable floats, analog samples outside int16 …), or
+/// when writing fails.
 pub fn to_writer<W: Write>(
     mut w: W,
     model: &C3d,
@@ -93,7 +94,7 @@ pub fn to_writer<W: Write>(
     // DATA_START depends on the section's size, which a scalar's value does not change.
     let size = encoded_size(&recs, p)?;
     let blocks = (4 + size).div_ceil(spec::BLOCK_SIZE).max(1);
-    if blocks > 255 {
+    if blocks > spec::MAX_PARAMETER_BLOCKS {
         return Err(WriteError::TooManyBlocks { blocks });
     }
     let data_start = 2 + blocks;
@@ -214,7 +215,7 @@ fn analog_records(r: &mut Vec<ModelRecord>, m: &C3d, plan: &Plan) {
         vec![Value::floats(Vec::new())]
     } else {
         scales
-            .chunks(255)
+            .chunks(spec::MAX_DIMENSION_SIZE)
             .map(|c| Value::floats(c.to_vec()))
             .collect()
     };
@@ -230,7 +231,7 @@ fn analog_records(r: &mut Vec<ModelRecord>, m: &C3d, plan: &Plan) {
         vec![Value::int16s(Vec::new())]
     } else {
         offsets
-            .chunks(255)
+            .chunks(spec::MAX_DIMENSION_SIZE)
             .map(|c| Value::int16s(c.iter().map(|&o| o as u16 as i16).collect()))
             .collect()
     };
@@ -271,11 +272,14 @@ fn event_records(r: &mut Vec<ModelRecord>, m: &C3d) {
     }
 }
 
-/// Sets a string array, 255 entries per parameter (`NAME`, `NAME2` …), keeping an existing
+/// Sets a string array, [`spec::MAX_DIMENSION_SIZE`] entries per parameter (`NAME`, `NAME2` …), keeping an existing
 /// parameter's string width when it is wide enough.
 fn set_strings<S: AsRef<str>>(r: &mut Vec<ModelRecord>, group: &str, name: &str, v: &[S]) {
     let width = records::get(r, group, name).map_or(0, Value::char_width);
-    let mut chunks: Vec<Value> = v.chunks(255).map(|c| Value::strings(c, width)).collect();
+    let mut chunks: Vec<Value> = v
+        .chunks(spec::MAX_DIMENSION_SIZE)
+        .map(|c| Value::strings(c, width))
+        .collect();
     if chunks.is_empty() {
         chunks.push(Value::Char {
             dims: vec![u8::try_from(width.max(1)).unwrap_or(u8::MAX), 0],
@@ -372,10 +376,13 @@ pub(crate) fn encode_value(
         });
     }
     out.push(v.data_type().code() as u8);
-    out.push(u8::try_from(dims.len()).map_err(|_| WriteError::BadValue {
-        name: name.to_string(),
-        problem: "more than 255 dimensions".into(),
-    })?);
+    if dims.len() > spec::MAX_DIMENSIONS {
+        return Err(WriteError::BadValue {
+            name: name.to_string(),
+            problem: format!("more than {} dimensions", spec::MAX_DIMENSIONS),
+        });
+    }
+    out.push(dims.len() as u8);
     out.extend_from_slice(dims);
     match v {
         Value::Char { data, .. } | Value::Byte { data, .. } => out.extend_from_slice(data),

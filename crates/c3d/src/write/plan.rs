@@ -3,6 +3,7 @@
 
 use crate::encoding::{FloatRangeError, Storage};
 use crate::model::C3d;
+use crate::spec;
 
 use super::{WriteError, WriteOptions};
 
@@ -60,7 +61,7 @@ impl Plan {
                 channels,
             });
         }
-        if n_points > 65535 {
+        if n_points > spec::MAX_HEADER_COUNT {
             return Err(WriteError::TooManyPoints { points: n_points });
         }
         let analog_words =
