@@ -54,16 +54,19 @@
 #![deny(missing_debug_implementations)]
 
 // The layers, each using only those above it in this list:
-// - `spec`, `encoding`, `error`, `limits`, `record`: the format's constants, the three
-//   processors' number encodings, the error and warning types, the reader's bounds, and the
-//   parameter record's bytes (the one encoder and group-id allocator that the model, the
-//   writer and the editor share);
+// - `spec`, `text`, `encoding`, `error`, `limits`, `record`: the format's constants, the text
+//   of stored names (trimming, Latin-1, case-blind matching), the three processors' number
+//   encodings, the error and warning types (with the one warning collector), the reader's
+//   bounds, and the parameter record's bytes (the one encoder and group-id allocator that the
+//   model, the writer and the editor share);
 // - `read/`: the borrowed, lazy reader (header → parameters → layout → file → frames, events;
 //   `open` maps a file);
 // - `model`: the owned file, built from a `read::file::C3dFile` or from scratch;
-// - `write/`: the writer of a model (`write`, with its `plan`) and the byte-preserving editor
-//   of a read file (`edit`).
-// No module imports one below it.
+// - `write/`: the writer of a model (`write`, with its `options` and `plan`) and the
+//   byte-preserving editor of a read file (`edit`).
+// No module imports one below it, and none imports a module that imports it back (a
+// submodule does not import its parent: `write::plan` takes `WriteOptions` from
+// `write::options`).
 pub mod encoding;
 mod error;
 mod limits;
@@ -71,6 +74,7 @@ pub mod model;
 mod read;
 mod record;
 pub mod spec;
+mod text;
 pub mod write;
 
 pub use read::params;

@@ -60,7 +60,7 @@ impl HeaderEvent {
     pub fn label_lossy(&self, four_chars: bool) -> String {
         let n = if four_chars { 4 } else { 2 };
         let bytes = self.label.get(..n).unwrap_or(&self.label);
-        crate::read::params::trim_text(bytes)
+        crate::text::trim_text(bytes)
     }
 }
 

@@ -3,12 +3,13 @@
 //! Records are kept in file order, duplicates included, each with the byte span it occupies, so
 //! that the writer can reproduce untouched records byte for byte.
 
-use std::borrow::Cow;
-
 use crate::encoding::Processor;
 use crate::error::{warn, Malformed, ReadError, Warning, WarningCode};
 use crate::limits::Limits;
 use crate::spec;
+use crate::text::{name_eq, trim_bytes, trim_text};
+
+pub use crate::text::name_text;
 
 /// A parameter's data type (the record's type byte).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -368,39 +369,6 @@ impl<'a> Parameters<'a> {
             }
         }
         Some(out)
-    }
-}
-
-/// Whether a stored name equals `want`, ignoring ASCII case and trailing spaces.
-pub(crate) fn name_eq(stored: &[u8], want: &str) -> bool {
-    trim_bytes(stored).eq_ignore_ascii_case(want.as_bytes())
-}
-
-/// Strips trailing spaces and NULs.
-pub(crate) fn trim_bytes(b: &[u8]) -> &[u8] {
-    let n = b
-        .iter()
-        .rposition(|&c| c != b' ' && c != 0)
-        .map_or(0, |i| i + 1);
-    &b[..n]
-}
-
-/// Text of a stored string: UTF-8 when it is valid, otherwise Latin-1 (the usual encoding of old
-/// files), trailing spaces and NULs trimmed.
-pub(crate) fn trim_text(b: &[u8]) -> String {
-    let t = trim_bytes(b);
-    match std::str::from_utf8(t) {
-        Ok(s) => s.to_owned(),
-        Err(_) => t.iter().map(|&c| char::from(c)).collect(),
-    }
-}
-
-/// Text of a stored name, borrowed when it is ASCII.
-pub fn name_text(b: &[u8]) -> Cow<'_, str> {
-    let t = trim_bytes(b);
-    match std::str::from_utf8(t) {
-        Ok(s) => Cow::Borrowed(s),
-        Err(_) => Cow::Owned(t.iter().map(|&c| char::from(c)).collect()),
     }
 }
 

@@ -12,9 +12,10 @@ use crate::encoding::Processor;
 use crate::error::WriteError;
 use crate::model::Value;
 use crate::read::file::C3dFile;
-use crate::read::params::{name_eq, DataType, Parameter, Record};
+use crate::read::params::{DataType, Parameter, Record};
 use crate::record::{self, RecordFields};
 use crate::spec;
+use crate::text::{name_eq, trim_text};
 use crate::write::encode_value;
 
 /// An edit of a parsed file, written with [`Editor::write_to`].
@@ -951,7 +952,7 @@ impl Changes {
                 Record::Parameter(q) => (q.group_id, q.name),
             };
             if let Some(name) = ps.group_name(id) {
-                let n = crate::read::params::trim_text(name);
+                let n = trim_text(name);
                 match last_of_group
                     .iter_mut()
                     .find(|(g, _)| g.eq_ignore_ascii_case(&n))

@@ -5,7 +5,8 @@ use crate::encoding::{FloatRangeError, Storage};
 use crate::model::C3d;
 use crate::spec;
 
-use super::{WriteError, WriteOptions};
+use crate::error::WriteError;
+use crate::write::options::WriteOptions;
 
 /// What the writer decides once: scale, frame numbering, analog layout.
 pub(super) struct Plan {
