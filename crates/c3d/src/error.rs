@@ -176,19 +176,37 @@ pub struct Warning {
     pub offset: Option<u64>,
 }
 
-/// Adds a warning: the one way every reader module records a quirk, so that each is built and
-/// serialised the same way (`code`, `message`, `offset`).
-pub(crate) fn warn(
-    warnings: &mut Vec<Warning>,
-    code: WarningCode,
-    message: impl Into<String>,
-    offset: Option<usize>,
-) {
-    warnings.push(Warning {
-        code,
-        message: message.into(),
-        offset: offset.map(|o| o as u64),
-    });
+/// The warnings of one read, in the order found: the one way every reader stage records a
+/// quirk, so that each is built the same way and serialised alike (`code`, `message`,
+/// `offset`).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Warnings(Vec<Warning>);
+
+impl Warnings {
+    /// No warnings yet.
+    pub(crate) fn new() -> Warnings {
+        Warnings::default()
+    }
+
+    /// Records a warning: its kind, a sentence for people, and the byte offset when the
+    /// problem is at one place.
+    pub(crate) fn push(
+        &mut self,
+        code: WarningCode,
+        message: impl Into<String>,
+        offset: Option<usize>,
+    ) {
+        self.0.push(Warning {
+            code,
+            message: message.into(),
+            offset: offset.map(|at| at as u64),
+        });
+    }
+
+    /// The warnings, in the order found.
+    pub(crate) fn into_vec(self) -> Vec<Warning> {
+        self.0
+    }
 }
 
 impl std::fmt::Display for Warning {

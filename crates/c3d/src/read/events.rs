@@ -1,6 +1,6 @@
 //! Events from the header's 18 slots and from the EVENT group, as one list.
 
-use crate::error::{warn, Warning, WarningCode};
+use crate::error::{WarningCode, Warnings};
 use crate::read::header::Header;
 use crate::read::params::Parameters;
 
@@ -57,7 +57,7 @@ pub(crate) fn collect(
     header: &Header,
     params: &Parameters<'_>,
     rate: f64,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Vec<Event> {
     let mut out = Vec::new();
     let four = header.four_char_event_labels();
@@ -89,8 +89,7 @@ pub(crate) fn collect(
         .and_then(|p| p.first_count())
         .map_or(available, |u| u as usize);
     if used > available {
-        warn(
-            warnings,
+        warnings.push(
             WarningCode::Event,
             format!("EVENT:USED is {used} but EVENT:TIMES holds {available} times"),
             None,

@@ -1,7 +1,7 @@
 //! [`C3dFile`]: a parsed, borrowed view of a whole C3D file.
 
 use crate::encoding::{Processor, Storage};
-use crate::error::{warn, Malformed, ReadError, Warning, WarningCode};
+use crate::error::{Malformed, ReadError, Warning, WarningCode, Warnings};
 use crate::limits::Limits;
 use crate::read::events::{self, Event};
 use crate::read::frames::{Decoder, Frame, Frames};
@@ -44,7 +44,7 @@ impl<'a> C3dFile<'a> {
     /// # Errors
     /// As [`C3dFile::parse`], and [`ReadError::LimitExceeded`] when a size passes `limits`.
     pub fn parse_with(data: &'a [u8], limits: &Limits) -> Result<C3dFile<'a>, ReadError> {
-        let mut warnings = Vec::new();
+        let mut warnings = Warnings::new();
         let w = &mut warnings;
         let (block, param_block) = header_block(data)?;
         let parameters = read_parameters(data, block, param_block, limits, w)?;
@@ -78,7 +78,7 @@ impl<'a> C3dFile<'a> {
             events,
             rotation,
             decoder,
-            warnings,
+            warnings: warnings.into_vec(),
         })
     }
 
@@ -279,7 +279,7 @@ fn read_parameters<'a>(
     block: &[u8; spec::HEADER_SIZE],
     param_block: u8,
     limits: &Limits,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Result<Parameters<'a>, ReadError> {
     let param_offset = (usize::from(param_block) - 1) * spec::BLOCK_SIZE;
     // The header's data start bounds the parameter list; its value is decoded properly
@@ -312,16 +312,14 @@ fn data_start(
     header: &Header,
     p: &Parameters<'_>,
     param_block: u8,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Result<DataStart, ReadError> {
     let header_start = u32::from(header.data_start);
     let param_start = p.get("POINT", "DATA_START").and_then(|q| q.first_count());
     let data_start_block = if header_start > 0 {
         if let Some(ps) = param_start {
             if ps != header_start && ps != 0 {
-                warn(
-                    warnings,
-                    WarningCode::DataStart,
+                warnings.push(WarningCode::DataStart,
                     format!("POINT:DATA_START is {ps} but header word 9 says {header_start}; using the header"),
                     Some(spec::header::DATA_START),
                 );
@@ -329,8 +327,7 @@ fn data_start(
         }
         header_start
     } else if let Some(ps) = param_start.filter(|&s| s > 0) {
-        warn(
-            warnings,
+        warnings.push(
             WarningCode::DataStart,
             format!("header word 9 is 0; using POINT:DATA_START = {ps}"),
             Some(spec::header::DATA_START),
@@ -363,15 +360,14 @@ fn data_start(
 fn scale_and_storage(
     header: &Header,
     p: &Parameters<'_>,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Result<(f32, Storage), ReadError> {
     let param_scale = p.get("POINT", "SCALE").and_then(|q| q.first_number());
     let scale = match param_scale {
         Some(s) => {
             let s = s as f32;
             if s != header.scale && header.scale.is_finite() {
-                warn(
-                    warnings,
+                warnings.push(
                     WarningCode::HeaderMismatch,
                     format!(
                         "POINT:SCALE is {s} but the header says {}; using POINT:SCALE",
@@ -404,7 +400,7 @@ fn point_layout(
     header: &Header,
     p: &Parameters<'_>,
     limits: &Limits,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Result<(usize, f64), ReadError> {
     let point_count = usize::from(header.point_count);
     if point_count > limits.max_points {
@@ -416,9 +412,7 @@ fn point_layout(
     }
     if let Some(used) = p.get("POINT", "USED").and_then(|q| q.first_count()) {
         if used as usize != point_count {
-            warn(
-                warnings,
-                WarningCode::HeaderMismatch,
+            warnings.push(WarningCode::HeaderMismatch,
                 format!("POINT:USED is {used} but the header says {point_count} points; the header sets the data layout"),
                 Some(spec::header::POINT_COUNT),
             );
@@ -450,7 +444,7 @@ fn analog_layout(
     p: &Parameters<'_>,
     point_rate: f64,
     limits: &Limits,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Result<AnalogShape, ReadError> {
     let analog_words = usize::from(header.analog_per_frame);
     let used_param = p.get("ANALOG", "USED").and_then(|q| q.first_count());
@@ -474,9 +468,7 @@ fn analog_layout(
         _ => {
             let spf = usize::from(header.analog_samples_per_frame).max(1);
             let ch = analog_words / spf;
-            warn(
-                warnings,
-                WarningCode::Analog,
+            warnings.push(WarningCode::Analog,
                 format!("ANALOG:USED is missing or 0 but the header has {analog_words} analog words per frame; reading {ch} channels"),
                 Some(spec::header::ANALOG_PER_FRAME),
             );
@@ -494,9 +486,7 @@ fn analog_layout(
         && header.analog_samples_per_frame != 0
         && usize::from(header.analog_samples_per_frame) != samples_per_frame
     {
-        warn(
-            warnings,
-            WarningCode::HeaderMismatch,
+        warnings.push(WarningCode::HeaderMismatch,
             format!(
                 "header word 10 says {} analog samples per frame, words per frame / ANALOG:USED gives {samples_per_frame}",
                 header.analog_samples_per_frame
@@ -519,14 +509,13 @@ fn analog_rate(
     point_rate: f64,
     channels: usize,
     samples_per_frame: usize,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> f64 {
     match p.get("ANALOG", "RATE").and_then(|q| q.first_number()) {
         Some(r) if r.is_finite() && r > 0.0 => {
             let expect = point_rate * samples_per_frame as f64;
             if channels > 0 && (r - expect).abs() > 1e-3 * expect.max(1.0) {
-                warn(
-                    warnings,
+                warnings.push(
                     WarningCode::Analog,
                     format!(
                         "ANALOG:RATE is {r} Hz but point rate × samples per frame is {expect} Hz"
@@ -560,12 +549,11 @@ fn data_section(
     p: &Parameters<'_>,
     start: DataStart,
     frame_size: usize,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Result<DataSection, ReadError> {
     let data_offset = start.offset;
     if p.end > data_offset {
-        warn(
-            warnings,
+        warnings.push(
             WarningCode::ParameterCorrupt,
             format!(
                 "the parameter records run {} bytes into the data section",
@@ -595,7 +583,7 @@ fn frame_count(
     claimed: usize,
     s: &DataSection,
     limits: &Limits,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Result<usize, ReadError> {
     let (frame_size, frames_in_data) = (s.frame_size, s.frames_in_data);
     if claimed > 0 && frame_size > 0 && frames_in_data == 0 {
@@ -612,18 +600,14 @@ fn frame_count(
         // No points and no analog: frames hold nothing, so all claimed frames are there,
         // up to a limit, since no data bounds their count.
         if claimed > limits.max_empty_frames {
-            warn(
-                warnings,
-                WarningCode::FrameCount,
+            warnings.push(WarningCode::FrameCount,
                 format!("the file claims {claimed} frames, which hold no data (no points, no analog channels); reading {}", limits.max_empty_frames),
                 Some(s.offset),
             );
         }
         claimed.min(limits.max_empty_frames)
     } else if claimed > frames_in_data {
-        warn(
-            warnings,
-            WarningCode::FrameCount,
+        warnings.push(WarningCode::FrameCount,
             format!("the file claims {claimed} frames but the data section holds {frames_in_data}; reading {frames_in_data}"),
             Some(s.offset),
         );
@@ -633,9 +617,7 @@ fn frame_count(
             let extra_bytes = s.available_bytes - claimed * frame_size;
             // Padding to the next block is normal; more than that is worth saying.
             if extra_bytes >= spec::BLOCK_SIZE.max(frame_size) {
-                warn(
-                    warnings,
-                    WarningCode::FrameCount,
+                warnings.push(WarningCode::FrameCount,
                     format!("the data section holds {frames_in_data} whole frames, {} more than the {claimed} claimed; reading {claimed}", frames_in_data - claimed),
                     None,
                 );
@@ -676,13 +658,12 @@ fn labels(
     name: &str,
     n: usize,
     what: &str,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Vec<String> {
     let mut v = p.strings_continued(group, name).unwrap_or_default();
     if v.len() < n {
         if n > 0 {
-            warn(
-                warnings,
+            warnings.push(
                 WarningCode::MissingLabels,
                 format!(
                     "{group}:{name} has {} entries for {n} {what}; the rest are numbered",
@@ -716,7 +697,7 @@ fn point_info(
     count: usize,
     scale: f32,
     rate: f64,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> PointInfo {
     PointInfo {
         count,
@@ -732,7 +713,7 @@ fn point_info(
 }
 
 /// The analog channels' description: format, scales, offsets, general scale and labels.
-fn analog_info(p: &Parameters<'_>, shape: &AnalogShape, warnings: &mut Vec<Warning>) -> AnalogInfo {
+fn analog_info(p: &Parameters<'_>, shape: &AnalogShape, warnings: &mut Warnings) -> AnalogInfo {
     let channels = shape.channels;
     let unsigned = p
         .get("ANALOG", "FORMAT")
@@ -740,8 +721,7 @@ fn analog_info(p: &Parameters<'_>, shape: &AnalogShape, warnings: &mut Vec<Warni
         .is_some_and(|f| f.trim().eq_ignore_ascii_case("UNSIGNED"));
     let mut scales = p.numbers_continued("ANALOG", "SCALE").unwrap_or_default();
     if channels > 0 && scales.len() < channels {
-        warn(
-            warnings,
+        warnings.push(
             WarningCode::MissingLabels,
             format!(
                 "ANALOG:SCALE has {} entries for {channels} channels; the rest are 1",
@@ -755,8 +735,7 @@ fn analog_info(p: &Parameters<'_>, shape: &AnalogShape, warnings: &mut Vec<Warni
     let gen_scale = match p.get("ANALOG", "GEN_SCALE").and_then(|q| q.first_number()) {
         Some(g) if g != 0.0 && g.is_finite() => g,
         Some(g) => {
-            warn(
-                warnings,
+            warnings.push(
                 WarningCode::Analog,
                 format!("ANALOG:GEN_SCALE is {g}; using 1"),
                 None,
@@ -778,9 +757,7 @@ fn analog_info(p: &Parameters<'_>, shape: &AnalogShape, warnings: &mut Vec<Warni
         unsigned,
     };
     if !unsigned && p.get("ANALOG", "FORMAT").is_none() && analog.offsets.iter().any(|&o| o < 0.0) {
-        warn(
-            warnings,
-            WarningCode::Analog,
+        warnings.push(WarningCode::Analog,
             "ANALOG:FORMAT is missing and ANALOG:OFFSET holds negative values: read as SIGNED, as the specification says; if the converter was unsigned, the file needs ANALOG:FORMAT = UNSIGNED",
             None,
         );
@@ -794,12 +771,11 @@ fn analog_offsets(
     p: &Parameters<'_>,
     channels: usize,
     unsigned: bool,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Vec<f64> {
     let offsets_param = p.get("ANALOG", "OFFSET");
     if offsets_param.is_some_and(|q| q.data_type == params::DataType::Float) {
-        warn(
-            warnings,
+        warnings.push(
             WarningCode::ParameterType,
             "ANALOG:OFFSET is stored as float, not int16; using its values",
             offsets_param.map(|q| q.span.start),
@@ -824,8 +800,7 @@ fn analog_offsets(
         }
     }
     if channels > 0 && offsets.len() < channels {
-        warn(
-            warnings,
+        warnings.push(
             WarningCode::MissingLabels,
             format!(
                 "ANALOG:OFFSET has {} entries for {channels} channels; the rest are 0",
@@ -840,12 +815,7 @@ fn analog_offsets(
 
 /// Float storage: warns when points of the first frame store their fourth word as a 16-bit
 /// integer rather than a float (the decoder reads them as such).
-fn check_point_words(
-    data: &[u8],
-    layout: &Layout,
-    point_count: usize,
-    warnings: &mut Vec<Warning>,
-) {
+fn check_point_words(data: &[u8], layout: &Layout, point_count: usize, warnings: &mut Warnings) {
     if layout.storage != Storage::Float32 || layout.frame_count == 0 || point_count == 0 {
         return;
     }
@@ -861,9 +831,7 @@ fn check_point_words(
         })
         .count();
     if odd > 0 {
-        warn(
-            warnings,
-            WarningCode::PointWord,
+        warnings.push(WarningCode::PointWord,
             format!("{odd} point(s) of the first frame store their fourth word as a 16-bit integer, not as a float; read as such"),
             Some(data_offset),
         );
@@ -877,7 +845,7 @@ fn check_point_words(
 fn bound_by_data<'a>(
     mut p: Parameters<'a>,
     data_offset: usize,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Parameters<'a> {
     if data_offset <= p.offset {
         return p;
@@ -885,8 +853,7 @@ fn bound_by_data<'a>(
     let before = p.records.len();
     p.records.retain(|r| r.span().start < data_offset);
     if p.records.len() < before {
-        warn(
-            warnings,
+        warnings.push(
             WarningCode::ParameterCorrupt,
             format!(
                 "{} parameter record(s) lie inside the data section and were dropped",
@@ -933,7 +900,7 @@ pub(crate) fn find_label(labels: &[String], want: &str) -> Option<usize> {
 
 /// Works out the first frame and the claimed frame count from the header, POINT:FRAMES,
 /// POINT:LONG_FRAMES and TRIAL:ACTUAL_START_FIELD / ACTUAL_END_FIELD.
-fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Vec<Warning>) -> (u32, usize) {
+fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Warnings) -> (u32, usize) {
     let first = u32::from(header.first_frame);
     let last = u32::from(header.last_frame);
     // 0..0 is ambiguous: one frame numbered 0, or none (some writers' empty range); the
@@ -984,9 +951,7 @@ fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Vec<Warning>)
     }
     match (header_count, frames_param) {
         (Some(h), Some(f)) if h != f => {
-            warn(
-                warnings,
-                WarningCode::HeaderMismatch,
+            warnings.push(WarningCode::HeaderMismatch,
                 format!("POINT:FRAMES is {f} but the header's frame range {first}..{last} holds {h}; using the header"),
                 Some(spec::header::LAST_FRAME),
             );
@@ -996,8 +961,7 @@ fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Vec<Warning>)
         (None, Some(0)) => (first, 0),
         (None, Some(f)) if zero_range => (first, f),
         (None, Some(f)) => {
-            warn(
-                warnings,
+            warnings.push(
                 WarningCode::HeaderMismatch,
                 format!(
                     "the header's frame range {first}..{last} is empty; using POINT:FRAMES = {f}"

@@ -4,7 +4,7 @@
 //! that the writer can reproduce untouched records byte for byte.
 
 use crate::encoding::Processor;
-use crate::error::{warn, Malformed, ReadError, Warning, WarningCode};
+use crate::error::{Malformed, ReadError, WarningCode, Warnings};
 use crate::limits::Limits;
 use crate::spec;
 use crate::text::{name_eq, trim_bytes, trim_text};
@@ -394,7 +394,7 @@ pub(crate) fn parse<'a>(
     offset: usize,
     data_offset: Option<usize>,
     limits: &Limits,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Result<Parameters<'a>, ReadError> {
     let cur = Cursor { data };
     let (prefix, processor) = read_prefix(&cur, offset, warnings)?;
@@ -413,8 +413,7 @@ pub(crate) fn parse<'a>(
         }
         if pos >= declared_end && !warned_past {
             warned_past = true;
-            warn(
-                warnings,
+            warnings.push(
                 WarningCode::ParametersPastBlockCount,
                 format!(
                     "parameter records continue past the {} block(s) the section declares",
@@ -464,7 +463,7 @@ pub(crate) fn parse<'a>(
 fn read_prefix(
     cur: &Cursor<'_>,
     offset: usize,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Result<([u8; 4], Processor), ReadError> {
     let prefix: [u8; 4] = cur
         .bytes(offset, 4)
@@ -482,8 +481,7 @@ fn read_prefix(
         ReadError::at(offset + 3, Malformed::UnknownProcessor { found: prefix[3] })
     })?;
     if prefix[1] != spec::KEY && prefix[1] != 0 {
-        warn(
-            warnings,
+        warnings.push(
             WarningCode::ParameterKey,
             format!(
                 "parameter section byte 1 is {:#04x}, expected 0x50",
@@ -497,10 +495,9 @@ fn read_prefix(
 
 /// The signed name length and group number of the record at `pos`, or `None` where the list
 /// ends: a zero in either, or the end of the file (warned: no last record).
-fn record_start(cur: &Cursor<'_>, pos: usize, warnings: &mut Vec<Warning>) -> Option<(i8, i8)> {
+fn record_start(cur: &Cursor<'_>, pos: usize, warnings: &mut Warnings) -> Option<(i8, i8)> {
     let (Some(len_byte), Some(id_byte)) = (cur.byte(pos), cur.byte(pos + 1)) else {
-        warn(
-            warnings,
+        warnings.push(
             WarningCode::ParametersUnterminated,
             "the parameter list runs to the end of the file without a last record",
             Some(pos),
@@ -601,7 +598,7 @@ fn read_group<'a>(
     cur: &Cursor<'a>,
     head: &Head<'a>,
     id: i8,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Result<(Record<'a>, usize), ReadError> {
     let (description, fields_end) =
         read_description(cur, head.body, head.next_pos, head.name, warnings)
@@ -623,7 +620,7 @@ fn read_parameter<'a>(
     head: &Head<'a>,
     id: i8,
     processor: Processor,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Result<(Record<'a>, usize), ReadError> {
     let body = head.body;
     let type_byte = cur.byte(body).ok_or_else(|| head.truncated())? as i8;
@@ -645,8 +642,7 @@ fn read_parameter<'a>(
     let after = data_offset + size;
     if let Some(np) = head.next_pos {
         if after > np {
-            warn(
-                warnings,
+            warnings.push(
                 WarningCode::ParameterCorrupt,
                 format!(
                     "parameter {:?} holds {} data bytes, running {} bytes into the next record",
@@ -683,9 +679,9 @@ fn stop_at_data(
     head: &Head<'_>,
     np: usize,
     fields_end: usize,
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> usize {
-    warn(warnings, WarningCode::ParameterCorrupt, format!(
+    warnings.push(WarningCode::ParameterCorrupt, format!(
             "the record {:?} points to a next record at byte {np}, inside the data section; the parameter list ends there",
             trim_text(head.name)
         ), Some(head.off_at));
@@ -704,11 +700,10 @@ fn read_description<'a>(
     at: usize,
     next_pos: Option<usize>,
     name: &[u8],
-    warnings: &mut Vec<Warning>,
+    warnings: &mut Warnings,
 ) -> Option<(&'a [u8], usize)> {
     if next_pos.is_some_and(|np| at >= np) {
-        warn(
-            warnings,
+        warnings.push(
             WarningCode::DescriptionTruncated,
             format!(
                 "record {:?} has no description length byte before the next record",
@@ -722,8 +717,7 @@ fn read_description<'a>(
     let mut len = len;
     if let Some(np) = next_pos {
         if at + 1 + len > np {
-            warn(
-                warnings,
+            warnings.push(
                 WarningCode::DescriptionTruncated,
                 format!(
                     "the description of {:?} runs into the next record; cut at it",
@@ -737,8 +731,7 @@ fn read_description<'a>(
     let text = match cur.bytes(at + 1, len) {
         Some(t) => t,
         None => {
-            warn(
-                warnings,
+            warnings.push(
                 WarningCode::DescriptionTruncated,
                 format!(
                     "the description of {:?} runs past the end of the file",
@@ -752,7 +745,7 @@ fn read_description<'a>(
     Some((text, at + 1 + text.len()))
 }
 
-fn check_duplicates(records: &[Record<'_>], warnings: &mut Vec<Warning>) {
+fn check_duplicates(records: &[Record<'_>], warnings: &mut Warnings) {
     use std::collections::HashMap;
     let mut groups: HashMap<Vec<u8>, usize> = HashMap::new();
     let mut params: HashMap<(u8, Vec<u8>), usize> = HashMap::new();
@@ -781,13 +774,13 @@ fn check_duplicates(records: &[Record<'_>], warnings: &mut Vec<Warning>) {
             .map(|(k, _)| trim_text(k))
             .collect();
         names.sort();
-        warn(warnings, WarningCode::Duplicate, format!(
+        warnings.push(WarningCode::Duplicate, format!(
                 "{dup_groups} group name(s) appear more than once ({}); all are kept, the first is used",
                 names.join(", ")
             ), None);
     }
     if dup_params > 0 {
-        warn(warnings, WarningCode::Duplicate, format!(
+        warnings.push(WarningCode::Duplicate, format!(
                 "{dup_params} duplicate parameter record(s); all are kept in file order, the first is used"
             ), None);
     }
@@ -796,8 +789,7 @@ fn check_duplicates(records: &[Record<'_>], warnings: &mut Vec<Warning>) {
         .filter(|(id, _)| !group_ids.contains_key(id))
         .count();
     if orphans > 0 {
-        warn(
-            warnings,
+        warnings.push(
             WarningCode::OrphanParameter,
             format!("{orphans} parameter(s) belong to no group"),
             None,
@@ -808,11 +800,12 @@ fn check_duplicates(records: &[Record<'_>], warnings: &mut Vec<Warning>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::Warning;
 
     fn run(data: &[u8]) -> (Result<Parameters<'_>, ReadError>, Vec<Warning>) {
-        let mut warnings = Vec::new();
+        let mut warnings = Warnings::new();
         let r = parse(data, 0, None, &Limits::default(), &mut warnings);
-        (r, warnings)
+        (r, warnings.into_vec())
     }
 
     #[rustfmt::skip]
@@ -958,7 +951,7 @@ mod tests {
             max_parameter_records: 1,
             ..Limits::default()
         };
-        let mut warnings = Vec::new();
+        let mut warnings = Warnings::new();
         let r = parse(MINIMAL, 0, None, &limits, &mut warnings);
         assert!(matches!(
             r,
