@@ -241,6 +241,30 @@ impl<'a> C3dFile<'a> {
         }
         out
     }
+
+    /// Each frame's mean of one analog channel over its samples, scaled: the mean of the
+    /// frame's finite values, NaN where none is finite (or the frame holds no samples). One
+    /// value per frame, so it lines up with [`C3dFile::trajectory`]; empty when `channel` is out
+    /// of range.
+    pub fn analog_frame_means(&self, channel: usize) -> Vec<f64> {
+        if channel >= self.analog.channels {
+            return Vec::new();
+        }
+        let samples = self.analog.samples_per_frame;
+        self.frames()
+            .map(|frame| {
+                let (sum, finite) = (0..samples)
+                    .filter_map(|sample| frame.analog(sample, channel))
+                    .filter(|value| value.is_finite())
+                    .fold((0.0, 0u32), |(sum, n), value| (sum + value, n + 1));
+                if finite == 0 {
+                    f64::NAN
+                } else {
+                    sum / f64::from(finite)
+                }
+            })
+            .collect()
+    }
 }
 
 /// The 512-byte header block and the parameter section's block number (header byte 0), checked
@@ -1002,6 +1026,60 @@ fn rotation_info(p: &Parameters<'_>, point_rate: f64) -> Option<RotationInfo> {
 #[cfg(test)]
 mod tests {
     use super::find_label;
+
+    /// `frames` frames at 100 Hz of one point and two analog channels of three samples each,
+    /// raw sample `f(frame, sample, channel)`, Intel float storage, channel 1 offset 10 and
+    /// scale 0.5.
+    fn analog_file(frames: usize, f: impl Fn(usize, usize, usize) -> f32) -> Vec<u8> {
+        let mut m = crate::C3d::new(100.0);
+        m.add_point("M", &vec![Some([0.0; 3]); frames]);
+        m.analog_labels = vec!["A".into(), "B".into()];
+        m.analog_descriptions = vec![String::new(); 2];
+        m.analog_samples_per_frame = 3;
+        m.analog_scales = vec![1.0, 0.5];
+        m.analog_offsets = vec![0, 10];
+        m.analog = (0..frames)
+            .flat_map(|i| (0..3).flat_map(move |s| (0..2).map(move |c| (i, s, c))))
+            .map(|(i, s, c)| f(i, s, c))
+            .collect();
+        crate::write::to_vec(&m, &crate::WriteOptions::default()).expect("writes")
+    }
+
+    #[test]
+    fn analog_frame_means_average_each_frames_finite_samples() {
+        // Channel 0: frame i holds i, i + 1, i + 2 (mean i + 1). Channel 1: raw 12, 14, NaN
+        // in frame 0 (scaled (raw − 10) × 0.5: 1, 2), all NaN in frame 1, 10 + 2s in frame 2.
+        let bytes = analog_file(3, |i, s, c| match (c, i, s) {
+            (0, _, _) => (i + s) as f32,
+            (_, 0, 2) | (_, 1, _) => f32::NAN,
+            (_, 0, _) => 12.0 + 2.0 * s as f32,
+            _ => 10.0 + 2.0 * s as f32,
+        });
+        let file = super::C3dFile::parse(&bytes).expect("parses");
+        assert_eq!(file.analog_frame_means(0), [1.0, 2.0, 3.0]);
+        let means = file.analog_frame_means(1);
+        assert_eq!(means.len(), 3);
+        assert_eq!(means[0], 1.5);
+        assert!(means[1].is_nan(), "{means:?}");
+        assert_eq!(means[2], 1.0);
+        // One value per frame, the mean of what analog_channel gives sample by sample.
+        let all = file.analog_channel(0);
+        assert_eq!(all.len(), 9);
+        assert_eq!(all[3..6].iter().sum::<f64>() / 3.0, 2.0);
+    }
+
+    #[test]
+    fn analog_frame_means_out_of_range_or_without_samples() {
+        let bytes = analog_file(2, |_, _, _| 1.0);
+        let file = super::C3dFile::parse(&bytes).expect("parses");
+        assert!(file.analog_frame_means(2).is_empty());
+        assert!(file.analog_frame_means(usize::MAX).is_empty());
+        // No frames: no means.
+        let bytes = analog_file(0, |_, _, _| 1.0);
+        let file = super::C3dFile::parse(&bytes).expect("parses");
+        assert_eq!(file.analog().channels, 2);
+        assert!(file.analog_frame_means(0).is_empty());
+    }
 
     #[test]
     fn labels_match_across_a_subject_prefix_but_not_across_subjects() {

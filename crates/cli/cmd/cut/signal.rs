@@ -111,20 +111,7 @@ fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str, path: &Path) -> Result<
             ),
         )
     })?;
-    let spf = file.analog().samples_per_frame.max(1);
-    let values: Vec<f64> = file
-        .frames()
-        .map(|f| {
-            let (sum, n) = (0..spf)
-                .filter_map(|s| f.analog(s, c).filter(|v| v.is_finite()))
-                .fold((0.0, 0), |(a, n), v| (a + v, n + 1));
-            if n == 0 {
-                f64::NAN
-            } else {
-                sum / f64::from(n)
-            }
-        })
-        .collect();
+    let values = file.analog_frame_means(c);
     let units = file.analog().units.get(c).cloned().unwrap_or_default();
     Ok((values, format!("analog {channel} (mean per frame)"), units))
 }
