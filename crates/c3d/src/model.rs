@@ -8,7 +8,7 @@
 use crate::read::events::EventSource;
 use crate::read::file::C3dFile;
 use crate::read::frames::Point;
-use crate::read::params::{DataType, Record};
+use crate::read::params::{self, DataType};
 
 /// A parameter's value: its type, dimensions and elements.
 #[derive(Clone, Debug, PartialEq)]
@@ -148,7 +148,7 @@ impl Value {
         }
     }
 
-    pub(crate) fn from_parameter(p: &crate::read::params::Parameter<'_>) -> Value {
+    pub(crate) fn from_parameter(p: &params::Parameter<'_>) -> Value {
         let dims = p.dims.to_vec();
         match p.data_type {
             DataType::Char => Value::Char {
@@ -178,7 +178,7 @@ fn dim(n: usize) -> u8 {
 
 /// One record of the parameter section, in file order.
 #[derive(Clone, Debug, PartialEq)]
-pub enum ModelRecord {
+pub enum Record {
     /// A group.
     Group {
         /// Its number, 1–127, that parameters refer to.
@@ -207,7 +207,7 @@ pub enum ModelRecord {
 
 /// An event of the EVENT group.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ModelEvent {
+pub struct Event {
     /// EVENT:LABELS.
     pub label: String,
     /// EVENT:CONTEXTS.
@@ -222,7 +222,7 @@ pub struct ModelEvent {
 
 /// One of the header's 18 event slots.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ModelHeaderEvent {
+pub struct HeaderEvent {
     /// Up to four characters.
     pub label: String,
     /// Seconds from the start of the capture.
@@ -230,6 +230,15 @@ pub struct ModelHeaderEvent {
     /// Displayed.
     pub display: bool,
 }
+
+/// The earlier name of [`Record`], kept so that code written against it still compiles.
+pub type ModelRecord = Record;
+
+/// The earlier name of [`Event`], kept so that code written against it still compiles.
+pub type ModelEvent = Event;
+
+/// The earlier name of [`HeaderEvent`], kept so that code written against it still compiles.
+pub type ModelHeaderEvent = HeaderEvent;
 
 /// An owned C3D file.
 #[derive(Clone, Debug, PartialEq)]
@@ -268,12 +277,12 @@ pub struct C3d {
     /// Raw analog samples as stored, before offset and scale: frame, then sample, then channel.
     pub analog: Vec<f32>,
     /// The EVENT group's events.
-    pub events: Vec<ModelEvent>,
+    pub events: Vec<Event>,
     /// The header's event slots (up to 18); when empty, the writer fills them from `events`.
-    pub header_events: Vec<ModelHeaderEvent>,
+    pub header_events: Vec<HeaderEvent>,
     /// Every parameter record, in file order; those the writer derives (POINT:USED, LABELS …)
     /// are replaced on writing.
-    pub records: Vec<ModelRecord>,
+    pub records: Vec<Record>,
 }
 
 impl Default for C3d {
@@ -408,13 +417,13 @@ impl C3d {
             .records
             .iter()
             .map(|r| match r {
-                Record::Group(g) => ModelRecord::Group {
+                params::Record::Group(g) => Record::Group {
                     id: g.id,
                     name: g.name_lossy(),
                     locked: g.locked,
                     description: g.description_lossy(),
                 },
-                Record::Parameter(p) => ModelRecord::Parameter {
+                params::Record::Parameter(p) => Record::Parameter {
                     group_id: p.group_id,
                     name: p.name_lossy(),
                     locked: p.locked,
@@ -446,7 +455,7 @@ impl C3d {
                 .events()
                 .iter()
                 .filter(|e| e.source == EventSource::Parameters)
-                .map(|e| ModelEvent {
+                .map(|e| Event {
                     label: e.label.clone(),
                     context: e.context.clone(),
                     description: e.description.clone(),
@@ -457,7 +466,7 @@ impl C3d {
             header_events: header
                 .used_events()
                 .iter()
-                .map(|e| ModelHeaderEvent {
+                .map(|e| HeaderEvent {
                     label: e.label_lossy(four),
                     time_s: e.time,
                     display: e.display,
@@ -470,23 +479,23 @@ impl C3d {
 
 /// Operations on a list of records, shared by the model and the writer.
 pub(crate) mod records {
-    use super::{ModelRecord, Value};
+    use super::{Record, Value};
 
     /// The numbers of the groups of that name that own their number, in file order: a group
     /// whose number an earlier group of another name already has owns no parameters, as the
     /// reader sees it. A damaged file can have several (two TRIAL groups, say); the reader
     /// looks through all of them for a parameter, and so do [`get`] and [`remove`].
-    fn owning_ids(records: &[ModelRecord], group: &str) -> Vec<u8> {
+    fn owning_ids(records: &[Record], group: &str) -> Vec<u8> {
         let owner = |id: u8| {
             records.iter().find_map(|r| match r {
-                ModelRecord::Group { id: i, name, .. } if *i == id => Some(name),
+                Record::Group { id: i, name, .. } if *i == id => Some(name),
                 _ => None,
             })
         };
         let mut ids: Vec<u8> = records
             .iter()
             .filter_map(|r| match r {
-                ModelRecord::Group { id, name, .. }
+                Record::Group { id, name, .. }
                     if name.eq_ignore_ascii_case(group)
                         && owner(*id).is_some_and(|o| o.eq_ignore_ascii_case(group)) =>
                 {
@@ -500,19 +509,15 @@ pub(crate) mod records {
     }
 
     /// The number of the first group of that name that owns its number.
-    pub(crate) fn group_id(records: &[ModelRecord], group: &str) -> Option<u8> {
+    pub(crate) fn group_id(records: &[Record], group: &str) -> Option<u8> {
         owning_ids(records, group).first().copied()
     }
 
     /// The first `group:name` in any group of that name, as the reader finds it.
-    pub(crate) fn get<'r>(
-        records: &'r [ModelRecord],
-        group: &str,
-        name: &str,
-    ) -> Option<&'r Value> {
+    pub(crate) fn get<'r>(records: &'r [Record], group: &str, name: &str) -> Option<&'r Value> {
         owning_ids(records, group).into_iter().find_map(|id| {
             records.iter().find_map(|r| match r {
-                ModelRecord::Parameter {
+                Record::Parameter {
                     group_id,
                     name: n,
                     value,
@@ -523,15 +528,15 @@ pub(crate) mod records {
         })
     }
 
-    pub(crate) fn ensure_group(records: &mut Vec<ModelRecord>, name: &str) -> u8 {
+    pub(crate) fn ensure_group(records: &mut Vec<Record>, name: &str) -> u8 {
         if let Some(id) = group_id(records, name) {
             return id;
         }
         let id = crate::record::free_group_id(records.iter().map(|r| match r {
-            ModelRecord::Group { id, .. } => *id,
-            ModelRecord::Parameter { group_id, .. } => *group_id,
+            Record::Group { id, .. } => *id,
+            Record::Parameter { group_id, .. } => *group_id,
         }));
-        records.push(ModelRecord::Group {
+        records.push(Record::Group {
             id,
             name: name.to_ascii_uppercase(),
             locked: false,
@@ -540,19 +545,19 @@ pub(crate) mod records {
         id
     }
 
-    fn position(records: &[ModelRecord], id: u8, name: &str) -> Option<usize> {
+    fn position(records: &[Record], id: u8, name: &str) -> Option<usize> {
         records.iter().position(|r| {
-            matches!(r, ModelRecord::Parameter { group_id, name: n, .. }
+            matches!(r, Record::Parameter { group_id, name: n, .. }
                 if *group_id == id && n.eq_ignore_ascii_case(name))
         })
     }
 
-    fn end_of_group(records: &[ModelRecord], id: u8) -> usize {
+    fn end_of_group(records: &[Record], id: u8) -> usize {
         records
             .iter()
             .rposition(|r| match r {
-                ModelRecord::Group { id: g, .. } => *g == id,
-                ModelRecord::Parameter { group_id, .. } => *group_id == id,
+                Record::Group { id: g, .. } => *g == id,
+                Record::Parameter { group_id, .. } => *group_id == id,
             })
             .map_or(records.len(), |i| i + 1)
     }
@@ -560,7 +565,7 @@ pub(crate) mod records {
     /// Replaces the first `group:name`, or inserts it after `after` (a parameter of the same
     /// group) or else at the end of the group.
     pub(crate) fn set_after(
-        records: &mut Vec<ModelRecord>,
+        records: &mut Vec<Record>,
         group: &str,
         name: &str,
         value: Value,
@@ -568,7 +573,7 @@ pub(crate) mod records {
     ) {
         let id = ensure_group(records, group);
         if let Some(i) = position(records, id, name) {
-            if let Some(ModelRecord::Parameter { value: v, .. }) = records.get_mut(i) {
+            if let Some(Record::Parameter { value: v, .. }) = records.get_mut(i) {
                 *v = value;
             }
             return;
@@ -578,7 +583,7 @@ pub(crate) mod records {
             .map_or_else(|| end_of_group(records, id), |i| i + 1);
         records.insert(
             at,
-            ModelRecord::Parameter {
+            Record::Parameter {
                 group_id: id,
                 name: name.to_ascii_uppercase(),
                 locked: false,
@@ -588,16 +593,16 @@ pub(crate) mod records {
         );
     }
 
-    pub(crate) fn set(records: &mut Vec<ModelRecord>, group: &str, name: &str, value: Value) {
+    pub(crate) fn set(records: &mut Vec<Record>, group: &str, name: &str, value: Value) {
         set_after(records, group, name, value, None);
     }
 
     /// Removes `group:name` from every group of that name, so that the reader cannot find a
     /// copy of it in a second group of the name.
-    pub(crate) fn remove(records: &mut Vec<ModelRecord>, group: &str, name: &str) {
+    pub(crate) fn remove(records: &mut Vec<Record>, group: &str, name: &str) {
         let ids = owning_ids(records, group);
         records.retain(|r| {
-            !matches!(r, ModelRecord::Parameter { group_id, name: n, .. }
+            !matches!(r, Record::Parameter { group_id, name: n, .. }
                 if ids.contains(group_id) && n.eq_ignore_ascii_case(name))
         });
     }
@@ -605,7 +610,7 @@ pub(crate) mod records {
     /// Sets `base`, `base2`, `base3` … to `chunks` (removing any further continuations), as
     /// LABELS2 continues LABELS past 255 entries.
     pub(crate) fn set_continued(
-        records: &mut Vec<ModelRecord>,
+        records: &mut Vec<Record>,
         group: &str,
         base: &str,
         chunks: Vec<Value>,
@@ -619,7 +624,7 @@ pub(crate) mod records {
                     .is_some_and(|d| d.parse::<u32>().is_ok_and(|k| k >= 2))
         };
         records.retain(|r| {
-            !matches!(r, ModelRecord::Parameter { group_id, name, .. }
+            !matches!(r, Record::Parameter { group_id, name, .. }
                 if *group_id == id && is_continuation(name))
         });
         let mut prev = base.to_string();

@@ -9,7 +9,7 @@ use std::io::Write;
 
 use crate::encoding::{Processor, Storage};
 pub use crate::error::WriteError;
-use crate::model::{records, C3d, ModelRecord, Value};
+use crate::model::{records, C3d, Record, Value};
 use crate::read::frames::Point;
 use crate::record::{self, RecordFields};
 use crate::spec::{self, MAX_GROUP_ID};
@@ -73,7 +73,7 @@ pub fn to_writer<W: Write>(
 
 /// The parameters the model's fields decide, set over its records: POINT, the frame count,
 /// ANALOG and EVENT, in that order.
-fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<ModelRecord> {
+fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<Record> {
     let mut recs = m.records.clone();
     let r = &mut recs;
     records::set(r, "POINT", "USED", count16(m.point_count()));
@@ -95,7 +95,7 @@ fn count16(n: usize) -> Value {
 
 /// Frame count: POINT:FRAMES, and for long files POINT:LONG_FRAMES and the TRIAL fields as
 /// the options ask.
-fn frame_records(r: &mut Vec<ModelRecord>, m: &C3d, o: &WriteOptions, plan: &Plan) {
+fn frame_records(r: &mut Vec<Record>, m: &C3d, o: &WriteOptions, plan: &Plan) {
     let frames = m.frame_count;
     let long = plan.header_last == u16::MAX && (plan.last >= 65535 || frames >= 65535);
     let split = |v: u64| {
@@ -139,7 +139,7 @@ fn frame_records(r: &mut Vec<ModelRecord>, m: &C3d, o: &WriteOptions, plan: &Pla
 
 /// Analog: ANALOG:USED, RATE, the label arrays, SCALE and OFFSET (re-coded where int16 storage
 /// needs it), GEN_SCALE and FORMAT.
-fn analog_records(r: &mut Vec<ModelRecord>, m: &C3d, plan: &Plan) {
+fn analog_records(r: &mut Vec<Record>, m: &C3d, plan: &Plan) {
     let channels = m.analog_channels();
     records::set(r, "ANALOG", "USED", count16(channels));
     // The rate agrees with header word 10 (the plan's samples per frame): py-c3d refuses a
@@ -199,7 +199,7 @@ fn analog_records(r: &mut Vec<ModelRecord>, m: &C3d, plan: &Plan) {
 }
 
 /// Events: the EVENT group, when the model has events or the records already had one.
-fn event_records(r: &mut Vec<ModelRecord>, m: &C3d) {
+fn event_records(r: &mut Vec<Record>, m: &C3d) {
     if !m.events.is_empty() || records::get(r, "EVENT", "USED").is_some() {
         let ev = &m.events;
         records::set(r, "EVENT", "USED", count16(ev.len()));
@@ -213,8 +213,7 @@ fn event_records(r: &mut Vec<ModelRecord>, m: &C3d) {
                 data: times,
             },
         );
-        let col =
-            |f: fn(&crate::model::ModelEvent) -> &str| ev.iter().map(f).collect::<Vec<&str>>();
+        let col = |f: fn(&crate::model::Event) -> &str| ev.iter().map(f).collect::<Vec<&str>>();
         set_strings(r, "EVENT", "LABELS", &col(|e| &e.label));
         set_strings(r, "EVENT", "CONTEXTS", &col(|e| &e.context));
         set_strings(r, "EVENT", "DESCRIPTIONS", &col(|e| &e.description));
@@ -228,7 +227,7 @@ fn event_records(r: &mut Vec<ModelRecord>, m: &C3d) {
 
 /// Sets a string array, [`spec::MAX_DIMENSION_SIZE`] entries per parameter (`NAME`, `NAME2` …), keeping an existing
 /// parameter's string width when it is wide enough.
-fn set_strings<S: AsRef<str>>(r: &mut Vec<ModelRecord>, group: &str, name: &str, v: &[S]) {
+fn set_strings<S: AsRef<str>>(r: &mut Vec<Record>, group: &str, name: &str, v: &[S]) {
     let width = records::get(r, group, name).map_or(0, Value::char_width);
     let mut chunks: Vec<Value> = v
         .chunks(spec::MAX_DIMENSION_SIZE)
@@ -243,7 +242,7 @@ fn set_strings<S: AsRef<str>>(r: &mut Vec<ModelRecord>, group: &str, name: &str,
     records::set_continued(r, group, name, chunks);
 }
 
-fn encoded_size(recs: &[ModelRecord], p: Processor) -> Result<usize, WriteError> {
+fn encoded_size(recs: &[Record], p: Processor) -> Result<usize, WriteError> {
     let mut n = 0;
     for (i, r) in recs.iter().enumerate() {
         n += encode_record(r, p, i + 1 == recs.len())?.len();
@@ -251,7 +250,7 @@ fn encoded_size(recs: &[ModelRecord], p: Processor) -> Result<usize, WriteError>
     Ok(n)
 }
 
-fn encode_section(recs: &[ModelRecord], p: Processor, blocks: u8) -> Result<Vec<u8>, WriteError> {
+fn encode_section(recs: &[Record], p: Processor, blocks: u8) -> Result<Vec<u8>, WriteError> {
     let mut out = vec![1, spec::KEY, blocks, p.code()];
     for (i, r) in recs.iter().enumerate() {
         out.extend(encode_record(r, p, i + 1 == recs.len())?);
@@ -271,14 +270,10 @@ fn encode_section(recs: &[ModelRecord], p: Processor, blocks: u8) -> Result<Vec<
 
 /// Encodes one record with [`record::encode`]; `last` writes a zero next-record offset, which
 /// ends the list.
-pub(crate) fn encode_record(
-    r: &ModelRecord,
-    p: Processor,
-    last: bool,
-) -> Result<Vec<u8>, WriteError> {
+pub(crate) fn encode_record(r: &Record, p: Processor, last: bool) -> Result<Vec<u8>, WriteError> {
     let mut body = Vec::new();
     let (name, locked, description, id) = match r {
-        ModelRecord::Group {
+        Record::Group {
             name,
             locked,
             description,
@@ -289,7 +284,7 @@ pub(crate) fn encode_record(
             description,
             -((*id).clamp(1, MAX_GROUP_ID) as i8),
         ),
-        ModelRecord::Parameter {
+        Record::Parameter {
             name,
             locked,
             description,
@@ -391,13 +386,13 @@ fn encode_header(
     );
     putf(&mut b, h::FRAME_RATE, m.point_rate, "POINT:RATE")?;
     put16(&mut b, h::EVENT_LABEL_KEY, spec::HEADER_MAGIC_12345);
-    let derived: Vec<crate::model::ModelHeaderEvent>;
-    let events: &[crate::model::ModelHeaderEvent] = if m.header_events.is_empty() {
+    let derived: Vec<crate::model::HeaderEvent>;
+    let events: &[crate::model::HeaderEvent] = if m.header_events.is_empty() {
         derived = m
             .events
             .iter()
             .take(spec::HEADER_EVENTS)
-            .map(|e| crate::model::ModelHeaderEvent {
+            .map(|e| crate::model::HeaderEvent {
                 label: e.label.clone(),
                 time_s: e.time_s,
                 display: true,
@@ -564,7 +559,7 @@ mod tests {
         let mut m = C3d::new(100.0);
         m.set_parameter("VENDOR", "NOTE", Value::int16(1));
         for r in &mut m.records {
-            if let ModelRecord::Parameter { description, .. } = r {
+            if let Record::Parameter { description, .. } = r {
                 *description = "d".repeat(256);
             }
         }
