@@ -176,34 +176,40 @@ struct Selection {
 
 impl Selection {
     /// Checks the dropped indices and works out what is kept.
-    fn new(e: &Editor<'_, '_>) -> Result<Selection, WriteError> {
-        let f = e.file;
-        let n_points = f.points().count;
-        let channels = f.analog().channels;
-        if let Some(i) = e.drop_points.iter().find(|&&i| i >= n_points) {
+    fn new(editor: &Editor<'_, '_>) -> Result<Selection, WriteError> {
+        let file = editor.file;
+        let n_points = file.points().count;
+        let channels = file.analog().channels;
+        if let Some(i) = editor.drop_points.iter().find(|&&i| i >= n_points) {
             return Err(WriteError::NoSuchPoint {
                 index: *i,
                 count: n_points,
                 action: "drop",
             });
         }
-        if let Some(i) = e.drop_analog.iter().find(|&&i| i >= channels) {
+        if let Some(i) = editor.drop_analog.iter().find(|&&i| i >= channels) {
             return Err(WriteError::NoSuchChannel {
                 index: *i,
                 count: channels,
                 action: "drop",
             });
         }
-        let keep_point: Vec<bool> = (0..n_points).map(|i| !e.drop_points.contains(&i)).collect();
-        let keep_analog: Vec<bool> = (0..channels).map(|i| !e.drop_analog.contains(&i)).collect();
+        let keep_point: Vec<bool> = (0..n_points)
+            .map(|i| !editor.drop_points.contains(&i))
+            .collect();
+        let keep_analog: Vec<bool> = (0..channels)
+            .map(|i| !editor.drop_analog.contains(&i))
+            .collect();
         let new_points = keep_point.iter().filter(|&&k| k).count();
         let new_channels = keep_analog.iter().filter(|&&k| k).count();
-        let (first, last) = e.range.unwrap_or((f.first_frame(), f.last_frame()));
-        let (i0, count) = if f.frame_count() == 0 {
+        let (first, last) = editor
+            .range
+            .unwrap_or((file.first_frame(), file.last_frame()));
+        let (i0, count) = if file.frame_count() == 0 {
             (0, 0)
         } else {
             (
-                (first - f.first_frame()) as usize,
+                (first - file.first_frame()) as usize,
                 (last - first) as usize + 1,
             )
         };
@@ -217,7 +223,7 @@ impl Selection {
             last,
             i0,
             count,
-            range_changed: count != f.frame_count(),
+            range_changed: count != file.frame_count(),
         })
     }
 
@@ -227,9 +233,9 @@ impl Selection {
     }
 
     /// The size of an output frame.
-    fn frame_size(&self, f: &C3dFile<'_>) -> usize {
-        let spf = f.analog().samples_per_frame;
-        (self.new_points * 4 + self.new_channels * spf) * f.storage().word_size()
+    fn frame_size(&self, file: &C3dFile<'_>) -> usize {
+        let spf = file.analog().samples_per_frame;
+        (self.new_points * 4 + self.new_channels * spf) * file.storage().word_size()
     }
 }
 
@@ -251,11 +257,11 @@ struct EditPlan {
 
 impl EditPlan {
     /// Plans the edit: selection, parameter changes, the parameter region, then the header.
-    fn new(e: &Editor<'_, '_>) -> Result<EditPlan, WriteError> {
-        let f = e.file;
-        let sel = Selection::new(e)?;
-        let changes = EditPlan::changes(e, &sel)?;
-        let (region, data_offset, rebuilt) = EditPlan::region(f, changes, &sel)?;
+    fn new(editor: &Editor<'_, '_>) -> Result<EditPlan, WriteError> {
+        let file = editor.file;
+        let sel = Selection::new(editor)?;
+        let changes = EditPlan::changes(editor, &sel)?;
+        let (region, data_offset, rebuilt) = EditPlan::region(file, changes, &sel)?;
         let mut plan = EditPlan {
             sel,
             header: Vec::new(),
@@ -263,29 +269,29 @@ impl EditPlan {
             rebuilt,
             data_offset,
         };
-        plan.header = plan.header_block(f)?;
+        plan.header = plan.header_block(file)?;
         Ok(plan)
     }
 
     /// The parameter records the edit changes, keyed by record index.
-    fn changes(e: &Editor<'_, '_>, sel: &Selection) -> Result<Changes, WriteError> {
-        let f = e.file;
-        let n_points = f.points().count;
-        let channels = f.analog().channels;
-        let mut changes = Changes::new(f);
+    fn changes(editor: &Editor<'_, '_>, sel: &Selection) -> Result<Changes, WriteError> {
+        let file = editor.file;
+        let n_points = file.points().count;
+        let channels = file.analog().channels;
+        let mut changes = Changes::new(file);
         // A full-range crop changes nothing, even where the file's own counts disagree.
         if sel.range_changed {
-            changes.frame_count(f, sel.first, sel.last, sel.count)?;
-            changes.events(f, sel.first, sel.last)?;
+            changes.frame_count(file, sel.first, sel.last, sel.count)?;
+            changes.events(file, sel.first, sel.last)?;
         }
-        if let Some((i, _)) = e.point_names.iter().find(|(i, _)| *i >= n_points) {
+        if let Some((i, _)) = editor.point_names.iter().find(|(i, _)| *i >= n_points) {
             return Err(WriteError::NoSuchPoint {
                 index: *i,
                 count: n_points,
                 action: "rename",
             });
         }
-        if let Some((i, _)) = e.analog_names.iter().find(|(i, _)| *i >= channels) {
+        if let Some((i, _)) = editor.analog_names.iter().find(|(i, _)| *i >= channels) {
             return Err(WriteError::NoSuchChannel {
                 index: *i,
                 count: channels,
@@ -293,34 +299,42 @@ impl EditPlan {
             });
         }
         let (keep_point, keep_analog) = (&sel.keep_point, &sel.keep_analog);
-        if sel.drops || !e.point_names.is_empty() || !e.analog_names.is_empty() {
-            changes.entries(f, "POINT", "LABELS", &e.point_names, keep_point, n_points)?;
-            let names = &e.analog_names;
-            changes.entries(f, "ANALOG", "LABELS", names, keep_analog, channels)?;
+        if sel.drops || !editor.point_names.is_empty() || !editor.analog_names.is_empty() {
+            changes.entries(
+                file,
+                "POINT",
+                "LABELS",
+                &editor.point_names,
+                keep_point,
+                n_points,
+            )?;
+            let names = &editor.analog_names;
+            changes.entries(file, "ANALOG", "LABELS", names, keep_analog, channels)?;
         }
         if sel.drops {
-            changes.count(f, "POINT", "USED", sel.new_points)?;
-            changes.entries(f, "POINT", "DESCRIPTIONS", &[], keep_point, n_points)?;
-            changes.count(f, "ANALOG", "USED", sel.new_channels)?;
+            changes.count(file, "POINT", "USED", sel.new_points)?;
+            changes.entries(file, "POINT", "DESCRIPTIONS", &[], keep_point, n_points)?;
+            changes.count(file, "ANALOG", "USED", sel.new_channels)?;
             for name in ["DESCRIPTIONS", "SCALE", "OFFSET", "UNITS"] {
-                changes.entries(f, "ANALOG", name, &[], keep_analog, channels)?;
+                changes.entries(file, "ANALOG", name, &[], keep_analog, channels)?;
             }
         }
-        for (g, n, v) in &e.params {
-            changes.set(f, g, n, v)?;
+        for (g, n, v) in &editor.params {
+            changes.set(file, g, n, v)?;
         }
-        let data_offset = f.layout().data_offset;
+        let data_offset = file.layout().data_offset;
         if sel.frames_changed() {
-            let size = sel.frame_size(f);
-            if let Some(block) = rotation_block(f, data_offset, true, sel.count, size) {
-                changes.rotation_start(f, block)?;
+            let size = sel.frame_size(file);
+            if let Some(block) = rotation_block(file, data_offset, true, sel.count, size) {
+                changes.rotation_start(file, block)?;
             }
-            changes.rotation_frames(f, sel.count)?;
+            changes.rotation_frames(file, sel.count)?;
         }
         // A damaged record that reaches into the data section reads frame bytes as its own: when
         // the frames change it must be written whole, from what was read.
         if sel.frames_changed()
-            && f.parameters()
+            && file
+                .parameters()
                 .records
                 .iter()
                 .any(|r| r.span().fields_end > data_offset)
@@ -333,18 +347,21 @@ impl EditPlan {
     /// The parameter region: verbatim when no record changed, rebuilt otherwise (growing by
     /// whole blocks when it must). Returns it, the new data offset and whether it was rebuilt.
     fn region(
-        f: &C3dFile<'_>,
+        file: &C3dFile<'_>,
         mut changes: Changes,
         sel: &Selection,
     ) -> Result<(Vec<u8>, usize, bool), WriteError> {
-        let params = f.parameters();
+        let params = file.parameters();
         let region_start = params.offset;
-        let old_data_offset = f.layout().data_offset;
+        let old_data_offset = file.layout().data_offset;
         if changes.is_empty() {
-            let region = f.bytes().get(region_start..old_data_offset).unwrap_or(&[]);
+            let region = file
+                .bytes()
+                .get(region_start..old_data_offset)
+                .unwrap_or(&[]);
             return Ok((region.to_vec(), old_data_offset, false));
         }
-        let recs = changes.output(f)?;
+        let recs = changes.output(file)?;
         // Data start may move; encode its new value once the section's size is known.
         let size: usize = recs.iter().map(|r| r.len()).sum::<usize>() + 4;
         let old_len = old_data_offset.saturating_sub(region_start);
@@ -360,13 +377,15 @@ impl EditPlan {
         };
         let data_offset = region_start + new_len;
         if data_offset != old_data_offset {
-            changes.data_start(f, data_offset)?;
+            changes.data_start(file, data_offset)?;
         }
-        let size = sel.frame_size(f);
-        if let Some(block) = rotation_block(f, data_offset, sel.frames_changed(), sel.count, size) {
-            changes.rotation_start(f, block)?;
+        let size = sel.frame_size(file);
+        if let Some(block) =
+            rotation_block(file, data_offset, sel.frames_changed(), sel.count, size)
+        {
+            changes.rotation_start(file, block)?;
         }
-        let recs = changes.output(f)?;
+        let recs = changes.output(file)?;
         let blocks = new_len.div_ceil(spec::BLOCK_SIZE);
         let mut prefix = params.prefix;
         if new_len != old_len {
@@ -378,20 +397,25 @@ impl EditPlan {
         let mut region = prefix.to_vec();
         let n = recs.len();
         for (k, r) in recs.into_iter().enumerate() {
-            region.extend(r.finish(k + 1 == n, f.processor()));
+            region.extend(r.finish(k + 1 == n, file.processor()));
         }
         region.resize(new_len, 0);
         Ok((region, data_offset, true))
     }
 
     /// The header block: the frame range, data start, counts and header events the edit moves.
-    fn header_block(&self, f: &C3dFile<'_>) -> Result<Vec<u8>, WriteError> {
-        let p = f.processor();
+    fn header_block(&self, file: &C3dFile<'_>) -> Result<Vec<u8>, WriteError> {
+        let processor = file.processor();
         let sel = &self.sel;
-        let mut header = f.bytes().get(..spec::HEADER_SIZE).unwrap_or(&[]).to_vec();
-        let put16 =
-            |h: &mut Vec<u8>, at: usize, v: u16| h[at..at + 2].copy_from_slice(&p.put_u16(v));
-        let hdr = f.header();
+        let mut header = file
+            .bytes()
+            .get(..spec::HEADER_SIZE)
+            .unwrap_or(&[])
+            .to_vec();
+        let put16 = |h: &mut Vec<u8>, at: usize, v: u16| {
+            h[at..at + 2].copy_from_slice(&processor.put_u16(v))
+        };
+        let hdr = file.header();
         if sel.range_changed {
             let first = u16::try_from(sel.first).unwrap_or(u16::MAX);
             put16(&mut header, spec::header::FIRST_FRAME, first);
@@ -402,14 +426,14 @@ impl EditPlan {
         // Header word 9 follows the data; where the input left it zero (DATA_START only in a
         // parameter, which a rebuilt section or changed frames may no longer hold) an edited
         // file gets it too.
-        let moved = self.data_offset != f.layout().data_offset;
+        let moved = self.data_offset != file.layout().data_offset;
         if moved || ((self.rebuilt || sel.frames_changed()) && hdr.data_start == 0) {
             let block = self.data_offset / spec::BLOCK_SIZE + 1;
             let block = u16::try_from(block).unwrap_or(u16::MAX);
             put16(&mut header, spec::header::DATA_START, block);
         }
         if sel.drops {
-            let words = sel.new_channels * f.analog().samples_per_frame;
+            let words = sel.new_channels * file.analog().samples_per_frame;
             put16(
                 &mut header,
                 spec::header::POINT_COUNT,
@@ -418,33 +442,33 @@ impl EditPlan {
             put16(&mut header, spec::header::ANALOG_PER_FRAME, words as u16);
         }
         if sel.range_changed {
-            header_events(&mut header, f, sel.first, sel.last, p)?;
+            header_events(&mut header, file, sel.first, sel.last, processor)?;
         }
         Ok(header)
     }
 
     /// Writes the planned file: header, the bytes before the parameters, the parameter region,
     /// the kept frames, then what follows them.
-    fn emit<W: Write>(&self, f: &C3dFile<'_>, mut w: W) -> Result<(), WriteError> {
-        let data = f.bytes();
+    fn emit<W: Write>(&self, file: &C3dFile<'_>, mut w: W) -> Result<(), WriteError> {
+        let data = file.bytes();
         w.write_all(&self.header)?;
-        let region_start = f.parameters().offset;
+        let region_start = file.parameters().offset;
         w.write_all(data.get(spec::HEADER_SIZE..region_start).unwrap_or(&[]))?;
         w.write_all(&self.region)?;
-        let written = self.emit_frames(f, &mut w)?;
-        self.emit_after_frames(f, written, &mut w)
+        let written = self.emit_frames(file, &mut w)?;
+        self.emit_after_frames(file, written, &mut w)
     }
 
     /// Frames: raw records, whole or with columns dropped. Returns the output offset after them.
-    fn emit_frames<W: Write>(&self, f: &C3dFile<'_>, w: &mut W) -> Result<usize, WriteError> {
+    fn emit_frames<W: Write>(&self, file: &C3dFile<'_>, w: &mut W) -> Result<usize, WriteError> {
         let sel = &self.sel;
-        let layout = f.layout();
-        let n_points = f.points().count;
-        let channels = f.analog().channels;
-        let spf = f.analog().samples_per_frame;
+        let layout = file.layout();
+        let n_points = file.points().count;
+        let channels = file.analog().channels;
+        let spf = file.analog().samples_per_frame;
         let fs = layout.frame_size;
         let old = layout.data_offset;
-        let frames = f
+        let frames = file
             .bytes()
             .get(old + sel.i0 * fs..old + (sel.i0 + sel.count) * fs)
             .unwrap_or(&[]);
@@ -479,20 +503,20 @@ impl EditPlan {
     /// frames' rotation data follows on the next block.
     fn emit_after_frames<W: Write>(
         &self,
-        f: &C3dFile<'_>,
+        file: &C3dFile<'_>,
         written: usize,
         w: &mut W,
     ) -> Result<(), WriteError> {
-        let data = f.bytes();
+        let data = file.bytes();
         if !self.sel.frames_changed() {
-            let layout = f.layout();
-            let end = layout.data_offset + f.frame_count() * layout.frame_size;
+            let layout = file.layout();
+            let end = layout.data_offset + file.frame_count() * layout.frame_size;
             w.write_all(data.get(end..).unwrap_or(&[]))?;
             return Ok(());
         }
         let pad = written.next_multiple_of(spec::BLOCK_SIZE) - written;
         w.write_all(&vec![0u8; pad])?;
-        if let Some(r) = f.rotation() {
+        if let Some(r) = file.rotation() {
             let size = r.frame_size();
             let start = r.data_offset + self.sel.i0 * size;
             let bytes = data
@@ -525,7 +549,7 @@ impl Out<'_> {
 
     /// The record's bytes, with the next-record offset made to point past it (or zero for the
     /// last record when the input's last record was zero too).
-    fn finish(self, last: bool, p: Processor) -> Vec<u8> {
+    fn finish(self, last: bool, processor: Processor) -> Vec<u8> {
         match self {
             Out::Original {
                 bytes,
@@ -534,19 +558,23 @@ impl Out<'_> {
             } => {
                 // Point the offset at the record's own end: the same bytes for a sound record,
                 // and a fix for one cut short at the data section or followed by additions.
-                let mut b = bytes.to_vec();
-                if !(was_last && last) && b.len() >= next_at + 2 {
-                    let next = (b.len() - next_at) as u16;
-                    b[next_at..next_at + 2].copy_from_slice(&p.put_u16(next));
+                let mut out = bytes.to_vec();
+                if !(was_last && last) && out.len() >= next_at + 2 {
+                    let next = (out.len() - next_at) as u16;
+                    out[next_at..next_at + 2].copy_from_slice(&processor.put_u16(next));
                 }
-                b
+                out
             }
-            Out::New(mut b) => {
-                let n = usize::from((b[0] as i8).unsigned_abs());
+            Out::New(mut out) => {
+                let n = usize::from((out[0] as i8).unsigned_abs());
                 let next_at = 2 + n;
-                let next = if last { 0 } else { (b.len() - next_at) as u16 };
-                b[next_at..next_at + 2].copy_from_slice(&p.put_u16(next));
-                b
+                let next = if last {
+                    0
+                } else {
+                    (out.len() - next_at) as u16
+                };
+                out[next_at..next_at + 2].copy_from_slice(&processor.put_u16(next));
+                out
             }
         }
     }
@@ -560,9 +588,9 @@ struct Changes {
 }
 
 impl Changes {
-    fn new(f: &C3dFile<'_>) -> Changes {
+    fn new(file: &C3dFile<'_>) -> Changes {
         Changes {
-            replaced: vec![None; f.parameters().records.len()],
+            replaced: vec![None; file.parameters().records.len()],
             added: Vec::new(),
             touched: false,
         }
@@ -572,16 +600,16 @@ impl Changes {
         !self.touched
     }
 
-    fn index_of(f: &C3dFile<'_>, group: &str, name: &str) -> Option<usize> {
+    fn index_of(file: &C3dFile<'_>, group: &str, name: &str) -> Option<usize> {
         // The record the reader resolves `group:name` to, so an edit changes what is read.
-        let ps = f.parameters();
-        let start = ps.get(group, name)?.span.start;
-        ps.records.iter().position(|r| r.span().start == start)
+        let params = file.parameters();
+        let start = params.get(group, name)?.span.start;
+        params.records.iter().position(|r| r.span().start == start)
     }
 
-    fn param<'r>(f: &'r C3dFile<'_>, i: usize) -> Option<&'r Parameter<'r>> {
-        match f.parameters().records.get(i) {
-            Some(Record::Parameter(q)) => Some(q),
+    fn param<'r>(file: &'r C3dFile<'_>, i: usize) -> Option<&'r Parameter<'r>> {
+        match file.parameters().records.get(i) {
+            Some(Record::Parameter(param)) => Some(param),
             _ => None,
         }
     }
@@ -590,64 +618,64 @@ impl Changes {
     /// they are what it holds.
     fn replace_raw(
         &mut self,
-        f: &C3dFile<'_>,
+        file: &C3dFile<'_>,
         i: usize,
         ty: DataType,
         dims: &[u8],
         raw: &[u8],
     ) -> Result<(), WriteError> {
-        let Some(q) = Self::param(f, i) else {
+        let Some(param) = Self::param(file, i) else {
             return Ok(());
         };
-        if q.data_type == ty && q.dims == dims && q.data == raw {
+        if param.data_type == ty && param.dims == dims && param.data == raw {
             return Ok(());
         }
         let mut body = vec![ty.code() as u8, dims.len() as u8];
         body.extend_from_slice(dims);
         body.extend_from_slice(raw);
         self.replaced[i] = Some(record_bytes(
-            q.locked,
-            q.group_id as i8,
-            q.name,
+            param.locked,
+            param.group_id as i8,
+            param.name,
             &body,
-            q.description,
-            f.processor(),
+            param.description,
+            file.processor(),
         )?);
         self.touched = true;
         Ok(())
     }
 
-    fn replace_value(&mut self, f: &C3dFile<'_>, i: usize, v: &Value) -> Result<(), WriteError> {
-        let Some(q) = Self::param(f, i) else {
+    fn replace_value(&mut self, file: &C3dFile<'_>, i: usize, v: &Value) -> Result<(), WriteError> {
+        let Some(param) = Self::param(file, i) else {
             return Ok(());
         };
         let mut enc = Vec::new();
-        encode_value(&mut enc, &q.name_lossy(), v, f.processor())?;
+        encode_value(&mut enc, &param.name_lossy(), v, file.processor())?;
         let dims_len = usize::from(enc[1]);
         let (dims, raw) = enc[2..].split_at(dims_len);
-        self.replace_raw(f, i, v.data_type(), dims, raw)
+        self.replace_raw(file, i, v.data_type(), dims, raw)
     }
 
     /// Sets a parameter: the first `group:name`, or a new record at the end of its group (a new
     /// group at the end of the section when there is none).
     fn set(
         &mut self,
-        f: &C3dFile<'_>,
+        file: &C3dFile<'_>,
         group: &str,
         name: &str,
         v: &Value,
     ) -> Result<(), WriteError> {
-        if let Some(i) = Self::index_of(f, group, name) {
-            return self.replace_value(f, i, v);
+        if let Some(i) = Self::index_of(file, group, name) {
+            return self.replace_value(file, i, v);
         }
-        let ps = f.parameters();
-        let id = match ps.owning_group_id(group) {
+        let params = file.parameters();
+        let id = match params.owning_group_id(group) {
             Some(id) => id,
             None => {
                 // A number no group and no (orphan) parameter has, so the new group adopts none.
-                let id = record::free_group_id(ps.records.iter().map(|r| match r {
+                let id = record::free_group_id(params.records.iter().map(|r| match r {
                     Record::Group(g) => g.id,
-                    Record::Parameter(q) => q.group_id,
+                    Record::Parameter(param) => param.group_id,
                 }));
                 if !self
                     .added
@@ -660,7 +688,7 @@ impl Changes {
                         group.to_ascii_uppercase().as_bytes(),
                         &[],
                         b"",
-                        f.processor(),
+                        file.processor(),
                     )?;
                     self.added.push((group.to_string(), g));
                 }
@@ -668,14 +696,14 @@ impl Changes {
             }
         };
         let mut enc = Vec::new();
-        encode_value(&mut enc, name, v, f.processor())?;
+        encode_value(&mut enc, name, v, file.processor())?;
         let rec = record_bytes(
             false,
             id as i8,
             name.to_ascii_uppercase().as_bytes(),
             &enc,
             b"",
-            f.processor(),
+            file.processor(),
         )?;
         self.added.push((group.to_string(), rec));
         self.touched = true;
@@ -684,20 +712,20 @@ impl Changes {
 
     fn count(
         &mut self,
-        f: &C3dFile<'_>,
+        file: &C3dFile<'_>,
         group: &str,
         name: &str,
         n: usize,
     ) -> Result<(), WriteError> {
-        let Some(i) = Self::index_of(f, group, name) else {
+        let Some(i) = Self::index_of(file, group, name) else {
             return Ok(());
         };
-        let Some(q) = Self::param(f, i) else {
+        let Some(param) = Self::param(file, i) else {
             return Ok(());
         };
         // The count in the parameter's own type and shape.
-        let dims = q.dims.to_vec();
-        let v = match q.data_type {
+        let dims = param.dims.to_vec();
+        let v = match param.data_type {
             DataType::Float => Value::Float {
                 dims,
                 data: vec![n as f32],
@@ -711,45 +739,45 @@ impl Changes {
                 data: vec![u16::try_from(n).unwrap_or(u16::MAX) as i16],
             },
         };
-        self.replace_value(f, i, &v)
+        self.replace_value(file, i, &v)
     }
 
     fn frame_count(
         &mut self,
-        f: &C3dFile<'_>,
+        file: &C3dFile<'_>,
         first: u32,
         last: u32,
         count: usize,
     ) -> Result<(), WriteError> {
-        if let Some(i) = Self::index_of(f, "POINT", "FRAMES") {
-            let q = Self::param(f, i).map(|q| q.data_type);
-            let v = match q {
+        if let Some(i) = Self::index_of(file, "POINT", "FRAMES") {
+            let param = Self::param(file, i).map(|param| param.data_type);
+            let v = match param {
                 Some(DataType::Float) => Value::float(count as f32),
                 _ => Value::int16(u16::try_from(count).unwrap_or(u16::MAX) as i16),
             };
-            self.replace_value(f, i, &v)?;
+            self.replace_value(file, i, &v)?;
         } else if first == 0 && last == 0 {
             // The header's 0..0 is ambiguous (one frame, or an empty range): say it is one.
-            self.set(f, "POINT", "FRAMES", &Value::int16(1))?;
+            self.set(file, "POINT", "FRAMES", &Value::int16(1))?;
         }
-        if let Some(i) = Self::index_of(f, "POINT", "LONG_FRAMES") {
-            self.replace_value(f, i, &Value::float(count as f32))?;
+        if let Some(i) = Self::index_of(file, "POINT", "LONG_FRAMES") {
+            self.replace_value(file, i, &Value::float(count as f32))?;
         }
         let split =
             |v: u32| Value::int16s(vec![(v & 0xffff) as u16 as i16, (v >> 16) as u16 as i16]);
-        let has_trial = Self::index_of(f, "TRIAL", "ACTUAL_START_FIELD").is_some();
+        let has_trial = Self::index_of(file, "TRIAL", "ACTUAL_START_FIELD").is_some();
         if has_trial || last > 65535 || count > 65535 {
-            self.set(f, "TRIAL", "ACTUAL_START_FIELD", &split(first))?;
-            self.set(f, "TRIAL", "ACTUAL_END_FIELD", &split(last))?;
+            self.set(file, "TRIAL", "ACTUAL_START_FIELD", &split(first))?;
+            self.set(file, "TRIAL", "ACTUAL_END_FIELD", &split(last))?;
         }
         Ok(())
     }
 
-    fn data_start(&mut self, f: &C3dFile<'_>, data_offset: usize) -> Result<(), WriteError> {
+    fn data_start(&mut self, file: &C3dFile<'_>, data_offset: usize) -> Result<(), WriteError> {
         let block = data_offset / spec::BLOCK_SIZE + 1;
-        if let Some(i) = Self::index_of(f, "POINT", "DATA_START") {
+        if let Some(i) = Self::index_of(file, "POINT", "DATA_START") {
             self.replace_value(
-                f,
+                file,
                 i,
                 &Value::int16(u16::try_from(block).unwrap_or(u16::MAX) as i16),
             )?;
@@ -757,10 +785,10 @@ impl Changes {
         Ok(())
     }
 
-    fn rotation_start(&mut self, f: &C3dFile<'_>, block: usize) -> Result<(), WriteError> {
-        match Self::index_of(f, "ROTATION", "DATA_START") {
+    fn rotation_start(&mut self, file: &C3dFile<'_>, block: usize) -> Result<(), WriteError> {
+        match Self::index_of(file, "ROTATION", "DATA_START") {
             Some(i) => self.replace_value(
-                f,
+                file,
                 i,
                 &Value::int16(u16::try_from(block).unwrap_or(u16::MAX) as i16),
             ),
@@ -769,23 +797,26 @@ impl Changes {
     }
 
     /// ROTATION:FRAMES counts 3-D frames or rotation samples; either way it follows the crop.
-    fn rotation_frames(&mut self, f: &C3dFile<'_>, count: usize) -> Result<(), WriteError> {
-        let (Some(r), Some(i)) = (f.rotation(), Self::index_of(f, "ROTATION", "FRAMES")) else {
+    fn rotation_frames(&mut self, file: &C3dFile<'_>, count: usize) -> Result<(), WriteError> {
+        let (Some(r), Some(i)) = (file.rotation(), Self::index_of(file, "ROTATION", "FRAMES"))
+        else {
             return Ok(());
         };
-        let old = Self::param(f, i).and_then(|q| q.first_count()).unwrap_or(0) as usize;
-        let new = if old == f.frame_count() * r.ratio && r.ratio > 1 {
+        let old = Self::param(file, i)
+            .and_then(|param| param.first_count())
+            .unwrap_or(0) as usize;
+        let new = if old == file.frame_count() * r.ratio && r.ratio > 1 {
             count * r.ratio
         } else {
             count
         };
-        self.count(f, "ROTATION", "FRAMES", new)
+        self.count(file, "ROTATION", "FRAMES", new)
     }
 
     /// Keeps the EVENT group's events whose frame lies in `first..=last`, filtering every EVENT
     /// parameter that has one entry per event.
-    fn events(&mut self, f: &C3dFile<'_>, first: u32, last: u32) -> Result<(), WriteError> {
-        let param_events: Vec<&crate::read::events::Event> = f
+    fn events(&mut self, file: &C3dFile<'_>, first: u32, last: u32) -> Result<(), WriteError> {
+        let param_events: Vec<&crate::read::events::Event> = file
             .events()
             .iter()
             .filter(|e| e.source == crate::read::events::EventSource::Parameters)
@@ -802,55 +833,57 @@ impl Changes {
         }
         let n = keep.len();
         let kept = keep.iter().filter(|&&k| k).count();
-        let ps = f.parameters();
-        let Some(g) = ps.group("EVENT") else {
+        let params = file.parameters();
+        let Some(g) = params.group("EVENT") else {
             return Ok(());
         };
-        let indices: Vec<usize> = ps
+        let indices: Vec<usize> = params
             .records
             .iter()
             .enumerate()
             .filter_map(|(i, r)| match r {
-                Record::Parameter(q) if q.group_id == g.id => Some(i),
+                Record::Parameter(param) if param.group_id == g.id => Some(i),
                 _ => None,
             })
             .collect();
         for i in indices {
-            let Some(q) = Self::param(f, i) else { continue };
-            if name_eq(q.name, "USED") {
-                self.count(f, "EVENT", "USED", kept)?;
+            let Some(param) = Self::param(file, i) else {
+                continue;
+            };
+            if name_eq(param.name, "USED") {
+                self.count(file, "EVENT", "USED", kept)?;
                 continue;
             }
-            let Some(&last_dim) = q.dims.last() else {
+            let Some(&last_dim) = param.dims.last() else {
                 continue;
             };
             if usize::from(last_dim) != n {
                 continue;
             }
-            let stride = q.data.len() / n.max(1);
+            let stride = param.data.len() / n.max(1);
             let mut raw = Vec::with_capacity(stride * kept);
-            for (k, chunk) in q.data.chunks_exact(stride.max(1)).enumerate() {
+            for (k, chunk) in param.data.chunks_exact(stride.max(1)).enumerate() {
                 if keep.get(k).copied().unwrap_or(true) {
                     raw.extend_from_slice(chunk);
                 }
             }
-            let mut dims = q.dims.to_vec();
+            let mut dims = param.dims.to_vec();
             if let Some(d) = dims.last_mut() {
                 *d = kept as u8;
             }
-            self.replace_raw(f, i, q.data_type, &dims, &raw)?;
+            self.replace_raw(file, i, param.data_type, &dims, &raw)?;
         }
         Ok(())
     }
 
     /// The records `NAME`, `NAME2` … of a group, in order.
-    fn continued(f: &C3dFile<'_>, group: &str, name: &str) -> Vec<usize> {
+    fn continued(file: &C3dFile<'_>, group: &str, name: &str) -> Vec<usize> {
         let mut out = Vec::new();
-        if let Some(i) = Self::index_of(f, group, name) {
+        if let Some(i) = Self::index_of(file, group, name) {
             out.push(i);
         }
         for k in 2.. {
-            match Self::index_of(f, group, &format!("{name}{k}")) {
+            match Self::index_of(file, group, &format!("{name}{k}")) {
                 Some(i) => out.push(i),
                 None => break,
             }
@@ -863,24 +896,29 @@ impl Changes {
     /// the entries `keep` says; entries past `count` (spare labels) are kept.
     fn entries(
         &mut self,
-        f: &C3dFile<'_>,
+        file: &C3dFile<'_>,
         group: &str,
         name: &str,
         renames: &[(usize, String)],
         keep: &[bool],
         count: usize,
     ) -> Result<(), WriteError> {
-        let recs = Self::continued(f, group, name);
+        let recs = Self::continued(file, group, name);
         let mut entries: Vec<Vec<u8>> = Vec::new();
         let mut shapes = Vec::new();
         for &i in &recs {
-            let Some(q) = Self::param(f, i) else { continue };
-            let Some(&n) = q.dims.last() else { continue };
+            let Some(param) = Self::param(file, i) else {
+                continue;
+            };
+            let Some(&n) = param.dims.last() else {
+                continue;
+            };
             let n = usize::from(n);
-            let stride = q.data.len().checked_div(n).unwrap_or(0);
+            let stride = param.data.len().checked_div(n).unwrap_or(0);
             for k in 0..n {
                 entries.push(
-                    q.data
+                    param
+                        .data
                         .get(k * stride..(k + 1) * stride)
                         .unwrap_or(&[])
                         .to_vec(),
@@ -890,8 +928,8 @@ impl Changes {
         }
         let is_char = recs
             .first()
-            .and_then(|&i| Self::param(f, i))
-            .is_some_and(|q| q.data_type == DataType::Char);
+            .and_then(|&i| Self::param(file, i))
+            .is_some_and(|param| param.data_type == DataType::Char);
         for (index, new_name) in renames {
             if !is_char {
                 break;
@@ -908,9 +946,11 @@ impl Changes {
             .collect();
         let mut it = filtered.into_iter();
         for (i, n) in shapes {
-            let Some(q) = Self::param(f, i) else { continue };
+            let Some(param) = Self::param(file, i) else {
+                continue;
+            };
             let mut take: Vec<Vec<u8>> = it.by_ref().take(n).collect();
-            let mut dims = q.dims.to_vec();
+            let mut dims = param.dims.to_vec();
             if let Some(d) = dims.last_mut() {
                 *d = take.len() as u8;
             }
@@ -933,25 +973,25 @@ impl Changes {
                     e.resize(width, b' ');
                 }
             }
-            self.replace_raw(f, i, q.data_type, &dims, &take.concat())?;
+            self.replace_raw(file, i, param.data_type, &dims, &take.concat())?;
         }
         Ok(())
     }
 
     /// The output records: originals (verbatim), replacements, and additions at the end of their
     /// groups.
-    fn output<'a>(&self, f: &'a C3dFile<'_>) -> Result<Vec<Out<'a>>, WriteError> {
-        let ps = f.parameters();
-        let data = f.bytes();
-        let mut out = Vec::with_capacity(ps.records.len() + self.added.len());
+    fn output<'a>(&self, file: &'a C3dFile<'_>) -> Result<Vec<Out<'a>>, WriteError> {
+        let params = file.parameters();
+        let data = file.bytes();
+        let mut out = Vec::with_capacity(params.records.len() + self.added.len());
         // Where each group's last record is, for additions.
         let mut last_of_group: Vec<(String, usize)> = Vec::new();
-        for (i, r) in ps.records.iter().enumerate() {
+        for (i, r) in params.records.iter().enumerate() {
             let (id, _) = match r {
                 Record::Group(g) => (g.id, g.name),
-                Record::Parameter(q) => (q.group_id, q.name),
+                Record::Parameter(param) => (param.group_id, param.name),
             };
-            if let Some(name) = ps.group_name(id) {
+            if let Some(name) = params.group_name(id) {
                 let n = trim_text(name);
                 match last_of_group
                     .iter_mut()
@@ -962,17 +1002,17 @@ impl Changes {
                 }
             }
         }
-        for (i, r) in ps.records.iter().enumerate() {
+        for (i, r) in params.records.iter().enumerate() {
             let span = r.span();
             match &self.replaced[i] {
                 Some(b) => out.push(Out::New(b.clone())),
                 // A damaged record whose fields run into the next one cannot be copied on its
                 // own: it is written whole, as the reader read it, so both keep their values.
-                None if span.overlaps_next() => out.push(Out::New(reencode(r, f.processor())?)),
+                None if span.overlaps_next() => out.push(Out::New(reencode(r, file.processor())?)),
                 None => {
                     let (name_len, next_at) = match r {
                         Record::Group(g) => (g.name.len(), 2 + g.name.len()),
-                        Record::Parameter(q) => (q.name.len(), 2 + q.name.len()),
+                        Record::Parameter(param) => (param.name.len(), 2 + param.name.len()),
                     };
                     let bytes = data.get(span.start..span.end).unwrap_or(&[]);
                     let was_last = bytes
@@ -1010,30 +1050,44 @@ impl Changes {
 /// change; shifted with the data section when only the parameter section grew; `None` when it
 /// stays where it is or there is none.
 fn rotation_block(
-    f: &C3dFile<'_>,
+    file: &C3dFile<'_>,
     data_offset: usize,
     frames_changed: bool,
     count: usize,
     frame_size: usize,
 ) -> Option<usize> {
-    let r = f.rotation()?;
+    let r = file.rotation()?;
     if frames_changed {
         let end = (data_offset + count * frame_size).next_multiple_of(spec::BLOCK_SIZE);
         return Some(end / spec::BLOCK_SIZE + 1);
     }
-    let old = f.layout().data_offset;
+    let old = file.layout().data_offset;
     (data_offset != old).then(|| (r.data_offset + data_offset - old) / spec::BLOCK_SIZE + 1)
 }
 
 /// A record re-encoded from its parsed fields, self-contained.
-fn reencode(r: &Record<'_>, p: Processor) -> Result<Vec<u8>, WriteError> {
+fn reencode(r: &Record<'_>, processor: Processor) -> Result<Vec<u8>, WriteError> {
     match r {
-        Record::Group(g) => record_bytes(g.locked, -(g.id as i8), g.name, &[], g.description, p),
-        Record::Parameter(q) => {
-            let mut body = vec![q.data_type.code() as u8, q.dims.len() as u8];
-            body.extend_from_slice(q.dims);
-            body.extend_from_slice(q.data);
-            record_bytes(q.locked, q.group_id as i8, q.name, &body, q.description, p)
+        Record::Group(g) => record_bytes(
+            g.locked,
+            -(g.id as i8),
+            g.name,
+            &[],
+            g.description,
+            processor,
+        ),
+        Record::Parameter(param) => {
+            let mut body = vec![param.data_type.code() as u8, param.dims.len() as u8];
+            body.extend_from_slice(param.dims);
+            body.extend_from_slice(param.data);
+            record_bytes(
+                param.locked,
+                param.group_id as i8,
+                param.name,
+                &body,
+                param.description,
+                processor,
+            )
         }
     }
 }
@@ -1045,7 +1099,7 @@ fn record_bytes(
     name: &[u8],
     body: &[u8],
     description: &[u8],
-    p: Processor,
+    processor: Processor,
 ) -> Result<Vec<u8>, WriteError> {
     let fields = RecordFields {
         locked,
@@ -1054,20 +1108,20 @@ fn record_bytes(
         body,
         description,
     };
-    record::encode(fields, p, false)
+    record::encode(fields, processor, false)
 }
 
 /// Keeps the header's events that fall in `first..=last`, compacted; unused slots are cleared.
 fn header_events(
     header: &mut [u8],
-    f: &C3dFile<'_>,
+    file: &C3dFile<'_>,
     first: u32,
     last: u32,
-    p: Processor,
+    processor: Processor,
 ) -> Result<(), WriteError> {
     use spec::header as h;
-    let hdr = f.header();
-    let rate = f.points().rate;
+    let hdr = file.header();
+    let rate = file.points().rate;
     let used = hdr.used_events();
     let kept: Vec<&crate::read::header::HeaderEvent> = used
         .iter()
@@ -1079,14 +1133,17 @@ fn header_events(
     if kept.len() == used.len() {
         return Ok(());
     }
-    header[h::EVENT_COUNT..h::EVENT_COUNT + 2].copy_from_slice(&p.put_u16(kept.len() as u16));
+    header[h::EVENT_COUNT..h::EVENT_COUNT + 2]
+        .copy_from_slice(&processor.put_u16(kept.len() as u16));
     for i in 0..spec::HEADER_EVENTS {
         let (time, flag, label) = match kept.get(i) {
             Some(e) => (
-                p.put_f32(e.time).map_err(|source| WriteError::FloatRange {
-                    what: "a header event time".into(),
-                    source,
-                })?,
+                processor
+                    .put_f32(e.time)
+                    .map_err(|source| WriteError::FloatRange {
+                        what: "a header event time".into(),
+                        source,
+                    })?,
                 u8::from(e.display),
                 e.label,
             ),

@@ -38,15 +38,15 @@ pub fn to_vec(model: &C3d, options: &WriteOptions) -> Result<Vec<u8>, WriteError
 /// [`spec::MAX_NAME`] bytes, DEC-unrepresentable floats, analog samples outside int16 …), or
 /// when writing fails.
 pub fn to_writer<W: Write>(
-    mut w: W,
+    mut writer: W,
     model: &C3d,
     options: &WriteOptions,
 ) -> Result<(), WriteError> {
     let plan = Plan::new(model, options)?;
-    let p = options.processor;
+    let processor = options.processor;
     let mut recs = derived_records(model, options, &plan);
     // DATA_START depends on the section's size, which a scalar's value does not change.
-    let size = encoded_size(&recs, p)?;
+    let size = encoded_size(&recs, processor)?;
     let blocks = (4 + size).div_ceil(spec::BLOCK_SIZE).max(1);
     if blocks > spec::MAX_PARAMETER_BLOCKS {
         return Err(WriteError::TooManyBlocks { blocks });
@@ -60,32 +60,32 @@ pub fn to_writer<W: Write>(
         Value::int16(data_start_u16 as i16),
         Some("SCALE"),
     );
-    let section = encode_section(&recs, p, blocks as u8)?;
+    let section = encode_section(&recs, processor, blocks as u8)?;
 
     let header = encode_header(model, options, &plan, data_start_u16)?;
-    w.write_all(&header)?;
-    w.write_all(&section)?;
-    let written = header.len() + section.len() + write_frames(&mut w, model, options, &plan)?;
+    writer.write_all(&header)?;
+    writer.write_all(&section)?;
+    let written = header.len() + section.len() + write_frames(&mut writer, model, options, &plan)?;
     let pad = written.next_multiple_of(spec::BLOCK_SIZE) - written;
-    w.write_all(&vec![0u8; pad])?;
+    writer.write_all(&vec![0u8; pad])?;
     Ok(())
 }
 
 /// The parameters the model's fields decide, set over its records: POINT, the frame count,
 /// ANALOG and EVENT, in that order.
-fn derived_records(m: &C3d, o: &WriteOptions, plan: &Plan) -> Vec<Record> {
-    let mut recs = m.records.clone();
-    let r = &mut recs;
-    records::set(r, "POINT", "USED", count16(m.point_count()));
-    records::set(r, "POINT", "SCALE", Value::float(plan.scale));
-    records::set(r, "POINT", "RATE", Value::float(m.point_rate));
-    records::set_after(r, "POINT", "DATA_START", Value::int16(0), Some("SCALE"));
-    frame_records(r, m, o, plan);
-    set_strings(r, "POINT", "LABELS", &m.point_labels);
-    set_strings(r, "POINT", "DESCRIPTIONS", &m.point_descriptions);
-    analog_records(r, m, plan);
-    event_records(r, m);
-    recs
+fn derived_records(model: &C3d, options: &WriteOptions, plan: &Plan) -> Vec<Record> {
+    let mut out = model.records.clone();
+    let recs = &mut out;
+    records::set(recs, "POINT", "USED", count16(model.point_count()));
+    records::set(recs, "POINT", "SCALE", Value::float(plan.scale));
+    records::set(recs, "POINT", "RATE", Value::float(model.point_rate));
+    records::set_after(recs, "POINT", "DATA_START", Value::int16(0), Some("SCALE"));
+    frame_records(recs, model, options, plan);
+    set_strings(recs, "POINT", "LABELS", &model.point_labels);
+    set_strings(recs, "POINT", "DESCRIPTIONS", &model.point_descriptions);
+    analog_records(recs, model, plan);
+    event_records(recs, model);
+    out
 }
 
 /// A count as an int16 scalar, capped at 65535.
@@ -95,8 +95,8 @@ fn count16(n: usize) -> Value {
 
 /// Frame count: POINT:FRAMES, and for long files POINT:LONG_FRAMES and the TRIAL fields as
 /// the options ask.
-fn frame_records(r: &mut Vec<Record>, m: &C3d, o: &WriteOptions, plan: &Plan) {
-    let frames = m.frame_count;
+fn frame_records(recs: &mut Vec<Record>, model: &C3d, options: &WriteOptions, plan: &Plan) {
+    let frames = model.frame_count;
     let long = plan.header_last == u16::MAX && (plan.last >= 65535 || frames >= 65535);
     let split = |v: u64| {
         let v = u32::try_from(v).unwrap_or(u32::MAX);
@@ -105,65 +105,65 @@ fn frame_records(r: &mut Vec<Record>, m: &C3d, o: &WriteOptions, plan: &Plan) {
     let (frames_value, long_frames, trial) = if !long {
         (
             count16(frames),
-            records::get(r, "POINT", "LONG_FRAMES").is_some(),
-            records::get(r, "TRIAL", "ACTUAL_START_FIELD").is_some(),
+            records::get(recs, "POINT", "LONG_FRAMES").is_some(),
+            records::get(recs, "TRIAL", "ACTUAL_START_FIELD").is_some(),
         )
     } else {
-        match o.long_frames {
+        match options.long_frames {
             LongFrames::Compatible => (count16(65535), true, true),
             LongFrames::TrialOnly => (count16(65535), false, true),
             LongFrames::LongFramesOnly => (count16(65535), true, false),
             LongFrames::FloatFrames => (Value::float(frames as f32), false, false),
         }
     };
-    records::set_after(r, "POINT", "FRAMES", frames_value, Some("USED"));
+    records::set_after(recs, "POINT", "FRAMES", frames_value, Some("USED"));
     if long_frames {
         records::set_after(
-            r,
+            recs,
             "POINT",
             "LONG_FRAMES",
             Value::float(frames as f32),
             Some("FRAMES"),
         );
     } else {
-        records::remove(r, "POINT", "LONG_FRAMES");
+        records::remove(recs, "POINT", "LONG_FRAMES");
     }
     if trial {
-        records::set(r, "TRIAL", "ACTUAL_START_FIELD", split(plan.first));
-        records::set(r, "TRIAL", "ACTUAL_END_FIELD", split(plan.last));
-    } else if records::group_id(r, "TRIAL").is_some() {
-        records::remove(r, "TRIAL", "ACTUAL_START_FIELD");
-        records::remove(r, "TRIAL", "ACTUAL_END_FIELD");
+        records::set(recs, "TRIAL", "ACTUAL_START_FIELD", split(plan.first));
+        records::set(recs, "TRIAL", "ACTUAL_END_FIELD", split(plan.last));
+    } else if records::group_id(recs, "TRIAL").is_some() {
+        records::remove(recs, "TRIAL", "ACTUAL_START_FIELD");
+        records::remove(recs, "TRIAL", "ACTUAL_END_FIELD");
     }
 }
 
 /// Analog: ANALOG:USED, RATE, the label arrays, SCALE and OFFSET (re-coded where int16 storage
 /// needs it), GEN_SCALE and FORMAT.
-fn analog_records(r: &mut Vec<Record>, m: &C3d, plan: &Plan) {
-    let channels = m.analog_channels();
-    records::set(r, "ANALOG", "USED", count16(channels));
+fn analog_records(recs: &mut Vec<Record>, model: &C3d, plan: &Plan) {
+    let channels = model.analog_channels();
+    records::set(recs, "ANALOG", "USED", count16(channels));
     // The rate agrees with header word 10 (the plan's samples per frame): py-c3d refuses a
     // file whose ANALOG:RATE / POINT:RATE differs from it. Without channels the rate is left
     // out (absent means 0 to every reader, and header word 10 is 0): py-c3d 0.6 decodes a DEC
     // scalar 0.0 as -1.7e38 and would refuse a DEC file with a zero rate.
     if channels == 0 {
-        records::remove(r, "ANALOG", "RATE");
+        records::remove(recs, "ANALOG", "RATE");
     } else {
         records::set(
-            r,
+            recs,
             "ANALOG",
             "RATE",
-            Value::float(m.point_rate * plan.spf as f32),
+            Value::float(model.point_rate * plan.spf as f32),
         );
     }
-    set_strings(r, "ANALOG", "LABELS", &m.analog_labels);
-    set_strings(r, "ANALOG", "DESCRIPTIONS", &m.analog_descriptions);
+    set_strings(recs, "ANALOG", "LABELS", &model.analog_labels);
+    set_strings(recs, "ANALOG", "DESCRIPTIONS", &model.analog_descriptions);
     let recode = |c: usize| plan.analog_recode.get(c).copied().flatten();
-    let scales: Vec<f32> = m
+    let scales: Vec<f32> = model
         .analog_scales
         .iter()
         .enumerate()
-        .map(|(c, &s)| recode(c).map_or(s, |r| (f64::from(s) * r.step) as f32))
+        .map(|(c, &s)| recode(c).map_or(s, |re| (f64::from(s) * re.step) as f32))
         .collect();
     let scales: Vec<Value> = if scales.is_empty() {
         vec![Value::floats(Vec::new())]
@@ -173,13 +173,13 @@ fn analog_records(r: &mut Vec<Record>, m: &C3d, plan: &Plan) {
             .map(|c| Value::floats(c.to_vec()))
             .collect()
     };
-    records::set_continued(r, "ANALOG", "SCALE", scales);
+    records::set_continued(recs, "ANALOG", "SCALE", scales);
     // Offsets are int16 words; unsigned offsets are stored as their 16-bit pattern.
-    let offsets: Vec<i32> = m
+    let offsets: Vec<i32> = model
         .analog_offsets
         .iter()
         .enumerate()
-        .map(|(c, &o)| recode(c).map_or(o, |r| r.offset))
+        .map(|(c, &o)| recode(c).map_or(o, |re| re.offset))
         .collect();
     let offsets: Vec<Value> = if offsets.is_empty() {
         vec![Value::int16s(Vec::new())]
@@ -189,23 +189,28 @@ fn analog_records(r: &mut Vec<Record>, m: &C3d, plan: &Plan) {
             .map(|c| Value::int16s(c.iter().map(|&o| o as u16 as i16).collect()))
             .collect()
     };
-    records::set_continued(r, "ANALOG", "OFFSET", offsets);
-    records::set(r, "ANALOG", "GEN_SCALE", Value::float(m.analog_gen_scale));
-    if m.analog_unsigned {
-        records::set(r, "ANALOG", "FORMAT", Value::string("UNSIGNED"));
-    } else if records::get(r, "ANALOG", "FORMAT").is_some() {
-        records::set(r, "ANALOG", "FORMAT", Value::string("SIGNED"));
+    records::set_continued(recs, "ANALOG", "OFFSET", offsets);
+    records::set(
+        recs,
+        "ANALOG",
+        "GEN_SCALE",
+        Value::float(model.analog_gen_scale),
+    );
+    if model.analog_unsigned {
+        records::set(recs, "ANALOG", "FORMAT", Value::string("UNSIGNED"));
+    } else if records::get(recs, "ANALOG", "FORMAT").is_some() {
+        records::set(recs, "ANALOG", "FORMAT", Value::string("SIGNED"));
     }
 }
 
 /// Events: the EVENT group, when the model has events or the records already had one.
-fn event_records(r: &mut Vec<Record>, m: &C3d) {
-    if !m.events.is_empty() || records::get(r, "EVENT", "USED").is_some() {
-        let ev = &m.events;
-        records::set(r, "EVENT", "USED", count16(ev.len()));
+fn event_records(recs: &mut Vec<Record>, model: &C3d) {
+    if !model.events.is_empty() || records::get(recs, "EVENT", "USED").is_some() {
+        let ev = &model.events;
+        records::set(recs, "EVENT", "USED", count16(ev.len()));
         let times: Vec<f32> = ev.iter().flat_map(|e| [0.0, e.time_s]).collect();
         records::set(
-            r,
+            recs,
             "EVENT",
             "TIMES",
             Value::Float {
@@ -214,21 +219,21 @@ fn event_records(r: &mut Vec<Record>, m: &C3d) {
             },
         );
         let col = |f: fn(&crate::model::Event) -> &str| ev.iter().map(f).collect::<Vec<&str>>();
-        set_strings(r, "EVENT", "LABELS", &col(|e| &e.label));
-        set_strings(r, "EVENT", "CONTEXTS", &col(|e| &e.context));
-        set_strings(r, "EVENT", "DESCRIPTIONS", &col(|e| &e.description));
+        set_strings(recs, "EVENT", "LABELS", &col(|e| &e.label));
+        set_strings(recs, "EVENT", "CONTEXTS", &col(|e| &e.context));
+        set_strings(recs, "EVENT", "DESCRIPTIONS", &col(|e| &e.description));
         if ev.iter().any(|e| !e.subject.is_empty())
-            || records::get(r, "EVENT", "SUBJECTS").is_some()
+            || records::get(recs, "EVENT", "SUBJECTS").is_some()
         {
-            set_strings(r, "EVENT", "SUBJECTS", &col(|e| &e.subject));
+            set_strings(recs, "EVENT", "SUBJECTS", &col(|e| &e.subject));
         }
     }
 }
 
 /// Sets a string array, [`spec::MAX_DIMENSION_SIZE`] entries per parameter (`NAME`, `NAME2` …), keeping an existing
 /// parameter's string width when it is wide enough.
-fn set_strings<S: AsRef<str>>(r: &mut Vec<Record>, group: &str, name: &str, v: &[S]) {
-    let width = records::get(r, group, name).map_or(0, Value::char_width);
+fn set_strings<S: AsRef<str>>(recs: &mut Vec<Record>, group: &str, name: &str, v: &[S]) {
+    let width = records::get(recs, group, name).map_or(0, Value::char_width);
     let mut chunks: Vec<Value> = v
         .chunks(spec::MAX_DIMENSION_SIZE)
         .map(|c| Value::strings(c, width))
@@ -239,21 +244,25 @@ fn set_strings<S: AsRef<str>>(r: &mut Vec<Record>, group: &str, name: &str, v: &
             data: Vec::new(),
         });
     }
-    records::set_continued(r, group, name, chunks);
+    records::set_continued(recs, group, name, chunks);
 }
 
-fn encoded_size(recs: &[Record], p: Processor) -> Result<usize, WriteError> {
-    let mut n = 0;
-    for (i, r) in recs.iter().enumerate() {
-        n += encode_record(r, p, i + 1 == recs.len())?.len();
+fn encoded_size(recs: &[Record], processor: Processor) -> Result<usize, WriteError> {
+    let mut size = 0;
+    for (i, record) in recs.iter().enumerate() {
+        size += encode_record(record, processor, i + 1 == recs.len())?.len();
     }
-    Ok(n)
+    Ok(size)
 }
 
-fn encode_section(recs: &[Record], p: Processor, blocks: u8) -> Result<Vec<u8>, WriteError> {
-    let mut out = vec![1, spec::KEY, blocks, p.code()];
-    for (i, r) in recs.iter().enumerate() {
-        out.extend(encode_record(r, p, i + 1 == recs.len())?);
+fn encode_section(
+    recs: &[Record],
+    processor: Processor,
+    blocks: u8,
+) -> Result<Vec<u8>, WriteError> {
+    let mut out = vec![1, spec::KEY, blocks, processor.code()];
+    for (i, record) in recs.iter().enumerate() {
+        out.extend(encode_record(record, processor, i + 1 == recs.len())?);
     }
     let len = usize::from(blocks) * spec::BLOCK_SIZE;
     if out.len() > len {
@@ -270,9 +279,13 @@ fn encode_section(recs: &[Record], p: Processor, blocks: u8) -> Result<Vec<u8>, 
 
 /// Encodes one record with [`record::encode`]; `last` writes a zero next-record offset, which
 /// ends the list.
-pub(crate) fn encode_record(r: &Record, p: Processor, last: bool) -> Result<Vec<u8>, WriteError> {
+pub(crate) fn encode_record(
+    model_record: &Record,
+    processor: Processor,
+    last: bool,
+) -> Result<Vec<u8>, WriteError> {
     let mut body = Vec::new();
-    let (name, locked, description, id) = match r {
+    let (name, locked, description, id) = match model_record {
         Record::Group {
             name,
             locked,
@@ -291,7 +304,7 @@ pub(crate) fn encode_record(r: &Record, p: Processor, last: bool) -> Result<Vec<
             group_id,
             value,
         } => {
-            encode_value(&mut body, name, value, p)?;
+            encode_value(&mut body, name, value, processor)?;
             (
                 name,
                 *locked,
@@ -307,24 +320,24 @@ pub(crate) fn encode_record(r: &Record, p: Processor, last: bool) -> Result<Vec<
         body: &body,
         description: description.as_bytes(),
     };
-    record::encode(fields, p, last)
+    record::encode(fields, processor, last)
 }
 
 pub(crate) fn encode_value(
     out: &mut Vec<u8>,
     name: &str,
-    v: &Value,
-    p: Processor,
+    value: &Value,
+    processor: Processor,
 ) -> Result<(), WriteError> {
-    let dims = v.dims();
+    let dims = value.dims();
     let expect = dims.iter().map(|&d| usize::from(d)).product::<usize>();
-    if expect != v.len() {
+    if expect != value.len() {
         return Err(WriteError::BadValue {
             name: name.to_string(),
-            problem: format!("{} elements for dimensions {dims:?}", v.len()),
+            problem: format!("{} elements for dimensions {dims:?}", value.len()),
         });
     }
-    out.push(v.data_type().code() as u8);
+    out.push(value.data_type().code() as u8);
     if dims.len() > spec::MAX_DIMENSIONS {
         return Err(WriteError::BadValue {
             name: name.to_string(),
@@ -333,19 +346,23 @@ pub(crate) fn encode_value(
     }
     out.push(dims.len() as u8);
     out.extend_from_slice(dims);
-    match v {
+    match value {
         Value::Char { data, .. } | Value::Byte { data, .. } => out.extend_from_slice(data),
         Value::Int16 { data, .. } => {
             for &x in data {
-                out.extend(p.put_u16(x as u16));
+                out.extend(processor.put_u16(x as u16));
             }
         }
         Value::Float { data, .. } => {
             for &x in data {
-                out.extend(p.put_f32(x).map_err(|source| WriteError::FloatRange {
-                    what: format!("parameter {name}"),
-                    source,
-                })?);
+                out.extend(
+                    processor
+                        .put_f32(x)
+                        .map_err(|source| WriteError::FloatRange {
+                            what: format!("parameter {name}"),
+                            source,
+                        })?,
+                );
             }
         }
     }
@@ -353,42 +370,46 @@ pub(crate) fn encode_value(
 }
 
 fn encode_header(
-    m: &C3d,
-    o: &WriteOptions,
+    model: &C3d,
+    options: &WriteOptions,
     plan: &Plan,
     data_start: u16,
 ) -> Result<Vec<u8>, WriteError> {
     use spec::header as h;
-    let p = o.processor;
-    let mut b = vec![0u8; spec::HEADER_SIZE];
-    let put16 = |b: &mut Vec<u8>, at: usize, v: u16| b[at..at + 2].copy_from_slice(&p.put_u16(v));
-    let putf = |b: &mut Vec<u8>, at: usize, v: f32, what: &str| -> Result<(), WriteError> {
-        let e = p.put_f32(v).map_err(|source| WriteError::FloatRange {
-            what: what.to_string(),
-            source,
-        })?;
-        b[at..at + 4].copy_from_slice(&e);
+    let processor = options.processor;
+    let mut header = vec![0u8; spec::HEADER_SIZE];
+    let put16 = |header: &mut Vec<u8>, at: usize, v: u16| {
+        header[at..at + 2].copy_from_slice(&processor.put_u16(v))
+    };
+    let putf = |header: &mut Vec<u8>, at: usize, v: f32, what: &str| -> Result<(), WriteError> {
+        let e = processor
+            .put_f32(v)
+            .map_err(|source| WriteError::FloatRange {
+                what: what.to_string(),
+                source,
+            })?;
+        header[at..at + 4].copy_from_slice(&e);
         Ok(())
     };
-    b[h::PARAMETER_BLOCK] = 2;
-    b[h::KEY] = spec::KEY;
-    put16(&mut b, h::POINT_COUNT, m.point_count() as u16);
-    put16(&mut b, h::ANALOG_PER_FRAME, plan.analog_words);
-    put16(&mut b, h::FIRST_FRAME, plan.header_first);
-    put16(&mut b, h::LAST_FRAME, plan.header_last);
-    put16(&mut b, h::MAX_GAP, m.max_interpolation_gap);
-    putf(&mut b, h::SCALE, plan.scale, "POINT:SCALE")?;
-    put16(&mut b, h::DATA_START, data_start);
+    header[h::PARAMETER_BLOCK] = 2;
+    header[h::KEY] = spec::KEY;
+    put16(&mut header, h::POINT_COUNT, model.point_count() as u16);
+    put16(&mut header, h::ANALOG_PER_FRAME, plan.analog_words);
+    put16(&mut header, h::FIRST_FRAME, plan.header_first);
+    put16(&mut header, h::LAST_FRAME, plan.header_last);
+    put16(&mut header, h::MAX_GAP, model.max_interpolation_gap);
+    putf(&mut header, h::SCALE, plan.scale, "POINT:SCALE")?;
+    put16(&mut header, h::DATA_START, data_start);
     put16(
-        &mut b,
+        &mut header,
         h::ANALOG_SAMPLES_PER_FRAME,
         u16::try_from(plan.spf).unwrap_or(u16::MAX),
     );
-    putf(&mut b, h::FRAME_RATE, m.point_rate, "POINT:RATE")?;
-    put16(&mut b, h::EVENT_LABEL_KEY, spec::HEADER_MAGIC_12345);
+    putf(&mut header, h::FRAME_RATE, model.point_rate, "POINT:RATE")?;
+    put16(&mut header, h::EVENT_LABEL_KEY, spec::HEADER_MAGIC_12345);
     let derived: Vec<crate::model::HeaderEvent>;
-    let events: &[crate::model::HeaderEvent] = if m.header_events.is_empty() {
-        derived = m
+    let events: &[crate::model::HeaderEvent] = if model.header_events.is_empty() {
+        derived = model
             .events
             .iter()
             .take(spec::HEADER_EVENTS)
@@ -400,77 +421,90 @@ fn encode_header(
             .collect();
         &derived
     } else {
-        &m.header_events[..m.header_events.len().min(spec::HEADER_EVENTS)]
+        &model.header_events[..model.header_events.len().min(spec::HEADER_EVENTS)]
     };
-    put16(&mut b, h::EVENT_COUNT, events.len() as u16);
+    put16(&mut header, h::EVENT_COUNT, events.len() as u16);
     for (i, e) in events.iter().enumerate() {
         putf(
-            &mut b,
+            &mut header,
             h::EVENT_TIMES + 4 * i,
             e.time_s,
             "a header event time",
         )?;
-        b[h::EVENT_FLAGS + i] = u8::from(e.display);
+        header[h::EVENT_FLAGS + i] = u8::from(e.display);
         let mut label = [b' '; 4];
         for (d, s) in label.iter_mut().zip(e.label.bytes()) {
             *d = s;
         }
-        b[h::EVENT_LABELS + 4 * i..h::EVENT_LABELS + 4 * i + 4].copy_from_slice(&label);
+        header[h::EVENT_LABELS + 4 * i..h::EVENT_LABELS + 4 * i + 4].copy_from_slice(&label);
     }
-    Ok(b)
+    Ok(header)
 }
 
 /// Writes every frame; returns the bytes written.
 fn write_frames<W: Write>(
-    w: &mut W,
-    m: &C3d,
-    o: &WriteOptions,
+    writer: &mut W,
+    model: &C3d,
+    options: &WriteOptions,
     plan: &Plan,
 ) -> Result<usize, WriteError> {
-    let p = o.processor;
-    let n_points = m.point_count();
-    let channels = m.analog_channels();
+    let processor = options.processor;
+    let n_points = model.point_count();
+    let channels = model.analog_channels();
     let per_frame_analog = channels * plan.spf;
-    let word = o.storage.word_size();
+    let word = options.storage.word_size();
     let frame_size = (n_points * 4 + per_frame_analog) * word;
     let mut buf = Vec::with_capacity(frame_size);
     let unit = plan.scale.abs();
     let mut written = 0;
-    for f in 0..m.frame_count {
+    for frame in 0..model.frame_count {
         buf.clear();
-        for pt in m
+        for pt in model
             .points
-            .get(f * n_points..(f + 1) * n_points)
+            .get(frame * n_points..(frame + 1) * n_points)
             .unwrap_or(&[])
         {
-            encode_point(&mut buf, pt, o.storage, p, plan.scale, unit, f)?;
+            encode_point(
+                &mut buf,
+                pt,
+                options.storage,
+                processor,
+                plan.scale,
+                unit,
+                frame,
+            )?;
         }
-        let raw = m
+        let raw = model
             .analog
-            .get(f * per_frame_analog..(f + 1) * per_frame_analog)
+            .get(frame * per_frame_analog..(frame + 1) * per_frame_analog)
             .unwrap_or(&[]);
         for (i, &v) in raw.iter().enumerate() {
-            let c = i % channels.max(1);
-            let recode = plan.analog_recode.get(c).copied().flatten();
-            match o.storage {
+            let channel = i % channels.max(1);
+            let recode = plan.analog_recode.get(channel).copied().flatten();
+            match options.storage {
                 Storage::Float32 => {
-                    buf.extend(p.put_f32(v).map_err(|source| WriteError::FloatRange {
-                        what: format!("frame {f} analog"),
-                        source,
-                    })?)
+                    buf.extend(
+                        processor
+                            .put_f32(v)
+                            .map_err(|source| WriteError::FloatRange {
+                                what: format!("frame {frame} analog"),
+                                source,
+                            })?,
+                    )
                 }
                 Storage::Int16 => {
                     let r = match recode {
                         None => v.round(),
                         Some(rc) => {
-                            let offset = f64::from(m.analog_offsets.get(c).copied().unwrap_or(0));
+                            let offset =
+                                f64::from(model.analog_offsets.get(channel).copied().unwrap_or(0));
                             ((f64::from(v) - offset) / rc.step).round() as f32 + rc.offset as f32
                         }
                     };
-                    let word = if m.analog_unsigned {
+                    let word = if model.analog_unsigned {
                         if !(0.0..=65535.0).contains(&r) {
                             return Err(WriteError::AnalogOverflow {
-                                frame: f,
+                                frame,
                                 value: v,
                                 kind: "unsigned",
                             });
@@ -479,18 +513,18 @@ fn write_frames<W: Write>(
                     } else {
                         if !(-32768.0..=32767.0).contains(&r) {
                             return Err(WriteError::AnalogOverflow {
-                                frame: f,
+                                frame,
                                 value: v,
                                 kind: "signed",
                             });
                         }
                         r as i16 as u16
                     };
-                    buf.extend(p.put_u16(word));
+                    buf.extend(processor.put_u16(word));
                 }
             }
         }
-        w.write_all(&buf)?;
+        writer.write_all(&buf)?;
         written += buf.len();
     }
     Ok(written)
@@ -500,7 +534,7 @@ fn encode_point(
     buf: &mut Vec<u8>,
     pt: &Point,
     storage: Storage,
-    p: Processor,
+    processor: Processor,
     scale: f32,
     unit: f32,
     frame: usize,
@@ -526,25 +560,28 @@ fn encode_point(
                     0.0
                 };
                 let r = if valid { r } else { r.clamp(-32768.0, 32767.0) };
-                buf.extend(p.put_u16(r as i16 as u16));
+                buf.extend(processor.put_u16(r as i16 as u16));
             }
-            buf.extend(p.put_u16(word as u16));
+            buf.extend(processor.put_u16(word as u16));
         }
         Storage::Float32 => {
             for c in [pt.x, pt.y, pt.z] {
                 let c = if c.is_finite() { c } else { 0.0 };
-                buf.extend(p.put_f32(c).map_err(|source| WriteError::FloatRange {
-                    what: format!("frame {frame} point coordinate"),
-                    source,
-                })?);
+                buf.extend(
+                    processor
+                        .put_f32(c)
+                        .map_err(|source| WriteError::FloatRange {
+                            what: format!("frame {frame} point coordinate"),
+                            source,
+                        })?,
+                );
             }
-            buf.extend(
-                p.put_f32(f32::from(word))
-                    .map_err(|source| WriteError::FloatRange {
-                        what: format!("frame {frame} point word"),
-                        source,
-                    })?,
-            );
+            buf.extend(processor.put_f32(f32::from(word)).map_err(|source| {
+                WriteError::FloatRange {
+                    what: format!("frame {frame} point word"),
+                    source,
+                }
+            })?);
         }
     }
     Ok(())

@@ -25,14 +25,14 @@ pub(super) struct Plan {
 }
 
 impl Plan {
-    pub(super) fn new(m: &C3d, o: &WriteOptions) -> Result<Plan, WriteError> {
-        let n_points = m.point_count();
-        let channels = m.analog_channels();
-        let frames = m.frame_count;
+    pub(super) fn new(model: &C3d, options: &WriteOptions) -> Result<Plan, WriteError> {
+        let n_points = model.point_count();
+        let channels = model.analog_channels();
+        let frames = model.frame_count;
         let expect_points = frames.checked_mul(n_points);
-        if expect_points != Some(m.points.len()) {
+        if expect_points != Some(model.points.len()) {
             return Err(WriteError::PointsShape {
-                points: m.points.len(),
+                points: model.points.len(),
                 frames,
                 labels: n_points,
             });
@@ -42,23 +42,23 @@ impl Plan {
         let spf = if channels == 0 {
             0
         } else {
-            m.analog_samples_per_frame.max(1)
+            model.analog_samples_per_frame.max(1)
         };
         let expect_analog = frames
             .checked_mul(spf)
             .and_then(|v| v.checked_mul(channels));
-        if expect_analog != Some(m.analog.len()) {
+        if expect_analog != Some(model.analog.len()) {
             return Err(WriteError::AnalogShape {
-                samples: m.analog.len(),
+                samples: model.analog.len(),
                 frames,
                 samples_per_frame: spf,
                 channels,
             });
         }
-        if m.analog_scales.len() != channels || m.analog_offsets.len() != channels {
+        if model.analog_scales.len() != channels || model.analog_offsets.len() != channels {
             return Err(WriteError::AnalogCalibration {
-                scales: m.analog_scales.len(),
-                offsets: m.analog_offsets.len(),
+                scales: model.analog_scales.len(),
+                offsets: model.analog_offsets.len(),
                 channels,
             });
         }
@@ -70,35 +70,34 @@ impl Plan {
                 channels,
                 samples_per_frame: spf,
             })?;
-        let scale = match o.storage {
+        let scale = match options.storage {
             Storage::Float32 => {
-                let s = m.point_scale.abs();
+                let s = model.point_scale.abs();
                 -(if s > 0.0 && s.is_finite() { s } else { 1.0 })
             }
-            Storage::Int16 => int16_scale(m)?,
+            Storage::Int16 => int16_scale(model)?,
         };
-        let analog_recode = match o.storage {
+        let analog_recode = match options.storage {
             Storage::Float32 => vec![None; channels],
-            Storage::Int16 => analog_recoding(m),
+            Storage::Int16 => analog_recoding(model),
         };
         // DEC cannot hold the tiniest floats: a scale flushed to zero would flip the storage.
-        let stored = o
-            .processor
-            .f32(
-                o.processor
-                    .put_f32(scale)
-                    .map_err(|source| WriteError::FloatRange {
+        let stored =
+            options
+                .processor
+                .f32(options.processor.put_f32(scale).map_err(|source| {
+                    WriteError::FloatRange {
                         what: "POINT:SCALE".into(),
                         source,
-                    })?,
-            );
+                    }
+                })?);
         if stored == 0.0 && scale != 0.0 {
             return Err(WriteError::FloatRange {
                 what: "POINT:SCALE".into(),
                 source: FloatRangeError { value: scale },
             });
         }
-        let first = u64::from(m.first_frame.max(1));
+        let first = u64::from(model.first_frame.max(1));
         // No frames: the header's range is empty (last = first − 1), as C3D writes it.
         let last = (first + frames as u64).saturating_sub(1);
         // 65535 itself is ambiguous (POINT:FRAMES = 0xFFFF is how files say "more"), so it
@@ -129,21 +128,21 @@ pub(super) struct Recode {
 }
 
 /// Per channel, `None` when the stored samples and offset already fit; otherwise the re-coding.
-fn analog_recoding(m: &C3d) -> Vec<Option<Recode>> {
-    let ch = m.analog_channels();
-    let (lo, hi) = if m.analog_unsigned {
+fn analog_recoding(model: &C3d) -> Vec<Option<Recode>> {
+    let channels = model.analog_channels();
+    let (lo, hi) = if model.analog_unsigned {
         (0f64, 65535f64)
     } else {
         (-32768f64, 32767f64)
     };
-    (0..ch)
+    (0..channels)
         .map(|c| {
-            let offset = f64::from(m.analog_offsets.get(c).copied().unwrap_or(0));
-            let samples = m
+            let offset = f64::from(model.analog_offsets.get(c).copied().unwrap_or(0));
+            let samples = model
                 .analog
                 .iter()
                 .skip(c)
-                .step_by(ch)
+                .step_by(channels)
                 .map(|&v| f64::from(v).round());
             let (mut min, mut max) = (offset, offset);
             for r in samples.clone() {
@@ -165,24 +164,31 @@ fn analog_recoding(m: &C3d) -> Vec<Option<Recode>> {
 
 /// The int16 scale: the model's when no coordinate overflows with it, otherwise the smallest
 /// that fits the largest coordinate.
-fn int16_scale(m: &C3d) -> Result<f32, WriteError> {
-    let n = m.point_count().max(1);
+fn int16_scale(model: &C3d) -> Result<f32, WriteError> {
+    let points = model.point_count().max(1);
     let mut max_abs = 0f32;
-    for (i, p) in m.points.iter().enumerate() {
-        if p.is_valid() {
-            if !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()) {
+    for (i, point) in model.points.iter().enumerate() {
+        if point.is_valid() {
+            if !(point.x.is_finite() && point.y.is_finite() && point.z.is_finite()) {
                 return Err(WriteError::NonFinite {
-                    frame: i / n,
-                    point: i % n,
+                    frame: i / points,
+                    point: i % points,
                 });
             }
-            max_abs = max_abs.max(p.x.abs()).max(p.y.abs()).max(p.z.abs());
+            max_abs = max_abs
+                .max(point.x.abs())
+                .max(point.y.abs())
+                .max(point.z.abs());
         }
     }
-    let s = m.point_scale.abs();
-    let s = if s > 0.0 && s.is_finite() { s } else { 1.0 };
-    if (f64::from(max_abs) / f64::from(s)).round() <= 32767.0 {
-        Ok(s)
+    let scale = model.point_scale.abs();
+    let scale = if scale > 0.0 && scale.is_finite() {
+        scale
+    } else {
+        1.0
+    };
+    if (f64::from(max_abs) / f64::from(scale)).round() <= 32767.0 {
+        Ok(scale)
     } else {
         // Leave headroom so that rounding can never reach 32768.
         Ok(max_abs / 32000.0)
