@@ -148,24 +148,24 @@ impl Value {
         }
     }
 
-    pub(crate) fn from_parameter(p: &params::Parameter<'_>) -> Value {
-        let dims = p.dims.to_vec();
-        match p.data_type {
+    pub(crate) fn from_parameter(parameter: &params::Parameter<'_>) -> Value {
+        let dims = parameter.dims.to_vec();
+        match parameter.data_type {
             DataType::Char => Value::Char {
                 dims,
-                data: p.data.to_vec(),
+                data: parameter.data.to_vec(),
             },
             DataType::Byte => Value::Byte {
                 dims,
-                data: p.data.to_vec(),
+                data: parameter.data.to_vec(),
             },
             DataType::Int16 => Value::Int16 {
                 dims,
-                data: p.i16s().unwrap_or_default(),
+                data: parameter.i16s().unwrap_or_default(),
             },
             DataType::Float => Value::Float {
                 dims,
-                data: p.f32s().unwrap_or_default(),
+                data: parameter.f32s().unwrap_or_default(),
             },
         }
     }
@@ -399,17 +399,18 @@ impl C3d {
     /// Copies a parsed file into an owned model: every point, raw analog sample, event and
     /// parameter record.
     pub fn from_file(file: &C3dFile<'_>) -> C3d {
-        let pi = file.points();
-        let ai = file.analog();
-        let mut points = Vec::with_capacity(file.frame_count() * pi.count);
-        let mut buf = vec![Point::default(); pi.count];
-        let mut analog =
-            Vec::with_capacity(file.frame_count() * ai.channels * ai.samples_per_frame);
-        let mut raw = vec![0f32; ai.channels * ai.samples_per_frame];
-        for f in file.frames() {
-            f.points_into(&mut buf);
+        let points_info = file.points();
+        let analog_info = file.analog();
+        let mut points = Vec::with_capacity(file.frame_count() * points_info.count);
+        let mut buf = vec![Point::default(); points_info.count];
+        let mut analog = Vec::with_capacity(
+            file.frame_count() * analog_info.channels * analog_info.samples_per_frame,
+        );
+        let mut raw = vec![0f32; analog_info.channels * analog_info.samples_per_frame];
+        for frame in file.frames() {
+            frame.points_into(&mut buf);
             points.extend_from_slice(&buf);
-            let n = f.analog_raw_into(&mut raw);
+            let n = frame.analog_raw_into(&mut raw);
             analog.extend_from_slice(&raw[..n]);
         }
         let records = file
@@ -417,18 +418,18 @@ impl C3d {
             .records
             .iter()
             .map(|r| match r {
-                params::Record::Group(g) => Record::Group {
-                    id: g.id,
-                    name: g.name_lossy(),
-                    locked: g.locked,
-                    description: g.description_lossy(),
+                params::Record::Group(group) => Record::Group {
+                    id: group.id,
+                    name: group.name_lossy(),
+                    locked: group.locked,
+                    description: group.description_lossy(),
                 },
-                params::Record::Parameter(p) => Record::Parameter {
-                    group_id: p.group_id,
-                    name: p.name_lossy(),
-                    locked: p.locked,
-                    description: p.description_lossy(),
-                    value: Value::from_parameter(p),
+                params::Record::Parameter(parameter) => Record::Parameter {
+                    group_id: parameter.group_id,
+                    name: parameter.name_lossy(),
+                    locked: parameter.locked,
+                    description: parameter.description_lossy(),
+                    value: Value::from_parameter(parameter),
                 },
             })
             .collect();
@@ -437,19 +438,23 @@ impl C3d {
         C3d {
             first_frame: file.first_frame(),
             frame_count: file.frame_count(),
-            point_rate: pi.rate as f32,
-            point_scale: pi.scale.abs(),
+            point_rate: points_info.rate as f32,
+            point_scale: points_info.scale.abs(),
             max_interpolation_gap: header.max_interpolation_gap,
-            point_labels: pi.labels.clone(),
-            point_descriptions: pi.descriptions.clone(),
+            point_labels: points_info.labels.clone(),
+            point_descriptions: points_info.descriptions.clone(),
             points,
-            analog_labels: ai.labels.clone(),
-            analog_descriptions: ai.descriptions.clone(),
-            analog_samples_per_frame: ai.samples_per_frame,
-            analog_scales: ai.scales.iter().map(|&s| s as f32).collect(),
-            analog_offsets: ai.offsets.iter().map(|&o| o.round() as i32).collect(),
-            analog_gen_scale: ai.gen_scale as f32,
-            analog_unsigned: ai.unsigned,
+            analog_labels: analog_info.labels.clone(),
+            analog_descriptions: analog_info.descriptions.clone(),
+            analog_samples_per_frame: analog_info.samples_per_frame,
+            analog_scales: analog_info.scales.iter().map(|&s| s as f32).collect(),
+            analog_offsets: analog_info
+                .offsets
+                .iter()
+                .map(|&o| o.round() as i32)
+                .collect(),
+            analog_gen_scale: analog_info.gen_scale as f32,
+            analog_unsigned: analog_info.unsigned,
             analog,
             events: file
                 .events()

@@ -44,30 +44,36 @@ impl<'a> C3dFile<'a> {
     /// # Errors
     /// As [`C3dFile::parse`], and [`ReadError::LimitExceeded`] when a size passes `limits`.
     pub fn parse_with(data: &'a [u8], limits: &Limits) -> Result<C3dFile<'a>, ReadError> {
-        let mut warnings = Warnings::new();
-        let w = &mut warnings;
+        let mut collected = Warnings::new();
+        let warnings = &mut collected;
         let (block, param_block) = header_block(data)?;
-        let parameters = read_parameters(data, block, param_block, limits, w)?;
+        let parameters = read_parameters(data, block, param_block, limits, warnings)?;
         let processor = parameters.processor;
         let header = Header::decode(block, processor);
-        let start = data_start(&header, &parameters, param_block, w)?;
-        let parameters = bound_by_data(parameters, start.offset, w);
-        let p = &parameters;
-        let (scale, storage) = scale_and_storage(&header, p, w)?;
-        let (point_count, point_rate) = point_layout(&header, p, limits, w)?;
-        let shape = analog_layout(&header, p, point_rate, limits, w)?;
+        let start = data_start(&header, &parameters, param_block, warnings)?;
+        let parameters = bound_by_data(parameters, start.offset, warnings);
+        let params = &parameters;
+        let (scale, storage) = scale_and_storage(&header, params, warnings)?;
+        let (point_count, point_rate) = point_layout(&header, params, limits, warnings)?;
+        let shape = analog_layout(&header, params, point_rate, limits, warnings)?;
         let frame_words = point_count * 4 + shape.words;
-        let section = data_section(data, p, start, frame_words * storage.word_size(), w)?;
-        let (first_frame, claimed) = frame_range(&header, p, w);
-        let frame_count = frame_count(claimed, &section, limits, w)?;
+        let section = data_section(
+            data,
+            params,
+            start,
+            frame_words * storage.word_size(),
+            warnings,
+        )?;
+        let (first_frame, claimed) = frame_range(&header, params, warnings);
+        let frame_count = frame_count(claimed, &section, limits, warnings)?;
         let frames = (first_frame, claimed, frame_count);
         let layout = layout(processor, storage, start, &section, frames);
-        let points = point_info(p, point_count, scale, point_rate, w);
-        let analog = analog_info(p, &shape, w);
-        let events = events::collect(&header, p, point_rate, w);
-        let rotation = rotation_info(p, point_rate);
+        let points = point_info(params, point_count, scale, point_rate, warnings);
+        let analog = analog_info(params, &shape, warnings);
+        let events = events::collect(&header, params, point_rate, warnings);
+        let rotation = rotation_info(params, point_rate);
         let decoder = Decoder::new(&layout, &points, &analog);
-        check_point_words(data, &layout, point_count, w);
+        check_point_words(data, &layout, point_count, warnings);
         Ok(C3dFile {
             data,
             header,
@@ -78,7 +84,7 @@ impl<'a> C3dFile<'a> {
             events,
             rotation,
             decoder,
-            warnings: warnings.into_vec(),
+            warnings: collected.into_vec(),
         })
     }
 
@@ -334,12 +340,14 @@ struct DataStart {
 /// else POINT:DATA_START; it must lie past the parameter section.
 fn data_start(
     header: &Header,
-    p: &Parameters<'_>,
+    parameters: &Parameters<'_>,
     param_block: u8,
     warnings: &mut Warnings,
 ) -> Result<DataStart, ReadError> {
     let header_start = u32::from(header.data_start);
-    let param_start = p.get("POINT", "DATA_START").and_then(|q| q.first_count());
+    let param_start = parameters
+        .get("POINT", "DATA_START")
+        .and_then(|q| q.first_count());
     let data_start_block = if header_start > 0 {
         if let Some(ps) = param_start {
             if ps != header_start && ps != 0 {
@@ -383,10 +391,12 @@ fn data_start(
 /// Scale and storage: the sign of POINT:SCALE (the header copy when it is missing).
 fn scale_and_storage(
     header: &Header,
-    p: &Parameters<'_>,
+    parameters: &Parameters<'_>,
     warnings: &mut Warnings,
 ) -> Result<(f32, Storage), ReadError> {
-    let param_scale = p.get("POINT", "SCALE").and_then(|q| q.first_number());
+    let param_scale = parameters
+        .get("POINT", "SCALE")
+        .and_then(|q| q.first_number());
     let scale = match param_scale {
         Some(s) => {
             let s = s as f32;
@@ -422,7 +432,7 @@ fn scale_and_storage(
 /// the frame rate (POINT:RATE, else the header's).
 fn point_layout(
     header: &Header,
-    p: &Parameters<'_>,
+    parameters: &Parameters<'_>,
     limits: &Limits,
     warnings: &mut Warnings,
 ) -> Result<(usize, f64), ReadError> {
@@ -434,7 +444,10 @@ fn point_layout(
             limit: limits.max_points as u64,
         });
     }
-    if let Some(used) = p.get("POINT", "USED").and_then(|q| q.first_count()) {
+    if let Some(used) = parameters
+        .get("POINT", "USED")
+        .and_then(|q| q.first_count())
+    {
         if used as usize != point_count {
             warnings.push(WarningCode::HeaderMismatch,
                 format!("POINT:USED is {used} but the header says {point_count} points; the header sets the data layout"),
@@ -442,7 +455,10 @@ fn point_layout(
             );
         }
     }
-    let point_rate = match p.get("POINT", "RATE").and_then(|q| q.first_number()) {
+    let point_rate = match parameters
+        .get("POINT", "RATE")
+        .and_then(|q| q.first_number())
+    {
         Some(r) if r.is_finite() && r > 0.0 => r,
         _ => f64::from(header.frame_rate),
     };
@@ -465,13 +481,15 @@ struct AnalogShape {
 /// Analog layout: channels from ANALOG:USED (else the header), samples per frame, and the rate.
 fn analog_layout(
     header: &Header,
-    p: &Parameters<'_>,
+    parameters: &Parameters<'_>,
     point_rate: f64,
     limits: &Limits,
     warnings: &mut Warnings,
 ) -> Result<AnalogShape, ReadError> {
     let analog_words = usize::from(header.analog_per_frame);
-    let used_param = p.get("ANALOG", "USED").and_then(|q| q.first_count());
+    let used_param = parameters
+        .get("ANALOG", "USED")
+        .and_then(|q| q.first_count());
     let (channels, samples_per_frame) = match used_param {
         Some(used) if used > 0 => {
             let used = used as usize;
@@ -518,7 +536,13 @@ fn analog_layout(
             Some(spec::header::ANALOG_SAMPLES_PER_FRAME),
         );
     }
-    let rate = analog_rate(p, point_rate, channels, samples_per_frame, warnings);
+    let rate = analog_rate(
+        parameters,
+        point_rate,
+        channels,
+        samples_per_frame,
+        warnings,
+    );
     Ok(AnalogShape {
         words: analog_words,
         channels,
@@ -529,13 +553,16 @@ fn analog_layout(
 
 /// ANALOG:RATE, checked against the point rate × samples per frame (which it is when missing).
 fn analog_rate(
-    p: &Parameters<'_>,
+    parameters: &Parameters<'_>,
     point_rate: f64,
     channels: usize,
     samples_per_frame: usize,
     warnings: &mut Warnings,
 ) -> f64 {
-    match p.get("ANALOG", "RATE").and_then(|q| q.first_number()) {
+    match parameters
+        .get("ANALOG", "RATE")
+        .and_then(|q| q.first_number())
+    {
         Some(r) if r.is_finite() && r > 0.0 => {
             let expect = point_rate * samples_per_frame as f64;
             if channels > 0 && (r - expect).abs() > 1e-3 * expect.max(1.0) {
@@ -570,18 +597,18 @@ struct DataSection {
 /// reported.
 fn data_section(
     data: &[u8],
-    p: &Parameters<'_>,
+    parameters: &Parameters<'_>,
     start: DataStart,
     frame_size: usize,
     warnings: &mut Warnings,
 ) -> Result<DataSection, ReadError> {
     let data_offset = start.offset;
-    if p.end > data_offset {
+    if parameters.end > data_offset {
         warnings.push(
             WarningCode::ParameterCorrupt,
             format!(
                 "the parameter records run {} bytes into the data section",
-                p.end - data_offset
+                parameters.end - data_offset
             ),
             Some(data_offset),
         );
@@ -605,18 +632,18 @@ fn data_section(
 /// for frames that hold nothing); none at all of a claimed non-empty count is an error.
 fn frame_count(
     claimed: usize,
-    s: &DataSection,
+    section: &DataSection,
     limits: &Limits,
     warnings: &mut Warnings,
 ) -> Result<usize, ReadError> {
-    let (frame_size, frames_in_data) = (s.frame_size, s.frames_in_data);
+    let (frame_size, frames_in_data) = (section.frame_size, section.frames_in_data);
     if claimed > 0 && frame_size > 0 && frames_in_data == 0 {
         return Err(ReadError::at(
-            s.offset,
+            section.offset,
             Malformed::NoFrames {
                 claimed: claimed as u64,
                 frame_size: frame_size as u64,
-                available: s.available_bytes as u64,
+                available: section.available_bytes as u64,
             },
         ));
     }
@@ -626,19 +653,19 @@ fn frame_count(
         if claimed > limits.max_empty_frames {
             warnings.push(WarningCode::FrameCount,
                 format!("the file claims {claimed} frames, which hold no data (no points, no analog channels); reading {}", limits.max_empty_frames),
-                Some(s.offset),
+                Some(section.offset),
             );
         }
         claimed.min(limits.max_empty_frames)
     } else if claimed > frames_in_data {
         warnings.push(WarningCode::FrameCount,
             format!("the file claims {claimed} frames but the data section holds {frames_in_data}; reading {frames_in_data}"),
-            Some(s.offset),
+            Some(section.offset),
         );
         frames_in_data
     } else {
         if frames_in_data > claimed {
-            let extra_bytes = s.available_bytes - claimed * frame_size;
+            let extra_bytes = section.available_bytes - claimed * frame_size;
             // Padding to the next block is normal; more than that is worth saying.
             if extra_bytes >= spec::BLOCK_SIZE.max(frame_size) {
                 warnings.push(WarningCode::FrameCount,
@@ -677,14 +704,16 @@ fn layout(
 
 /// Labels: `group:name` (with its continuations) for `n` items, numbered past its end.
 fn labels(
-    p: &Parameters<'_>,
+    parameters: &Parameters<'_>,
     group: &str,
     name: &str,
     n: usize,
     what: &str,
     warnings: &mut Warnings,
 ) -> Vec<String> {
-    let mut v = p.strings_continued(group, name).unwrap_or_default();
+    let mut v = parameters
+        .strings_continued(group, name)
+        .unwrap_or_default();
     if v.len() < n {
         if n > 0 {
             warnings.push(
@@ -709,15 +738,17 @@ fn labels(
 }
 
 /// `group:name` (with its continuations) for `n` items, empty past its end.
-fn plain(p: &Parameters<'_>, group: &str, name: &str, n: usize) -> Vec<String> {
-    let mut v = p.strings_continued(group, name).unwrap_or_default();
+fn plain(parameters: &Parameters<'_>, group: &str, name: &str, n: usize) -> Vec<String> {
+    let mut v = parameters
+        .strings_continued(group, name)
+        .unwrap_or_default();
     v.resize(n, String::new());
     v
 }
 
 /// The points' description: labels, descriptions and units.
 fn point_info(
-    p: &Parameters<'_>,
+    parameters: &Parameters<'_>,
     count: usize,
     scale: f32,
     rate: f64,
@@ -727,9 +758,9 @@ fn point_info(
         count,
         scale,
         rate,
-        labels: labels(p, "POINT", "LABELS", count, "points", warnings),
-        descriptions: plain(p, "POINT", "DESCRIPTIONS", count),
-        units: p
+        labels: labels(parameters, "POINT", "LABELS", count, "points", warnings),
+        descriptions: plain(parameters, "POINT", "DESCRIPTIONS", count),
+        units: parameters
             .get("POINT", "UNITS")
             .and_then(|q| q.string())
             .unwrap_or_default(),
@@ -737,13 +768,19 @@ fn point_info(
 }
 
 /// The analog channels' description: format, scales, offsets, general scale and labels.
-fn analog_info(p: &Parameters<'_>, shape: &AnalogShape, warnings: &mut Warnings) -> AnalogInfo {
+fn analog_info(
+    parameters: &Parameters<'_>,
+    shape: &AnalogShape,
+    warnings: &mut Warnings,
+) -> AnalogInfo {
     let channels = shape.channels;
-    let unsigned = p
+    let unsigned = parameters
         .get("ANALOG", "FORMAT")
         .and_then(|q| q.string())
         .is_some_and(|f| f.trim().eq_ignore_ascii_case("UNSIGNED"));
-    let mut scales = p.numbers_continued("ANALOG", "SCALE").unwrap_or_default();
+    let mut scales = parameters
+        .numbers_continued("ANALOG", "SCALE")
+        .unwrap_or_default();
     if channels > 0 && scales.len() < channels {
         warnings.push(
             WarningCode::MissingLabels,
@@ -755,8 +792,11 @@ fn analog_info(p: &Parameters<'_>, shape: &AnalogShape, warnings: &mut Warnings)
         );
     }
     scales.resize(channels, 1.0);
-    let offsets = analog_offsets(p, channels, unsigned, warnings);
-    let gen_scale = match p.get("ANALOG", "GEN_SCALE").and_then(|q| q.first_number()) {
+    let offsets = analog_offsets(parameters, channels, unsigned, warnings);
+    let gen_scale = match parameters
+        .get("ANALOG", "GEN_SCALE")
+        .and_then(|q| q.first_number())
+    {
         Some(g) if g != 0.0 && g.is_finite() => g,
         Some(g) => {
             warnings.push(
@@ -772,15 +812,20 @@ fn analog_info(p: &Parameters<'_>, shape: &AnalogShape, warnings: &mut Warnings)
         channels,
         samples_per_frame: shape.samples_per_frame,
         rate: shape.rate,
-        labels: labels(p, "ANALOG", "LABELS", channels, "channels", warnings),
-        descriptions: plain(p, "ANALOG", "DESCRIPTIONS", channels),
-        units: plain(p, "ANALOG", "UNITS", channels),
+        labels: labels(
+            parameters, "ANALOG", "LABELS", channels, "channels", warnings,
+        ),
+        descriptions: plain(parameters, "ANALOG", "DESCRIPTIONS", channels),
+        units: plain(parameters, "ANALOG", "UNITS", channels),
         scales,
         offsets,
         gen_scale,
         unsigned,
     };
-    if !unsigned && p.get("ANALOG", "FORMAT").is_none() && analog.offsets.iter().any(|&o| o < 0.0) {
+    if !unsigned
+        && parameters.get("ANALOG", "FORMAT").is_none()
+        && analog.offsets.iter().any(|&o| o < 0.0)
+    {
         warnings.push(WarningCode::Analog,
             "ANALOG:FORMAT is missing and ANALOG:OFFSET holds negative values: read as SIGNED, as the specification says; if the converter was unsigned, the file needs ANALOG:FORMAT = UNSIGNED",
             None,
@@ -792,12 +837,12 @@ fn analog_info(p: &Parameters<'_>, shape: &AnalogShape, warnings: &mut Warnings)
 /// ANALOG:OFFSET with its continuations (`OFFSET2` …), read unsigned for an unsigned
 /// converter, 0 past its end.
 fn analog_offsets(
-    p: &Parameters<'_>,
+    parameters: &Parameters<'_>,
     channels: usize,
     unsigned: bool,
     warnings: &mut Warnings,
 ) -> Vec<f64> {
-    let offsets_param = p.get("ANALOG", "OFFSET");
+    let offsets_param = parameters.get("ANALOG", "OFFSET");
     if offsets_param.is_some_and(|q| q.data_type == params::DataType::Float) {
         warnings.push(
             WarningCode::ParameterType,
@@ -809,7 +854,7 @@ fn analog_offsets(
     if let Some(first) = offsets_param {
         let mut all = vec![first];
         for n in 2.. {
-            match p.get("ANALOG", &format!("OFFSET{n}")) {
+            match parameters.get("ANALOG", &format!("OFFSET{n}")) {
                 Some(q) => all.push(q),
                 None => break,
             }
@@ -867,34 +912,34 @@ fn check_point_words(data: &[u8], layout: &Layout, point_count: usize, warnings:
 /// not records, and a record's span ends there at the latest (its fields may run on, which
 /// [`Span::overlaps_next`](crate::read::params::Span::overlaps_next) then says).
 fn bound_by_data<'a>(
-    mut p: Parameters<'a>,
+    mut parameters: Parameters<'a>,
     data_offset: usize,
     warnings: &mut Warnings,
 ) -> Parameters<'a> {
-    if data_offset <= p.offset {
-        return p;
+    if data_offset <= parameters.offset {
+        return parameters;
     }
-    let before = p.records.len();
-    p.records.retain(|r| r.span().start < data_offset);
-    if p.records.len() < before {
+    let before = parameters.records.len();
+    parameters.records.retain(|r| r.span().start < data_offset);
+    if parameters.records.len() < before {
         warnings.push(
             WarningCode::ParameterCorrupt,
             format!(
                 "{} parameter record(s) lie inside the data section and were dropped",
-                before - p.records.len()
+                before - parameters.records.len()
             ),
             Some(data_offset),
         );
     }
-    for r in &mut p.records {
+    for r in &mut parameters.records {
         let span = match r {
             params::Record::Group(g) => &mut g.span,
             params::Record::Parameter(q) => &mut q.span,
         };
         span.end = span.end.min(data_offset);
     }
-    p.end = p.end.min(data_offset).max(p.offset + 4);
-    p
+    parameters.end = parameters.end.min(data_offset).max(parameters.offset + 4);
+    parameters
 }
 
 /// Finds a label: exact, then ASCII case-insensitive, then across a `Subject:` prefix: a bare
@@ -924,27 +969,33 @@ pub(crate) fn find_label(labels: &[String], want: &str) -> Option<usize> {
 
 /// Works out the first frame and the claimed frame count from the header, POINT:FRAMES,
 /// POINT:LONG_FRAMES and TRIAL:ACTUAL_START_FIELD / ACTUAL_END_FIELD.
-fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Warnings) -> (u32, usize) {
+fn frame_range(
+    header: &Header,
+    parameters: &Parameters<'_>,
+    warnings: &mut Warnings,
+) -> (u32, usize) {
     let first = u32::from(header.first_frame);
     let last = u32::from(header.last_frame);
     // 0..0 is ambiguous: one frame numbered 0, or none (some writers' empty range); the
     // parameters decide it below. Otherwise the range is inclusive.
     let zero_range = first == 0 && last == 0;
     let header_count = (last >= first && !zero_range).then(|| (last - first + 1) as usize);
-    let frames_param = p.get("POINT", "FRAMES").and_then(|q| match q.data_type {
-        params::DataType::Float => q
-            .first_number()
-            .filter(|v| v.is_finite() && *v >= 0.0)
-            .map(|v| v as usize),
-        _ => q.first_count().map(|v| v as usize),
-    });
-    let long_frames = p
+    let frames_param = parameters
+        .get("POINT", "FRAMES")
+        .and_then(|q| match q.data_type {
+            params::DataType::Float => q
+                .first_number()
+                .filter(|v| v.is_finite() && *v >= 0.0)
+                .map(|v| v as usize),
+            _ => q.first_count().map(|v| v as usize),
+        });
+    let long_frames = parameters
         .get("POINT", "LONG_FRAMES")
         .and_then(|q| q.first_number())
         .filter(|v| v.is_finite() && *v >= 0.0)
         .map(|v| v as usize);
     let trial_field = |name: &str| {
-        let v = p.get("TRIAL", name)?.u16s()?;
+        let v = parameters.get("TRIAL", name)?.u16s()?;
         let lo = u32::from(*v.first()?);
         let hi = u32::from(v.get(1).copied().unwrap_or(0));
         Some(hi << 16 | lo)
@@ -998,14 +1049,14 @@ fn frame_range(header: &Header, p: &Parameters<'_>, warnings: &mut Warnings) -> 
     }
 }
 
-fn rotation_info(p: &Parameters<'_>, point_rate: f64) -> Option<RotationInfo> {
-    p.group("ROTATION")?;
-    let block = p.get("ROTATION", "DATA_START")?.first_count()?;
-    let rate = p
+fn rotation_info(parameters: &Parameters<'_>, point_rate: f64) -> Option<RotationInfo> {
+    parameters.group("ROTATION")?;
+    let block = parameters.get("ROTATION", "DATA_START")?.first_count()?;
+    let rate = parameters
         .get("ROTATION", "RATE")
         .and_then(|q| q.first_number())
         .unwrap_or(0.0);
-    let ratio = p
+    let ratio = parameters
         .get("ROTATION", "RATIO")
         .and_then(|q| q.first_count())
         .map(|r| r as usize)
@@ -1014,7 +1065,7 @@ fn rotation_info(p: &Parameters<'_>, point_rate: f64) -> Option<RotationInfo> {
     Some(RotationInfo {
         data_start_block: block,
         data_offset: (block as usize).saturating_sub(1) * spec::BLOCK_SIZE,
-        used: p
+        used: parameters
             .get("ROTATION", "USED")
             .and_then(|q| q.first_count())
             .unwrap_or(0) as usize,
