@@ -7,7 +7,7 @@ use c3d::write::{to_vec, WriteOptions};
 use c3d::{C3d, C3dFile, Point, Storage};
 use proptest::prelude::*;
 
-use crate::roundtrip::{assert_same_data, ENCODINGS};
+use crate::convert::{assert_same_data, ENCODINGS};
 
 fn arb_value() -> impl Strategy<Value = Value> {
     let dims = prop::collection::vec(1u8..4, 0..=3);

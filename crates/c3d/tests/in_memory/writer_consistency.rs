@@ -7,7 +7,7 @@
 use c3d::write::{to_vec, WriteOptions};
 use c3d::{C3d, C3dFile, Storage};
 
-use crate::roundtrip::ENCODINGS;
+use crate::convert::ENCODINGS;
 
 fn points_only(frames: usize, spf: usize) -> C3d {
     let mut m = C3d::new(50.0);
