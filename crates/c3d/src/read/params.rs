@@ -962,4 +962,359 @@ mod tests {
             })
         ));
     }
+
+    /// The warning codes, in order.
+    fn codes(warnings: &[Warning]) -> Vec<WarningCode> {
+        warnings.iter().map(|w| w.code).collect()
+    }
+
+    #[rustfmt::skip]
+    const TWO_GROUPS: &[u8] = &[
+        1, 0x50, 1, 84,                 // prefix: one block, Intel
+        // 4: group POINT, number 1, locked: both bytes negative.
+        (-5i8) as u8, (-1i8) as u8,
+        b'P', b'O', b'I', b'N', b'T',
+        6, 0,                           // 11: next at 11 + 6 = 17
+        3, b'p', b't', b's',            // description "pts"
+        // 17: POINT:LABELS, locked, 4 × 2 characters.
+        (-6i8) as u8, 1,
+        b'L', b'A', b'B', b'E', b'L', b'S',
+        15, 0,                          // 25: next at 25 + 15 = 40
+        (-1i8) as u8, 2, 4, 2,          // char, two dimensions: 4 × 2
+        b'L', b'F', b'I', b'N', b'R', b'F', b'I', b'N',
+        0,                              // no description
+        // 40: group ANALOG, number 2, unlocked.
+        6, (-2i8) as u8,
+        b'A', b'N', b'A', b'L', b'O', b'G',
+        3, 0,                           // 48: next at 51
+        0,
+        // 51: ANALOG:SCALE, float [2] = 0.5, -1.0, the last record.
+        5, 2,
+        b'S', b'C', b'A', b'L', b'E',
+        0, 0,                           // 58: next 0, the last record
+        4, 1, 2,                        // float, one dimension: 2
+        0x00, 0x00, 0x00, 0x3f,         // 0.5
+        0x00, 0x00, 0x80, 0xbf,         // -1.0
+        0,
+    ];
+
+    #[test]
+    fn groups_parameters_and_locked_records() {
+        let (r, warnings) = run(TWO_GROUPS);
+        let p = r.expect("parses");
+        assert!(warnings.is_empty(), "{warnings:?}");
+        let groups: Vec<(u8, String, bool)> = p
+            .groups()
+            .map(|g| (g.id, g.name_lossy(), g.locked))
+            .collect();
+        assert_eq!(
+            groups,
+            [
+                (1, "POINT".to_string(), true),
+                (2, "ANALOG".to_string(), false)
+            ]
+        );
+        assert_eq!(
+            p.group("point").map(|g| g.description_lossy()),
+            Some("pts".into())
+        );
+        let labels = p.get("POINT", "LABELS").expect("POINT:LABELS");
+        assert!(labels.locked);
+        assert_eq!(
+            (labels.data_type, labels.dims),
+            (DataType::Char, &[4, 2][..])
+        );
+        assert_eq!(labels.strings(), Some(vec!["LFIN".into(), "RFIN".into()]));
+        assert_eq!(
+            labels.span,
+            Span {
+                start: 17,
+                end: 40,
+                fields_end: 40
+            }
+        );
+        let scale = p.get("analog", "scale").expect("ANALOG:SCALE");
+        assert!(!scale.locked);
+        assert_eq!(scale.f32s(), Some(vec![0.5, -1.0]));
+        assert_eq!(scale.element_count(), 2);
+        assert_eq!(scale.data_offset, 63);
+        assert_eq!(p.parameters_of(2).count(), 1);
+        assert_eq!(p.group_name(2), Some(&b"ANALOG"[..]));
+        assert_eq!(p.owning_group_id("ANALOG"), Some(2));
+        assert!(p.get("POINT", "SCALE").is_none());
+        assert_eq!(p.end, TWO_GROUPS.len());
+    }
+
+    #[rustfmt::skip]
+    const GAP: &[u8] = &[
+        1, 0x50, 1, 84,
+        // 4: group G, number 1; its next-record offset skips three bytes of padding.
+        1, (-1i8) as u8, b'G',
+        6, 0,                           // 7: next at 7 + 6 = 13
+        0,                              // 9: no description; the fields end at 10
+        0xaa, 0xbb, 0xcc,               // 10: not a record
+        // 13: G:P, byte scalar 42, the last record.
+        1, 1, b'P',
+        0, 0,
+        1, 0, 42,                       // byte, no dimensions, 42
+        0,
+    ];
+
+    #[test]
+    fn chained_offsets_are_followed_past_padding() {
+        let (r, warnings) = run(GAP);
+        let p = r.expect("parses");
+        assert!(warnings.is_empty(), "{warnings:?}");
+        assert_eq!(p.records.len(), 2);
+        assert_eq!(
+            p.records[0].span(),
+            Span {
+                start: 4,
+                end: 13,
+                fields_end: 10
+            }
+        );
+        assert!(!p.records[0].span().overlaps_next());
+        assert_eq!(
+            p.records[1].span(),
+            Span {
+                start: 13,
+                end: 22,
+                fields_end: 22
+            }
+        );
+        assert_eq!(p.get("G", "P").and_then(|q| q.first_count()), Some(42));
+    }
+
+    #[test]
+    fn a_next_pointer_into_the_data_section_ends_the_list() {
+        // POINT:USED (at 14, offset field at 20) points to byte 600, past the data start (512).
+        let mut data = MINIMAL.to_vec();
+        data[20..22].copy_from_slice(&580u16.to_le_bytes());
+        data.resize(700, 0);
+        let mut warnings = Warnings::new();
+        let p = parse(&data, 0, Some(512), &Limits::default(), &mut warnings).expect("parses");
+        let warnings = warnings.into_vec();
+        assert_eq!(codes(&warnings), [WarningCode::ParameterCorrupt]);
+        assert_eq!(warnings[0].offset, Some(20));
+        assert!(
+            warnings[0].message.contains("byte 600"),
+            "{}",
+            warnings[0].message
+        );
+        assert_eq!(p.records.len(), 2);
+        // The last record ends at its own fields, and so does the list.
+        assert_eq!(
+            p.records[1].span(),
+            Span {
+                start: 14,
+                end: 28,
+                fields_end: 28
+            }
+        );
+        assert_eq!(p.end, 28);
+    }
+
+    #[test]
+    fn a_zero_name_length_or_group_number_ends_the_list() {
+        for zero in [0, 1] {
+            // A record after the group, its first or second byte zero: the list ends there.
+            let mut data = MINIMAL[..14].to_vec();
+            data.extend([4, 1, b'U', b'S', b'E', b'D', 0, 0, 2, 0, 7, 0, 0]);
+            data[14 + zero] = 0;
+            let (r, warnings) = run(&data);
+            let p = r.expect("parses");
+            assert!(warnings.is_empty(), "{warnings:?}");
+            assert_eq!(p.records.len(), 1);
+            assert_eq!(p.end, 14);
+        }
+        // Without any record or terminator: the list runs to the end of the file, warned.
+        let (r, warnings) = run(&MINIMAL[..14]);
+        assert_eq!(r.expect("parses").records.len(), 1);
+        assert_eq!(codes(&warnings), [WarningCode::ParametersUnterminated]);
+        assert_eq!(warnings[0].offset, Some(14));
+    }
+
+    #[test]
+    fn descriptions_cut_short_are_warned_and_kept() {
+        // POINT's next offset (at 11) is 2: the next record starts where its description
+        // length byte should be (a known OptiTrack fault).
+        #[rustfmt::skip]
+        let missing: &[u8] = &[
+            1, 0x50, 1, 84,
+            5, (-1i8) as u8, b'P', b'O', b'I', b'N', b'T',
+            2, 0,                       // 11: next at 13, no room for a description
+            4, 1, b'U', b'S', b'E', b'D', 0, 0, 2, 0, 7, 0, 0,
+        ];
+        let (r, warnings) = run(missing);
+        let p = r.expect("parses");
+        assert_eq!(codes(&warnings), [WarningCode::DescriptionTruncated]);
+        assert_eq!(warnings[0].offset, Some(13));
+        assert_eq!(p.group("POINT").map(|g| g.description), Some(&[][..]));
+        assert_eq!(
+            p.get("POINT", "USED").and_then(|q| q.first_count()),
+            Some(7)
+        );
+
+        // A description length of 9 where the next record starts 3 bytes on: cut at it.
+        #[rustfmt::skip]
+        let long: &[u8] = &[
+            1, 0x50, 1, 84,
+            5, (-1i8) as u8, b'P', b'O', b'I', b'N', b'T',
+            5, 0,                       // 11: next at 16
+            9, b'a', b'b',              // 13: length 9, but only "ab" before the next record
+            4, 1, b'U', b'S', b'E', b'D', 0, 0, 2, 0, 7, 0, 0,
+        ];
+        let (r, warnings) = run(long);
+        let p = r.expect("parses");
+        assert_eq!(codes(&warnings), [WarningCode::DescriptionTruncated]);
+        assert!(warnings[0].message.contains("runs into the next record"));
+        assert_eq!(p.group("POINT").map(|g| g.description), Some(&b"ab"[..]));
+        assert_eq!(p.records[1].span().start, 16);
+
+        // The last record's description runs past the end of the file: what is there is kept.
+        let mut cut = MINIMAL.to_vec();
+        *cut.last_mut().expect("a byte") = b'x';
+        cut[26] = 5; // "n" becomes a 5-byte description, of which one byte is there
+        let (r, warnings) = run(&cut);
+        let p = r.expect("parses");
+        assert_eq!(codes(&warnings), [WarningCode::DescriptionTruncated]);
+        assert!(warnings[0].message.contains("past the end of the file"));
+        assert_eq!(
+            p.get("POINT", "USED").map(|q| q.description),
+            Some(&b"x"[..])
+        );
+    }
+
+    #[test]
+    fn data_running_into_the_next_record_is_warned() {
+        // G:A claims 4 bytes of data, but the next record starts after 2 of them; its
+        // description length byte would be inside that record too.
+        #[rustfmt::skip]
+        let data: &[u8] = &[
+            1, 0x50, 1, 84,
+            1, (-1i8) as u8, b'G', 3, 0, 0, // 4: group G, next at 7 + 3 = 10
+            1, 1, b'A',                     // 10: G:A
+            7, 0,                           // 13: next at 20
+            1, 1, 4,                        // 15: bytes, one dimension: 4
+            9, 9,                           // 18: two data bytes, then the next record
+            1, 1, b'B', 0, 0, 1, 0, 5, 0,   // 20: G:B = 5, the last record
+        ];
+        let (r, warnings) = run(data);
+        let p = r.expect("parses");
+        assert_eq!(
+            codes(&warnings),
+            [
+                WarningCode::ParameterCorrupt,
+                WarningCode::DescriptionTruncated
+            ]
+        );
+        assert_eq!(warnings[0].offset, Some(10));
+        assert_eq!(warnings[1].offset, Some(22));
+        let a = p.get("G", "A").expect("G:A");
+        assert_eq!(a.data, [9, 9, 1, 1]);
+        assert!(a.span.overlaps_next());
+        assert_eq!(
+            a.span,
+            Span {
+                start: 10,
+                end: 20,
+                fields_end: 22
+            }
+        );
+        assert_eq!(p.get("G", "B").and_then(|q| q.first_count()), Some(5));
+    }
+
+    #[test]
+    fn duplicates_and_orphans_are_warned_and_kept() {
+        #[rustfmt::skip]
+        let data: &[u8] = &[
+            1, 0x50, 1, 84,
+            1, (-1i8) as u8, b'G', 3, 0, 0,     // 4: group G, number 1
+            1, (-2i8) as u8, b'G', 3, 0, 0,     // 10: group G again, number 2
+            1, 1, b'A', 6, 0, 1, 0, 1, 0,       // 16: G:A = 1
+            1, 1, b'A', 6, 0, 1, 0, 2, 0,       // 25: G:A = 2, a duplicate
+            1, 9, b'O', 0, 0, 1, 0, 3, 0,       // 34: a parameter of group 9, which is not there
+        ];
+        let (r, warnings) = run(data);
+        let p = r.expect("parses");
+        assert_eq!(
+            codes(&warnings),
+            [
+                WarningCode::Duplicate,
+                WarningCode::Duplicate,
+                WarningCode::OrphanParameter
+            ]
+        );
+        assert!(warnings.iter().all(|w| w.offset.is_none()));
+        assert_eq!(p.records.len(), 5);
+        // The first of each is used.
+        assert_eq!(p.get("G", "A").and_then(|q| q.first_count()), Some(1));
+        assert_eq!(p.group("G").map(|g| g.id), Some(1));
+    }
+
+    #[test]
+    fn prefix_key_and_block_count_are_warned() {
+        // Byte 1 neither 0x50 nor 0, and a first record that runs past the one block declared.
+        let mut data = vec![1, 0x12, 1, 84];
+        data.extend([1, (-1i8) as u8, b'G']);
+        let body_len = 1 + 1 + 2 + 600; // bytes, two dimensions: 200 × 3
+        let next = 2 + body_len + 1;
+        data.extend((next as u16).to_le_bytes());
+        data.extend([1, 2, 200, 3]);
+        data.extend([0u8; 600]);
+        data.push(0);
+        let second = data.len();
+        data.extend([1, 1, b'P', 0, 0, 1, 0, 7, 0]);
+        let (r, warnings) = run(&data);
+        let p = r.expect("parses");
+        assert_eq!(
+            codes(&warnings),
+            [
+                WarningCode::ParameterKey,
+                WarningCode::ParametersPastBlockCount
+            ]
+        );
+        assert_eq!(warnings[0].offset, Some(1));
+        assert_eq!(warnings[1].offset, Some(second as u64));
+        assert_eq!(p.block_count(), 1);
+        assert_eq!(p.records.len(), 2);
+    }
+
+    #[test]
+    fn an_unknown_data_type_is_an_error_at_its_byte() {
+        let mut data = MINIMAL.to_vec();
+        data[22] = 3; // POINT:USED's type byte
+        let (r, _) = run(&data);
+        assert!(matches!(
+            r,
+            Err(ReadError::Malformed {
+                offset: 22,
+                kind: Malformed::BadDataType { found: 3 }
+            })
+        ));
+    }
+
+    #[test]
+    fn big_endian_offsets_and_values() {
+        #[rustfmt::skip]
+        let data: &[u8] = &[
+            1, 0x50, 1, 86,                 // MIPS
+            5, (-1i8) as u8, b'P', b'O', b'I', b'N', b'T',
+            0, 3,                           // next 3, big-endian
+            0,
+            4, 1, b'U', b'S', b'E', b'D',
+            0, 0,
+            2, 0, 0x01, 0x2c,               // int16 300, big-endian
+            0,
+        ];
+        let (r, warnings) = run(data);
+        let p = r.expect("parses");
+        assert!(warnings.is_empty(), "{warnings:?}");
+        assert_eq!(p.processor, Processor::Mips);
+        assert_eq!(
+            p.get("POINT", "USED").and_then(|q| q.i16s()),
+            Some(vec![300])
+        );
+    }
 }
