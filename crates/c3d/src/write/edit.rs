@@ -1281,4 +1281,173 @@ mod tests {
             block
         );
     }
+
+    /// The parameter section of [`hand_made`], two blocks from byte 512: a locked group and
+    /// locked parameter, two bytes of padding that a next-record offset skips, a locked
+    /// parameter with a description, and an orphan parameter (of a group number, 2, that no
+    /// group has) as the last record.
+    #[rustfmt::skip]
+    const SECTION: &[u8] = &[
+        1, 0x50, 2, 84,                                 // prefix: two blocks, Intel
+        (-5i8) as u8, (-1i8) as u8, b'P', b'O', b'I', b'N', b'T', 4, 0, 1, b'p',
+        (-4i8) as u8, 1, b'U', b'S', b'E', b'D', 7, 0, 2, 0, 1, 0, 0,
+        6, 1, b'F', b'R', b'A', b'M', b'E', b'S', 7, 0, 2, 0, 4, 0, 0,
+        5, 1, b'S', b'C', b'A', b'L', b'E', 9, 0, 4, 0, 0x00, 0x00, 0x80, 0xbf, 0,
+        4, 1, b'R', b'A', b'T', b'E', 9, 0, 4, 0, 0x00, 0x00, 0xc8, 0x42, 0,
+        10, 1, b'D', b'A', b'T', b'A', b'_', b'S', b'T', b'A', b'R', b'T', 7, 0, 2, 0, 4, 0, 0,
+        6, 1, b'L', b'A', b'B', b'E', b'L', b'S', 11, 0, (-1i8) as u8, 2, 4, 1, b'M', b'1', b' ', b' ', 0,
+        // Group VENDOR, number 5; its offset (5) skips two padding bytes after its fields.
+        6, (-5i8) as u8, b'V', b'E', b'N', b'D', b'O', b'R', 5, 0, 0, 0xee, 0xee,
+        // VENDOR:X, locked, byte 3, description "vx"; its offset skips two bytes too.
+        (-1i8) as u8, 5, b'X', 10, 0, 1, 0, 3, 2, b'v', b'x', 0xee, 0xee,
+        // ORPHAN:O of group 2, int16 9, the last record.
+        1, 2, b'O', 0, 0, 2, 0, 9, 0, 0,
+    ];
+
+    /// A file made by hand, not by our writer: the header, [`SECTION`] padded to its two
+    /// blocks, then four float frames of one point at x = 0, 1, 2, 3 from block 4.
+    fn hand_made() -> Vec<u8> {
+        use spec::header as h;
+        let mut bytes = vec![0u8; spec::HEADER_SIZE];
+        bytes[h::PARAMETER_BLOCK] = 2;
+        bytes[h::KEY] = spec::KEY;
+        let mut put = |at: usize, b: &[u8]| bytes[at..at + b.len()].copy_from_slice(b);
+        put(h::POINT_COUNT, &1u16.to_le_bytes());
+        put(h::FIRST_FRAME, &1u16.to_le_bytes());
+        put(h::LAST_FRAME, &4u16.to_le_bytes());
+        put(h::SCALE, &(-1f32).to_le_bytes());
+        put(h::DATA_START, &4u16.to_le_bytes());
+        put(h::FRAME_RATE, &100f32.to_le_bytes());
+        bytes.extend_from_slice(SECTION);
+        bytes.resize(3 * spec::BLOCK_SIZE, 0);
+        for x in 0..4 {
+            for v in [x as f32, 0.0, 0.0, 0.0] {
+                bytes.extend(v.to_le_bytes());
+            }
+        }
+        bytes
+    }
+
+    /// The region a plan writes, parsed again as a parameter section at byte 0.
+    fn region_parameters(region: &[u8]) -> crate::read::params::Parameters<'_> {
+        let mut warnings = crate::error::Warnings::new();
+        let limits = crate::Limits::default();
+        crate::read::params::parse(region, 0, None, &limits, &mut warnings).expect("parses")
+    }
+
+    #[test]
+    fn a_hand_made_file_reads_as_made() {
+        let bytes = hand_made();
+        let f = C3dFile::parse(&bytes).unwrap();
+        let codes: Vec<_> = f.warnings().iter().map(|w| w.code).collect();
+        assert_eq!(codes, [crate::WarningCode::OrphanParameter]);
+        assert_eq!((f.frame_count(), f.layout().data_offset), (4, 1536));
+        assert_eq!(f.parameters().records.len(), 10);
+        let plan = EditPlan::new(&Editor::new(&f)).unwrap();
+        assert!(!plan.rebuilt);
+        assert_eq!(plan.header, bytes[..512]);
+        assert_eq!(plan.region, bytes[512..1536]);
+        assert_eq!(Editor::new(&f).to_vec().unwrap(), bytes);
+    }
+
+    #[test]
+    fn a_crop_of_a_hand_made_file_changes_only_the_frame_count() {
+        let bytes = hand_made();
+        let f = C3dFile::parse(&bytes).unwrap();
+        let mut e = Editor::new(&f);
+        e.frames(2, 3).unwrap();
+        let plan = EditPlan::new(&e).unwrap();
+        assert!(plan.rebuilt);
+        assert_eq!(plan.data_offset, 1536);
+        // Every byte of the section as it was (locks, padding, the orphan, the zero last
+        // offset), but POINT:FRAMES's value.
+        let at = f.parameters().get("POINT", "FRAMES").unwrap().data_offset;
+        let mut expect = bytes[512..1536].to_vec();
+        expect[at - 512..at - 512 + 2].copy_from_slice(&2u16.to_le_bytes());
+        assert_eq!(plan.region, expect);
+        assert_eq!(word(&plan.header, spec::header::FIRST_FRAME), 2);
+        assert_eq!(word(&plan.header, spec::header::LAST_FRAME), 3);
+        let out = e.to_vec().unwrap();
+        let back = C3dFile::parse(&out).unwrap();
+        let xs: Vec<f32> = back.trajectory(0).iter().map(|p| p.unwrap()[0]).collect();
+        assert_eq!(xs, [1.0, 2.0]);
+        // The kept frames' raw bytes, then zeros to the end of their block.
+        assert_eq!(out[1536..1568], bytes[1536 + 16..1536 + 48]);
+        assert_eq!(out.len(), 2048);
+        assert!(out[1568..].iter().all(|&b| b == 0));
+    }
+
+    #[test]
+    fn a_new_value_keeps_the_records_lock_and_description() {
+        let bytes = hand_made();
+        let f = C3dFile::parse(&bytes).unwrap();
+        let mut e = Editor::new(&f);
+        let value = Value::Byte {
+            dims: vec![3],
+            data: vec![1, 2, 3],
+        };
+        e.set_parameter("vendor", "x", value);
+        let plan = EditPlan::new(&e).unwrap();
+        assert!(plan.rebuilt);
+        assert_eq!(plan.data_offset, 1536);
+        let params = region_parameters(&plan.region);
+        let x = params.get("VENDOR", "X").unwrap();
+        assert!(x.locked);
+        assert_eq!((x.group_id, x.description), (5, &b"vx"[..]));
+        assert_eq!((x.dims, x.data), (&[3][..], &[1, 2, 3][..]));
+        // The new record ends where its fields do: its padding is gone, the group's is kept.
+        assert!(!x.span.overlaps_next() && x.span.end == x.span.fields_end);
+        let at = SECTION.windows(6).position(|w| w == b"VENDOR").unwrap() - 2;
+        let group = &SECTION[at..at + 13];
+        assert_eq!(group[..2], [6, (-5i8) as u8]);
+        assert!(plan.region.windows(group.len()).any(|w| w == group));
+        // The orphan is still there, and still of no group.
+        let orphan = params.parameters_of(2).next().and_then(|q| q.first_count());
+        assert_eq!((orphan, params.group_name(2)), (Some(9), None));
+    }
+
+    #[test]
+    fn a_new_group_takes_a_number_no_record_has() {
+        // Groups 1 and 5 exist, and the orphan parameter has number 2: the new group is 3,
+        // so that it adopts no orphan.
+        let bytes = hand_made();
+        let f = C3dFile::parse(&bytes).unwrap();
+        let mut e = Editor::new(&f);
+        e.set_parameter("New", "Y", Value::int16(-7));
+        let plan = EditPlan::new(&e).unwrap();
+        let params = region_parameters(&plan.region);
+        assert_eq!(
+            params.group("NEW").map(|g| (g.id, g.locked)),
+            Some((3, false))
+        );
+        let y = params.get("new", "y").unwrap();
+        assert_eq!((y.group_id, y.i16s()), (3, Some(vec![-7])));
+        assert_eq!(params.records.len(), 12);
+        // Added after every record of the file, the orphan included.
+        let orphan = params.parameters_of(2).next().unwrap();
+        assert!(orphan.span.start < params.group("NEW").unwrap().span.start);
+    }
+
+    #[test]
+    fn a_label_over_the_string_entry_limit_is_a_typed_error() {
+        let bytes = hand_made();
+        let f = C3dFile::parse(&bytes).unwrap();
+        let mut e = Editor::new(&f);
+        let long = "L".repeat(spec::MAX_STRING_ENTRY + 1);
+        e.rename_point(0, &long);
+        match EditPlan::new(&e) {
+            Err(WriteError::EntryTooLong { group, name, len }) => {
+                assert_eq!(
+                    (group.as_str(), name.as_str(), len),
+                    ("POINT", "LABELS", 256)
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+        let mut e = Editor::new(&f);
+        e.rename_point(0, &long[..spec::MAX_STRING_ENTRY]);
+        let out = e.to_vec().unwrap();
+        let back = C3dFile::parse(&out).unwrap();
+        assert_eq!(back.points().labels, [&long[..255]]);
+    }
 }
