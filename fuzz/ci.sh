@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A bounded, reproducible fuzzing session for CI, run by .ci/run when cargo-fuzz and a nightly toolchain are
 # installed (nothing is downloaded for it). Every input ever found is replayed on stable by
-# tests/fuzz_replay.rs in any case.
+# crates/c3d/tests/in_memory/fuzz_replay.rs in any case.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 if ! cargo +nightly fuzz --version >/dev/null 2>&1; then

@@ -7,7 +7,6 @@ mod cli;
 mod corpus;
 mod edit;
 mod encodings;
-mod fuzz_replay;
 mod phases_corpus;
 mod readme;
 mod readme_examples;

@@ -1,7 +1,7 @@
 //! The properties the fuzz targets check: one function per target, shared by the cargo-fuzz
-//! targets in `fuzz/fuzz_targets/` and by `tests/fuzz_replay.rs`.
+//! targets in `fuzz/fuzz_targets/` and by `crates/c3d/tests/in_memory/fuzz_replay.rs`.
 //!
-//! The replay test compiles this very file into the main test suite with `#[path]`, so that
+//! The replay test compiles this very file into the c3d crate's tests with `#[path]`, so that
 //! every committed input is checked by plain `cargo test` on stable, without libFuzzer. That is
 //! why it depends on nothing but `std` and `c3d`, is a single file with no crate-level
 //! attributes, and never names `crate::`.

@@ -15,13 +15,14 @@ use c3d::model::ModelEvent;
 use c3d::write::{to_vec, WriteOptions};
 use c3d::{C3d, C3dFile, Point, Processor, Storage};
 
-#[path = "../fuzz/src/lib.rs"]
+#[path = "../../../../fuzz/src/lib.rs"]
 mod targets;
 
 use targets::{Outcome, CROP_SELECTOR_LEN};
 
 fn data_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz")
+    // The inputs stay at the workspace's root, where the fuzzers write them (`fuzz/`).
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/fuzz")
 }
 
 /// Every file below `dir`, sorted; README files are documentation, not inputs.
