@@ -64,7 +64,7 @@ pub enum Malformed {
         needed: u64,
     },
     /// Header byte 1 is not the C3D key.
-    #[error("expected the C3D key 0x50 in header byte 1, found {found:#04x} (not a C3D file?)")]
+    #[error("expected the C3D key {key:#04x} in header byte 1, found {found:#04x} (not a C3D file?)", key = spec::KEY)]
     BadKey {
         /// The byte found.
         found: u8,
@@ -76,13 +76,24 @@ pub enum Malformed {
         what: &'static str,
     },
     /// Parameter-section byte 3 is not a known processor.
-    #[error("expected processor type 84 (Intel), 85 (DEC) or 86 (MIPS), found {found}")]
+    #[error(
+        "expected processor type {intel} (Intel), {dec} (DEC) or {mips} (MIPS), found {found}",
+        intel = spec::PROCESSOR_INTEL,
+        dec = spec::PROCESSOR_DEC,
+        mips = spec::PROCESSOR_MIPS
+    )]
     UnknownProcessor {
         /// The byte found.
         found: u8,
     },
     /// A parameter record's data type is not -1, 1, 2 or 4.
-    #[error("expected parameter data type -1, 1, 2 or 4, found {found}")]
+    #[error(
+        "expected parameter data type {char}, {byte}, {int16} or {float}, found {found}",
+        char = spec::TYPE_CHAR,
+        byte = spec::TYPE_BYTE,
+        int16 = spec::TYPE_INT16,
+        float = spec::TYPE_FLOAT
+    )]
     BadDataType {
         /// The type code found.
         found: i8,
@@ -441,4 +452,75 @@ pub enum WriteError {
     /// Writing failed.
     #[error(transparent)]
     Io(#[from] std::io::Error),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_spell_the_limits_out() {
+        let key = Malformed::BadKey { found: 0 };
+        assert_eq!(
+            key.to_string(),
+            "expected the C3D key 0x50 in header byte 1, found 0x00 (not a C3D file?)"
+        );
+        let processor = Malformed::UnknownProcessor { found: 83 };
+        assert_eq!(
+            processor.to_string(),
+            "expected processor type 84 (Intel), 85 (DEC) or 86 (MIPS), found 83"
+        );
+        let data_type = Malformed::BadDataType { found: 3 };
+        assert_eq!(
+            data_type.to_string(),
+            "expected parameter data type -1, 1, 2 or 4, found 3"
+        );
+        let name = WriteError::NameTooLong {
+            name: "N".into(),
+            len: 128,
+        };
+        assert_eq!(
+            name.to_string(),
+            "name \"N\" is 128 bytes; C3D names hold at most 127"
+        );
+        let description = WriteError::DescriptionTooLong {
+            name: "N".into(),
+            len: 256,
+        };
+        assert!(description.to_string().ends_with("hold at most 255"));
+        let record = WriteError::RecordTooLarge {
+            name: "N".into(),
+            size: 32768,
+        };
+        assert!(record.to_string().ends_with("holds at most 32767"));
+        let blocks = WriteError::TooManyBlocks { blocks: 256 };
+        assert!(blocks.to_string().ends_with("allows at most 255"));
+        let points = WriteError::TooManyPoints { points: 65536 };
+        assert!(points.to_string().ends_with("holds at most 65535"));
+        let entry = WriteError::EntryTooLong {
+            group: "POINT".into(),
+            name: "LABELS".into(),
+            len: 256,
+        };
+        assert!(entry.to_string().ends_with("hold at most 255"));
+    }
+
+    #[test]
+    fn the_collector_keeps_order_and_offsets() {
+        let mut warnings = Warnings::new();
+        warnings.push(WarningCode::Event, "first", None);
+        warnings.push(WarningCode::ParameterKey, String::from("second"), Some(513));
+        let warnings = warnings.into_vec();
+        assert_eq!(warnings.len(), 2);
+        assert_eq!(
+            (
+                warnings[0].code,
+                warnings[0].message.as_str(),
+                warnings[0].offset
+            ),
+            (WarningCode::Event, "first", None)
+        );
+        assert_eq!(warnings[1].offset, Some(513));
+        assert_eq!(warnings[1].to_string(), "second (at byte 513)");
+    }
 }
