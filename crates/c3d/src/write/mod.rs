@@ -355,14 +355,7 @@ pub(crate) fn encode_value(
         }
         Value::Float { data, .. } => {
             for &x in data {
-                out.extend(
-                    processor
-                        .put_f32(x)
-                        .map_err(|source| WriteError::FloatRange {
-                            what: format!("parameter {name}"),
-                            source,
-                        })?,
-                );
+                out.extend(put_f32(processor, x, || format!("parameter {name}"))?);
             }
         }
     }
@@ -382,13 +375,7 @@ fn encode_header(
         header[at..at + 2].copy_from_slice(&processor.put_u16(v))
     };
     let putf = |header: &mut Vec<u8>, at: usize, v: f32, what: &str| -> Result<(), WriteError> {
-        let e = processor
-            .put_f32(v)
-            .map_err(|source| WriteError::FloatRange {
-                what: what.to_string(),
-                source,
-            })?;
-        header[at..at + 4].copy_from_slice(&e);
+        header[at..at + 4].copy_from_slice(&put_f32(processor, v, || what.to_string())?);
         Ok(())
     };
     header[h::PARAMETER_BLOCK] = 2;
@@ -483,14 +470,7 @@ fn write_frames<W: Write>(
             let recode = plan.analog_recode.get(channel).copied().flatten();
             match options.storage {
                 Storage::Float32 => {
-                    buf.extend(
-                        processor
-                            .put_f32(v)
-                            .map_err(|source| WriteError::FloatRange {
-                                what: format!("frame {frame} analog"),
-                                source,
-                            })?,
-                    )
+                    buf.extend(put_f32(processor, v, || format!("frame {frame} analog"))?)
                 }
                 Storage::Int16 => {
                     let r = match recode {
@@ -567,24 +547,29 @@ fn encode_point(
         Storage::Float32 => {
             for c in [pt.x, pt.y, pt.z] {
                 let c = if c.is_finite() { c } else { 0.0 };
-                buf.extend(
-                    processor
-                        .put_f32(c)
-                        .map_err(|source| WriteError::FloatRange {
-                            what: format!("frame {frame} point coordinate"),
-                            source,
-                        })?,
-                );
+                let what = || format!("frame {frame} point coordinate");
+                buf.extend(put_f32(processor, c, what)?);
             }
-            buf.extend(processor.put_f32(f32::from(word)).map_err(|source| {
-                WriteError::FloatRange {
-                    what: format!("frame {frame} point word"),
-                    source,
-                }
-            })?);
+            let what = || format!("frame {frame} point word");
+            buf.extend(put_f32(processor, f32::from(word), what)?);
         }
     }
     Ok(())
+}
+
+/// `value` in the processor's float encoding, or [`WriteError::FloatRange`] naming it as
+/// `what` says (called only on failure) when the encoding cannot hold it (DEC).
+fn put_f32(
+    processor: Processor,
+    value: f32,
+    what: impl FnOnce() -> String,
+) -> Result<[u8; 4], WriteError> {
+    processor
+        .put_f32(value)
+        .map_err(|source| WriteError::FloatRange {
+            what: what(),
+            source,
+        })
 }
 
 #[cfg(test)]
