@@ -59,14 +59,14 @@
 //   encodings, the error and warning types (with the one warning collector), the reader's
 //   bounds, and the parameter record's bytes (the one encoder and group-id allocator that the
 //   model, the writer and the editor share);
-// - `read/`: the borrowed, lazy reader (header → parameters → layout → file → frames, events;
+// - `read/`: the borrowed, lazy reader (header → parameters → layout → frames → events → file;
 //   `open` maps a file);
 // - `model`: the owned file, built from a `read::file::C3dFile` or from scratch;
 // - `write/`: the writer of a model (`write`, with its `options` and `plan`) and the
 //   byte-preserving editor of a read file (`edit`).
 // No module imports one below it, and none imports a module that imports it back (a
 // submodule does not import its parent: `write::plan` takes `WriteOptions` from
-// `write::options`).
+// `write::options`). `tests/in_memory/layers.rs` checks this order against the imports.
 pub mod encoding;
 mod error;
 mod limits;

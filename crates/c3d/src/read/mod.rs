@@ -1,6 +1,6 @@
 //! The reader: borrowed, lazy views over a file's bytes. Each module uses only those before it:
-//! the header, the parameter section, the data layout worked out from both, the file that
-//! joins them, the frames decoded from it, and the events; `open` maps a file from disk.
+//! the header, the parameter section, the data layout worked out from both, the frames decoded
+//! with it, the events, and the file that joins them; `open` maps a file from disk.
 
 pub mod events;
 pub mod file;

@@ -6,6 +6,7 @@
 
 mod convert;
 mod fuzz_replay;
+mod layers;
 mod model_props;
 mod synthetic;
 mod writer_consistency;
