@@ -67,11 +67,12 @@ impl HeaderEvent {
 impl Header {
     /// Decodes the header from the first 512 bytes, using `processor` for its numbers.
     pub fn decode(block: &[u8; spec::HEADER_SIZE], processor: Processor) -> Header {
-        let w = |at: usize| processor.u16([block[at], block[at + 1]]);
-        let f = |at: usize| processor.f32([block[at], block[at + 1], block[at + 2], block[at + 3]]);
+        let word = |at: usize| processor.u16([block[at], block[at + 1]]);
+        let float =
+            |at: usize| processor.f32([block[at], block[at + 1], block[at + 2], block[at + 3]]);
         let mut events = [HeaderEvent::default(); spec::HEADER_EVENTS];
         for (i, e) in events.iter_mut().enumerate() {
-            e.time = f(off::EVENT_TIMES + 4 * i);
+            e.time = float(off::EVENT_TIMES + 4 * i);
             e.display = block[off::EVENT_FLAGS + i] == 1;
             let l = off::EVENT_LABELS + 4 * i;
             e.label = [block[l], block[l + 1], block[l + 2], block[l + 3]];
@@ -79,19 +80,19 @@ impl Header {
         Header {
             parameter_block: block[off::PARAMETER_BLOCK],
             key: block[off::KEY],
-            point_count: w(off::POINT_COUNT),
-            analog_per_frame: w(off::ANALOG_PER_FRAME),
-            first_frame: w(off::FIRST_FRAME),
-            last_frame: w(off::LAST_FRAME),
-            max_interpolation_gap: w(off::MAX_GAP),
-            scale: f(off::SCALE),
-            data_start: w(off::DATA_START),
-            analog_samples_per_frame: w(off::ANALOG_SAMPLES_PER_FRAME),
-            frame_rate: f(off::FRAME_RATE),
-            label_range_key: w(off::LABEL_RANGE_KEY),
-            label_range_block: w(off::LABEL_RANGE_BLOCK),
-            event_label_key: w(off::EVENT_LABEL_KEY),
-            event_count: w(off::EVENT_COUNT),
+            point_count: word(off::POINT_COUNT),
+            analog_per_frame: word(off::ANALOG_PER_FRAME),
+            first_frame: word(off::FIRST_FRAME),
+            last_frame: word(off::LAST_FRAME),
+            max_interpolation_gap: word(off::MAX_GAP),
+            scale: float(off::SCALE),
+            data_start: word(off::DATA_START),
+            analog_samples_per_frame: word(off::ANALOG_SAMPLES_PER_FRAME),
+            frame_rate: float(off::FRAME_RATE),
+            label_range_key: word(off::LABEL_RANGE_KEY),
+            label_range_block: word(off::LABEL_RANGE_BLOCK),
+            event_label_key: word(off::EVENT_LABEL_KEY),
+            event_count: word(off::EVENT_COUNT),
             events,
         }
     }

@@ -603,14 +603,14 @@ fn read_group<'a>(
     let (description, fields_end) =
         read_description(cur, head.body, head.next_pos, head.name, warnings)
             .ok_or_else(|| head.truncated())?;
-    let g = Group {
+    let group = Group {
         span: open_span(head.pos),
         id: id.unsigned_abs(),
         name: head.name,
         locked: head.locked,
         description,
     };
-    Ok((Record::Group(g), fields_end))
+    Ok((Record::Group(group), fields_end))
 }
 
 /// A parameter record (of group `id`): type, dimensions, data and description; data running
@@ -657,7 +657,7 @@ fn read_parameter<'a>(
     let (description, fields_end) =
         read_description(cur, after, head.next_pos, head.name, warnings)
             .ok_or_else(|| head.truncated())?;
-    let p = Parameter {
+    let parameter = Parameter {
         span: open_span(head.pos),
         group_id: id as u8,
         name: head.name,
@@ -669,7 +669,7 @@ fn read_parameter<'a>(
         data_offset,
         processor,
     };
-    Ok((Record::Parameter(p), fields_end))
+    Ok((Record::Parameter(parameter), fields_end))
 }
 
 /// The last record points to a next record at `np`, inside the data section: warns, ends the

@@ -133,9 +133,9 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// As [`Editor::write_to`].
     pub fn write_to_file(&self, out: &mut std::fs::File) -> Result<(), WriteError> {
         // A write at least as long as the buffer bypasses it, after what is gathered.
-        let mut w = std::io::BufWriter::with_capacity(64 * 1024, out);
-        self.write_to(&mut w)?;
-        w.flush()?;
+        let mut writer = std::io::BufWriter::with_capacity(64 * 1024, out);
+        self.write_to(&mut writer)?;
+        writer.flush()?;
         Ok(())
     }
 
@@ -144,8 +144,8 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// # Errors
     /// A [`WriteError`] when an index is out of range, a new value cannot be encoded, the
     /// parameter section would outgrow [`spec::MAX_PARAMETER_BLOCKS`] blocks, or writing fails.
-    pub fn write_to<W: Write>(&self, w: W) -> Result<(), WriteError> {
-        EditPlan::new(self)?.emit(self.file, w)
+    pub fn write_to<W: Write>(&self, writer: W) -> Result<(), WriteError> {
+        EditPlan::new(self)?.emit(self.file, writer)
     }
 }
 
@@ -449,18 +449,22 @@ impl EditPlan {
 
     /// Writes the planned file: header, the bytes before the parameters, the parameter region,
     /// the kept frames, then what follows them.
-    fn emit<W: Write>(&self, file: &C3dFile<'_>, mut w: W) -> Result<(), WriteError> {
+    fn emit<W: Write>(&self, file: &C3dFile<'_>, mut writer: W) -> Result<(), WriteError> {
         let data = file.bytes();
-        w.write_all(&self.header)?;
+        writer.write_all(&self.header)?;
         let region_start = file.parameters().offset;
-        w.write_all(data.get(spec::HEADER_SIZE..region_start).unwrap_or(&[]))?;
-        w.write_all(&self.region)?;
-        let written = self.emit_frames(file, &mut w)?;
-        self.emit_after_frames(file, written, &mut w)
+        writer.write_all(data.get(spec::HEADER_SIZE..region_start).unwrap_or(&[]))?;
+        writer.write_all(&self.region)?;
+        let written = self.emit_frames(file, &mut writer)?;
+        self.emit_after_frames(file, written, &mut writer)
     }
 
     /// Frames: raw records, whole or with columns dropped. Returns the output offset after them.
-    fn emit_frames<W: Write>(&self, file: &C3dFile<'_>, w: &mut W) -> Result<usize, WriteError> {
+    fn emit_frames<W: Write>(
+        &self,
+        file: &C3dFile<'_>,
+        writer: &mut W,
+    ) -> Result<usize, WriteError> {
         let sel = &self.sel;
         let layout = file.layout();
         let n_points = file.points().count;
@@ -473,7 +477,7 @@ impl EditPlan {
             .get(old + sel.i0 * fs..old + (sel.i0 + sel.count) * fs)
             .unwrap_or(&[]);
         if !sel.drops {
-            w.write_all(frames)?;
+            writer.write_all(frames)?;
             return Ok(self.data_offset + frames.len());
         }
         let word = layout.storage.word_size();
@@ -492,7 +496,7 @@ impl EditPlan {
                     buf.extend_from_slice(v);
                 }
             }
-            w.write_all(&buf)?;
+            writer.write_all(&buf)?;
             written += buf.len();
         }
         Ok(written)
@@ -505,26 +509,26 @@ impl EditPlan {
         &self,
         file: &C3dFile<'_>,
         written: usize,
-        w: &mut W,
+        writer: &mut W,
     ) -> Result<(), WriteError> {
         let data = file.bytes();
         if !self.sel.frames_changed() {
             let layout = file.layout();
             let end = layout.data_offset + file.frame_count() * layout.frame_size;
-            w.write_all(data.get(end..).unwrap_or(&[]))?;
+            writer.write_all(data.get(end..).unwrap_or(&[]))?;
             return Ok(());
         }
         let pad = written.next_multiple_of(spec::BLOCK_SIZE) - written;
-        w.write_all(&vec![0u8; pad])?;
+        writer.write_all(&vec![0u8; pad])?;
         if let Some(r) = file.rotation() {
             let size = r.frame_size();
             let start = r.data_offset + self.sel.i0 * size;
             let bytes = data
                 .get(start..start + self.sel.count * size)
                 .unwrap_or(&[]);
-            w.write_all(bytes)?;
+            writer.write_all(bytes)?;
             let pad = bytes.len().next_multiple_of(spec::BLOCK_SIZE) - bytes.len();
-            w.write_all(&vec![0u8; pad])?;
+            writer.write_all(&vec![0u8; pad])?;
         }
         Ok(())
     }
@@ -1066,8 +1070,8 @@ fn rotation_block(
 }
 
 /// A record re-encoded from its parsed fields, self-contained.
-fn reencode(r: &Record<'_>, processor: Processor) -> Result<Vec<u8>, WriteError> {
-    match r {
+fn reencode(record: &Record<'_>, processor: Processor) -> Result<Vec<u8>, WriteError> {
+    match record {
         Record::Group(g) => record_bytes(
             g.locked,
             -(g.id as i8),
