@@ -220,12 +220,38 @@ impl<'a> C3dFile<'a> {
 
     /// [`C3dFile::trajectory`] into a caller's buffer (cleared first).
     pub fn trajectory_into(&self, point: usize, out: &mut Vec<Option<[f32; 3]>>) {
-        out.clear();
-        if point >= self.points.count {
-            return;
-        }
+        self.decoder.trajectories(
+            self.frame_data(),
+            self.layout.frame_size,
+            &[point],
+            std::slice::from_mut(out),
+        );
+    }
+
+    /// Several points' positions in every frame, in one pass: `result[k]` is
+    /// [`C3dFile::trajectory`] of `points[k]` (empty when out of range). Faster than a
+    /// [`C3dFile::trajectory`] per point on files larger than the caches, because each frame is
+    /// fetched from memory once for all of them.
+    ///
+    /// ```
+    /// use c3d::{C3d, C3dFile, Processor, Storage, WriteOptions};
+    ///
+    /// let mut model = C3d::new(100.0);
+    /// model.add_point("HAND", &[Some([1.0, 2.0, 3.0]), None]);
+    /// model.add_point("POST", &[Some([0.0, 0.0, 0.0]), Some([4.0, 5.0, 6.0])]);
+    /// let bytes = c3d::write::to_vec(&model, &WriteOptions::new(Processor::Intel, Storage::Float32))?;
+    /// let file = C3dFile::parse(&bytes)?;
+    /// let both = file.trajectories(&[0, 1, 7]);
+    /// assert_eq!(both[0], [Some([1.0, 2.0, 3.0]), None]);
+    /// assert_eq!(both[1], file.trajectory(1));
+    /// assert!(both[2].is_empty()); // no point 7
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn trajectories(&self, points: &[usize]) -> Vec<Vec<Option<[f32; 3]>>> {
+        let mut outs = vec![Vec::new(); points.len()];
         self.decoder
-            .trajectory(self.frame_data(), self.layout.frame_size, point, out);
+            .trajectories(self.frame_data(), self.layout.frame_size, points, &mut outs);
+        outs
     }
 
     /// One analog channel across every frame and sample, scaled. Empty when out of range.

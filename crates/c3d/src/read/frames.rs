@@ -48,6 +48,9 @@ pub(crate) fn fourth_word<E: Encoding>(fourth: f32, first_half: [u8; 2]) -> i32 
     }
 }
 
+/// Frames whose point bytes [`Decoder::trajectories`] gathers before decoding them.
+const TRAJECTORY_BLOCK: usize = 64;
+
 /// Points whose words [`Decoder::decode_points`] decodes as one slice.
 const POINT_BLOCK: usize = 16;
 
@@ -298,47 +301,78 @@ impl Decoder {
         })
     }
 
-    pub(crate) fn trajectory(
+    /// Several points' positions in every frame, in one pass over the frames: each frame's
+    /// bytes are fetched from memory once for all the points, which is what a pass per point
+    /// cannot do when the frames are larger than the caches. `outs[k]` (cleared first) gets
+    /// `points[k]`'s positions; it stays empty when that point is out of range.
+    pub(crate) fn trajectories(
         &self,
         frames: &[u8],
         frame_size: usize,
-        j: usize,
-        out: &mut Vec<Option<[f32; 3]>>,
+        points: &[usize],
+        outs: &mut [Vec<Option<[f32; 3]>>],
     ) {
         struct F<'d, 'o> {
             d: &'d Decoder,
             frames: &'d [u8],
             frame_size: usize,
-            j: usize,
-            out: &'o mut Vec<Option<[f32; 3]>>,
+            offsets: Vec<(usize, usize)>,
+            outs: &'o mut [Vec<Option<[f32; 3]>>],
         }
         impl EncodingFn<()> for F<'_, '_> {
             fn call<E: Encoding>(self) {
                 let size = 4 * self.d.storage.word_size();
-                let at = self.j * size;
-                if at + size > self.frame_size {
-                    return;
-                }
-                // One short loop body and no capacity check per frame: the loop waits on
-                // memory (one point per frame), so the more frames in flight the better.
                 let d = self.d;
-                self.out
-                    .extend(self.frames.chunks_exact(self.frame_size).map(|frame| {
-                        frame
-                            .get(at..at + size)
-                            .and_then(|b| d.decode_point::<E>(b).position())
-                    }));
+                // The loop waits on memory. Gathering a block of frames' raw point bytes first
+                // (a load and a store each, no branch on the data) keeps many fetches in
+                // flight; decoding them one by one would let only a few frames' worth be.
+                let mut raw = [[0u8; 16]; TRAJECTORY_BLOCK];
+                let block_bytes = TRAJECTORY_BLOCK * self.frame_size;
+                let mut frames = self.frames.chunks(block_bytes);
+                for block in &mut frames {
+                    let n = block.len() / self.frame_size;
+                    for &(k, at) in &self.offsets {
+                        let frames = raw.iter_mut().zip(block.chunks_exact(self.frame_size));
+                        // A copy of constant length is a single load and store.
+                        if size == 16 {
+                            for (r, frame) in frames {
+                                r.copy_from_slice(&frame[at..at + 16]);
+                            }
+                        } else {
+                            for (r, frame) in frames {
+                                r[..8].copy_from_slice(&frame[at..at + 8]);
+                            }
+                        }
+                        let out = &mut self.outs[k];
+                        out.extend(
+                            raw[..n]
+                                .iter()
+                                .map(|r| d.decode_point::<E>(&r[..size]).position()),
+                        );
+                    }
+                }
             }
         }
-        if frame_size == 0 {
+        let size = 4 * self.storage.word_size();
+        let count = frames.len().checked_div(frame_size).unwrap_or(0);
+        let mut offsets = Vec::with_capacity(points.len());
+        for (k, (&j, out)) in points.iter().zip(outs.iter_mut()).enumerate() {
+            out.clear();
+            let at = j.saturating_mul(size);
+            if j < self.points && at + size <= frame_size {
+                out.reserve_exact(count);
+                offsets.push((k, at));
+            }
+        }
+        if offsets.is_empty() {
             return;
         }
         self.processor.dispatch(F {
             d: self,
             frames,
             frame_size,
-            j,
-            out,
+            offsets,
+            outs,
         });
     }
 }
@@ -492,3 +526,47 @@ impl DoubleEndedIterator for Frames<'_> {
 }
 
 impl ExactSizeIterator for Frames<'_> {}
+
+#[cfg(test)]
+mod tests {
+    use crate::{C3d, C3dFile, Processor, Storage, WriteOptions};
+
+    /// 150 frames (two whole gather blocks and part of a third) of three markers, some frames
+    /// invalid, in every encoding: one pass over several points gives what a pass per point
+    /// gives, and what the frames give one by one.
+    #[test]
+    fn trajectories_agree_with_a_pass_per_point_in_every_encoding() {
+        let mut model = C3d::new(100.0);
+        for m in 0..3 {
+            let path: Vec<Option<[f32; 3]>> = (0..150)
+                .map(|i| {
+                    let v = (i * (m + 1)) as f32;
+                    (i % (7 + m) != 3).then_some([v, -v, 1000.0 + v])
+                })
+                .collect();
+            model.add_point(&format!("M{m}"), &path);
+        }
+        for processor in [Processor::Intel, Processor::Dec, Processor::Mips] {
+            for storage in [Storage::Int16, Storage::Float32] {
+                let options = WriteOptions::new(processor, storage);
+                let bytes = crate::write::to_vec(&model, &options).unwrap();
+                let file = C3dFile::parse(&bytes).unwrap();
+                let all = file.trajectories(&[2, 0, 1, 2, 9]);
+                for (k, &j) in [2, 0, 1, 2].iter().enumerate() {
+                    assert_eq!(all[k], file.trajectory(j), "{processor:?} {storage:?} {j}");
+                    let by_frame: Vec<_> = file
+                        .frames()
+                        .map(|f| f.point(j).and_then(|p| p.position()))
+                        .collect();
+                    assert_eq!(all[k], by_frame, "{processor:?} {storage:?} {j}");
+                    assert_eq!(all[k].len(), 150);
+                    assert_eq!(
+                        all[k].iter().filter(|p| p.is_none()).count(),
+                        (149 - 3) / (7 + j) + 1
+                    );
+                }
+                assert!(all[4].is_empty(), "no point 9");
+            }
+        }
+    }
+}

@@ -15,8 +15,7 @@ pub(super) fn build_signal(
     file: &c3d::C3dFile<'_>,
     path: &Path,
 ) -> Result<Signal, CliError> {
-    let m = trajectory(file, args.marker.as_deref(), "moving", path)?;
-    let r = trajectory(file, args.reference.as_deref(), "reference", path)?;
+    let (m, r) = trajectories(file, args, path)?;
     let units = marker_units(file, args.marker.as_deref());
     let need = |v: Option<Vec<signal::Point>>, flag: &str| {
         v.ok_or_else(|| fail(path, format!("--signal {} needs {flag}", args.signal)))
@@ -75,15 +74,34 @@ pub(super) fn fail(path: &Path, m: String) -> CliError {
     CliError::msg(format!("{}: {m}", path.display()))
 }
 
-/// The trajectory of the marker `name` (`what`: moving or reference), if one is named.
-fn trajectory(
+/// The trajectories of the moving and the reference marker, where they are named, decoded in
+/// one pass over the frames.
+fn trajectories(
+    file: &c3d::C3dFile<'_>,
+    args: &CutArgs,
+    path: &Path,
+) -> Result<(Option<Vec<signal::Point>>, Option<Vec<signal::Point>>), CliError> {
+    let moving = marker(file, args.marker.as_deref(), "moving", path)?;
+    let reference = marker(file, args.reference.as_deref(), "reference", path)?;
+    let wanted: Vec<usize> = moving.iter().chain(&reference).copied().collect();
+    let mut decoded = file
+        .trajectories(&wanted)
+        .into_iter()
+        .map(|t| t.into_iter().map(|p| p.map(|c| c.map(f64::from))).collect());
+    let moving = moving.and_then(|_| decoded.next());
+    let reference = reference.and_then(|_| decoded.next());
+    Ok((moving, reference))
+}
+
+/// The index of the marker `name` (`what`: moving or reference), if one is named.
+fn marker(
     file: &c3d::C3dFile<'_>,
     name: Option<&str>,
     what: &str,
     path: &Path,
-) -> Result<Option<Vec<signal::Point>>, CliError> {
+) -> Result<Option<usize>, CliError> {
     let Some(name) = name else { return Ok(None) };
-    let j = super::super::find_marker(file, name, path)?.ok_or_else(|| {
+    let index = super::super::find_marker(file, name, path)?.ok_or_else(|| {
         fail(
             path,
             format!(
@@ -92,12 +110,7 @@ fn trajectory(
             ),
         )
     })?;
-    Ok(Some(
-        file.trajectory(j)
-            .into_iter()
-            .map(|p| p.map(|c| c.map(f64::from)))
-            .collect(),
-    ))
+    Ok(Some(index))
 }
 
 /// The analog channel `channel`, averaged over each frame's samples (NaN where none is finite).
