@@ -74,13 +74,16 @@ pub(super) fn fail(path: &Path, m: String) -> CliError {
     CliError::msg(format!("{}: {m}", path.display()))
 }
 
+/// A marker's positions in every frame, `None` where it is invalid.
+type Trajectory = Vec<signal::Point>;
+
 /// The trajectories of the moving and the reference marker, where they are named, decoded in
 /// one pass over the frames.
 fn trajectories(
     file: &c3d::C3dFile<'_>,
     args: &CutArgs,
     path: &Path,
-) -> Result<(Option<Vec<signal::Point>>, Option<Vec<signal::Point>>), CliError> {
+) -> Result<(Option<Trajectory>, Option<Trajectory>), CliError> {
     let moving = marker(file, args.marker.as_deref(), "moving", path)?;
     let reference = marker(file, args.reference.as_deref(), "reference", path)?;
     let wanted: Vec<usize> = moving.iter().chain(&reference).copied().collect();
