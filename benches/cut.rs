@@ -10,7 +10,9 @@
 //!   map, no sync);
 //! - `write_phases/to_vec_then_write`: the edit into a vector, then written out (the old way,
 //!   without its sync per file);
-//! - `signal/trajectories`: the two markers `cut` reads for its signal, across all frames.
+//! - `signal/one_pass`: the two markers `cut` reads for its signal, across all frames, in one
+//!   pass ([`c3d::C3dFile::trajectories`], what `cut` does);
+//! - `signal/pass_per_marker`: the same with a [`c3d::C3dFile::trajectory_into`] per marker.
 //!
 //! Each phase file is checked once against `Editor::to_vec` before timing.
 
@@ -99,7 +101,10 @@ fn benches(c: &mut Criterion) {
         file.point_index("POST").expect("POST"),
     );
     let (mut a, mut b2) = (Vec::new(), Vec::new());
-    g.bench_function("trajectories", |b| {
+    g.bench_function("one_pass", |b| {
+        b.iter(|| black_box(file.trajectories(black_box(&[m, r]))))
+    });
+    g.bench_function("pass_per_marker", |b| {
         b.iter(|| {
             file.trajectory_into(black_box(m), &mut a);
             file.trajectory_into(black_box(r), &mut b2);
