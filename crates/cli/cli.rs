@@ -29,6 +29,7 @@ goes to stdout or the -o file";
 #[derive(Debug, Parser)]
 #[command(name = "c3dcut", version, after_help = AFTER_HELP, propagate_version = true)]
 pub struct Cli {
+    /// The subcommand and its arguments.
     #[command(subcommand)]
     pub command: Command,
 }
@@ -100,6 +101,7 @@ pub struct FormatArgs {
     pub csv: bool,
 }
 
+/// The arguments of `c3dcut info`.
 #[derive(Debug, Args)]
 pub struct InfoArgs {
     /// C3D files to describe.
@@ -110,6 +112,7 @@ pub struct InfoArgs {
     pub json: bool,
 }
 
+/// The arguments of `c3dcut params`.
 #[derive(Debug, Args)]
 pub struct ParamsArgs {
     /// The C3D file.
@@ -123,6 +126,7 @@ pub struct ParamsArgs {
     pub json: bool,
 }
 
+/// The arguments of `c3dcut export`.
 #[derive(Debug, Args)]
 pub struct ExportArgs {
     /// The C3D file.
@@ -141,6 +145,7 @@ pub struct ExportArgs {
     /// open), as for `crop`.
     #[arg(long, short = 'f', value_name = "A..B", value_parser = parse_range)]
     pub frames: Option<FrameRange>,
+    /// The output format (`--json`, `--csv`).
     #[command(flatten)]
     pub format: FormatArgs,
     /// Write to this file instead of stdout (`-` is stdout).
@@ -193,6 +198,7 @@ pub enum BoundaryArg {
     Max,
 }
 
+/// The arguments of `c3dcut cut`.
 #[derive(Debug, Args)]
 pub struct CutArgs {
     /// C3D files to cut, or folders to search for them (`.c3d` in any case, recursively,
@@ -263,6 +269,7 @@ pub struct CutArgs {
     /// Cut this many files at once (default: all cores). The output is the same for any N.
     #[arg(long, short = 'j', value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: Option<u16>,
+    /// The output format (`--json`, `--csv`).
     #[command(flatten)]
     pub format: FormatArgs,
 }
@@ -278,6 +285,7 @@ pub struct OutputArgs {
     pub force: bool,
 }
 
+/// The arguments of `c3dcut crop`.
 #[derive(Debug, Args)]
 pub struct CropArgs {
     /// The C3D file.
@@ -286,6 +294,7 @@ pub struct CropArgs {
     /// The frames to keep, `A..B` inclusive (`A..` or `..B` leave that end open).
     #[arg(long, short = 'f', value_name = "A..B", value_parser = parse_range)]
     pub frames: FrameRange,
+    /// Where the output goes (`-o`, `--force`).
     #[command(flatten)]
     pub out: OutputArgs,
 }
@@ -293,7 +302,9 @@ pub struct CropArgs {
 /// An inclusive frame range with open ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FrameRange {
+    /// The first frame (inclusive); `None` is the file's first.
     pub first: Option<u32>,
+    /// The last frame (inclusive); `None` is the file's last.
     pub last: Option<u32>,
 }
 
@@ -419,6 +430,7 @@ pub enum StorageArg {
     Float32,
 }
 
+/// The arguments of `c3dcut convert`.
 #[derive(Debug, Args)]
 pub struct ConvertArgs {
     /// The C3D file.
@@ -430,6 +442,7 @@ pub struct ConvertArgs {
     /// The storage to write.
     #[arg(long, value_enum)]
     pub storage: Option<StorageArg>,
+    /// Where the output goes (`-o`, `--force`).
     #[command(flatten)]
     pub out: OutputArgs,
 }

@@ -12,6 +12,7 @@ pub struct CliError {
 }
 
 impl CliError {
+    /// A failure described by `message` alone.
     pub fn msg(message: impl Into<String>) -> CliError {
         CliError {
             message: message.into(),
@@ -19,6 +20,7 @@ impl CliError {
         }
     }
 
+    /// A failure of input or output, reported as the error's own message.
     pub fn io(source: io::Error) -> CliError {
         CliError {
             message: String::new(),

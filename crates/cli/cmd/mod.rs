@@ -1,5 +1,5 @@
-//! One module per subcommand; each takes its arguments and the two output streams, so tests can
-//! run them in-process.
+//! The subcommands: one module per subcommand; each takes its arguments and the two output
+//! streams, so tests can run them in-process (through [`run`]).
 
 mod convert;
 mod crop;
@@ -13,7 +13,9 @@ use std::io::Write;
 use crate::cli::{Cli, Command};
 use crate::output::CliError;
 
-/// Runs the command; returns the exit code for a command that ran (0 or 1).
+/// Runs the command: its data goes to `out`, its warnings and notes to `err`. Returns the exit
+/// code for a command that ran (0, or 1 when it found nothing), or the error that stopped it,
+/// which the caller reports (as [`crate::run`] does).
 pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, CliError> {
     match &cli.command {
         Command::Info(a) => info::run(a, out, err),
@@ -26,14 +28,14 @@ pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, Cl
 }
 
 /// Prints a file's warnings to stderr, prefixed with its path.
-pub fn print_warnings(err: &mut dyn Write, path: &std::path::Path, file: &c3d::C3dFile<'_>) {
+pub(crate) fn print_warnings(err: &mut dyn Write, path: &std::path::Path, file: &c3d::C3dFile<'_>) {
     for w in file.warnings() {
         crate::output::diag(err, format_args!("{}: warning: {w}", path.display()));
     }
 }
 
 /// Writes `bytes` to the output of `args`: an atomic file, or stdout for `-`.
-pub fn write_output(
+pub(crate) fn write_output(
     args: &crate::cli::OutputArgs,
     input: &std::path::Path,
     out: &mut dyn Write,
@@ -48,7 +50,7 @@ pub fn write_output(
 /// (no `Subject:` prefix) matching the labels of two or more subjects, and no label exactly,
 /// is an error listing them: taking the first would silently pick one subject's marker.
 /// `Ok(None)` when no label matches.
-pub fn find_marker(
+pub(crate) fn find_marker(
     file: &c3d::C3dFile<'_>,
     name: &str,
     path: &std::path::Path,
