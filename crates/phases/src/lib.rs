@@ -48,6 +48,7 @@ mod metrics;
 mod paper;
 mod result;
 mod robust;
+mod runs;
 mod stats;
 
 pub mod compare;

@@ -4,7 +4,7 @@
 //! a rate change cannot merge strokes and chatter cannot split them.
 
 use crate::config::RobustOptions;
-use crate::paper::{first_extreme, Run};
+use crate::runs::{first_extreme, Run};
 
 /// How many intervals on each side of a boundary make its local period.
 const NEIGHBOURS: usize = 4;

@@ -29,11 +29,11 @@ mod threshold;
 
 use crate::config::{Boundary, Method, RobustOptions};
 use crate::metrics::{build_phases, SampleInfo};
-use crate::paper::near_gap;
 use crate::period::estimate_period;
 use crate::result::{
     BoundaryInfo, LocalThreshold, Params, Reason, RobustParams, Segmentation, Warning,
 };
+use crate::runs::near_gap;
 use crate::{stats, Error};
 
 use bridge::Bridged;

@@ -11,8 +11,8 @@ use super::checks::Rest;
 use super::clean::Cleaned;
 use super::extremes::raw_extreme;
 use super::threshold::{noise_sd, Thresholds};
-use crate::paper::Run;
 use crate::result::Located;
+use crate::runs::Run;
 
 /// Noise SD (from third differences near an extreme, second differences
 /// in a rest), as a fraction of the local range, below which a signal

@@ -4,7 +4,7 @@
 //! and gaps cannot start a new run.
 
 use super::threshold::Thresholds;
-use crate::paper::{runs_beyond, Run};
+use crate::runs::{runs_beyond, Run};
 
 /// Stage 4. A run without a crossing on one side is not `bounded`.
 pub(super) fn schmitt(y: &[f64], th: &Thresholds) -> Vec<Run> {
