@@ -1,7 +1,11 @@
-//! The command line as users run it: the real `c3dcut` binary on real corpus files, with
+//! The command line as users run it, on real corpus files and the bundled sample, with
 //! `--json` output parsed back and checked field by field, CSV checked cell by cell against
 //! what the `c3d` library decodes, and exit codes, diagnostics and `-o` files checked the way a
 //! script relying on them would.
+//!
+//! The commands run in-process, through the CLI's library ([`crate::util::run`]); what only the
+//! real process shows is checked on the binary ([`crate::util::spawn`]): usage and help, a pipe
+//! closed under it, and (`end_to_end`) that binary and library give the same bytes and codes.
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -9,7 +13,7 @@ use std::process::Output;
 use serde::Deserialize;
 use serde_json::Value;
 
-use crate::util::{close, corpus_file, corpus_files, run, TempDir};
+use crate::util::{close, corpus_file, corpus_files, run, spawn, TempDir};
 
 /// Intel int16, 450 frames at 50 Hz, 26 points, 16 analog channels × 4 samples, 3 header events.
 const EB015PI: &str = "c3dorg-s01-Eb015pi.c3d";
@@ -95,10 +99,21 @@ fn assert_exit(o: &Output, code: i32) {
     );
 }
 
-/// Runs and asserts success with no diagnostics at all.
+/// Runs (in-process) and asserts success with no diagnostics at all.
 #[track_caller]
 fn run_ok(args: &[&str]) -> Output {
-    let o = run(args);
+    checked_ok(args, run(args))
+}
+
+/// Runs the real binary and asserts success with no diagnostics at all.
+#[track_caller]
+fn spawn_ok(args: &[&str]) -> Output {
+    checked_ok(args, spawn(args))
+}
+
+/// `o`, asserted a success with no diagnostics at all.
+#[track_caller]
+fn checked_ok(args: &[&str], o: Output) -> Output {
     assert_exit(&o, 0);
     assert!(
         o.stderr.is_empty(),
@@ -178,14 +193,15 @@ fn assert_cell_f32(cell: &str, want: f32, what: &str) {
     );
 }
 
-/// Usage: help, version and clap's usage errors.
+/// Usage: help, version and clap's usage errors, from the real binary (which prints clap's
+/// messages itself, coloured on a terminal; see `end_to_end` for the in-process runs agreeing).
 mod usage {
     use super::*;
 
     /// `--help` and each subcommand's `--help` exit 0 on stdout and show examples.
     #[test]
     fn help_exits_0_and_shows_examples() {
-        let o = run_ok(&["--help"]);
+        let o = spawn_ok(&["--help"]);
         let text = stdout(&o);
         assert!(text.contains("Examples:"), "{text}");
         for sub in ["c3dcut info", "c3dcut params", "c3dcut export"] {
@@ -193,7 +209,7 @@ mod usage {
         }
         assert!(text.contains("Exit status"), "{text}");
         for sub in ["info", "params", "export"] {
-            let o = run_ok(&[sub, "--help"]);
+            let o = spawn_ok(&[sub, "--help"]);
             let text = stdout(&o);
             assert!(text.contains("Examples:"), "{sub} --help:\n{text}");
             assert!(
@@ -206,7 +222,7 @@ mod usage {
     /// `--version` prints the package version and exits 0.
     #[test]
     fn version_exits_0() {
-        let o = run_ok(&["--version"]);
+        let o = spawn_ok(&["--version"]);
         assert_eq!(
             stdout(&o).trim(),
             format!("c3dcut {}", env!("CARGO_PKG_VERSION"))
@@ -226,7 +242,7 @@ mod usage {
             (&[], "Usage:"),
         ];
         for (args, named) in cases {
-            let o = run(args);
+            let o = spawn(args);
             assert_exit(&o, 2);
             let err = stderr(&o);
             assert!(
@@ -246,7 +262,7 @@ mod usage {
     fn conflicting_export_flags_exit_2() {
         let f = sample();
         for flags in [["--json", "--csv"], ["--residuals", "--analog"]] {
-            let o = run(&["export", s(&f), flags[0], flags[1]]);
+            let o = spawn(&["export", s(&f), flags[0], flags[1]]);
             assert_exit(&o, 2);
             let err = stderr(&o);
             assert!(
@@ -1226,5 +1242,70 @@ mod pipe {
                 String::from_utf8_lossy(&buf)
             );
         }
+    }
+}
+
+/// The binary is the library behind a thin `main`: the same arguments give the same exit code
+/// and the same bytes on stdout and stderr, run in-process or spawned, for successes, "found
+/// nothing" and errors, usage errors and help.
+mod end_to_end {
+    use super::*;
+
+    #[test]
+    fn binary_and_library_agree() {
+        let dir = TempDir::new("e2e");
+        let f = sample();
+        let truncated = truncated_copy(&dir);
+        let missing = dir.path("missing.c3d");
+        let short = dir.path("short.c3d");
+        assert_exit(
+            &run(&["crop", s(&f), "--frames", "1..300", "-o", s(&short)]),
+            0,
+        );
+        let exists = dir.path("exists.csv");
+        std::fs::write(&exists, "kept").expect("write");
+        let cut = ["-m", "LFIN", "-r", "ERGO", "--no-files"];
+        let with_cut = |file: &Path, extra: &[&'static str]| -> Vec<String> {
+            let mut v = vec!["cut".to_string(), s(file).to_string()];
+            v.extend(cut.iter().chain(extra).map(|a| a.to_string()));
+            v
+        };
+        let owned = |args: &[&str]| -> Vec<String> { args.iter().map(|a| a.to_string()).collect() };
+        let cases: Vec<(Vec<String>, i32)> = vec![
+            (owned(&["--help"]), 0),
+            (owned(&["cut", "--help"]), 0),
+            (owned(&["--version"]), 0),
+            (owned(&["info", "--bogus", s(&f)]), 2),
+            (owned(&[]), 2),
+            (owned(&["info", s(&f)]), 0),
+            (owned(&["info", s(&f), s(&truncated), "--json"]), 2),
+            (owned(&["info", s(&missing)]), 2),
+            (owned(&["params", s(&f), "--group", "POINT"]), 0),
+            (owned(&["export", s(&f), "--frames", "..3", "--json"]), 0),
+            (owned(&["export", s(&f), "--markers", "NOSUCH"]), 2),
+            (owned(&["export", s(&f), "-o", s(&exists)]), 2),
+            (with_cut(&f, &[]), 0),
+            (with_cut(&f, &["--json"]), 0),
+            (with_cut(&short, &[]), 1),
+            (with_cut(&truncated, &[]), 2),
+        ];
+        for (args, code) in cases {
+            let args: Vec<&str> = args.iter().map(String::as_str).collect();
+            let spawned = spawn(&args);
+            let in_process = run(&args);
+            assert_exit(&spawned, code);
+            assert_eq!(spawned.status.code(), in_process.status.code(), "{args:?}");
+            assert_eq!(
+                stdout(&spawned),
+                stdout(&in_process),
+                "{args:?}: stdout differs"
+            );
+            assert_eq!(
+                stderr(&spawned),
+                stderr(&in_process),
+                "{args:?}: stderr differs"
+            );
+        }
+        assert_eq!(std::fs::read(&exists).expect("kept"), b"kept");
     }
 }

@@ -942,7 +942,8 @@ fn batch_with_a_terminal_on_stderr_draws_a_bar_and_finishes() {
         "--jobs",
         "2",
     ];
-    let piped = run(&args);
+    // The real process, with stderr a pipe: no bar.
+    let piped = crate::util::spawn(&args);
     assert_exit(&piped, 0);
     assert!(
         piped.stderr.is_empty(),

@@ -8,6 +8,7 @@ mod corpus;
 mod edit;
 mod encodings;
 mod fuzz_replay;
+mod golden;
 mod model_props;
 mod phases_corpus;
 mod readme;

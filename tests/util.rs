@@ -1,7 +1,8 @@
-//! Shared test helpers: where the corpus is, and running the real binary.
+//! Shared test helpers: where the corpus is, and running `c3dcut`: in this process through the
+//! CLI's library ([`run`]), or as the real binary ([`spawn`]).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, ExitStatus, Output};
 
 /// The shared corpus of real files: `$C3D_CORPUS`, or `../shared/c3d-corpus` beside the
 /// checkout. The files are not ours to commit, so they are read where they are.
@@ -89,7 +90,7 @@ pub fn reference(path: &Path) -> serde_json::Value {
     serde_json::from_str(&text).expect("reference JSON parses")
 }
 
-/// Runs `c3dcut` with the arguments.
+/// Runs the real `c3dcut` binary with the arguments.
 pub fn c3dcut(args: &[&std::ffi::OsStr]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_c3dcut"))
         .args(args)
@@ -122,10 +123,45 @@ pub fn boundary_frames(report: &serde_json::Value) -> Vec<u64> {
     b
 }
 
-/// Shorthand for string arguments.
+/// Runs `c3dcut` with `args` in this process, through the CLI's library
+/// ([`c3dcut::run_args`]): what the binary runs once it has parsed its arguments, with stdout
+/// and stderr in memory. The result reads like a spawned run's: the exit code in `status`,
+/// the bytes of both streams. (The library renders clap's help and usage errors without
+/// colour, as the binary prints them when they do not go to a terminal.)
+///
+/// Use [`spawn`] for what only the real process shows: its exit status as the system sees it,
+/// pipes closed under it, a terminal on stderr (the progress bar), clap's own printing.
 pub fn run(args: &[&str]) -> Output {
+    let mut stdout = Vec::new();
+    let mut stderr = Vec::new();
+    let argv = std::iter::once("c3dcut").chain(args.iter().copied());
+    let code = c3dcut::run_args(argv, &mut stdout, &mut stderr);
+    Output {
+        status: exit_status(code),
+        stdout,
+        stderr,
+    }
+}
+
+/// Runs the real binary with string arguments (see [`run`] for the in-process run).
+pub fn spawn(args: &[&str]) -> Output {
     let a: Vec<&std::ffi::OsStr> = args.iter().map(std::ffi::OsStr::new).collect();
     c3dcut(&a)
+}
+
+/// The status of a process that exited with `code`.
+#[cfg(unix)]
+fn exit_status(code: u8) -> ExitStatus {
+    use std::os::unix::process::ExitStatusExt;
+    // A wait status: the exit code in the second byte, no signal.
+    ExitStatus::from_raw(i32::from(code) << 8)
+}
+
+/// The status of a process that exited with `code`.
+#[cfg(windows)]
+fn exit_status(code: u8) -> ExitStatus {
+    use std::os::windows::process::ExitStatusExt;
+    ExitStatus::from_raw(u32::from(code))
 }
 
 /// A fresh temporary directory under the target folder, removed on drop.
