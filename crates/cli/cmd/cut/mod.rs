@@ -25,86 +25,133 @@ use self::events::EventsUsed;
 use self::report::{PhaseRow, Report};
 use self::signal::{build_signal, wants_signal, Signal};
 
+/// Runs `c3dcut cut`: cuts every input (in parallel), reports each in input order, and
+/// returns 2 when a file could not be cut, 1 when one had no phase, 0 otherwise.
 pub fn run(args: &CutArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, CliError> {
     let config = config(args)?;
     let files = batch::inputs(&args.files)?;
     let plan = batch::Plan::new(args, &files)?;
-    let inputs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
-    // The CSV outputs are opened first, so an existing one is refused before any work.
-    let mut summary = args
-        .summary
-        .as_deref()
-        .map(|p| AtomicFile::create(p, args.force, &inputs))
-        .transpose()?;
-    let mut curves = args
-        .curves
-        .as_deref()
-        .map(|p| AtomicFile::create(p, args.force, &inputs))
-        .transpose()?;
-    let n = files.len();
-    let outcomes = batch::map_in_order(n, args.jobs, |k| {
+    let tables = Tables::open(args, &files)?;
+    let outcomes = batch::map_in_order(files.len(), args.jobs, |k| {
         let mut diagnostics = Vec::new();
-        let path = &files[k];
-        let r = cut_one(args, &config, path, plan.plot(k), &mut diagnostics);
-        (r, diagnostics)
+        let cut = cut_one(args, &config, &files[k], plan.plot(k), &mut diagnostics);
+        (cut, diagnostics)
     })?;
-    let mut reports = Vec::new();
-    let mut failures = 0;
-    let mut empty = 0;
-    for ((r, diagnostics), path) in outcomes.into_iter().zip(&files) {
+    let tally = report_each(args, outcomes, &files, out, err)?;
+    if args.format.json {
+        report::write_json(out, &tally.reports, files.len() == 1)?;
+    } else if args.format.csv {
+        report::write_csv(out, &tally.reports)?;
+    }
+    tables.write(&tally.reports)?;
+    Ok(tally.exit_code(files.len(), err))
+}
+
+/// The CSV files of a whole run (`--summary`, `--curves`), opened before any work so that an
+/// existing one is refused before anything is cut.
+struct Tables {
+    summary: Option<AtomicFile>,
+    curves: Option<AtomicFile>,
+}
+
+impl Tables {
+    fn open(args: &CutArgs, files: &[PathBuf]) -> Result<Tables, CliError> {
+        let inputs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+        let open = |path: Option<&Path>| {
+            path.map(|p| AtomicFile::create(p, args.force, &inputs))
+                .transpose()
+        };
+        Ok(Tables {
+            summary: open(args.summary.as_deref())?,
+            curves: open(args.curves.as_deref())?,
+        })
+    }
+
+    /// Writes and commits the tables of `reports`.
+    fn write(self, reports: &[Report]) -> Result<(), CliError> {
+        if let Some(mut file) = self.summary {
+            compare::write_summary(file.writer(), reports)?;
+            file.commit_unsynced()?;
+        }
+        if let Some(mut file) = self.curves {
+            compare::write_curves(file.writer(), reports)?;
+            file.commit_unsynced()?;
+        }
+        Ok(())
+    }
+}
+
+/// What the files of a run gave: the reports of those that were cut, and how many failed or
+/// had no phase.
+struct Tally {
+    reports: Vec<Report>,
+    failures: usize,
+    empty: usize,
+}
+
+impl Tally {
+    /// 2 when a file failed (with a count of them for a batch), 1 when one had no phase.
+    fn exit_code(&self, files: usize, err: &mut dyn Write) -> u8 {
+        if self.failures > 0 {
+            if files > 1 {
+                diag(
+                    err,
+                    format_args!("{} of {files} files could not be cut", self.failures),
+                );
+            }
+            2
+        } else if self.empty > 0 {
+            1
+        } else {
+            0
+        }
+    }
+}
+
+/// Writes each file's diagnostics, and its text report unless the run reports as JSON or CSV,
+/// in input order; says which files had no phase and why. A closed stdout stops the run.
+fn report_each(
+    args: &CutArgs,
+    outcomes: Vec<(Result<Report, CliError>, Vec<u8>)>,
+    files: &[PathBuf],
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<Tally, CliError> {
+    let mut tally = Tally {
+        reports: Vec::new(),
+        failures: 0,
+        empty: 0,
+    };
+    for ((cut, diagnostics), path) in outcomes.into_iter().zip(files) {
         err.write_all(&diagnostics)?;
-        match r {
-            Ok(r) => {
-                if r.phases.is_empty() {
+        match cut {
+            Ok(report) => {
+                if report.phases.is_empty() {
+                    let reasons: Vec<&str> =
+                        report.warnings.iter().map(|w| w.message.as_str()).collect();
                     diag(
                         err,
                         format_args!(
                             "{}: no phases found ({})",
                             path.display(),
-                            r.warnings
-                                .iter()
-                                .map(|w| w.message.as_str())
-                                .collect::<Vec<_>>()
-                                .join("; ")
+                            reasons.join("; ")
                         ),
                     );
-                    empty += 1;
+                    tally.empty += 1;
                 }
                 if !args.format.json && !args.format.csv {
-                    report::write_text(out, &r)?;
+                    report::write_text(out, &report)?;
                 }
-                reports.push(r);
+                tally.reports.push(report);
             }
             Err(e) if e.is_broken_pipe() => return Err(e),
             Err(e) => {
                 diag(err, e);
-                failures += 1;
+                tally.failures += 1;
             }
         }
     }
-    if args.format.json {
-        report::write_json(out, &reports, n == 1)?;
-    } else if args.format.csv {
-        report::write_csv(out, &reports)?;
-    }
-    if let Some(mut f) = summary.take() {
-        compare::write_summary(f.writer(), &reports)?;
-        f.commit_unsynced()?;
-    }
-    if let Some(mut f) = curves.take() {
-        compare::write_curves(f.writer(), &reports)?;
-        f.commit_unsynced()?;
-    }
-    if failures > 0 {
-        if n > 1 {
-            diag(
-                err,
-                format_args!("{failures} of {n} files could not be cut"),
-            );
-        }
-        return Ok(2);
-    }
-    Ok(if empty > 0 { 1 } else { 0 })
+    Ok(tally)
 }
 
 fn config(args: &CutArgs) -> Result<Config, CliError> {

@@ -87,19 +87,35 @@ pub(super) fn write_json(
 }
 
 /// The text report: a header line, the phase table, the comparison and the warnings.
-pub(super) fn write_text(out: &mut dyn Write, r: &Report) -> Result<(), CliError> {
-    let units = if r.units.is_empty() {
+pub(super) fn write_text(out: &mut dyn Write, report: &Report) -> Result<(), CliError> {
+    write_heading(out, report)?;
+    if report.phases.is_empty() {
+        return Ok(());
+    }
+    write_phase_table(out, &report.phases)?;
+    if let Some(comparison) = &report.comparison {
+        compare::write_text_summary(out, comparison, &report.units)?;
+    }
+    for warning in &report.warnings {
+        writeln!(out, "  warning: {}", warning.message)?;
+    }
+    Ok(())
+}
+
+/// The report's first line: the file, how many phases, and what they were cut at or by.
+fn write_heading(out: &mut dyn Write, report: &Report) -> Result<(), CliError> {
+    let units = if report.units.is_empty() {
         "no units"
     } else {
-        &r.units
+        &report.units
     };
-    match (&r.at_events, &r.signal) {
-        (Some(e), signal) => writeln!(
+    match (&report.at_events, &report.signal) {
+        (Some(events), signal) => writeln!(
             out,
             "{}: {} phases between {} events{}",
-            r.file,
-            r.phases.len(),
-            e.describe(),
+            report.file,
+            report.phases.len(),
+            events.describe(),
             signal.as_ref().map_or_else(String::new, |s| format!(
                 ", statistics of the {s} ({units})"
             ))
@@ -107,16 +123,18 @@ pub(super) fn write_text(out: &mut dyn Write, r: &Report) -> Result<(), CliError
         (None, signal) => writeln!(
             out,
             "{}: {} phases of the {} ({units}), {} method, midline {:.2}",
-            r.file,
-            r.phases.len(),
+            report.file,
+            report.phases.len(),
             signal.as_deref().unwrap_or("signal"),
-            r.method,
-            r.midline.unwrap_or(f64::NAN)
+            report.method,
+            report.midline.unwrap_or(f64::NAN)
         )?,
     }
-    if r.phases.is_empty() {
-        return Ok(());
-    }
+    Ok(())
+}
+
+/// The phase table: a column header, then one line per phase.
+fn write_phase_table(out: &mut dyn Write, phases: &[PhaseRow]) -> Result<(), CliError> {
     writeln!(
         out,
         "{:>5} {:>6} {:>10} {:>10} {:>10} {:>7} {:>7} {:>8} {:>7} {:>9} {:>7}  file",
@@ -136,35 +154,30 @@ pub(super) fn write_text(out: &mut dyn Write, r: &Report) -> Result<(), CliError
         Some(v) => format!("{v:>width$.2}"),
         None => format!("{:>width$}", "-"),
     };
-    for p in &r.phases {
+    for phase in phases {
         writeln!(
             out,
             "{:>5} {:>6} {} {} {} {:>7} {:>7} {:>8.3} {:>7} {} {:>7}  {}{}",
-            p.phase,
-            p.frames,
-            num(p.max, 10),
-            num(p.min, 10),
-            num(p.mean, 10),
-            p.start_frame,
-            p.end_frame,
-            p.duration_s,
-            p.rate_per_min
+            phase.phase,
+            phase.frames,
+            num(phase.max, 10),
+            num(phase.min, 10),
+            num(phase.mean, 10),
+            phase.start_frame,
+            phase.end_frame,
+            phase.duration_s,
+            phase
+                .rate_per_min
                 .map_or_else(|| "-".into(), |v| format!("{v:.1}")),
-            num(p.rms_from_mean, 9),
-            if p.outlier { "yes" } else { "-" },
-            p.file.as_deref().unwrap_or("-"),
-            if p.flags.is_empty() {
+            num(phase.rms_from_mean, 9),
+            if phase.outlier { "yes" } else { "-" },
+            phase.file.as_deref().unwrap_or("-"),
+            if phase.flags.is_empty() {
                 ""
             } else {
                 "  (flagged)"
             }
         )?;
-    }
-    if let Some(c) = &r.comparison {
-        compare::write_text_summary(out, c, &r.units)?;
-    }
-    for w in &r.warnings {
-        writeln!(out, "  warning: {}", w.message)?;
     }
     Ok(())
 }
