@@ -388,6 +388,33 @@ fn cut_errors() {
     golden("cut-constant", "txt", &constant, 2, None);
 }
 
+/// A batch: the sample, a copy too short for two strokes (no phase: exit 1) and a truncated
+/// copy (an error: exit 2), reported in input order as text, one JSON array and one CSV.
+#[test]
+fn cut_a_batch() {
+    let dir = TempDir::new("golden-batch");
+    let sample = sample();
+    let short = dir.path("short.c3d");
+    let crop = ["crop", &sample, "--frames", "1..300", "-o", s(&short)];
+    golden("batch-crop", "txt", &crop, 0, Some(&dir));
+    let truncated = dir.path("truncated.c3d");
+    let bytes = std::fs::read(&sample).expect("the bundled sample");
+    std::fs::write(&truncated, &bytes[..700]).expect("write truncated copy");
+    let files = [sample.as_str(), s(&short), s(&truncated)];
+    for (ext, flag) in [
+        ("txt", None),
+        ("json", Some("--json")),
+        ("csv", Some("--csv")),
+    ] {
+        let tail: Vec<&str> = ["--no-files", "--jobs", "2"]
+            .into_iter()
+            .chain(flag)
+            .collect();
+        let args = cut_args(&[&["cut"][..], &files[..]].concat(), &tail);
+        golden("cut-batch", ext, &args, 2, Some(&dir));
+    }
+}
+
 #[test]
 fn synthetic_info_and_cut() {
     let dir = TempDir::new("golden-synthetic");
