@@ -179,54 +179,63 @@ impl RobustOptions {
     /// Rejects values that would make the detector meaningless, before any
     /// work is done, with the option's name in the error.
     pub fn validate(&self, rate_hz: f64) -> Result<(), Error> {
-        let o = self;
-        check("max_gap_s", o.max_gap_s, o.max_gap_s >= 0.0, ">= 0")?;
+        check("max_gap_s", self.max_gap_s, self.max_gap_s >= 0.0, ">= 0")?;
         check(
             "hysteresis",
-            o.hysteresis,
-            (0.0..0.5).contains(&o.hysteresis),
+            self.hysteresis,
+            (0.0..0.5).contains(&self.hysteresis),
             "in [0, 0.5)",
         )?;
-        check("noise_band", o.noise_band, o.noise_band >= 0.0, ">= 0")?;
-        check("rest_min_s", o.rest_min_s, o.rest_min_s > 0.0, "> 0")?;
-        if let Some(v) = o.min_phase_s {
+        check(
+            "noise_band",
+            self.noise_band,
+            self.noise_band >= 0.0,
+            ">= 0",
+        )?;
+        check("rest_min_s", self.rest_min_s, self.rest_min_s > 0.0, "> 0")?;
+        if let Some(v) = self.min_phase_s {
             check("min_phase_s", v, v >= 0.0, ">= 0")?;
         }
         check(
             "min_phase_periods",
-            o.min_phase_periods,
-            o.min_phase_periods >= 0.0,
+            self.min_phase_periods,
+            self.min_phase_periods >= 0.0,
             ">= 0",
         )?;
-        if let Some(v) = o.period_s {
+        if let Some(v) = self.period_s {
             check("period_s", v, v > 0.0, "> 0")?;
         }
-        check("max_period_s", o.max_period_s, o.max_period_s > 0.0, "> 0")?;
         check(
-            "window_periods",
-            o.window_periods,
-            o.window_periods > 0.0,
+            "max_period_s",
+            self.max_period_s,
+            self.max_period_s > 0.0,
             "> 0",
         )?;
-        if let Some(v) = o.window_s {
+        check(
+            "window_periods",
+            self.window_periods,
+            self.window_periods > 0.0,
+            "> 0",
+        )?;
+        if let Some(v) = self.window_s {
             check("window_s", v, v > 0.0, "> 0")?;
         }
         check(
             "percentile",
-            o.percentile,
-            (0.0..50.0).contains(&o.percentile),
+            self.percentile,
+            (0.0..50.0).contains(&self.percentile),
             "in [0, 50)",
         )?;
         check(
             "rest_fraction",
-            o.rest_fraction,
-            (0.0..=1.0).contains(&o.rest_fraction),
+            self.rest_fraction,
+            (0.0..=1.0).contains(&self.rest_fraction),
             "in [0, 1]",
         )?;
-        if let Some(v) = o.spike_fraction {
+        if let Some(v) = self.spike_fraction {
             check("spike_fraction", v, v > 0.0, "> 0")?;
         }
-        if let Some(v) = o.lowpass_hz {
+        if let Some(v) = self.lowpass_hz {
             check(
                 "lowpass_hz",
                 v,
@@ -234,24 +243,24 @@ impl RobustOptions {
                 "above 0 and below half the sample rate",
             )?;
         }
-        let order = o.filter_order as f64;
+        let order = self.filter_order as f64;
         check(
             "filter_order",
             order,
-            (1..=8).contains(&o.filter_order),
+            (1..=8).contains(&self.filter_order),
             "1 to 8",
         )?;
-        check("refine_s", o.refine_s, o.refine_s >= 0.0, ">= 0")?;
+        check("refine_s", self.refine_s, self.refine_s >= 0.0, ">= 0")?;
         check(
             "fit_level",
-            o.fit_level,
-            o.fit_level > 0.0 && o.fit_level < 1.0,
+            self.fit_level,
+            self.fit_level > 0.0 && self.fit_level < 1.0,
             "in (0, 1)",
         )?;
         check(
             "long_phase_factor",
-            o.long_phase_factor,
-            o.long_phase_factor > 1.0,
+            self.long_phase_factor,
+            self.long_phase_factor > 1.0,
             "> 1",
         )?;
         Ok(())

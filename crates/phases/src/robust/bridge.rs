@@ -36,11 +36,11 @@ impl Bridged {
 pub(super) fn bridge(
     c: &Cleaned,
     rate_hz: f64,
-    o: &RobustOptions,
+    options: &RobustOptions,
     warnings: &mut Vec<Warning>,
 ) -> Result<Bridged, Error> {
     let n = c.x.len();
-    let max_gap_frames = (o.max_gap_s * rate_hz).round() as usize;
+    let max_gap_frames = (options.max_gap_s * rate_hz).round() as usize;
     let mut y: Vec<f64> =
         c.x.iter()
             .zip(&c.valid)
@@ -75,13 +75,14 @@ pub(super) fn bridge(
     }
     let y_valid: Vec<bool> = y.iter().map(|v| v.is_finite()).collect();
     let remaining = find_gaps(&y_valid);
-    let filtered = if let Some(fc) = o.lowpass_hz {
-        let f =
-            Butterworth::lowpass(o.filter_order, fc, rate_hz).ok_or(Error::InvalidParameter {
+    let filtered = if let Some(fc) = options.lowpass_hz {
+        let f = Butterworth::lowpass(options.filter_order, fc, rate_hz).ok_or(
+            Error::InvalidParameter {
                 name: "lowpass_hz",
                 value: fc,
                 expected: "above 0 and below half the sample rate",
-            })?;
+            },
+        )?;
         let z = f.filtfilt(&fill_all(&y, &remaining));
         for ((v, f), &ok) in y.iter_mut().zip(z).zip(&y_valid) {
             *v = if ok { f } else { f64::NAN };
@@ -118,12 +119,12 @@ mod tests {
     fn short_gaps_are_bridged_long_ones_stay() {
         let nan = f64::NAN;
         let c = cleaned(vec![0.0, nan, 2.0, nan, nan, nan, 6.0, nan]);
-        let o = RobustOptions {
+        let options = RobustOptions {
             max_gap_s: 0.02,
             ..RobustOptions::default()
         };
         let mut w = Vec::new();
-        let b = bridge(&c, 100.0, &o, &mut w).unwrap();
+        let b = bridge(&c, 100.0, &options, &mut w).unwrap();
         assert_eq!(b.y[1], 1.0);
         assert!(b.y[3].is_nan() && b.y[7].is_nan());
         assert_eq!(

@@ -30,9 +30,14 @@ pub(super) struct Rest {
 /// The rests of `y`: runs of still blocks lasting at least `rest_min_s`. A
 /// block with fewer than half its samples valid is not still (a gap is no
 /// rest).
-pub(super) fn rests(y: &[f64], th: &Thresholds, rate_hz: f64, o: &RobustOptions) -> Vec<Rest> {
+pub(super) fn rests(
+    y: &[f64],
+    th: &Thresholds,
+    rate_hz: f64,
+    options: &RobustOptions,
+) -> Vec<Rest> {
     let w = ((STILL_BLOCK_S * rate_hz).round() as usize).max(2);
-    let min_len = (o.rest_min_s * rate_hz).round() as usize;
+    let min_len = (options.rest_min_s * rate_hz).round() as usize;
     let mut out = Vec::new();
     let mut open: Option<usize> = None;
     let close = |start: Option<usize>, end: usize, out: &mut Vec<Rest>| {
@@ -112,10 +117,10 @@ pub(super) fn flag_rests(
     phases: &mut [Phase],
     rests: &[Rest],
     rate_hz: f64,
-    o: &RobustOptions,
+    options: &RobustOptions,
     warnings: &mut Vec<Warning>,
 ) {
-    let min_len = (o.rest_min_s * rate_hz).round() as usize;
+    let min_len = (options.rest_min_s * rate_hz).round() as usize;
     let mut flagged = Vec::new();
     for p in phases.iter_mut() {
         let longest = rests

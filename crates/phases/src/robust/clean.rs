@@ -24,7 +24,7 @@ pub(super) struct Cleaned {
 pub(super) fn clean(
     d: &[f64],
     sign: f64,
-    o: &RobustOptions,
+    options: &RobustOptions,
     warnings: &mut Vec<Warning>,
 ) -> Result<Cleaned, Error> {
     let n = d.len();
@@ -43,8 +43,9 @@ pub(super) fn clean(
     if finite < n {
         warnings.push(Warning::InvalidSamples { count: n - finite });
     }
-    let (mut lo, mut hi) = robust_extremes(&x, &valid, o.percentile).unwrap_or((raw_lo, raw_hi));
-    if let Some(f) = o.spike_fraction {
+    let (mut lo, mut hi) =
+        robust_extremes(&x, &valid, options.percentile).unwrap_or((raw_lo, raw_hi));
+    if let Some(f) = options.spike_fraction {
         let spikes = find_spikes(&x, &valid, f * (hi - lo));
         if !spikes.is_empty() {
             for &s in &spikes {
@@ -65,7 +66,7 @@ pub(super) fn clean(
             if a >= b {
                 return Err(Error::Constant { value: sign * a });
             }
-            (lo, hi) = robust_extremes(&x, &valid, o.percentile).unwrap_or((a, b));
+            (lo, hi) = robust_extremes(&x, &valid, options.percentile).unwrap_or((a, b));
         }
     }
     Ok(Cleaned {
@@ -178,11 +179,11 @@ mod tests {
     #[test]
     fn maxima_are_minima_of_the_negated_signal() {
         let d = [1.0, 3.0, 2.0];
-        let o = RobustOptions {
+        let options = RobustOptions {
             spike_fraction: None,
             ..RobustOptions::default()
         };
-        let c = clean(&d, -1.0, &o, &mut Vec::new()).unwrap();
+        let c = clean(&d, -1.0, &options, &mut Vec::new()).unwrap();
         assert_eq!(c.x, vec![-1.0, -3.0, -2.0]);
         assert!(matches!(
             clean(&[2.0; 4], 1.0, &RobustOptions::default(), &mut Vec::new()),

@@ -55,14 +55,14 @@ pub(super) fn local_periods(indices: &[usize]) -> Option<Vec<f64>> {
 
 /// The minimum phase duration at each candidate, in samples: `min_phase_s`
 /// when given, otherwise `min_phase_periods` of the local period.
-pub(super) fn min_frames(indices: &[usize], rate_hz: f64, o: &RobustOptions) -> Vec<usize> {
-    if let Some(s) = o.min_phase_s {
+pub(super) fn min_frames(indices: &[usize], rate_hz: f64, options: &RobustOptions) -> Vec<usize> {
+    if let Some(s) = options.min_phase_s {
         return vec![(s * rate_hz).round() as usize; indices.len()];
     }
     match local_periods(indices) {
         Some(p) => p
             .iter()
-            .map(|&p| (o.min_phase_periods * p).round() as usize)
+            .map(|&p| (options.min_phase_periods * p).round() as usize)
             .collect(),
         None => vec![0; indices.len()],
     }
@@ -118,10 +118,15 @@ pub(super) fn keep_apart(values: &[(usize, f64)], min: &[usize]) -> (Vec<usize>,
 
 /// The candidates' sample indices after [`keep_apart`] with local minimum
 /// durations: the cycles a threshold pass is rebuilt from.
-pub(super) fn separated(y: &[f64], runs: &[Run], rate_hz: f64, o: &RobustOptions) -> Vec<usize> {
+pub(super) fn separated(
+    y: &[f64],
+    runs: &[Run],
+    rate_hz: f64,
+    options: &RobustOptions,
+) -> Vec<usize> {
     let c = coarse(y, runs);
     let idx: Vec<usize> = c.iter().map(|v| v.0).collect();
-    let (kept, _) = keep_apart(&c, &min_frames(&idx, rate_hz, o));
+    let (kept, _) = keep_apart(&c, &min_frames(&idx, rate_hz, options));
     kept.iter().filter_map(|&k| idx.get(k).copied()).collect()
 }
 

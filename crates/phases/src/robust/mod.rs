@@ -66,45 +66,65 @@ pub(crate) fn detect(
     d: &[f64],
     rate_hz: f64,
     boundary: Boundary,
-    o: &RobustOptions,
+    options: &RobustOptions,
 ) -> Result<Segmentation, Error> {
-    o.validate(rate_hz)?;
+    options.validate(rate_hz)?;
     let sign = boundary.sign();
     let mut warnings = Vec::new();
-    let c = clean::clean(d, sign, o, &mut warnings)?;
-    let b = bridge::bridge(&c, rate_hz, o, &mut warnings)?;
-    let seed = seed(&b, rate_hz, o, &mut warnings);
-    let th = local_threshold(&b, &c, &seed, rate_hz, o);
-    let rests = checks::rests(&b.y, &th, rate_hz, o);
-    let placed = place(d, &c, &b, &th, &rests, sign, rate_hz, o);
+    let cleaned = clean::clean(d, sign, options, &mut warnings)?;
+    let bridged = bridge::bridge(&cleaned, rate_hz, options, &mut warnings)?;
+    let seed = seed(&bridged, rate_hz, options, &mut warnings);
+    let thresholds = local_threshold(&bridged, &cleaned, &seed, rate_hz, options);
+    let rests = checks::rests(&bridged.y, &thresholds, rate_hz, options);
+    let placed = place(
+        d,
+        &cleaned,
+        &bridged,
+        &thresholds,
+        &rests,
+        sign,
+        rate_hz,
+        options,
+    );
     warnings.extend(Warning::about_boundaries(&placed.boundaries));
     let info = SampleInfo {
         d,
-        valid: &c.valid,
-        interpolated: &b.interpolated,
-        max_gap_frames: b.max_gap_frames,
+        valid: &cleaned.valid,
+        interpolated: &bridged.interpolated,
+        max_gap_frames: bridged.max_gap_frames,
     };
-    let idx: Vec<usize> = placed.boundaries.iter().map(|b| b.index).collect();
-    let mut phases = build_phases(&info, &idx, rate_hz, boundary, None, &mut warnings);
-    checks::flag_rests(&mut phases, &rests, rate_hz, o, &mut warnings);
-    checks::flag_long(&mut phases, o.long_phase_factor, &mut warnings);
-    let periods = extremes::local_periods(&idx).unwrap_or_default();
+    let indices: Vec<usize> = placed
+        .boundaries
+        .iter()
+        .map(|boundary| boundary.index)
+        .collect();
+    let mut phases = build_phases(&info, &indices, rate_hz, boundary, None, &mut warnings);
+    checks::flag_rests(&mut phases, &rests, rate_hz, options, &mut warnings);
+    checks::flag_long(&mut phases, options.long_phase_factor, &mut warnings);
+    let periods = extremes::local_periods(&indices).unwrap_or_default();
     checks::annotate(
         &mut phases,
-        &th,
+        &thresholds,
         sign,
         &periods,
         &placed.min_frames,
         rate_hz,
     );
-    let params = params(o, &seed, &b, &placed.min_frames, &periods, rate_hz);
+    let params = params(
+        options,
+        &seed,
+        &bridged,
+        &placed.min_frames,
+        &periods,
+        rate_hz,
+    );
     Ok(Segmentation {
         method: Method::Robust,
         boundary,
-        midline: sign * (c.lo + c.hi) / 2.0,
-        threshold: Some(summary(&c, &th, sign)),
+        midline: sign * (cleaned.lo + cleaned.hi) / 2.0,
+        threshold: Some(summary(&cleaned, &thresholds, sign)),
         samples: d.len(),
-        valid_samples: c.finite,
+        valid_samples: cleaned.finite,
         phases,
         boundaries: placed.boundaries,
         rejected: placed.rejected,
@@ -120,11 +140,16 @@ pub(crate) fn detect(
 
 /// The seed period: given, or the estimated fundamental; it sizes the seed
 /// threshold windows (the whole signal without one).
-fn seed(b: &Bridged, rate_hz: f64, o: &RobustOptions, warnings: &mut Vec<Warning>) -> Seed {
-    let n = b.y.len();
-    let (period_s, source) = match o.period_s {
+fn seed(
+    bridged: &Bridged,
+    rate_hz: f64,
+    options: &RobustOptions,
+    warnings: &mut Vec<Warning>,
+) -> Seed {
+    let n = bridged.y.len();
+    let (period_s, source) = match options.period_s {
         Some(p) => (Some(p), "given"),
-        None => match estimate_period(&b.filled(), rate_hz, o.max_period_s) {
+        None => match estimate_period(&bridged.filled(), rate_hz, options.max_period_s) {
             Some(p) => (Some(p), "estimated"),
             None => (None, "none"),
         },
@@ -132,9 +157,9 @@ fn seed(b: &Bridged, rate_hz: f64, o: &RobustOptions, warnings: &mut Vec<Warning
     if period_s.is_none() {
         warnings.push(Warning::NoPeriod);
     }
-    let window_frames = o
+    let window_frames = options
         .window_s
-        .or(period_s.map(|p| p * o.window_periods))
+        .or(period_s.map(|p| p * options.window_periods))
         .map(|w| (w * rate_hz).round() as usize)
         .unwrap_or(n)
         .clamp(3, n.max(3));
@@ -148,24 +173,35 @@ fn seed(b: &Bridged, rate_hz: f64, o: &RobustOptions, warnings: &mut Vec<Warning
 /// Stage 3 in full: the seed threshold, then [`CYCLE_PASSES`] rebuilds
 /// from the cycles between the separated candidates of the previous one.
 fn local_threshold(
-    b: &Bridged,
-    c: &Cleaned,
+    bridged: &Bridged,
+    cleaned: &Cleaned,
     seed: &Seed,
     rate_hz: f64,
-    o: &RobustOptions,
+    options: &RobustOptions,
 ) -> Thresholds {
-    let mut th = threshold::seed(&b.y, seed.window_frames, o, c.lo, c.hi);
-    let (windows, rest_windows) = (th.windows, th.rest_windows);
+    let mut thresholds = threshold::seed(
+        &bridged.y,
+        seed.window_frames,
+        options,
+        cleaned.lo,
+        cleaned.hi,
+    );
+    let (windows, rest_windows) = (thresholds.windows, thresholds.rest_windows);
     for _ in 0..CYCLE_PASSES {
-        let cuts = extremes::separated(&b.y, &runs::schmitt(&b.y, &th), rate_hz, o);
-        match threshold::from_cycles(&b.y, &cuts, o, &th) {
-            Some(next) => th = next,
+        let cuts = extremes::separated(
+            &bridged.y,
+            &runs::schmitt(&bridged.y, &thresholds),
+            rate_hz,
+            options,
+        );
+        match threshold::from_cycles(&bridged.y, &cuts, options, &thresholds) {
+            Some(next) => thresholds = next,
             None => break,
         }
     }
-    th.windows = windows;
-    th.rest_windows = rest_windows;
-    th
+    thresholds.windows = windows;
+    thresholds.rest_windows = rest_windows;
+    thresholds
 }
 
 /// Stages 4 to 6 on the final threshold: runs, refined extremes, and the
@@ -173,30 +209,30 @@ fn local_threshold(
 #[allow(clippy::too_many_arguments)]
 fn place(
     d: &[f64],
-    c: &Cleaned,
-    b: &Bridged,
-    th: &Thresholds,
+    cleaned: &Cleaned,
+    bridged: &Bridged,
+    thresholds: &Thresholds,
     rests: &[Rest],
     sign: f64,
     rate_hz: f64,
-    o: &RobustOptions,
+    options: &RobustOptions,
 ) -> Placed {
-    let locator = refine::Locator::new(c, b, th, rests, rate_hz, o);
+    let locator = refine::Locator::new(cleaned, bridged, thresholds, rests, rate_hz, options);
     let info = |index: usize, reason: Reason| BoundaryInfo {
         index,
         value: d.get(index).copied().unwrap_or(f64::NAN),
-        threshold: sign * th.mid.get(index).copied().unwrap_or(f64::NAN),
-        near_gap: near_gap(&c.valid, index),
+        threshold: sign * thresholds.mid.get(index).copied().unwrap_or(f64::NAN),
+        near_gap: near_gap(&cleaned.valid, index),
         reason,
     };
     let mut candidates = Vec::new();
     let mut rejected = Vec::new();
-    for run in runs::schmitt(&b.y, th) {
+    for run in runs::schmitt(&bridged.y, thresholds) {
         let (run_start, run_end) = (run.start, run.end);
         match (locator.locate(run), run.bounded) {
             (None, _) => rejected.push(info(run_start, Reason::AllInvalid { run_start, run_end })),
             (Some((i, _)), false) => rejected.push(info(i, Reason::EdgeRun { run_start, run_end })),
-            (Some((i, _)), true) if next_to_long_gap(&b.y, i) => {
+            (Some((i, _)), true) if next_to_long_gap(&bridged.y, i) => {
                 rejected.push(info(i, Reason::HiddenInGap { run_start, run_end }))
             }
             (Some((i, located)), true) => candidates.push(info(
@@ -209,15 +245,16 @@ fn place(
             )),
         }
     }
-    let idx: Vec<usize> = candidates.iter().map(|b| b.index).collect();
+    let indices: Vec<usize> = candidates.iter().map(|boundary| boundary.index).collect();
     let values: Vec<(usize, f64)> = candidates
         .iter()
-        .map(|b| (b.index, sign * b.value))
+        .map(|boundary| (boundary.index, sign * boundary.value))
         .collect();
-    let min = extremes::min_frames(&idx, rate_hz, o);
+    let min = extremes::min_frames(&indices, rate_hz, options);
     let (kept, drops) = extremes::keep_apart(&values, &min);
     for drop in &drops {
-        if let (Some(loser), Some(winner)) = (candidates.get(drop.dropped), idx.get(drop.kept)) {
+        if let (Some(loser), Some(winner)) = (candidates.get(drop.dropped), indices.get(drop.kept))
+        {
             let mut loser = loser.clone();
             loser.reason = Reason::TooClose {
                 kept: *winner,
@@ -226,7 +263,7 @@ fn place(
             rejected.push(loser);
         }
     }
-    rejected.sort_by_key(|b| b.index);
+    rejected.sort_by_key(|boundary| boundary.index);
     Placed {
         min_frames: kept.iter().filter_map(|&k| min.get(k).copied()).collect(),
         boundaries: kept
@@ -244,14 +281,14 @@ fn next_to_long_gap(y: &[f64], i: usize) -> bool {
 }
 
 /// The summary of the threshold actually used, in the signal's own sign.
-fn summary(c: &Cleaned, th: &Thresholds, sign: f64) -> LocalThreshold {
-    let (lo, hi) = stats::min_max(&th.mid).unwrap_or((f64::NAN, f64::NAN));
+fn summary(cleaned: &Cleaned, thresholds: &Thresholds, sign: f64) -> LocalThreshold {
+    let (lo, hi) = stats::min_max(&thresholds.mid).unwrap_or((f64::NAN, f64::NAN));
     let (midline_min, midline_max) = if sign > 0.0 { (lo, hi) } else { (-hi, -lo) };
-    let (band_min, band_max) = stats::min_max(&th.band).unwrap_or((f64::NAN, f64::NAN));
+    let (band_min, band_max) = stats::min_max(&thresholds.band).unwrap_or((f64::NAN, f64::NAN));
     let (global_low, global_high) = if sign > 0.0 {
-        (c.lo, c.hi)
+        (cleaned.lo, cleaned.hi)
     } else {
-        (-c.hi, -c.lo)
+        (-cleaned.hi, -cleaned.lo)
     };
     LocalThreshold {
         global_low,
@@ -260,36 +297,36 @@ fn summary(c: &Cleaned, th: &Thresholds, sign: f64) -> LocalThreshold {
         midline_max,
         band_min,
         band_max,
-        windows: th.windows,
-        rest_windows: th.rest_windows,
-        cycles: th.cycles,
+        windows: thresholds.windows,
+        rest_windows: thresholds.rest_windows,
+        cycles: thresholds.cycles,
     }
 }
 
 /// The options and the values derived from them.
 fn params(
-    o: &RobustOptions,
+    options: &RobustOptions,
     seed: &Seed,
-    b: &Bridged,
+    bridged: &Bridged,
     min_frames: &[usize],
     periods: &[f64],
     rate_hz: f64,
 ) -> RobustParams {
-    let min_phase_frames = min_frames
-        .iter()
-        .copied()
-        .min()
-        .unwrap_or_else(|| o.min_phase_s.map_or(0, |s| (s * rate_hz).round() as usize));
+    let min_phase_frames = min_frames.iter().copied().min().unwrap_or_else(|| {
+        options
+            .min_phase_s
+            .map_or(0, |s| (s * rate_hz).round() as usize)
+    });
     let (plo, phi) = stats::min_max(periods).unwrap_or((f64::NAN, f64::NAN));
     RobustParams {
-        options: o.clone(),
+        options: options.clone(),
         period_s: seed.period_s,
         period_source: seed.source,
         min_phase_s: min_phase_frames as f64 / rate_hz,
         min_phase_frames,
         local_period_s: plo.is_finite().then_some((plo / rate_hz, phi / rate_hz)),
         window_frames: seed.window_frames,
-        max_gap_frames: b.max_gap_frames,
-        refine_frames: (o.refine_s * rate_hz).round() as usize,
+        max_gap_frames: bridged.max_gap_frames,
+        refine_frames: (options.refine_s * rate_hz).round() as usize,
     }
 }

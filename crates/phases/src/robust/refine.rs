@@ -65,24 +65,24 @@ pub(super) struct Locator<'a> {
 impl<'a> Locator<'a> {
     /// A locator over the stages' outputs.
     pub fn new(
-        c: &'a Cleaned,
-        b: &'a Bridged,
-        th: &'a Thresholds,
+        cleaned: &'a Cleaned,
+        bridged: &'a Bridged,
+        thresholds: &'a Thresholds,
         rests: &'a [Rest],
         rate_hz: f64,
-        o: &crate::config::RobustOptions,
+        options: &crate::config::RobustOptions,
     ) -> Self {
         Locator {
-            x: &c.x,
-            valid: &c.valid,
-            y: &b.y,
-            range: &th.range,
-            filtered: b.filtered,
-            refine: (o.refine_s * rate_hz).round() as usize,
-            fit_level: o.fit_level,
+            x: &cleaned.x,
+            valid: &cleaned.valid,
+            y: &bridged.y,
+            range: &thresholds.range,
+            filtered: bridged.filtered,
+            refine: (options.refine_s * rate_hz).round() as usize,
+            fit_level: options.fit_level,
             max_fit: (MAX_FIT_S * rate_hz).round().max(8.0) as usize,
             rests,
-            prefix: prefix_sums(&b.y),
+            prefix: prefix_sums(&bridged.y),
         }
     }
 
@@ -94,15 +94,15 @@ impl<'a> Locator<'a> {
             return Some(found);
         }
         let smooth = ((run.end - run.start + 1) / 16).clamp(1, self.max_fit / 8);
-        let (c, cv) = self
+        let (coarse, coarse_value) = self
             .coarse(run, smooth)
             .unwrap_or((raw, self.x.get(raw).copied().unwrap_or(f64::NAN)));
-        let range = self.range.get(c).copied().unwrap_or(0.0);
-        let level = cv + self.fit_level * range;
-        let (mut lo, mut hi) = (c, c);
+        let range = self.range.get(coarse).copied().unwrap_or(0.0);
+        let level = coarse_value + self.fit_level * range;
+        let (mut lo, mut hi) = (coarse, coarse);
         let (min_lo, max_hi) = (
-            c.saturating_sub(self.max_fit),
-            (c + self.max_fit).min(self.x.len() - 1),
+            coarse.saturating_sub(self.max_fit),
+            (coarse + self.max_fit).min(self.x.len() - 1),
         );
         while lo > min_lo && self.within(lo - 1, level, smooth) {
             lo -= 1;
@@ -121,7 +121,7 @@ impl<'a> Locator<'a> {
                     .unwrap_or(raw);
                 let located = if self.filtered {
                     Located::Refined {
-                        filtered: c,
+                        filtered: coarse,
                         vertex: Some(vertex),
                     }
                 } else {
@@ -134,13 +134,13 @@ impl<'a> Locator<'a> {
                 Some((index, located))
             }
             _ if self.filtered => {
-                let a = c.saturating_sub(self.refine).max(run.start);
-                let b = (c + self.refine).min(run.end);
-                let index = raw_extreme(self.x, self.valid, a, b).unwrap_or(c);
+                let from = coarse.saturating_sub(self.refine).max(run.start);
+                let to = (coarse + self.refine).min(run.end);
+                let index = raw_extreme(self.x, self.valid, from, to).unwrap_or(coarse);
                 Some((
                     index,
                     Located::Refined {
-                        filtered: c,
+                        filtered: coarse,
                         vertex: None,
                     },
                 ))

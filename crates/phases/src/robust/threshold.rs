@@ -45,15 +45,21 @@ pub(super) fn noise_sd(y: &[f64], buf: &mut Vec<f64>) -> Option<f64> {
 
 /// The half-band: `hysteresis` of the range, and at least `noise_band`
 /// noise SDs.
-fn band(o: &RobustOptions, range: f64, sigma: f64) -> f64 {
-    (o.hysteresis * range).max(o.noise_band * sigma)
+fn band(options: &RobustOptions, range: f64, sigma: f64) -> f64 {
+    (options.hysteresis * range).max(options.noise_band * sigma)
 }
 
 /// The seed: robust extremes over windows of `window` samples every half
 /// window, interpolated to every sample. Windows whose range is below
 /// `rest_fraction` of the global robust range (rests), or that hold too few
 /// valid samples, borrow their threshold from the nearest active windows.
-pub(super) fn seed(y: &[f64], window: usize, o: &RobustOptions, glo: f64, ghi: f64) -> Thresholds {
+pub(super) fn seed(
+    y: &[f64],
+    window: usize,
+    options: &RobustOptions,
+    glo: f64,
+    ghi: f64,
+) -> Thresholds {
     let n = y.len();
     let hop = (window / 2).max(1);
     let half = window / 2;
@@ -61,7 +67,7 @@ pub(super) fn seed(y: &[f64], window: usize, o: &RobustOptions, glo: f64, ghi: f
     if centers.last() != Some(&(n - 1)) {
         centers.push(n - 1);
     }
-    let rest_range = o.rest_fraction * (ghi - glo);
+    let rest_range = options.rest_fraction * (ghi - glo);
     let mut buf = Vec::with_capacity(window + 1);
     let blocks: Vec<Option<(f64, f64)>> = centers
         .iter()
@@ -77,8 +83,8 @@ pub(super) fn seed(y: &[f64], window: usize, o: &RobustOptions, glo: f64, ghi: f
             if buf.len() < 3.max((hi + 1 - lo) / 10) {
                 return None;
             }
-            let a = stats::percentile_in_place(&mut buf, o.percentile)?;
-            let b = stats::percentile_in_place(&mut buf, 100.0 - o.percentile)?;
+            let a = stats::percentile_in_place(&mut buf, options.percentile)?;
+            let b = stats::percentile_in_place(&mut buf, 100.0 - options.percentile)?;
             (b - a >= rest_range && b > a).then_some(((a + b) / 2.0, b - a))
         })
         .collect();
@@ -86,7 +92,7 @@ pub(super) fn seed(y: &[f64], window: usize, o: &RobustOptions, glo: f64, ghi: f
     let filled = borrow_from_active(&blocks, ((glo + ghi) / 2.0, ghi - glo));
     let (mid, range) = interpolate_centers(&centers, &filled, n);
     let sigma = noise_sd(y, &mut buf).unwrap_or(0.0);
-    let band = range.iter().map(|&r| band(o, r, sigma)).collect();
+    let band = range.iter().map(|&r| band(options, r, sigma)).collect();
     Thresholds {
         mid,
         range,
@@ -163,7 +169,7 @@ struct CycleStats {
 pub(super) fn from_cycles(
     y: &[f64],
     bounds: &[usize],
-    o: &RobustOptions,
+    options: &RobustOptions,
     fallback: &Thresholds,
 ) -> Option<Thresholds> {
     if bounds.len() < 2 {
@@ -179,18 +185,18 @@ pub(super) fn from_cycles(
             Some(CycleStats { lo, hi, sigma })
         })
         .collect();
-    let m = stats.len();
+    let cycles = stats.len();
     let n = y.len();
     let (mut mid, mut range, mut band_v) = (
         Vec::with_capacity(n),
         Vec::with_capacity(n),
         Vec::with_capacity(n),
     );
-    for k in 0..m {
+    for k in 0..cycles {
         let near = stats
-            .get(k.saturating_sub(1)..(k + 2).min(m))
+            .get(k.saturating_sub(1)..(k + 2).min(cycles))
             .unwrap_or(&[]);
-        let to = if k + 1 == m {
+        let to = if k + 1 == cycles {
             n
         } else {
             bounds.get(k + 1).copied().unwrap_or(n).min(n)
@@ -202,11 +208,11 @@ pub(super) fn from_cycles(
             hi: a.hi.max(b.hi),
             sigma: a.sigma.max(b.sigma),
         }) {
-            Some(c) => {
-                let r = c.hi - c.lo;
-                mid.resize(to, (c.lo + c.hi) / 2.0);
-                range.resize(to, r);
-                band_v.resize(to, band(o, r, c.sigma));
+            Some(merged) => {
+                let merged_range = merged.hi - merged.lo;
+                mid.resize(to, (merged.lo + merged.hi) / 2.0);
+                range.resize(to, merged_range);
+                band_v.resize(to, band(options, merged_range, merged.sigma));
             }
             None => {
                 let part = |v: &[f64]| v.get(from..to).unwrap_or(&[]).to_vec();
@@ -222,7 +228,7 @@ pub(super) fn from_cycles(
         band: band_v,
         windows: 0,
         rest_windows: 0,
-        cycles: m,
+        cycles,
     })
 }
 
