@@ -119,18 +119,22 @@ fn points_csv(
     selected: &[usize],
     residuals: bool,
     rows: std::ops::Range<usize>,
-    w: &mut dyn Write,
+    out: &mut dyn Write,
 ) -> Result<(), CliError> {
     let labels = &file.points().labels;
     let mut header = vec!["frame".to_string(), "time".to_string()];
     for &j in selected {
-        let l = &labels[j];
-        header.extend([format!("{l}_x"), format!("{l}_y"), format!("{l}_z")]);
+        let label = &labels[j];
+        header.extend([
+            format!("{label}_x"),
+            format!("{label}_y"),
+            format!("{label}_z"),
+        ]);
         if residuals {
-            header.extend([format!("{l}_residual"), format!("{l}_cameras")]);
+            header.extend([format!("{label}_residual"), format!("{label}_cameras")]);
         }
     }
-    csv_header(w, &header)?;
+    csv_header(out, &header)?;
     let rate = file.points().rate;
     let mut points = vec![c3d::Point::default(); file.points().count];
     let mut row = Rows::new();
@@ -140,8 +144,8 @@ fn points_csv(
         row.push(b',');
         row.csv_f64(frame_time(frame.number(), rate));
         for &j in selected {
-            let p = points[j];
-            match p.position() {
+            let point = points[j];
+            match point.position() {
                 Some([x, y, z]) => {
                     for v in [x, y, z] {
                         row.push(b',');
@@ -152,16 +156,16 @@ fn points_csv(
             }
             if residuals {
                 row.push(b',');
-                if p.is_valid() {
-                    row.csv_f32(p.residual);
+                if point.is_valid() {
+                    row.csv_f32(point.residual);
                 }
                 row.push(b',');
-                row.int(p.cameras);
+                row.int(point.cameras);
             }
         }
-        row.end_line(w)?;
+        row.end_line(out)?;
     }
-    row.flush(w)?;
+    row.flush(out)?;
     Ok(())
 }
 

@@ -155,75 +155,75 @@ pub fn run(args: &InfoArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<
     Ok(0)
 }
 
-fn write_text(out: &mut dyn Write, i: &Info, f: &c3d::C3dFile<'_>) -> Result<(), CliError> {
-    writeln!(out, "{}", i.file)?;
-    writeln!(out, "  encoding   {} {}", i.processor, i.storage)?;
+fn write_text(out: &mut dyn Write, info: &Info, file: &c3d::C3dFile<'_>) -> Result<(), CliError> {
+    writeln!(out, "{}", info.file)?;
+    writeln!(out, "  encoding   {} {}", info.processor, info.storage)?;
     writeln!(
         out,
         "  frames     {}..{} ({} frames, {:.3} s at {} Hz)",
-        i.first_frame,
-        i.last_frame,
-        i.frame_count,
-        if i.point_rate > 0.0 {
-            i.frame_count as f64 / i.point_rate
+        info.first_frame,
+        info.last_frame,
+        info.frame_count,
+        if info.point_rate > 0.0 {
+            info.frame_count as f64 / info.point_rate
         } else {
             0.0
         },
-        i.point_rate
+        info.point_rate
     )?;
     writeln!(
         out,
         "  points     {} ({}), scale {}",
-        i.point_count,
-        if i.point_units.is_empty() {
+        info.point_count,
+        if info.point_units.is_empty() {
             "no units"
         } else {
-            &i.point_units
+            &info.point_units
         },
-        f.points().scale
+        file.points().scale
     )?;
     writeln!(
         out,
         "  analog     {} channels × {} samples per frame at {} Hz{}",
-        i.analog_channels,
-        i.analog_samples_per_frame,
-        i.analog_rate,
-        if f.analog().unsigned {
+        info.analog_channels,
+        info.analog_samples_per_frame,
+        info.analog_rate,
+        if file.analog().unsigned {
             ", unsigned"
         } else {
             ""
         }
     )?;
-    if !i.point_labels.is_empty() {
-        writeln!(out, "  markers    {}", i.point_labels.join(" "))?;
+    if !info.point_labels.is_empty() {
+        writeln!(out, "  markers    {}", info.point_labels.join(" "))?;
     }
-    if !i.analog_labels.is_empty() {
-        writeln!(out, "  channels   {}", i.analog_labels.join(" "))?;
+    if !info.analog_labels.is_empty() {
+        writeln!(out, "  channels   {}", info.analog_labels.join(" "))?;
     }
-    if !i.events.is_empty() {
-        writeln!(out, "  events     {}", i.events.len())?;
-        for e in &i.events {
+    if !info.events.is_empty() {
+        writeln!(out, "  events     {}", info.events.len())?;
+        for event in &info.events {
             writeln!(
                 out,
                 "    {:>9.4} s  frame {:>6}  {}{}{}  ({})",
-                e.time_s,
-                e.frame,
-                e.context,
-                if e.context.is_empty() { "" } else { " " },
-                e.label,
-                e.source
+                event.time_s,
+                event.frame,
+                event.context,
+                if event.context.is_empty() { "" } else { " " },
+                event.label,
+                event.source
             )?;
         }
     }
-    if let Some(r) = f.rotation() {
+    if let Some(rotation) = file.rotation() {
         writeln!(
             out,
             "  rotation   {} rotations at {} Hz, data at block {} (byte {})",
-            r.used, r.rate, r.data_start_block, r.data_offset
+            rotation.used, rotation.rate, rotation.data_start_block, rotation.data_offset
         )?;
     }
-    if !i.warnings.is_empty() {
-        writeln!(out, "  warnings   {}", i.warnings.len())?;
+    if !info.warnings.is_empty() {
+        writeln!(out, "  warnings   {}", info.warnings.len())?;
     }
     Ok(())
 }

@@ -63,16 +63,17 @@ fn param_out(p: &Parameter<'_>) -> ParamOut {
     }
 }
 
-fn groups_out(ps: &Parameters<'_>, only: Option<&str>) -> Vec<GroupOut> {
-    ps.groups()
-        .filter(|g| only.is_none_or(|o| g.name_lossy().eq_ignore_ascii_case(o)))
+fn groups_out(parameters: &Parameters<'_>, only: Option<&str>) -> Vec<GroupOut> {
+    parameters
+        .groups()
+        .filter(|g| only.is_none_or(|name| g.name_lossy().eq_ignore_ascii_case(name)))
         .map(|g| GroupOut {
             name: g.name_lossy(),
             id: g.id,
             locked: g.locked,
             description: g.description_lossy(),
             offset: g.span.start,
-            parameters: ps.parameters_of(g.id).map(param_out).collect(),
+            parameters: parameters.parameters_of(g.id).map(param_out).collect(),
         })
         .collect()
 }
@@ -81,14 +82,15 @@ pub fn run(args: &ParamsArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
     let data = c3d::FileData::open(&args.file)?;
     let file = data.parse()?;
     super::print_warnings(err, &args.file, &file);
-    let ps = file.parameters();
-    let groups = groups_out(ps, args.group.as_deref());
-    if let Some(g) = &args.group {
+    let parameters = file.parameters();
+    let groups = groups_out(parameters, args.group.as_deref());
+    if let Some(wanted) = &args.group {
         if groups.is_empty() {
             return Err(CliError::msg(format!(
-                "{}: no group {g:?} (groups: {})",
+                "{}: no group {wanted:?} (groups: {})",
                 args.file.display(),
-                ps.groups()
+                parameters
+                    .groups()
                     .map(|g| g.name_lossy())
                     .collect::<Vec<_>>()
                     .join(", ")
@@ -106,46 +108,46 @@ pub fn run(args: &ParamsArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
         let doc = Doc {
             file: args.file.display().to_string(),
             processor: file.processor().name(),
-            block_count: ps.block_count(),
+            block_count: parameters.block_count(),
             groups,
         };
         serde_json::to_writer_pretty(&mut *out, &doc)?;
         writeln!(out)?;
         return Ok(0);
     }
-    for g in &groups {
+    for group in &groups {
         writeln!(
             out,
             "{}{}  {}",
-            g.name,
-            if g.locked { " (locked)" } else { "" },
-            g.description
+            group.name,
+            if group.locked { " (locked)" } else { "" },
+            group.description
         )?;
-        for p in &g.parameters {
-            let dims = p
+        for parameter in &group.parameters {
+            let dims = parameter
                 .dims
                 .iter()
                 .map(|d| d.to_string())
                 .collect::<Vec<_>>()
                 .join("×");
-            let mut v = p.values.to_string();
-            if v.len() > 100 {
+            let mut values = parameter.values.to_string();
+            if values.len() > 100 {
                 let cut = (0..=100)
                     .rev()
-                    .find(|&i| v.is_char_boundary(i))
+                    .find(|&i| values.is_char_boundary(i))
                     .unwrap_or(0);
-                v.truncate(cut);
-                v.push('…');
+                values.truncate(cut);
+                values.push('…');
             }
             writeln!(
                 out,
                 "  {}:{} {}[{}]{} = {}",
-                g.name,
-                p.name,
-                p.data_type,
+                group.name,
+                parameter.name,
+                parameter.data_type,
                 dims,
-                if p.locked { " locked" } else { "" },
-                v
+                if parameter.locked { " locked" } else { "" },
+                values
             )?;
         }
     }

@@ -92,13 +92,13 @@ impl Plan {
             ));
         }
         // The same file twice would write the same outputs from two threads at once.
-        let mut canon: HashMap<PathBuf, &Path> = HashMap::new();
-        for f in files {
-            if let Ok(c) = std::fs::canonicalize(f) {
-                if let Some(other) = canon.insert(c, f) {
+        let mut canonical: HashMap<PathBuf, &Path> = HashMap::new();
+        for file in files {
+            if let Ok(resolved) = std::fs::canonicalize(file) {
+                if let Some(other) = canonical.insert(resolved, file) {
                     return Err(CliError::msg(format!(
                         "{} is given twice (also as {})",
-                        f.display(),
+                        file.display(),
                         other.display()
                     )));
                 }
@@ -129,14 +129,14 @@ impl Plan {
         .collect();
         for (flag, dir, suffix) in shared {
             let mut seen: HashMap<String, &Path> = HashMap::new();
-            for f in files {
-                if let Some(other) = seen.insert(stem(f), f) {
+            for file in files {
+                if let Some(other) = seen.insert(stem(file), file) {
                     return Err(CliError::msg(format!(
                         "{} and {} would both write {}/{}{suffix} ({flag}): cut them separately",
                         other.display(),
-                        f.display(),
+                        file.display(),
                         dir.display(),
-                        stem(f)
+                        stem(file)
                     )));
                 }
             }

@@ -228,7 +228,7 @@ fn cut_one(
     };
     let Found {
         cuts,
-        seg,
+        segmentation,
         at_events,
         warnings,
     } = found;
@@ -253,7 +253,7 @@ fn cut_one(
         };
         let drawn = Drawn {
             signal,
-            seg: seg.as_ref(),
+            segmentation: segmentation.as_ref(),
             cuts: &cuts,
             phases: &phases,
             comparison: comparison.as_ref(),
@@ -267,7 +267,7 @@ fn cut_one(
         Some((_, what, units)) => (Some(what), units),
         None => (None, String::new()),
     };
-    let method = match (&seg, args.method) {
+    let method = match (&segmentation, args.method) {
         (None, _) => "events",
         (Some(_), MethodArg::Paper) => "paper",
         (Some(_), MethodArg::Robust) => "robust",
@@ -279,7 +279,7 @@ fn cut_one(
         rate_hz: rate,
         method,
         boundary: config.boundary,
-        midline: seg.as_ref().map(|s| s.midline),
+        midline: segmentation.as_ref().map(|s| s.midline),
         at_events,
         first_frame: file.first_frame(),
         frame_count: file.frame_count(),
@@ -287,7 +287,7 @@ fn cut_one(
         comparison,
         totals,
         warnings,
-        params: seg.map(|s| s.params),
+        params: segmentation.map(|s| s.params),
         out_dir: out_dir.map(|d| d.display().to_string()),
     })
 }
@@ -296,7 +296,7 @@ fn cut_one(
 struct Found {
     cuts: Vec<Cut>,
     /// The detector's result; `None` for `--at-events`.
-    seg: Option<motion_phases::Segmentation>,
+    segmentation: Option<motion_phases::Segmentation>,
     /// `--at-events`: the events cut at.
     at_events: Option<EventsUsed>,
     warnings: Vec<WarningInfo>,
@@ -340,10 +340,10 @@ fn cuts_at_events(
         .windows(2)
         .zip(1..)
         .filter_map(|(w, phase)| match w {
-            [a, b] => Some(Cut {
+            [start, end] => Some(Cut {
                 phase,
-                start: *a,
-                end: *b,
+                start: *start,
+                end: *end,
                 stats: stats.iter().find(|p| p.phase == phase).cloned(),
             }),
             _ => None,
@@ -351,7 +351,7 @@ fn cuts_at_events(
         .collect();
     Found {
         cuts,
-        seg: None,
+        segmentation: None,
         at_events: Some(used),
         warnings,
     }
@@ -359,9 +359,13 @@ fn cuts_at_events(
 
 /// The detector's phases in the signal; an error as its message.
 fn cuts_detected(config: &Config, values: &[f64], rate: f64) -> Result<Found, String> {
-    let seg = motion_phases::detect(values, rate, config).map_err(|e| e.to_string())?;
-    let warnings = seg.warnings.iter().map(WarningInfo::of_phases).collect();
-    let cuts = seg
+    let segmentation = motion_phases::detect(values, rate, config).map_err(|e| e.to_string())?;
+    let warnings = segmentation
+        .warnings
+        .iter()
+        .map(WarningInfo::of_phases)
+        .collect();
+    let cuts = segmentation
         .phases
         .iter()
         .map(|p| Cut {
@@ -373,7 +377,7 @@ fn cuts_detected(config: &Config, values: &[f64], rate: f64) -> Result<Found, St
         .collect();
     Ok(Found {
         cuts,
-        seg: Some(seg),
+        segmentation: Some(segmentation),
         at_events: None,
         warnings,
     })
@@ -403,31 +407,31 @@ fn write_phase_files(
     // Check every target first, so a refusal leaves nothing half-written.
     let targets: Vec<PathBuf> = cuts
         .iter()
-        .map(|p| dir.join(format!("{stem}_phase{:0width$}.c3d", p.phase)))
+        .map(|cut| dir.join(format!("{stem}_phase{:0width$}.c3d", cut.phase)))
         .collect();
     if !args.force {
-        if let Some(t) = targets.iter().find(|t| t.exists()) {
+        if let Some(existing) = targets.iter().find(|t| t.exists()) {
             return Err(CliError::msg(format!(
                 "{}: already exists (use --force to overwrite)",
-                t.display()
+                existing.display()
             )));
         }
     }
-    for (k, (p, target)) in cuts.iter().zip(&targets).enumerate() {
-        if args.skip_flagged && p.stats.as_ref().is_some_and(|s| !s.flags.is_empty()) {
+    for (k, (cut, target)) in cuts.iter().zip(&targets).enumerate() {
+        if args.skip_flagged && cut.stats.as_ref().is_some_and(|s| !s.flags.is_empty()) {
             continue;
         }
-        let a = first + p.start as u64;
-        let b = first + p.end as u64;
+        let first_frame = first + cut.start as u64;
+        let last_frame = first + cut.end as u64;
         let mut editor = c3d::Editor::new(file);
         editor
-            .frames(a as u32, b as u32)
+            .frames(first_frame as u32, last_frame as u32)
             .map_err(|e| fail(e.to_string()))?;
-        let mut af = AtomicFile::create(target, args.force, &[path])?;
+        let mut output = AtomicFile::create(target, args.force, &[path])?;
         editor
-            .write_to_file(af.file()?)
+            .write_to_file(output.file()?)
             .map_err(|e| fail(e.to_string()))?;
-        af.commit_unsynced()?;
+        output.commit_unsynced()?;
         phase_files[k] = Some(target.clone());
     }
     Ok(phase_files)
@@ -443,31 +447,31 @@ fn phase_rows(
 ) -> Vec<PhaseRow> {
     cuts.iter()
         .zip(phase_files)
-        .map(|(c, f)| {
-            let p = c.stats.as_ref();
-            let cmp = comparison.and_then(|x| x.phase(c.phase));
-            let duration_s = (c.end - c.start) as f64 / rate;
+        .map(|(cut, phase_file)| {
+            let stats = cut.stats.as_ref();
+            let compared = comparison.and_then(|c| c.phase(cut.phase));
+            let duration_s = (cut.end - cut.start) as f64 / rate;
             PhaseRow {
-                phase: c.phase,
-                start_frame: first + c.start as u64,
-                end_frame: first + c.end as u64,
-                frames: c.end - c.start + 1,
-                max: p.map(|p| p.max),
-                min: p.map(|p| p.min),
-                mean: p.map(|p| p.mean),
-                range: p.map(|p| p.range),
+                phase: cut.phase,
+                start_frame: first + cut.start as u64,
+                end_frame: first + cut.end as u64,
+                frames: cut.end - cut.start + 1,
+                max: stats.map(|s| s.max),
+                min: stats.map(|s| s.min),
+                mean: stats.map(|s| s.mean),
+                range: stats.map(|s| s.range),
                 duration_s,
-                finish_frame: p.map(|p| first + p.opposite as u64),
-                drive_s: p.map(|p| p.drive_s),
-                recovery_s: p.map(|p| p.recovery_s),
-                drive_recovery_ratio: p.and_then(|p| p.drive_recovery_ratio),
+                finish_frame: stats.map(|s| first + s.opposite as u64),
+                drive_s: stats.map(|s| s.drive_s),
+                recovery_s: stats.map(|s| s.recovery_s),
+                drive_recovery_ratio: stats.and_then(|s| s.drive_recovery_ratio),
                 rate_per_min: (duration_s > 0.0).then(|| 60.0 / duration_s),
-                valid_frames: p.map(|p| p.valid_frames),
-                flags: p.map(|p| p.flags.clone()).unwrap_or_default(),
-                local: p.and_then(|p| p.local.clone()),
-                rms_from_mean: cmp.and_then(|x| x.rms_from_mean),
-                outlier: cmp.is_some_and(|x| x.outlier),
-                file: f.map(|f| f.display().to_string()),
+                valid_frames: stats.map(|s| s.valid_frames),
+                flags: stats.map(|s| s.flags.clone()).unwrap_or_default(),
+                local: stats.and_then(|s| s.local.clone()),
+                rms_from_mean: compared.and_then(|c| c.rms_from_mean),
+                outlier: compared.is_some_and(|c| c.outlier),
+                file: phase_file.map(|f| f.display().to_string()),
             }
         })
         .collect()
@@ -476,7 +480,7 @@ fn phase_rows(
 /// What the plot of one file draws.
 struct Drawn<'a> {
     signal: &'a Signal,
-    seg: Option<&'a motion_phases::Segmentation>,
+    segmentation: Option<&'a motion_phases::Segmentation>,
     cuts: &'a [Cut],
     phases: &'a [PhaseRow],
     comparison: Option<&'a ComparisonReport>,
@@ -492,7 +496,7 @@ fn write_plot(
     drawn: &Drawn<'_>,
 ) -> Result<(), CliError> {
     let (values, what, units) = drawn.signal;
-    let seg = drawn.seg;
+    let segmentation = drawn.segmentation;
     let comparison = drawn.comparison;
     let input = crate::plot::PlotInput {
         title: &format!(
@@ -506,8 +510,8 @@ fn write_plot(
         values,
         rate: drawn.rate,
         first: drawn.first,
-        midline: seg.map(|s| s.midline),
-        thresholds: seg
+        midline: segmentation.map(|s| s.midline),
+        thresholds: segmentation
             .map(|s| {
                 s.boundaries
                     .iter()
@@ -520,13 +524,13 @@ fn write_plot(
             .phases
             .iter()
             .zip(drawn.cuts)
-            .map(|(r, c)| crate::plot::PlotPhase {
-                phase: r.phase,
-                start: c.start,
-                end: c.end,
-                flagged: !r.flags.is_empty(),
-                outlier: r.outlier,
-                local: r.local.as_ref().map(|l| (l.midline, l.band)),
+            .map(|(row, cut)| crate::plot::PlotPhase {
+                phase: row.phase,
+                start: cut.start,
+                end: cut.end,
+                flagged: !row.flags.is_empty(),
+                outlier: row.outlier,
+                local: row.local.as_ref().map(|l| (l.midline, l.band)),
             })
             .collect(),
         curves: comparison.map(|c| c.curves.as_slice()).unwrap_or_default(),
@@ -535,11 +539,11 @@ fn write_plot(
     };
     let svg = crate::plot::svg(&input)
         .map_err(|e| CliError::msg(format!("{}: plot: {e}", path.display())))?;
-    let mut af = AtomicFile::create(target, args.force, &[path])?;
-    af.writer().write_all(svg.as_bytes())?;
+    let mut output = AtomicFile::create(target, args.force, &[path])?;
+    output.writer().write_all(svg.as_bytes())?;
     // Like the phase files: a batch writes one per input, and a sync each would cost more
     // than the drawing.
-    af.commit_unsynced()?;
+    output.commit_unsynced()?;
     Ok(())
 }
 
