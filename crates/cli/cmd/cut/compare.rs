@@ -161,10 +161,10 @@ impl Totals {
 /// The summary lines under the text table.
 pub fn write_text_summary(
     out: &mut dyn Write,
-    c: &ComparisonReport,
+    comparison: &ComparisonReport,
     units: &str,
 ) -> Result<(), CliError> {
-    let u = if units.is_empty() {
+    let unit = if units.is_empty() {
         String::new()
     } else {
         format!(" {units}")
@@ -180,44 +180,48 @@ pub fn write_text_summary(
     write!(
         out,
         "  spread: duration {}",
-        spread(&c.spread.duration_s, 3, " s")
+        spread(&comparison.spread.duration_s, 3, " s")
     )?;
-    if c.spread.max.n > 0 {
+    if comparison.spread.max.n > 0 {
         write!(
             out,
             ", max {}, min {}, mean {}",
-            spread(&c.spread.max, 2, &u),
-            spread(&c.spread.min, 2, &u),
-            spread(&c.spread.mean, 2, &u)
+            spread(&comparison.spread.max, 2, &unit),
+            spread(&comparison.spread.min, 2, &unit),
+            spread(&comparison.spread.mean, 2, &unit)
         )?;
     }
     writeln!(out)?;
-    if c.mean.is_empty() {
+    if comparison.mean.is_empty() {
         return Ok(());
     }
-    let outliers = if c.outliers.is_empty() {
+    let outliers = if comparison.outliers.is_empty() {
         "none".to_string()
     } else {
-        let v: Vec<String> = c.outliers.iter().map(|p| format!("phase {p}")).collect();
-        v.join(", ")
+        let phases: Vec<String> = comparison
+            .outliers
+            .iter()
+            .map(|p| format!("phase {p}"))
+            .collect();
+        phases.join(", ")
     };
-    let threshold = c.outlier_threshold.map_or_else(
+    let threshold = comparison.outlier_threshold.map_or_else(
         || "too few phases to tell".to_string(),
-        |t| format!("rms_mean above {t:.2}{u}"),
+        |t| format!("rms_mean above {t:.2}{unit}"),
     );
     writeln!(
         out,
         "  comparison: {} phases at {} points; outliers: {outliers} ({threshold}; median + 3 × 1.4826 × MAD, at least 5% of the mean curve's range)",
-        c.phases.len(),
-        c.points
+        comparison.phases.len(),
+        comparison.points
     )?;
     Ok(())
 }
 
 /// `--summary`: one row per phase of every file.
-pub fn write_summary(w: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
-    let mut w = csv::Writer::from_writer(w);
-    w.write_record([
+pub fn write_summary(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
+    let mut writer = csv::Writer::from_writer(out);
+    writer.write_record([
         "file",
         "phase",
         "start_frame",
@@ -233,56 +237,64 @@ pub fn write_summary(w: &mut dyn Write, reports: &[Report]) -> Result<(), CliErr
         "flags",
     ])?;
     let num = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
-    for r in reports {
-        for p in &r.phases {
-            let flags: Vec<String> = p
+    for report in reports {
+        for phase in &report.phases {
+            let flags: Vec<String> = phase
                 .flags
                 .iter()
                 .map(|f| serde_json::to_string(f).unwrap_or_default())
                 .collect();
-            w.write_record([
-                r.file.clone(),
-                p.phase.to_string(),
-                p.start_frame.to_string(),
-                p.end_frame.to_string(),
-                p.frames.to_string(),
-                p.duration_s.to_string(),
-                num(p.max),
-                num(p.min),
-                num(p.mean),
-                num(p.rate_per_min),
-                num(p.rms_from_mean),
-                p.outlier.to_string(),
+            writer.write_record([
+                report.file.clone(),
+                phase.phase.to_string(),
+                phase.start_frame.to_string(),
+                phase.end_frame.to_string(),
+                phase.frames.to_string(),
+                phase.duration_s.to_string(),
+                num(phase.max),
+                num(phase.min),
+                num(phase.mean),
+                num(phase.rate_per_min),
+                num(phase.rms_from_mean),
+                phase.outlier.to_string(),
                 flags.join(";"),
             ])?;
         }
     }
-    w.flush()?;
+    writer.flush()?;
     Ok(())
 }
 
 /// `--curves`: one row per phase and percent of every file, with the mean and SD curves.
-pub fn write_curves(w: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
-    let mut w = csv::Writer::from_writer(w);
-    w.write_record(["file", "phase", "percent", "value", "mean", "sd", "outlier"])?;
-    for r in reports {
-        let Some(c) = &r.comparison else { continue };
-        let last = c.points.saturating_sub(1).max(1) as f64;
-        for (phase, curve) in &c.curves {
-            let outlier = c.phase(*phase).is_some_and(|p| p.outlier);
+pub fn write_curves(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
+    let mut writer = csv::Writer::from_writer(out);
+    writer.write_record(["file", "phase", "percent", "value", "mean", "sd", "outlier"])?;
+    for report in reports {
+        let Some(comparison) = &report.comparison else {
+            continue;
+        };
+        let last = comparison.points.saturating_sub(1).max(1) as f64;
+        for (phase, curve) in &comparison.curves {
+            let outlier = comparison.phase(*phase).is_some_and(|p| p.outlier);
             for (k, v) in curve.iter().enumerate() {
-                w.write_record([
-                    r.file.clone(),
+                writer.write_record([
+                    report.file.clone(),
                     phase.to_string(),
                     (100.0 * k as f64 / last).to_string(),
                     v.to_string(),
-                    c.mean.get(k).map_or_else(String::new, |m| m.to_string()),
-                    c.sd.get(k).map_or_else(String::new, |m| m.to_string()),
+                    comparison
+                        .mean
+                        .get(k)
+                        .map_or_else(String::new, |m| m.to_string()),
+                    comparison
+                        .sd
+                        .get(k)
+                        .map_or_else(String::new, |m| m.to_string()),
                     outlier.to_string(),
                 ])?;
             }
         }
     }
-    w.flush()?;
+    writer.flush()?;
     Ok(())
 }

@@ -184,8 +184,8 @@ fn write_phase_table(out: &mut dyn Write, phases: &[PhaseRow]) -> Result<(), Cli
 
 /// The CSV report: one row per phase of every file.
 pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
-    let mut w = csv::Writer::from_writer(out);
-    w.write_record([
+    let mut writer = csv::Writer::from_writer(out);
+    writer.write_record([
         "file",
         "phase",
         "frames",
@@ -206,38 +206,41 @@ pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), C
         "rms_from_mean",
         "outlier",
     ])?;
-    for r in reports {
-        for p in &r.phases {
-            let opt = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
-            let flags: Vec<String> = p
+    for report in reports {
+        for phase in &report.phases {
+            let flags: Vec<String> = phase
                 .flags
                 .iter()
                 .map(|f| serde_json::to_string(f).unwrap_or_default())
                 .collect();
             let num = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
-            w.write_record([
-                r.file.clone(),
-                p.phase.to_string(),
-                p.frames.to_string(),
-                num(p.max),
-                num(p.min),
-                num(p.mean),
-                p.start_frame.to_string(),
-                p.end_frame.to_string(),
-                p.duration_s.to_string(),
-                p.finish_frame.map_or_else(String::new, |v| v.to_string()),
-                num(p.drive_s),
-                num(p.recovery_s),
-                opt(p.drive_recovery_ratio),
-                opt(p.rate_per_min),
-                p.valid_frames.map_or_else(String::new, |v| v.to_string()),
+            writer.write_record([
+                report.file.clone(),
+                phase.phase.to_string(),
+                phase.frames.to_string(),
+                num(phase.max),
+                num(phase.min),
+                num(phase.mean),
+                phase.start_frame.to_string(),
+                phase.end_frame.to_string(),
+                phase.duration_s.to_string(),
+                phase
+                    .finish_frame
+                    .map_or_else(String::new, |v| v.to_string()),
+                num(phase.drive_s),
+                num(phase.recovery_s),
+                num(phase.drive_recovery_ratio),
+                num(phase.rate_per_min),
+                phase
+                    .valid_frames
+                    .map_or_else(String::new, |v| v.to_string()),
                 flags.join(";"),
-                p.file.clone().unwrap_or_default(),
-                num(p.rms_from_mean),
-                p.outlier.to_string(),
+                phase.file.clone().unwrap_or_default(),
+                num(phase.rms_from_mean),
+                phase.outlier.to_string(),
             ])?;
         }
     }
-    w.flush()?;
+    writer.flush()?;
     Ok(())
 }
