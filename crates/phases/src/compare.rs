@@ -245,20 +245,20 @@ pub fn compare(d: &[f64], phases: &[Phase], points: usize) -> Result<Comparison,
         });
     }
     let mut curves = Vec::new();
-    for p in phases {
-        if p.end >= d.len() || p.start > p.end {
+    for phase in phases {
+        if phase.end >= d.len() || phase.start > phase.end {
             return Err(Error::PhaseOutOfBounds {
-                end: p.end,
+                end: phase.end,
                 len: d.len(),
             });
         }
-        if let Some(c) = normalize(d, p.start, p.end, points) {
-            curves.push((p.phase, c));
+        if let Some(curve) = normalize(d, phase.start, phase.end, points) {
+            curves.push((phase.phase, curve));
         }
     }
-    let m = curves.len() as f64;
+    let count = curves.len() as f64;
     let mean: Vec<f64> = (0..points)
-        .map(|k| curves.iter().filter_map(|(_, c)| c.get(k)).sum::<f64>() / m)
+        .map(|k| curves.iter().filter_map(|(_, c)| c.get(k)).sum::<f64>() / count)
         .collect();
     let sd: Vec<f64> = (0..points)
         .map(|k| {
@@ -271,10 +271,10 @@ pub fn compare(d: &[f64], phases: &[Phase], points: usize) -> Result<Comparison,
                 .filter_map(|(_, c)| c.get(k))
                 .map(|v| (v - mu).powi(2))
                 .sum();
-            (ss / (m - 1.0)).sqrt()
+            (ss / (count - 1.0)).sqrt()
         })
         .collect();
-    let mut out: Vec<PhaseComparison> = curves
+    let mut compared: Vec<PhaseComparison> = curves
         .into_iter()
         .map(|(phase, curve)| {
             let rms = (curve
@@ -293,19 +293,19 @@ pub fn compare(d: &[f64], phases: &[Phase], points: usize) -> Result<Comparison,
             }
         })
         .collect();
-    out.sort_by_key(|c| c.phase);
-    let rms: Vec<f64> = out.iter().map(|c| c.rms).collect();
+    compared.sort_by_key(|c| c.phase);
+    let rms: Vec<f64> = compared.iter().map(|c| c.rms).collect();
     let outlier_threshold = outlier_threshold(&rms, &mean);
     if let Some(t) = outlier_threshold {
-        for c in &mut out {
+        for c in &mut compared {
             c.outlier = c.rms > t;
         }
     }
-    let most_typical = out
+    let most_typical = compared
         .iter()
         .min_by(|a, b| a.rms.total_cmp(&b.rms))
         .map(|c| c.phase);
-    let least_typical = out
+    let least_typical = compared
         .iter()
         .max_by(|a, b| a.rms.total_cmp(&b.rms))
         .map(|c| c.phase);
@@ -313,7 +313,7 @@ pub fn compare(d: &[f64], phases: &[Phase], points: usize) -> Result<Comparison,
         points,
         mean,
         sd,
-        phases: out,
+        phases: compared,
         most_typical,
         least_typical,
         outlier_threshold,

@@ -26,26 +26,27 @@ pub fn estimate_period(x: &[f64], rate_hz: f64, max_period_s: f64) -> Option<f64
         return None;
     }
     let work = n as f64 * max_lag as f64;
-    let k = ((work / 4e7).sqrt().ceil() as usize).max(1);
-    let y = detrend(x);
-    let z: Vec<f64> = y
-        .chunks(k)
+    let step = ((work / 4e7).sqrt().ceil() as usize).max(1);
+    let detrended = detrend(x);
+    let decimated: Vec<f64> = detrended
+        .chunks(step)
         .map(|c| c.iter().sum::<f64>() / c.len() as f64)
         .collect();
-    let max_lag = max_lag / k;
+    let max_lag = max_lag / step;
     if max_lag < 4 {
         return None;
     }
-    let energy: f64 = z.iter().map(|v| v * v).sum();
+    let energy: f64 = decimated.iter().map(|v| v * v).sum();
     let scale = x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     // A residue of rounding after detrending is no periodicity.
-    if energy.is_nan() || energy <= (1e-9 * scale).powi(2) * z.len() as f64 {
+    if energy.is_nan() || energy <= (1e-9 * scale).powi(2) * decimated.len() as f64 {
         return None;
     }
     let acf: Vec<f64> = (0..=max_lag)
         .map(|lag| {
-            z.iter()
-                .zip(z.iter().skip(lag))
+            decimated
+                .iter()
+                .zip(decimated.iter().skip(lag))
                 .map(|(a, b)| a * b)
                 .sum::<f64>()
                 / energy
@@ -71,19 +72,20 @@ pub fn estimate_period(x: &[f64], rate_hz: f64, max_period_s: f64) -> Option<f64
     })?;
     // Refine on the unbiased autocorrelation: the biased one's (1 - lag/n)
     // taper pulls the peak towards shorter lags.
-    let m = z.len() as f64;
-    let unbiased = |lag: usize| acf.get(lag).map(|&v| v * m / (m - lag as f64));
-    let (Some(a), Some(r), Some(c)) = (unbiased(best - 1), unbiased(best), unbiased(best + 1))
+    let len = decimated.len() as f64;
+    let unbiased = |lag: usize| acf.get(lag).map(|&v| v * len / (len - lag as f64));
+    let (Some(left), Some(peak), Some(right)) =
+        (unbiased(best - 1), unbiased(best), unbiased(best + 1))
     else {
         return None;
     };
-    let denom = a - 2.0 * r + c;
+    let denom = left - 2.0 * peak + right;
     let shift = if denom < 0.0 {
-        (0.5 * (a - c) / denom).clamp(-0.5, 0.5)
+        (0.5 * (left - right) / denom).clamp(-0.5, 0.5)
     } else {
         0.0
     };
-    Some((best as f64 + shift) * k as f64 / rate_hz)
+    Some((best as f64 + shift) * step as f64 / rate_hz)
 }
 
 fn detrend(x: &[f64]) -> Vec<f64> {
