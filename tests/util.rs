@@ -125,8 +125,8 @@ pub fn boundary_frames(report: &serde_json::Value) -> Vec<u64> {
 
 /// Runs `c3dcut` with `args` in this process, through the CLI's library
 /// ([`c3dcut::run_args`]): what the binary runs once it has parsed its arguments, with stdout
-/// and stderr in memory. The result reads like a spawned run's: the exit code in `status`,
-/// the bytes of both streams. (The library renders clap's help and usage errors without
+/// and stderr in memory, and no progress bar (the binary draws one on a terminal). The result
+/// reads like a spawned run's: the exit code in `status`, the bytes of both streams. (The library renders clap's help and usage errors without
 /// colour, as the binary prints them when they do not go to a terminal.)
 ///
 /// Use [`spawn`] for what only the real process shows: its exit status as the system sees it,

@@ -21,5 +21,6 @@ fn main() -> ExitCode {
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     let mut err = std::io::stderr().lock();
-    ExitCode::from(c3dcut::run(&cli, &mut out, &mut err))
+    let progress = c3dcut::Progress::OnTerminal;
+    ExitCode::from(c3dcut::run(&cli, &mut out, &mut err, progress))
 }

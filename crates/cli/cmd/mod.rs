@@ -12,17 +12,24 @@ use std::io::Write;
 
 use crate::cli::{Cli, Command};
 use crate::output::CliError;
+use crate::Progress;
 
 /// Runs the command: its data goes to `out`, its warnings and notes to `err`. Returns the exit
 /// code for a command that ran (0, or 1 when it found nothing), or the error that stopped it,
-/// which the caller reports (as [`crate::run`] does).
-pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, CliError> {
+/// which the caller reports (as [`crate::run`] does). `progress` says whether a batch may draw
+/// its progress bar on the process's stderr.
+pub fn run(
+    cli: &Cli,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+    progress: Progress,
+) -> Result<u8, CliError> {
     match &cli.command {
         Command::Info(a) => info::run(a, out, err),
         Command::Params(a) => params::run(a, out, err),
         Command::Export(a) => export::run(a, out, err),
         Command::Crop(a) => crop::run(a, out, err),
-        Command::Cut(a) => cut::run(a, out, err),
+        Command::Cut(a) => cut::run(a, out, err, progress),
         Command::Convert(a) => convert::run(a, out, err),
     }
 }

@@ -9,6 +9,7 @@ use rayon::prelude::*;
 
 use crate::cli::CutArgs;
 use crate::output::CliError;
+use crate::Progress;
 
 /// The files to cut: each FILE as given, and each folder's `.c3d` files (any letter case),
 /// searched recursively in name order, leaving out hidden entries and the `<stem>_phases`
@@ -164,20 +165,23 @@ impl Plan {
 
 /// Runs `job` for `0..n` on `jobs` threads (default: every core) and returns the results in
 /// index order, so the output never depends on the scheduling. A progress bar is drawn on
-/// stderr while several files are cut, only when stderr is a terminal.
+/// stderr while several files are cut, only when the caller allows it (the binary does) and
+/// stderr is a terminal.
 ///
 /// The bar is drawn from the calling thread, which may hold the stderr lock (`main` does):
 /// the workers only send it a tick per finished file.
 pub fn map_in_order<T: Send>(
     n: usize,
     jobs: Option<u16>,
+    progress: Progress,
     job: impl Fn(usize) -> T + Sync,
 ) -> Result<Vec<T>, CliError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.map_or(0, usize::from))
         .build()
         .map_err(|e| CliError::msg(format!("cannot start the worker threads: {e}")))?;
-    let bar = (n > 1 && std::io::stderr().is_terminal()).then(|| {
+    let drawn = progress == Progress::OnTerminal && std::io::stderr().is_terminal();
+    let bar = (n > 1 && drawn).then(|| {
         let bar = indicatif::ProgressBar::new(n as u64);
         if let Ok(style) = indicatif::ProgressStyle::with_template(
             "c3dcut: cutting {bar:30} {pos}/{len} files ({elapsed}, {eta} left)",

@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 use super::info::WarningInfo;
 use crate::cli::{BoundaryArg, CutArgs, MethodArg};
 use crate::output::{diag, AtomicFile, CliError};
+use crate::Progress;
 use motion_phases::{Boundary, Config};
 
 use self::compare::{ComparisonReport, Totals};
@@ -27,12 +28,17 @@ use self::signal::{build_signal, wants_signal, Signal};
 
 /// Runs `c3dcut cut`: cuts every input (in parallel), reports each in input order, and
 /// returns 2 when a file could not be cut, 1 when one had no phase, 0 otherwise.
-pub fn run(args: &CutArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, CliError> {
+pub fn run(
+    args: &CutArgs,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+    progress: Progress,
+) -> Result<u8, CliError> {
     let config = config(args)?;
     let files = batch::inputs(&args.files)?;
     let plan = batch::Plan::new(args, &files)?;
     let tables = Tables::open(args, &files)?;
-    let outcomes = batch::map_in_order(files.len(), args.jobs, |k| {
+    let outcomes = batch::map_in_order(files.len(), args.jobs, progress, |k| {
         let mut diagnostics = Vec::new();
         let cut = cut_one(args, &config, &files[k], plan.plot(k), &mut diagnostics);
         (cut, diagnostics)
