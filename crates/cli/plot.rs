@@ -159,9 +159,12 @@ fn signal_panel(
     input: &PlotInput<'_>,
 ) -> DrawResult<Legend> {
     let mut entries = Vec::new();
-    let t = |i: usize| time(input, i);
-    let n = input.values.len();
-    let (t0, t1) = (t(0), t(n.saturating_sub(1)).max(t(0) + 1.0 / input.rate));
+    let time_at = |i: usize| time(input, i);
+    let samples = input.values.len();
+    let (t0, t1) = (
+        time_at(0),
+        time_at(samples.saturating_sub(1)).max(time_at(0) + 1.0 / input.rate),
+    );
     let (lo, hi) = min_max(input.values.iter().copied());
     let (lo, hi) = span(lo, hi);
     let mut chart = ChartBuilder::on(area)
@@ -206,12 +209,12 @@ fn shade_phases_and_gaps(
     (lo, hi): (f64, f64),
     entries: &mut Legend,
 ) -> DrawResult<()> {
-    let t = |i: usize| time(input, i);
+    let time_at = |i: usize| time(input, i);
     let flagged: Vec<&PlotPhase> = input.phases.iter().filter(|p| p.flagged).collect();
     if !flagged.is_empty() {
         chart.draw_series(flagged.iter().map(|p| {
             Rectangle::new(
-                [(t(p.start), lo), (t(p.end), hi)],
+                [(time_at(p.start), lo), (time_at(p.end), hi)],
                 FLAGGED.mix(0.35).filled(),
             )
         }))?;
@@ -224,7 +227,7 @@ fn shade_phases_and_gaps(
     if !odd.is_empty() {
         chart.draw_series(odd.iter().map(|p| {
             Rectangle::new(
-                [(t(p.start), lo), (t(p.end), hi)],
+                [(time_at(p.start), lo), (time_at(p.end), hi)],
                 OUTLIER.mix(0.12).filled(),
             )
         }))?;
@@ -238,7 +241,10 @@ fn shade_phases_and_gaps(
         chart.draw_series(gaps.iter().map(|&(a, b)| {
             // A gap covers its frames' whole time: half a frame on each side.
             let h = 0.5 / input.rate;
-            Rectangle::new([(t(a) - h, lo), (t(b) + h, hi)], GAP.mix(0.5).filled())
+            Rectangle::new(
+                [(time_at(a) - h, lo), (time_at(b) + h, hi)],
+                GAP.mix(0.5).filled(),
+            )
         }))?;
         entries.push((
             Mark::Fill(GAP.mix(0.5).to_rgba()),
@@ -267,7 +273,7 @@ fn draw_thresholds(
     (lo, hi): (f64, f64),
     entries: &mut Legend,
 ) -> DrawResult<()> {
-    let t = |i: usize| time(input, i);
+    let time_at = |i: usize| time(input, i);
     let local: Vec<(&PlotPhase, f64, f64)> = input
         .phases
         .iter()
@@ -279,13 +285,16 @@ fn draw_thresholds(
         // to cross on both sides.
         chart.draw_series(local.iter().map(|(p, m, b)| {
             Rectangle::new(
-                [(t(p.start), (m - b).max(lo)), (t(p.end), (m + b).min(hi))],
+                [
+                    (time_at(p.start), (m - b).max(lo)),
+                    (time_at(p.end), (m + b).min(hi)),
+                ],
                 THRESHOLD.mix(0.12).filled(),
             )
         }))?;
         for (p, m, _) in &local {
             chart.draw_series(LineSeries::new(
-                [(t(p.start), *m), (t(p.end), *m)],
+                [(time_at(p.start), *m), (time_at(p.end), *m)],
                 THRESHOLD.stroke_width(1),
             ))?;
         }
@@ -299,7 +308,7 @@ fn draw_thresholds(
         ));
     } else if input.thresholds.len() >= 2 {
         chart.draw_series(LineSeries::new(
-            input.thresholds.iter().map(|&(i, v)| (t(i), v)),
+            input.thresholds.iter().map(|&(i, v)| (time_at(i), v)),
             THRESHOLD.stroke_width(1),
         ))?;
         entries.push((
@@ -317,21 +326,21 @@ fn draw_boundaries(
     (lo, hi): (f64, f64),
     entries: &mut Legend,
 ) -> DrawResult<()> {
-    let t = |i: usize| time(input, i);
+    let time_at = |i: usize| time(input, i);
     entries.push((
         Mark::Bar(BOUNDARY.to_rgba()),
         "boundary (numbered)".to_string(),
     ));
-    chart.draw_series(
-        input
-            .boundaries
-            .iter()
-            .map(|&b| PathElement::new(vec![(t(b), lo), (t(b), hi)], BOUNDARY.stroke_width(1))),
-    )?;
+    chart.draw_series(input.boundaries.iter().map(|&b| {
+        PathElement::new(
+            vec![(time_at(b), lo), (time_at(b), hi)],
+            BOUNDARY.stroke_width(1),
+        )
+    }))?;
     chart.draw_series(input.boundaries.iter().enumerate().map(|(k, &b)| {
         Text::new(
             format!("{}", k + 1),
-            (t(b), hi),
+            (time_at(b), hi),
             ("sans-serif", 11).into_font().color(&BOUNDARY_TEXT),
         )
     }))?;
