@@ -353,7 +353,7 @@ fn cut_text_at_events() {
 }
 
 /// A cut that writes its files: the report, then the listing of what was written (phase files,
-/// plot, summary), and the summary itself.
+/// plot, summary, curves), the summary itself and the head of the curves.
 #[test]
 fn cut_with_files_into_a_folder() {
     let dir = TempDir::new("golden-cut");
@@ -361,6 +361,7 @@ fn cut_with_files_into_a_folder() {
     let phases = dir.path("phases");
     let plot = dir.path("plot.svg");
     let summary = dir.path("summary.csv");
+    let curves = dir.path("curves.csv");
     let tail = [
         "-o",
         s(&phases),
@@ -368,6 +369,8 @@ fn cut_with_files_into_a_folder() {
         s(&plot),
         "--summary",
         s(&summary),
+        "--curves",
+        s(&curves),
     ];
     let args = cut_args(&["cut", &sample], &tail);
     golden("cut-files", "txt", &args, 0, Some(&dir));
@@ -377,6 +380,17 @@ fn cut_with_files_into_a_folder() {
         "cut-files.summary.csv",
         Some(&normalise(&summary, Some(&dir.0))),
     );
+    let curves = normalise(
+        &std::fs::read(&curves).expect("curves written"),
+        Some(&dir.0),
+    );
+    assert_eq!(
+        curves.lines().count(),
+        1 + 9 * 101,
+        "a row per phase and percent"
+    );
+    let head: String = curves.split_inclusive('\n').take(6).collect();
+    compare("cut-files.curves-head.csv", Some(&head));
 }
 
 #[test]
