@@ -7,6 +7,7 @@ mod cli;
 mod corpus;
 mod edit;
 mod encodings;
+mod golden;
 mod phases_corpus;
 mod readme;
 mod readme_examples;
