@@ -131,19 +131,21 @@ pub struct AtomicFile {
 impl AtomicFile {
     /// Refuses an existing target without `force`, and any target that is one of `inputs`.
     pub fn create(target: &Path, force: bool, inputs: &[&Path]) -> Result<AtomicFile, CliError> {
-        for input in inputs {
-            if same_file(input, target) {
+        // A target that does not exist is no input (one `stat` per output, which counts when
+        // a cut writes hundreds of them).
+        if std::fs::symlink_metadata(target).is_ok() {
+            if inputs.iter().any(|input| same_file(input, target)) {
                 return Err(CliError::msg(format!(
                     "{}: refusing to write over an input file",
                     target.display()
                 )));
             }
-        }
-        if target.exists() && !force {
-            return Err(CliError::msg(format!(
-                "{}: already exists (use --force to overwrite)",
-                target.display()
-            )));
+            if !force {
+                return Err(CliError::msg(format!(
+                    "{}: already exists (use --force to overwrite)",
+                    target.display()
+                )));
+            }
         }
         let dir = target
             .parent()
@@ -153,7 +155,7 @@ impl AtomicFile {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| "output".into());
-        let temp = dir.join(format!(".{name}.c3dcut-{}.tmp", std::process::id()));
+        let temp = dir.join(format!(".{name}.c3dcut-{}.tmp", process_id()));
         let file = std::fs::File::create(&temp)
             .map_err(|e| CliError::msg(format!("{}: {e}", target.display())))?;
         Ok(AtomicFile {
@@ -220,6 +222,12 @@ impl Drop for AtomicFile {
             let _ = std::fs::remove_file(&self.temp);
         }
     }
+}
+
+/// This process's id, asked of the system once (`getpid` is a system call each time).
+fn process_id() -> u32 {
+    static ID: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
+    *ID.get_or_init(std::process::id)
 }
 
 /// Whether two paths name one file: the same device and inode (so hard links and symbolic

@@ -119,9 +119,9 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// copies as we can make.
     ///
     /// The output is the bytes [`Editor::write_to`] writes. The bytes the edit makes (header,
-    /// parameter section, padding) are gathered in a small buffer; each long run of the input's
-    /// bytes, such as the kept frames, goes to the file in one write straight from the parsed
-    /// bytes (the memory map, for a file opened with [`crate::FileData::open`]), so the
+    /// parameter section, padding) are gathered in small buffers; the kept frames go to the
+    /// file straight from the parsed bytes (the memory map, for a file opened with
+    /// [`crate::FileData::open`]), all in one vectored write when whole frames are kept, so the
     /// kernel's copy into the page cache is the only one.
     ///
     /// (`copy_file_range` from the input file would skip the map, but where a run does not
@@ -132,10 +132,29 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// # Errors
     /// As [`Editor::write_to`].
     pub fn write_to_file(&self, out: &mut std::fs::File) -> Result<(), WriteError> {
-        // A write at least as long as the buffer bypasses it, after what is gathered.
-        let mut writer = std::io::BufWriter::with_capacity(64 * 1024, out);
-        self.write_to(&mut writer)?;
-        writer.flush()?;
+        let plan = EditPlan::new(self)?;
+        if plan.sel.drops {
+            // Frames rebuilt one by one: a write at least as long as the buffer bypasses it,
+            // after what is gathered.
+            let mut writer = std::io::BufWriter::with_capacity(64 * 1024, out);
+            plan.emit(self.file, &mut writer)?;
+            writer.flush()?;
+            return Ok(());
+        }
+        // Whole frames: what comes before them and what follows are made in memory, the
+        // frames are borrowed, and the three go out in one vectored write (one system call
+        // for a file of any size, where a write per part costs three).
+        let mut head = Vec::new();
+        plan.emit_head(self.file, &mut head)?;
+        let frames = plan.frame_bytes(self.file);
+        let mut tail = Vec::new();
+        plan.emit_after_frames(self.file, plan.data_offset + frames.len(), &mut tail)?;
+        let mut parts = [
+            std::io::IoSlice::new(&head),
+            std::io::IoSlice::new(frames),
+            std::io::IoSlice::new(&tail),
+        ];
+        write_all_vectored(out, &mut parts)?;
         Ok(())
     }
 
@@ -450,13 +469,30 @@ impl EditPlan {
     /// Writes the planned file: header, the bytes before the parameters, the parameter region,
     /// the kept frames, then what follows them.
     fn emit<W: Write>(&self, file: &C3dFile<'_>, mut writer: W) -> Result<(), WriteError> {
+        self.emit_head(file, &mut writer)?;
+        let written = self.emit_frames(file, &mut writer)?;
+        self.emit_after_frames(file, written, &mut writer)
+    }
+
+    /// What precedes the frames: the header, the bytes before the parameters, the parameter
+    /// region.
+    fn emit_head<W: Write>(&self, file: &C3dFile<'_>, writer: &mut W) -> Result<(), WriteError> {
         let data = file.bytes();
         writer.write_all(&self.header)?;
         let region_start = file.parameters().offset;
         writer.write_all(data.get(spec::HEADER_SIZE..region_start).unwrap_or(&[]))?;
         writer.write_all(&self.region)?;
-        let written = self.emit_frames(file, &mut writer)?;
-        self.emit_after_frames(file, written, &mut writer)
+        Ok(())
+    }
+
+    /// The kept frames' records in the input, whole.
+    fn frame_bytes<'a>(&self, file: &C3dFile<'a>) -> &'a [u8] {
+        let layout = file.layout();
+        let size = layout.frame_size;
+        let start = layout.data_offset + self.sel.i0 * size;
+        file.bytes()
+            .get(start..start + self.sel.count * size)
+            .unwrap_or(&[])
     }
 
     /// Frames: raw records, whole or with columns dropped. Returns the output offset after them.
@@ -471,11 +507,7 @@ impl EditPlan {
         let channels = file.analog().channels;
         let spf = file.analog().samples_per_frame;
         let fs = layout.frame_size;
-        let old = layout.data_offset;
-        let frames = file
-            .bytes()
-            .get(old + sel.i0 * fs..old + (sel.i0 + sel.count) * fs)
-            .unwrap_or(&[]);
+        let frames = self.frame_bytes(file);
         if !sel.drops {
             writer.write_all(frames)?;
             return Ok(self.data_offset + frames.len());
@@ -532,6 +564,24 @@ impl EditPlan {
         }
         Ok(())
     }
+}
+
+/// Writes every byte of `parts`, in order, with as few system calls as the kernel allows
+/// (`Write::write_all_vectored` is not stable yet).
+fn write_all_vectored(
+    out: &mut std::fs::File,
+    mut parts: &mut [std::io::IoSlice<'_>],
+) -> std::io::Result<()> {
+    std::io::IoSlice::advance_slices(&mut parts, 0);
+    while !parts.is_empty() {
+        match out.write_vectored(parts) {
+            Ok(0) => return Err(std::io::ErrorKind::WriteZero.into()),
+            Ok(n) => std::io::IoSlice::advance_slices(&mut parts, n),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(())
 }
 
 impl Out<'_> {

@@ -442,3 +442,41 @@ fn rotation_data_is_located_and_follows_edits() {
         assert_eq!(h.rotation_at(fr, 0, 1), f.rotation_at(fr, 0, 1));
     }
 }
+
+/// `Editor::write_to_file` (one vectored write for whole frames, a buffered stream when
+/// columns are dropped) writes the bytes `Editor::to_vec` makes, in every encoding: unchanged,
+/// cropped, cropped with a point dropped, and with a parameter section that grows.
+#[test]
+fn write_to_file_writes_what_to_vec_does() {
+    let path = std::env::temp_dir().join(format!("c3d-write-to-file-{}.c3d", std::process::id()));
+    let model = moving_points(1500);
+    for (processor, storage) in crate::convert::ENCODINGS {
+        let bytes = to_vec(&model, &WriteOptions::new(processor, storage)).expect("write");
+        let file = C3dFile::parse(&bytes).expect("parse");
+        let mut crop = Editor::new(&file);
+        crop.frames(file.first_frame() + 100, file.first_frame() + 1099)
+            .expect("range");
+        let mut dropped = crop.clone();
+        dropped.drop_points(&[0]);
+        let mut grown = Editor::new(&file);
+        let labels: Vec<String> = (0..200).map(|k| format!("LABEL{k:03}")).collect();
+        grown.set_parameter("POINT", "EXTRA", Value::strings(&labels, 32));
+        for (what, edit) in [
+            ("unchanged", Editor::new(&file)),
+            ("cropped", crop),
+            ("point dropped", dropped),
+            ("grown", grown),
+        ] {
+            let want = edit.to_vec().expect("to_vec");
+            let mut out = std::fs::File::create(&path).expect("create");
+            edit.write_to_file(&mut out).expect("write_to_file");
+            drop(out);
+            let got = std::fs::read(&path).expect("read back");
+            assert!(
+                got == want,
+                "{processor:?} {storage:?} {what}: write_to_file differs"
+            );
+        }
+    }
+    let _ = std::fs::remove_file(&path);
+}
