@@ -18,6 +18,7 @@
 #   VENV=DIR        the Python with ezc3d + numpy (default target/interop-venv, which
 #                   tests/interop/run.sh creates); skipped when absent
 #   EZC3D_ROUNDS=N  counted rounds for the slow ezc3d jobs (default 3)
+#   ONLY=REGEX      time only the pairs whose name matches (e.g. ONLY=jobs)
 #
 # Output goes to target/bench/out (page cache warm: the inputs are read once first). Phase
 # files and copies are removed before each timed command (hyperfine --prepare, not timed), so
@@ -53,6 +54,7 @@ times=$dir/times.tsv
 # measurably slower (by about a quarter for millisecond commands).
 pair() {
     local name=$1 n=$2 prep=$3 a=$4 b=$5 i
+    if [ -n "${ONLY:-}" ] && ! grep -qE -- "$ONLY" <<<"$name"; then return; fi
     echo "compare: $name ($n rounds)" >&2
     for ((i = 0; i <= n; i++)); do
         if ((i % 2 == 0)); then

@@ -194,6 +194,22 @@ fn cli_intervals_with_rests_skip_flagged_phases() {
         .count();
     let written = std::fs::read_dir(&out).expect("out dir").count();
     assert_eq!(written, phases.len() - flagged);
+    // A file under a flagged phase's name does not block a cut that will not write it.
+    std::fs::remove_dir_all(&out).expect("clear the phases");
+    std::fs::create_dir_all(&out).expect("phases folder");
+    let width = phases.len().to_string().len().max(2);
+    let stale = out.join(format!("intervals_phase{:0width$}.c3d", rest[0]["phase"]));
+    std::fs::write(&stale, b"stale").expect("stale file");
+    let again = cut(
+        &file,
+        &["--skip-flagged", "-o", out.to_str().expect("utf-8")],
+    );
+    assert_eq!(again["phases"], report["phases"], "the same cut again");
+    assert_eq!(std::fs::read(&stale).expect("stale file"), b"stale");
+    assert_eq!(
+        std::fs::read_dir(&out).expect("out dir").count(),
+        written + 1
+    );
     assert!(phases.iter().all(|p| p["local"]["period_s"]
         .as_f64()
         .is_some_and(|v| (v - 60.0 / 26.0).abs() < 0.1)));

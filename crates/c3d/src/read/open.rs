@@ -26,7 +26,25 @@ impl FileData {
     /// # Errors
     /// [`OpenError::Io`] with the path when the file cannot be opened or read.
     pub fn open(path: impl AsRef<Path>) -> Result<FileData, OpenError> {
-        let path = path.as_ref().to_path_buf();
+        FileData::open_mapped(path.as_ref(), false)
+    }
+
+    /// As [`FileData::open`], but the system maps every page of the file at once (Linux's
+    /// `MAP_POPULATE`; elsewhere this is [`FileData::open`]): for a caller that goes on to
+    /// read every frame, such as a cut into phases or a full export, for which faulting the
+    /// pages in one by one as they are first touched costs more (a third of the time of
+    /// reading two markers across a 135 MB file, measured on Linux). A caller that reads only
+    /// the header and parameters should use [`FileData::open`], whose cost does not grow with
+    /// the file.
+    ///
+    /// # Errors
+    /// As [`FileData::open`].
+    pub fn open_populated(path: impl AsRef<Path>) -> Result<FileData, OpenError> {
+        FileData::open_mapped(path.as_ref(), true)
+    }
+
+    fn open_mapped(path: &Path, populate: bool) -> Result<FileData, OpenError> {
+        let path = path.to_path_buf();
         let io = |source| OpenError::Io {
             path: path.clone(),
             source,
@@ -37,7 +55,7 @@ impl FileData {
         // documents that. A read-only private map of a regular file is the standard trade-off
         // every mmap-based reader makes; on failure we fall back to reading.
         let mapped = if len > 0 && file.metadata().map(|m| m.is_file()).unwrap_or(false) {
-            map(&file).ok()
+            map(&file, populate).ok()
         } else {
             None
         };
@@ -90,9 +108,13 @@ impl FileData {
 }
 
 #[allow(unsafe_code)]
-fn map(file: &std::fs::File) -> std::io::Result<memmap2::Mmap> {
+fn map(file: &std::fs::File, populate: bool) -> std::io::Result<memmap2::Mmap> {
+    let mut options = memmap2::MmapOptions::new();
+    if populate {
+        options.populate();
+    }
     // SAFETY: the map is read-only and private; if another process truncates the file while it
     // is mapped, reads may fault, which is the documented limit of memory-mapped readers.
     // `--no-mmap`-style callers can use `FileData::from_vec` instead.
-    unsafe { memmap2::Mmap::map(file) }
+    unsafe { options.map(file) }
 }

@@ -12,6 +12,7 @@ mod events;
 mod report;
 mod signal;
 
+use rayon::prelude::*;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -213,7 +214,7 @@ fn cut_one(
     plot: Option<&Path>,
     err: &mut dyn Write,
 ) -> Result<Report, CliError> {
-    let data = c3d::FileData::open(path)?;
+    let data = c3d::FileData::open_populated(path)?;
     let file = data.parse()?;
     super::print_warnings(err, path, &file);
     let fail = |m: String| CliError::msg(format!("{}: {m}", path.display()));
@@ -407,26 +408,30 @@ fn write_phase_files(
     let fail = |m: String| CliError::msg(format!("{}: {m}", path.display()));
     let stem = stem(path);
     let first = u64::from(file.first_frame());
-    let mut phase_files: Vec<Option<PathBuf>> = vec![None; cuts.len()];
     std::fs::create_dir_all(dir).map_err(|e| fail(format!("{}: {e}", dir.display())))?;
     let width = cuts.len().to_string().len().max(2);
-    // Check every target first, so a refusal leaves nothing half-written.
-    let targets: Vec<PathBuf> = cuts
+    // The phases to write, each with its target; `--skip-flagged` leaves flagged ones out.
+    let targets: Vec<Option<PathBuf>> = cuts
         .iter()
-        .map(|cut| dir.join(format!("{stem}_phase{:0width$}.c3d", cut.phase)))
+        .map(|cut| {
+            let skipped =
+                args.skip_flagged && cut.stats.as_ref().is_some_and(|s| !s.flags.is_empty());
+            (!skipped).then(|| dir.join(format!("{stem}_phase{:0width$}.c3d", cut.phase)))
+        })
         .collect();
+    // Check every target first, so a refusal leaves nothing half-written.
     if !args.force {
-        if let Some(existing) = targets.iter().find(|t| t.exists()) {
+        if let Some(existing) = targets.iter().flatten().find(|t| t.exists()) {
             return Err(CliError::msg(format!(
                 "{}: already exists (use --force to overwrite)",
                 existing.display()
             )));
         }
     }
-    for (k, (cut, target)) in cuts.iter().zip(&targets).enumerate() {
-        if args.skip_flagged && cut.stats.as_ref().is_some_and(|s| !s.flags.is_empty()) {
-            continue;
-        }
+    // The files are independent, so the pool's threads share them: a lone file's phases
+    // are written on every core, and in a batch a thread that has finished its files helps
+    // with another's instead of waiting (the kernel's copy into the page cache is the cost).
+    let write_one = |cut: &Cut, target: &Path| -> Result<(), CliError> {
         let first_frame = first + cut.start as u64;
         let last_frame = first + cut.end as u64;
         let mut editor = c3d::Editor::new(file);
@@ -437,10 +442,15 @@ fn write_phase_files(
         editor
             .write_to_file(output.file()?)
             .map_err(|e| fail(e.to_string()))?;
-        output.commit_unsynced()?;
-        phase_files[k] = Some(target.clone());
-    }
-    Ok(phase_files)
+        output.commit_unsynced()
+    };
+    cuts.par_iter()
+        .zip(&targets)
+        .map(|(cut, target)| match target {
+            Some(target) => write_one(cut, target).map(|()| Some(target.clone())),
+            None => Ok(None),
+        })
+        .collect()
 }
 
 /// The report's rows: each phase's frames, statistics, comparison and file.
