@@ -266,7 +266,8 @@ pub struct CutArgs {
     /// mean, rate, rms_from_mean, outlier, flags).
     #[arg(long, value_name = "FILE.csv")]
     pub summary: Option<PathBuf>,
-    /// Cut this many files at once (default: all cores). The output is the same for any N.
+    /// Worker threads (default: all cores): files are cut, and each file's phase files
+    /// written, on that many at once. The output is the same for any N.
     #[arg(long, short = 'j', value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: Option<u16>,
     /// The output format (`--json`, `--csv`).
