@@ -48,14 +48,11 @@ fn capture() -> C3d {
     m
 }
 
-const ENCODINGS: [(Processor, Storage); 6] = [
-    (Processor::Intel, Storage::Int16),
-    (Processor::Intel, Storage::Float32),
-    (Processor::Dec, Storage::Int16),
-    (Processor::Dec, Storage::Float32),
-    (Processor::Mips, Storage::Int16),
-    (Processor::Mips, Storage::Float32),
-];
+// The six encodings, as the round-trip tests list them.
+#[path = "../crates/c3d/tests/in_memory/convert.rs"]
+#[allow(dead_code)] // the tests' comparison helper is not used here
+mod convert;
+use convert::ENCODINGS;
 
 fn write_model(c: &mut Criterion) {
     let model = capture();
