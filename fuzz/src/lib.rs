@@ -52,7 +52,8 @@ pub const PROCESSORS: [Processor; 3] = [Processor::Intel, Processor::Dec, Proces
 /// - the frames fit the file, `frames()` yields exactly `frame_count()` frames of
 ///   `frame_size` bytes, the same as `frame(i)`, and each decodes every point and analog
 ///   sample, one value per call agreeing with the bulk calls;
-/// - `trajectory(j)` and `analog_channel(c)` agree with the frame-by-frame values;
+/// - `trajectory(j)`, `trajectories(..)`, `analog_channel(c)` and `analog_frame_means(c)`
+///   agree with the frame-by-frame values;
 /// - every label is found again by `point_index` / `analog_index`;
 /// - events, header events, warnings, the rotation info and the error text all format.
 pub fn parse(data: &[u8]) -> Outcome {
@@ -251,6 +252,37 @@ fn walk_frames(f: &C3dFile<'_>) {
         }
     }
     assert!(f.trajectory(pc).is_empty());
+    // Several points in one pass, in any order, repeated or out of range.
+    let picks = [
+        pc.saturating_sub(1),
+        0,
+        pc,
+        pc.saturating_sub(1),
+        usize::MAX,
+    ];
+    for (k, t) in f.trajectories(&picks).iter().enumerate() {
+        assert!(*t == f.trajectory(picks[k]), "trajectories({picks:?})[{k}]");
+    }
+    for c in 0..ch {
+        let means = f.analog_frame_means(c);
+        assert_eq!(means.len(), n, "analog_frame_means({c}) length");
+        for (i, m) in means.iter().enumerate() {
+            let finite: Vec<f64> = (0..spf)
+                .map(|s| analog[(i * spf + s) * ch + c])
+                .filter(|v| v.is_finite())
+                .collect();
+            if finite.is_empty() {
+                assert!(m.is_nan(), "analog_frame_means({c})[{i}]: no finite sample");
+            } else {
+                let want = finite.iter().sum::<f64>() / finite.len() as f64;
+                assert!(
+                    m.to_bits() == want.to_bits() || (m - want).abs() <= 1e-9 * want.abs(),
+                    "analog_frame_means({c})[{i}]: {m} vs {want}"
+                );
+            }
+        }
+    }
+    assert!(f.analog_frame_means(ch).is_empty());
     for c in 0..ch {
         let v = f.analog_channel(c);
         assert_eq!(v.len(), n * spf, "analog_channel({c}) length");
