@@ -182,3 +182,57 @@ fn write_to_file_writes_what_to_vec_does() {
     }
     assert!(n >= 58);
 }
+
+/// PhaseSpace's sample has no parameter record at all (no POINT:FRAMES, no POINT:DATA_START):
+/// the header alone tells the range and the data start, and a crop keeps it so.
+#[test]
+fn a_crop_of_the_phasespace_file_without_parameters_is_told_by_its_header() {
+    crate::util::require_corpus!();
+    let path = crate::util::corpus_file("c3dorg-s20-phasespace_sample.c3d");
+    let data = std::fs::read(path).expect("file");
+    let f = C3dFile::parse(&data).expect("parses");
+    assert_eq!(f.parameters().records.len(), 0);
+    assert_eq!((f.first_frame(), f.frame_count()), (1, 701));
+    let mut e = Editor::new(&f);
+    e.frames(100, 199).expect("range");
+    let out = e.to_vec().expect("write");
+    let word = |at: usize| u16::from_le_bytes([out[at], out[at + 1]]);
+    // Header words 4, 5 and 9: the new range, the data where it was.
+    assert_eq!((word(6), word(8), word(16)), (100, 199, 3));
+    // The parameter block is copied as it was: nothing to change, nothing added.
+    assert_eq!(out[512..1024], data[512..1024]);
+    let g = C3dFile::parse(&out).expect("crop parses");
+    assert_eq!(
+        (g.first_frame(), g.last_frame(), g.frame_count()),
+        (100, 199, 100)
+    );
+    assert_eq!(g.parameters().records.len(), 0);
+    assert_eq!(g.points().count, 40);
+    for (k, frame) in g.frames().enumerate() {
+        assert!(frame.raw() == f.frame(99 + k).expect("frame").raw());
+    }
+    // `c3dcut crop` writes those bytes, and `info --json` reads them back so.
+    let dir = crate::util::TempDir::new("phasespace-crop");
+    let target = dir.0.join("crop.c3d");
+    let source = crate::util::corpus_file("c3dorg-s20-phasespace_sample.c3d");
+    let (src, dst) = (
+        source.to_str().expect("path"),
+        target.to_str().expect("path"),
+    );
+    let run = crate::util::run(&["crop", src, "--frames", "100..199", "-o", dst]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(std::fs::read(&target).expect("read") == out);
+    let info = crate::util::run_json(&["info", "--json", dst]);
+    assert_eq!(
+        (
+            &info["first_frame"],
+            &info["last_frame"],
+            &info["frame_count"]
+        ),
+        (&100.into(), &199.into(), &100.into())
+    );
+}

@@ -395,7 +395,10 @@ impl EditPlan {
             needed.next_multiple_of(spec::BLOCK_SIZE)
         };
         let data_offset = region_start + new_len;
-        if data_offset != old_data_offset {
+        // POINT:DATA_START follows the data; a zero one (a placeholder some writers leave,
+        // which the header overrules) is set too, now that the section is written anew, so
+        // that it and header word 9 agree as the specification asks.
+        if data_offset != old_data_offset || zero_data_start(file) {
             changes.data_start(file, data_offset)?;
         }
         let size = sel.frame_size(file);
@@ -1119,6 +1122,13 @@ fn rotation_block(
     (data_offset != old).then(|| (r.data_offset + data_offset - old) / spec::BLOCK_SIZE + 1)
 }
 
+/// Whether the file has an integer POINT:DATA_START of zero.
+fn zero_data_start(file: &C3dFile<'_>) -> bool {
+    file.parameters()
+        .get("POINT", "DATA_START")
+        .is_some_and(|p| p.data_type == DataType::Int16 && p.first_count() == Some(0))
+}
+
 /// A record re-encoded from its parsed fields, self-contained.
 fn reencode(record: &Record<'_>, processor: Processor) -> Result<Vec<u8>, WriteError> {
     match record {
@@ -1503,5 +1513,182 @@ mod tests {
         let out = e.to_vec().unwrap();
         let back = C3dFile::parse(&out).unwrap();
         assert_eq!(back.points().labels, [&long[..255]]);
+    }
+
+    /// [`sample`] with its frame range moved to start at `first` (header words 4 and 5).
+    fn sample_from(first: u16) -> Vec<u8> {
+        let mut bytes = sample();
+        bytes[spec::header::FIRST_FRAME..][..2].copy_from_slice(&first.to_le_bytes());
+        bytes[spec::header::LAST_FRAME..][..2].copy_from_slice(&(first + 29).to_le_bytes());
+        bytes
+    }
+
+    /// Renames the first record called `name` (its last letter becomes `X`), so that the
+    /// file lacks it.
+    fn hide(bytes: &mut [u8], name: &[u8]) {
+        let at = bytes.windows(name.len()).position(|w| w == name).unwrap();
+        bytes[at + name.len() - 1] = b'X';
+    }
+
+    /// The names of the parameter records, in order.
+    fn names(f: &C3dFile<'_>) -> Vec<String> {
+        f.parameters()
+            .parameters()
+            .map(|p| p.name_lossy())
+            .collect()
+    }
+
+    /// Crops `first..=last`, checks that the output reads back with that range, the input's
+    /// raw frames and a header that says both, and returns it.
+    fn crop_reads_back(bytes: &[u8], first: u32, last: u32) -> Vec<u8> {
+        let f = C3dFile::parse(bytes).unwrap();
+        let mut e = Editor::new(&f);
+        e.frames(first, last).unwrap();
+        let out = e.to_vec().unwrap();
+        let g = C3dFile::parse(&out).unwrap();
+        let count = (last - first + 1) as usize;
+        assert_eq!((g.first_frame(), g.last_frame()), (first, last));
+        assert_eq!(g.frame_count(), count);
+        for (k, frame) in g.frames().enumerate() {
+            let orig = f.frame((first - f.first_frame()) as usize + k).unwrap();
+            assert_eq!(frame.raw(), orig.raw());
+        }
+        let h = g.header();
+        assert_eq!(
+            (u32::from(h.first_frame), u32::from(h.last_frame)),
+            (first, last)
+        );
+        assert_eq!(
+            usize::from(h.data_start),
+            g.layout().data_offset / spec::BLOCK_SIZE + 1
+        );
+        out
+    }
+
+    #[test]
+    fn a_crop_without_point_frames_or_data_start_is_told_by_the_header() {
+        let cases: [&[&[u8]]; 3] = [&[b"FRAMES"], &[b"DATA_START"], &[b"FRAMES", b"DATA_START"]];
+        for hidden in cases {
+            let mut bytes = sample();
+            for name in hidden {
+                hide(&mut bytes, name);
+            }
+            let f = C3dFile::parse(&bytes).unwrap();
+            assert!(f.warnings().is_empty(), "{:?}", f.warnings());
+            let out = crop_reads_back(&bytes, 5, 9);
+            let g = C3dFile::parse(&out).unwrap();
+            // Nothing added, nothing warned: the header alone says it, as in the input.
+            assert_eq!(names(&g), names(&f));
+            assert!(g.warnings().is_empty(), "{:?}", g.warnings());
+            assert_eq!(out[..2], bytes[..2]);
+            assert_eq!(word(&out, spec::header::DATA_START), 3);
+        }
+    }
+
+    #[test]
+    fn a_crop_sets_a_zero_point_data_start_to_the_data_block() {
+        let mut bytes = sample();
+        let f = C3dFile::parse(&bytes).unwrap();
+        let at = f
+            .parameters()
+            .get("POINT", "DATA_START")
+            .unwrap()
+            .data_offset;
+        bytes[at..at + 2].copy_from_slice(&[0, 0]);
+        let f = C3dFile::parse(&bytes).unwrap();
+        assert!(f.warnings().is_empty(), "{:?}", f.warnings());
+        let out = crop_reads_back(&bytes, 5, 9);
+        let g = C3dFile::parse(&out).unwrap();
+        let ds = g.parameters().get("POINT", "DATA_START").unwrap();
+        assert_eq!(ds.first_count(), Some(u32::from(g.header().data_start)));
+        assert_eq!(ds.first_count(), Some(3));
+        assert!(g.warnings().is_empty(), "{:?}", g.warnings());
+        // Only the value changed: the section keeps its records and size.
+        assert_eq!(names(&g), names(&f));
+        assert_eq!(g.layout().data_offset, f.layout().data_offset);
+        // An edit that leaves the section as it is leaves the zero too.
+        assert_eq!(Editor::new(&f).to_vec().unwrap(), bytes);
+    }
+
+    #[test]
+    fn a_crop_fills_in_header_word_9_from_point_data_start() {
+        let mut bytes = sample();
+        bytes[spec::header::DATA_START..][..2].copy_from_slice(&[0, 0]);
+        let f = C3dFile::parse(&bytes).unwrap();
+        assert_eq!(f.warnings().len(), 1);
+        let out = crop_reads_back(&bytes, 5, 9);
+        assert_eq!(word(&out, spec::header::DATA_START), 3);
+        assert!(C3dFile::parse(&out).unwrap().warnings().is_empty());
+    }
+
+    #[test]
+    fn a_one_frame_crop_at_frame_0_without_point_frames_says_one_frame() {
+        // The header's 0..0 alone reads as no frames: the edit adds POINT:FRAMES = 1.
+        let mut bytes = sample_from(0);
+        hide(&mut bytes, b"FRAMES");
+        let out = crop_reads_back(&bytes, 0, 0);
+        let g = C3dFile::parse(&out).unwrap();
+        let frames = g.parameters().get("POINT", "FRAMES").unwrap();
+        assert_eq!(frames.first_count(), Some(1));
+        // Any other range needs no parameter.
+        let out = crop_reads_back(&bytes, 0, 9);
+        let g = C3dFile::parse(&out).unwrap();
+        assert!(g.parameters().get("POINT", "FRAMES").is_none());
+    }
+
+    /// A file whose parameter section holds no record at all (one block of zeros after its
+    /// prefix), as PhaseSpace writes them: the header says everything. One float point,
+    /// frames 1..=`frames` at x = 0, 1, 2 …, data from block 3.
+    fn no_parameters(first: u16, frames: u16) -> Vec<u8> {
+        use spec::header as h;
+        let mut bytes = vec![0u8; spec::HEADER_SIZE];
+        bytes[h::PARAMETER_BLOCK] = 2;
+        bytes[h::KEY] = spec::KEY;
+        let mut put = |at: usize, b: &[u8]| bytes[at..at + b.len()].copy_from_slice(b);
+        put(h::POINT_COUNT, &1u16.to_le_bytes());
+        put(h::FIRST_FRAME, &first.to_le_bytes());
+        put(h::LAST_FRAME, &(first + frames - 1).to_le_bytes());
+        put(h::SCALE, &(-1f32).to_le_bytes());
+        put(h::DATA_START, &3u16.to_le_bytes());
+        put(h::FRAME_RATE, &30f32.to_le_bytes());
+        bytes.extend_from_slice(&[1, 0x50, 1, 84]);
+        bytes.resize(2 * spec::BLOCK_SIZE, 0);
+        for x in 0..frames {
+            for v in [f32::from(x), 0.0, 0.0, 0.0] {
+                bytes.extend(v.to_le_bytes());
+            }
+        }
+        bytes
+    }
+
+    #[test]
+    fn a_crop_of_a_file_without_parameter_records() {
+        let bytes = no_parameters(1, 20);
+        let f = C3dFile::parse(&bytes).unwrap();
+        assert_eq!(f.parameters().records.len(), 0);
+        assert_eq!((f.first_frame(), f.frame_count()), (1, 20));
+        let out = crop_reads_back(&bytes, 6, 15);
+        // The section is copied as it was (no record to change), the frames follow it.
+        assert_eq!(out[512..1024], bytes[512..1024]);
+        assert_eq!(out[1024..1024 + 160], bytes[1024 + 80..1024 + 240]);
+        let g = C3dFile::parse(&out).unwrap();
+        let xs: Vec<f32> = g.trajectory(0).iter().map(|p| p.unwrap()[0]).collect();
+        assert_eq!(xs, (5..15).map(|x| x as f32).collect::<Vec<_>>());
+        // Dropping the point too: the header's count follows, with no POINT:USED to set.
+        let mut e = Editor::new(&f);
+        e.frames(6, 15).unwrap().drop_points(&[0]);
+        let g = e.to_vec().unwrap();
+        let g = C3dFile::parse(&g).unwrap();
+        assert_eq!(
+            (g.points().count, g.frame_count(), g.first_frame()),
+            (0, 10, 6)
+        );
+        // Frame 0 alone: a POINT group is added, with POINT:FRAMES = 1.
+        let bytes = no_parameters(0, 20);
+        let out = crop_reads_back(&bytes, 0, 0);
+        let g = C3dFile::parse(&out).unwrap();
+        assert_eq!(names(&g), ["FRAMES"]);
+        assert!(g.parameters().group("POINT").is_some());
+        assert_eq!(g.layout().data_offset, 1024);
     }
 }
