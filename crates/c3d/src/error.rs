@@ -309,14 +309,36 @@ pub enum WriteError {
         /// Its size.
         size: usize,
     },
-    /// A value whose element count does not match its dimensions, or more than
-    /// [`spec::MAX_DIMENSIONS`] dimensions.
-    #[error("parameter {name:?}: {problem}")]
-    BadValue {
+    /// A value whose element count is not the product of its dimensions.
+    #[error(
+        "parameter {name:?}: {elements} elements for dimensions {dims:?}, which hold {expected}"
+    )]
+    ValueShape {
         /// The parameter's name.
         name: String,
-        /// What is wrong.
-        problem: String,
+        /// Elements in the value.
+        elements: usize,
+        /// Its dimensions.
+        dims: Vec<u8>,
+        /// Elements the dimensions hold: their product.
+        expected: usize,
+    },
+    /// A value with more than [`spec::MAX_DIMENSIONS`] dimensions.
+    #[error("parameter {name:?} has {dimensions} dimensions; C3D allows at most {max}", max = spec::MAX_DIMENSIONS)]
+    TooManyDimensions {
+        /// The parameter's name.
+        name: String,
+        /// Its dimensions.
+        dimensions: usize,
+    },
+    /// A character value whose strings are wider than its first dimension can say,
+    /// [`spec::MAX_STRING_ENTRY`] bytes (a [`crate::Value::string`] of 300 bytes, say).
+    #[error("parameter {name:?} holds strings of {width} bytes; C3D string entries hold at most {max}", max = spec::MAX_STRING_ENTRY)]
+    StringTooWide {
+        /// The parameter's name.
+        name: String,
+        /// The strings' width in bytes.
+        width: usize,
     },
     /// The parameter section needs more than [`spec::MAX_PARAMETER_BLOCKS`] blocks.
     #[error("the parameter section needs {blocks} blocks; C3D allows at most {max}", max = spec::MAX_PARAMETER_BLOCKS)]
@@ -503,6 +525,32 @@ mod tests {
             len: 256,
         };
         assert!(entry.to_string().ends_with("hold at most 255"));
+        let shape = WriteError::ValueShape {
+            name: "N".into(),
+            elements: 5,
+            dims: vec![2, 3],
+            expected: 6,
+        };
+        assert_eq!(
+            shape.to_string(),
+            "parameter \"N\": 5 elements for dimensions [2, 3], which hold 6"
+        );
+        let dimensions = WriteError::TooManyDimensions {
+            name: "N".into(),
+            dimensions: 256,
+        };
+        assert_eq!(
+            dimensions.to_string(),
+            "parameter \"N\" has 256 dimensions; C3D allows at most 255"
+        );
+        let wide = WriteError::StringTooWide {
+            name: "N".into(),
+            width: 300,
+        };
+        assert_eq!(
+            wide.to_string(),
+            "parameter \"N\" holds strings of 300 bytes; C3D string entries hold at most 255"
+        );
     }
 
     #[test]

@@ -323,27 +323,53 @@ pub(crate) fn encode_record(
     record::encode(fields, processor, last)
 }
 
+/// Checks that a value can be encoded: at most [`spec::MAX_DIMENSIONS`] dimensions, and as many
+/// elements as they hold. A character value that holds more is told apart when its first
+/// dimension is at the limit and the elements make whole strings of a wider width: strings too
+/// long for C3D (what [`Value::string`] and [`Value::strings`] make of them).
+fn check_shape(name: &str, value: &Value) -> Result<(), WriteError> {
+    let dims = value.dims();
+    if dims.len() > spec::MAX_DIMENSIONS {
+        return Err(WriteError::TooManyDimensions {
+            name: name.to_string(),
+            dimensions: dims.len(),
+        });
+    }
+    let expected = dims.iter().map(|&d| usize::from(d)).product::<usize>();
+    let elements = value.len();
+    if expected == elements {
+        return Ok(());
+    }
+    if let (Value::Char { .. }, Some((&first, rest))) = (value, dims.split_first()) {
+        let strings = rest.iter().map(|&d| usize::from(d)).product::<usize>();
+        let width = elements.checked_div(strings).unwrap_or(0);
+        if usize::from(first) == spec::MAX_STRING_ENTRY
+            && width > spec::MAX_STRING_ENTRY
+            && width * strings == elements
+        {
+            return Err(WriteError::StringTooWide {
+                name: name.to_string(),
+                width,
+            });
+        }
+    }
+    Err(WriteError::ValueShape {
+        name: name.to_string(),
+        elements,
+        dims: dims.to_vec(),
+        expected,
+    })
+}
+
 pub(crate) fn encode_value(
     out: &mut Vec<u8>,
     name: &str,
     value: &Value,
     processor: Processor,
 ) -> Result<(), WriteError> {
+    check_shape(name, value)?;
     let dims = value.dims();
-    let expect = dims.iter().map(|&d| usize::from(d)).product::<usize>();
-    if expect != value.len() {
-        return Err(WriteError::BadValue {
-            name: name.to_string(),
-            problem: format!("{} elements for dimensions {dims:?}", value.len()),
-        });
-    }
     out.push(value.data_type().code() as u8);
-    if dims.len() > spec::MAX_DIMENSIONS {
-        return Err(WriteError::BadValue {
-            name: name.to_string(),
-            problem: format!("more than {} dimensions", spec::MAX_DIMENSIONS),
-        });
-    }
     out.push(dims.len() as u8);
     out.extend_from_slice(dims);
     match value {
@@ -606,5 +632,83 @@ mod tests {
                 labels: 1
             })
         ));
+    }
+
+    /// What writing a model with `VENDOR:V = value` says.
+    fn write_with(value: Value) -> Result<Vec<u8>, WriteError> {
+        let mut m = C3d::new(100.0);
+        m.set_parameter("VENDOR", "V", value);
+        to_vec(&m, &WriteOptions::default())
+    }
+
+    #[test]
+    fn a_value_that_does_not_fill_its_dimensions_names_both_counts() {
+        let bad = Value::Int16 {
+            dims: vec![2, 3],
+            data: vec![0; 5],
+        };
+        match write_with(bad) {
+            Err(WriteError::ValueShape {
+                name,
+                elements,
+                dims,
+                expected,
+            }) => {
+                assert_eq!((name.as_str(), elements, expected), ("V", 5, 6));
+                assert_eq!(dims, [2, 3]);
+            }
+            other => panic!("{other:?}"),
+        }
+        // A character array of 255-byte strings, one short: a shape error, not a width one.
+        let bad = Value::Char {
+            dims: vec![255, 2],
+            data: vec![b'x'; 509],
+        };
+        assert!(matches!(
+            write_with(bad),
+            Err(WriteError::ValueShape {
+                elements: 509,
+                expected: 510,
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn too_many_dimensions_is_counted() {
+        let bad = Value::Byte {
+            dims: vec![1; 256],
+            data: vec![0],
+        };
+        match write_with(bad) {
+            Err(WriteError::TooManyDimensions { name, dimensions }) => {
+                assert_eq!((name.as_str(), dimensions), ("V", 256));
+            }
+            other => panic!("{other:?}"),
+        }
+        let most = Value::Byte {
+            dims: vec![1; spec::MAX_DIMENSIONS],
+            data: vec![7],
+        };
+        assert!(write_with(most).is_ok());
+    }
+
+    #[test]
+    fn a_string_over_the_entry_limit_gives_its_width() {
+        let long = "s".repeat(300);
+        match write_with(Value::string(&long)) {
+            Err(WriteError::StringTooWide { name, width }) => {
+                assert_eq!((name.as_str(), width), ("V", 300));
+            }
+            other => panic!("{other:?}"),
+        }
+        let strings = Value::strings(&["a", long.as_str(), "b"], 0);
+        assert!(matches!(
+            write_with(strings),
+            Err(WriteError::StringTooWide { width: 300, .. })
+        ));
+        let widest = "s".repeat(spec::MAX_STRING_ENTRY);
+        assert!(write_with(Value::string(&widest)).is_ok());
+        assert!(write_with(Value::strings(&[widest.as_str(), "a"], 0)).is_ok());
     }
 }
