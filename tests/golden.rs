@@ -441,6 +441,27 @@ fn synthetic_info_and_cut() {
     golden("synthetic-cut", "json", &json, 0, Some(&dir));
 }
 
+/// A file with no frames: `info` says so plainly, with the first frame the header names
+/// (its JSON keeps the numbers: `last_frame` equal to `first_frame`, `frame_count` 0).
+#[test]
+fn info_of_a_file_without_frames() {
+    let dir = TempDir::new("golden-empty");
+    let mut m = C3d::new(50.0);
+    m.first_frame = 10;
+    m.add_point("HAND", &[]);
+    let p = dir.path("empty.c3d");
+    let bytes = to_vec(&m, &WriteOptions::new(Processor::Intel, Storage::Float32)).expect("writes");
+    std::fs::write(&p, bytes).expect("written");
+    golden("empty-info", "txt", &["info", s(&p)], 0, Some(&dir));
+    golden(
+        "empty-info",
+        "json",
+        &["info", s(&p), "--json"],
+        0,
+        Some(&dir),
+    );
+}
+
 /// `crop` and `convert` write a file: their notes, the written file's `info`, and its
 /// fingerprint; writing again without `--force` is refused.
 #[test]

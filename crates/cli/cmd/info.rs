@@ -158,19 +158,28 @@ pub fn run(args: &InfoArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<
 fn write_text(out: &mut dyn Write, info: &Info, file: &c3d::C3dFile<'_>) -> Result<(), CliError> {
     writeln!(out, "{}", info.file)?;
     writeln!(out, "  encoding   {} {}", info.processor, info.storage)?;
-    writeln!(
-        out,
-        "  frames     {}..{} ({} frames, {:.3} s at {} Hz)",
-        info.first_frame,
-        info.last_frame,
-        info.frame_count,
-        if info.point_rate > 0.0 {
-            info.frame_count as f64 / info.point_rate
-        } else {
-            0.0
-        },
-        info.point_rate
-    )?;
+    if info.frame_count == 0 {
+        // An empty range has no last frame: `10..10 (0 frames)` would read as frame 10.
+        writeln!(
+            out,
+            "  frames     none (first frame {}, {} Hz)",
+            info.first_frame, info.point_rate
+        )?;
+    } else {
+        writeln!(
+            out,
+            "  frames     {}..{} ({} frames, {:.3} s at {} Hz)",
+            info.first_frame,
+            info.last_frame,
+            info.frame_count,
+            if info.point_rate > 0.0 {
+                info.frame_count as f64 / info.point_rate
+            } else {
+                0.0
+            },
+            info.point_rate
+        )?;
+    }
     writeln!(
         out,
         "  points     {} ({}), scale {}",
