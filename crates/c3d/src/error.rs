@@ -332,7 +332,7 @@ pub enum WriteError {
         dimensions: usize,
     },
     /// A character value whose strings are wider than its first dimension can say,
-    /// [`spec::MAX_STRING_ENTRY`] bytes (a [`crate::Value::string`] of 300 bytes, say).
+    /// [`spec::MAX_STRING_ENTRY`] bytes (a [`crate::model::Value::string`] of 300 bytes, say).
     #[error("parameter {name:?} holds strings of {width} bytes; C3D string entries hold at most {max}", max = spec::MAX_STRING_ENTRY)]
     StringTooWide {
         /// The parameter's name.
