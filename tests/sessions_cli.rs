@@ -185,7 +185,7 @@ fn cli_intervals_with_rests_skip_flagged_phases() {
             .and_then(|f| f.iter().find(|f| f["kind"] == "rest"))
             .expect("rest");
         let got = flag["seconds"].as_f64().expect("seconds");
-        assert!((got - want).abs() < 1.0, "rest of {got} s for {want} s");
+        assert!((got - want).abs() < 0.1, "rest of {got} s for {want} s");
         assert!(p["file"].is_null(), "a flagged phase gets no file");
     }
     let flagged = phases

@@ -151,9 +151,12 @@ pub enum PhaseFlag {
     /// The phase spans a rest: the signal held still (at the finish or the
     /// catch) for at least `rest_min_s`.
     Rest {
-        /// First still sample (0-based index).
+        /// First sample held at the rest's level inside this phase (0-based
+        /// index): where the approach onto the rest meets that level, or the
+        /// phase's start.
         start: usize,
-        /// Length of the rest inside this phase, in samples.
+        /// Length of the held part inside this phase, in samples (the slow
+        /// ends of the approach and the departure are not in it).
         frames: usize,
         /// The same, in seconds.
         seconds: f64,
@@ -263,7 +266,7 @@ pub enum Located {
     /// least `rest_min_s`): the boundary is where the rest begins, the
     /// arrival at the extreme, so no boundary falls inside the rest.
     RestStart {
-        /// Length of the rest, in samples.
+        /// Length of the rest (its samples held at the rest's level).
         rest_frames: usize,
     },
     /// Found on the low-pass filtered signal, then refined on the raw one:

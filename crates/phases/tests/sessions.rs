@@ -57,6 +57,42 @@ fn clean_and_noisy(name: &str, s: Session) -> Segmentation {
     r
 }
 
+/// The rests flagged on `seg`'s phases: (start, frames, seconds).
+fn rests_flagged(seg: &Segmentation) -> Vec<(usize, usize, f64)> {
+    seg.phases
+        .iter()
+        .filter_map(|p| {
+            p.flags.iter().find_map(|f| match f {
+                PhaseFlag::Rest {
+                    start,
+                    frames,
+                    seconds,
+                } => Some((*start, *frames, *seconds)),
+                _ => None,
+            })
+        })
+        .collect()
+}
+
+/// Each flagged rest starts within 0.1 s of the generator's hold and lasts
+/// its hold, `want` seconds (and the held samples), within 0.1 s.
+fn assert_rests_match(s: &Session, flagged: &[(usize, usize, f64)], want: &[f64], what: &str) {
+    let tol = (0.1 * s.rate_hz).round() as usize;
+    assert_eq!(s.rests.len(), want.len(), "{what}: the generator's rests");
+    for ((&(start, frames, seconds), &(true_start, true_frames)), want) in
+        flagged.iter().zip(&s.rests).zip(want)
+    {
+        assert!(
+            (seconds - want).abs() < 0.1,
+            "{what}: rest {seconds} s for {want} s"
+        );
+        assert!(
+            start.abs_diff(true_start) <= tol && frames.abs_diff(true_frames) <= tol,
+            "{what}: rest at {start} for {frames} frames, held at {true_start} for {true_frames}"
+        );
+    }
+}
+
 #[test]
 fn rate_steps_from_18_to_36() {
     let strokes = session::rate_steps(&[18.0, 22.0, 26.0, 30.0, 36.0, 18.0], 60.0);
@@ -87,24 +123,10 @@ fn intervals_with_rests_at_the_finish() {
     let strokes = session::intervals(26.0, 90.0, &rests, false);
     let s = session::sample(100.0, &strokes, 0.35);
     let r = clean_and_noisy("intervals", s.clone());
-    for (clean, seg) in [(true, r), (false, robust(&s.with_noise(0.01, 9)))] {
-        let flagged: Vec<f64> = seg
-            .phases
-            .iter()
-            .filter_map(|p| {
-                p.flags.iter().find_map(|f| match f {
-                    PhaseFlag::Rest { seconds, .. } => Some(*seconds),
-                    _ => None,
-                })
-            })
-            .collect();
+    for (clean, seg) in [(true, r), (false, robust(&s.clone().with_noise(0.01, 9)))] {
+        let flagged = rests_flagged(&seg);
         assert_eq!(flagged.len(), rests.len(), "clean {clean}: {flagged:?}");
-        for (got, want) in flagged.iter().zip(rests) {
-            assert!(
-                (got - want).abs() < 1.0,
-                "clean {clean}: rest {got} s for {want} s"
-            );
-        }
+        assert_rests_match(&s, &flagged, &rests, &format!("intervals, clean {clean}"));
         println!("intervals (clean {clean}): rests flagged {flagged:?}");
     }
 }
@@ -118,6 +140,7 @@ fn rests_at_the_catch_put_no_boundary_inside() {
     // Clean: the boundary is the arrival at the catch, the first frame of
     // the hold, as in the paper.
     check(&s, &r.boundary_indices(), 0, "catch rests");
+    assert_rests_match(&s, &rests_flagged(&r), &rests, "catch rests");
     // Noisy: one boundary per held catch, none inside the rest; it goes
     // where the descent meets the rest's level.
     let mut worst = 0;
@@ -136,6 +159,7 @@ fn rests_at_the_catch_put_no_boundary_inside() {
             .filter(|p| p.flags.iter().any(|f| matches!(f, PhaseFlag::Rest { .. })))
             .count();
         assert_eq!(rest_phases, rests.len());
+        assert_rests_match(&noisy, &rests_flagged(&rn), &rests, "catch rests, noisy");
     }
     let rest_phases = rests.len();
     println!("catch rests: clean exact, 1 % noise worst {worst} frames, {rest_phases} rest phases");

@@ -75,7 +75,14 @@ pub(crate) fn detect(
     let bridged = bridge::bridge(&cleaned, rate_hz, options, &mut warnings)?;
     let seed = seed(&bridged, rate_hz, options, &mut warnings);
     let thresholds = local_threshold(&bridged, &cleaned, &seed, rate_hz, options);
-    let rests = checks::rests(&bridged.y, &thresholds, rate_hz, options);
+    let mut rests = checks::rests(&bridged.y, &thresholds, rate_hz, options);
+    checks::held(
+        &mut rests,
+        &cleaned.x,
+        &cleaned.valid,
+        &thresholds.range,
+        rate_hz,
+    );
     let placed = place(
         d,
         &cleaned,

@@ -181,7 +181,7 @@ impl<'a> Locator<'a> {
                 .and_then(|t| nearest_valid(self.valid, t, lo, hi))
                 .unwrap_or(first_still)
         };
-        let rest_frames = rest.end - rest.start + 1;
+        let rest_frames = rest.last + 1 - rest.first;
         Some((index, Located::RestStart { rest_frames }))
     }
 

@@ -47,6 +47,12 @@ pub struct Session {
     pub rate_hz: f64,
     pub d: Vec<f64>,
     pub catches: Vec<usize>,
+    /// The holds (rests), as (first sample, samples): every sample held
+    /// at the level. A hold of `h` s at the finish holds `round(h * rate)`
+    /// samples plus the finish sample every stroke has and the recovery's
+    /// first (both at the finish level), one at the catch `round(h * rate)`
+    /// plus the drive's first.
+    pub rests: Vec<(usize, usize)>,
 }
 
 /// SplitMix64 plus Box–Muller: seeded noise without a `rand` dependency.
@@ -87,6 +93,7 @@ fn half_cosine(a: f64, b: f64, j: usize, m: usize) -> f64 {
 pub fn sample(rate_hz: f64, strokes: &[Stroke], drive: f64) -> Session {
     let mut d = Vec::new();
     let mut catches = Vec::new();
+    let mut rests = Vec::new();
     let len = |s: &Stroke| ((s.period_s * rate_hz).round() as usize).max(4);
     let catch_value = |s: &Stroke| FINISH - s.reach * RANGE;
     let push_flank = |d: &mut Vec<f64>, a: f64, b: f64, m: usize| {
@@ -103,15 +110,17 @@ pub fn sample(rate_hz: f64, strokes: &[Stroke], drive: f64) -> Session {
         let drive_n = ((drive * n as f64).round() as usize).clamp(1, n - 1);
         catches.push(d.len());
         let cv = catch_value(s);
-        d.extend(std::iter::repeat_n(
-            cv,
-            (s.catch_hold_s * rate_hz).round() as usize,
-        ));
+        let catch_hold = (s.catch_hold_s * rate_hz).round() as usize;
+        if catch_hold > 0 {
+            rests.push((d.len(), catch_hold + 1));
+        }
+        d.extend(std::iter::repeat_n(cv, catch_hold));
         push_flank(&mut d, cv, FINISH, drive_n);
-        d.extend(std::iter::repeat_n(
-            FINISH,
-            (s.finish_hold_s * rate_hz).round() as usize + 1,
-        ));
+        let finish_hold = (s.finish_hold_s * rate_hz).round() as usize;
+        if finish_hold > 0 {
+            rests.push((d.len(), finish_hold + 2));
+        }
+        d.extend(std::iter::repeat_n(FINISH, finish_hold + 1));
         match strokes.get(k + 1) {
             Some(next) => push_flank(&mut d, FINISH, catch_value(next), n - drive_n - 1),
             None => d.extend(std::iter::repeat_n(FINISH, 3)),
@@ -121,6 +130,7 @@ pub fn sample(rate_hz: f64, strokes: &[Stroke], drive: f64) -> Session {
         rate_hz,
         d,
         catches,
+        rests,
     }
 }
 
