@@ -252,3 +252,69 @@ fn cli_ten_minutes_40_markers_with_1_5_mm_noise() {
         paper.len()
     );
 }
+
+/// `cut --csv` ends each row with the phase's local threshold, the same
+/// numbers as the JSON's `local`; with the paper method those cells are
+/// empty.
+#[test]
+fn cli_csv_carries_the_local_threshold() {
+    let s = session::sample(100.0, &session::rate_steps(&[20.0, 30.0], 60.0), 0.35);
+    let dir = TempDir::new("csv-local");
+    let file = dir.path("steps.c3d");
+    write(&s, 0, 0.0, 0.01, 5, &file);
+    let path = file.to_str().expect("utf-8");
+    let csv = |method: &str| {
+        let o = crate::util::run(&[
+            "cut",
+            path,
+            "-m",
+            "LFIN",
+            "-r",
+            "ERGO",
+            "--no-files",
+            "--csv",
+            "--method",
+            method,
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{o:?}");
+        let text = String::from_utf8(o.stdout).expect("utf-8");
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
+        let header: Vec<String> = reader
+            .headers()
+            .expect("header")
+            .iter()
+            .map(str::to_string)
+            .collect();
+        let rows: Vec<Vec<String>> = reader
+            .records()
+            .map(|r| r.expect("row").iter().map(str::to_string).collect())
+            .collect();
+        (header, rows)
+    };
+    let fields = ["midline", "band", "period_s", "min_phase_s"];
+    let (header, rows) = csv("robust");
+    let at = header.len() - fields.len();
+    let want: Vec<String> = fields.iter().map(|f| format!("local_{f}")).collect();
+    assert_eq!(header[at..], want[..], "the local columns come last");
+    let report = cut(&file, &["--no-files"]);
+    let phases = report["phases"].as_array().expect("phases");
+    assert_eq!(rows.len(), phases.len());
+    for (row, phase) in rows.iter().zip(phases) {
+        for (cell, field) in row[at..].iter().zip(fields) {
+            let want = phase["local"][field].as_f64().expect("local field");
+            let got: f64 = cell.parse().expect("a number");
+            // serde_json's parsing may be one unit in the last place off.
+            assert!(
+                (got - want).abs() <= 1e-12 * want.abs(),
+                "phase {} {field}: {got} in the CSV, {want} in the JSON",
+                phase["phase"]
+            );
+        }
+    }
+    let (paper_header, paper_rows) = csv("paper");
+    assert_eq!(paper_header, header);
+    assert!(!paper_rows.is_empty());
+    assert!(paper_rows
+        .iter()
+        .all(|row| row[at..].iter().all(String::is_empty)));
+}

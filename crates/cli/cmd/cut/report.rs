@@ -133,11 +133,19 @@ fn write_heading(out: &mut dyn Write, report: &Report) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The phase table: a column header, then one line per phase.
+/// The phase table: a column header, then one line per phase. Where the
+/// detector reports a local threshold (robust), its midline, band and period
+/// come before the file.
 fn write_phase_table(out: &mut dyn Write, phases: &[PhaseRow]) -> Result<(), CliError> {
+    let with_local = phases.iter().any(|p| p.local.is_some());
+    let local_head = if with_local {
+        format!(" {:>10} {:>7} {:>8}", "midline", "band", "period_s")
+    } else {
+        String::new()
+    };
     writeln!(
         out,
-        "{:>5} {:>6} {:>10} {:>10} {:>10} {:>7} {:>7} {:>8} {:>7} {:>9} {:>7}  file",
+        "{:>5} {:>6} {:>10} {:>10} {:>10} {:>7} {:>7} {:>8} {:>7} {:>9} {:>7}{local_head}  file",
         "phase",
         "frames",
         "max",
@@ -154,10 +162,24 @@ fn write_phase_table(out: &mut dyn Write, phases: &[PhaseRow]) -> Result<(), Cli
         Some(v) => format!("{v:>width$.2}"),
         None => format!("{:>width$}", "-"),
     };
+    let finite = |v: f64| Some(v).filter(|v| v.is_finite());
     for phase in phases {
+        let local = match (with_local, &phase.local) {
+            (false, _) => String::new(),
+            (true, l) => {
+                let l = l.as_ref();
+                format!(
+                    " {} {} {}",
+                    num(l.and_then(|l| finite(l.midline)), 10),
+                    num(l.and_then(|l| finite(l.band)), 7),
+                    l.and_then(|l| finite(l.period_s))
+                        .map_or_else(|| format!("{:>8}", "-"), |v| format!("{v:>8.3}"))
+                )
+            }
+        };
         writeln!(
             out,
-            "{:>5} {:>6} {} {} {} {:>7} {:>7} {:>8.3} {:>7} {} {:>7}  {}{}",
+            "{:>5} {:>6} {} {} {} {:>7} {:>7} {:>8.3} {:>7} {} {:>7}{local}  {}{}",
             phase.phase,
             phase.frames,
             num(phase.max, 10),
@@ -182,7 +204,19 @@ fn write_phase_table(out: &mut dyn Write, phases: &[PhaseRow]) -> Result<(), Cli
     Ok(())
 }
 
-/// The CSV report: one row per phase of every file.
+/// A field of a phase's local threshold as a CSV cell: empty without one
+/// (the paper method) or where it is not finite.
+fn local(phase: &PhaseRow, field: fn(&motion_phases::PhaseLocal) -> f64) -> String {
+    phase
+        .local
+        .as_ref()
+        .map(field)
+        .filter(|v| v.is_finite())
+        .map_or_else(String::new, |v| v.to_string())
+}
+
+/// The CSV report: one row per phase of every file; the local threshold's
+/// columns come last.
 pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
     let mut writer = csv::Writer::from_writer(out);
     writer.write_record([
@@ -205,6 +239,10 @@ pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), C
         "phase_file",
         "rms_from_mean",
         "outlier",
+        "local_midline",
+        "local_band",
+        "local_period_s",
+        "local_min_phase_s",
     ])?;
     for report in reports {
         for phase in &report.phases {
@@ -238,6 +276,10 @@ pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), C
                 phase.file.clone().unwrap_or_default(),
                 num(phase.rms_from_mean),
                 phase.outlier.to_string(),
+                local(phase, |l| l.midline),
+                local(phase, |l| l.band),
+                local(phase, |l| l.period_s),
+                local(phase, |l| l.min_phase_s),
             ])?;
         }
     }
