@@ -141,7 +141,7 @@ fn truncated_copy(dir: &TempDir) -> PathBuf {
     p
 }
 
-fn csv_rows(out: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
+pub(crate) fn csv_rows(out: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
     let mut rdr = csv::Reader::from_reader(out);
     let header = rdr
         .headers()

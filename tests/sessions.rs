@@ -22,6 +22,43 @@ fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
 }
 
+/// `cut INPUTS... -m LFIN -r ERGO` (the sample's hand and erg post) then `args`, as an
+/// argument list.
+fn rowing_args<'a>(inputs: &[&'a str], args: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec!["cut"];
+    a.extend_from_slice(inputs);
+    a.extend_from_slice(&["-m", "LFIN", "-r", "ERGO"]);
+    a.extend_from_slice(args);
+    a
+}
+
+/// Runs `cut INPUTS... -m LFIN -r ERGO` then `args`.
+fn cut_rowing(inputs: &[&str], args: &[&str]) -> Output {
+    run(&rowing_args(inputs, args))
+}
+
+/// Runs `cut INPUT -m LFIN -r ERGO --at-events Catch` then `args`.
+fn cut_at_catches(input: &str, args: &[&str]) -> Output {
+    let mut a = vec!["--at-events", "Catch"];
+    a.extend_from_slice(args);
+    cut_rowing(&[input], &a)
+}
+
+/// Runs `cut INPUTS...` then `args`.
+fn cut(inputs: &[&str], args: &[&str]) -> Output {
+    let mut a = vec!["cut"];
+    a.extend_from_slice(inputs);
+    a.extend_from_slice(args);
+    run(&a)
+}
+
+/// Runs `cut INPUT --at-events "Foot Strike" --context CONTEXT` then `args`.
+fn cut_at_strikes(input: &str, context: &str, args: &[&str]) -> Output {
+    let mut a = vec!["--at-events", "Foot Strike", "--context", context];
+    a.extend_from_slice(args);
+    cut(&[input], &a)
+}
+
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
@@ -109,16 +146,7 @@ fn a_short_stroke_the_detector_finds_is_the_only_outlier() {
     let dir = TempDir::new("odd-detected");
     let path = dir.path("short.c3d");
     std::fs::write(&path, session_with_travel(Some(5), 0.7)).expect("write session");
-    let o = run(&[
-        "cut",
-        s(&path),
-        "-m",
-        "LFIN",
-        "-r",
-        "ERGO",
-        "--no-files",
-        "--json",
-    ]);
+    let o = cut_rowing(&[s(&path)], &["--no-files", "--json"]);
     assert_exit(&o, 0);
     let r = json(&o);
     // The detector's boundaries are the true catches (frame numbers from 1), within ±3 frames.
@@ -163,21 +191,19 @@ fn treadmill_cut_at_left_foot_strikes() {
 
     let dir = TempDir::new("treadmill-events");
     let out_dir = dir.path("cycles");
-    let o = run(&[
-        "cut",
+    let o = cut_at_strikes(
         s(&path),
-        "--at-events",
-        "Foot Strike",
-        "--context",
         "Left",
-        "-m",
-        "LKneeAngles",
-        "--signal",
-        "x",
-        "-o",
-        s(&out_dir),
-        "--json",
-    ]);
+        &[
+            "-m",
+            "LKneeAngles",
+            "--signal",
+            "x",
+            "-o",
+            s(&out_dir),
+            "--json",
+        ],
+    );
     assert_exit(&o, 0);
     let r = json(&o);
     assert_eq!(r["method"], "events");
@@ -257,16 +283,7 @@ fn treadmill_cut_at_left_foot_strikes() {
     }
 
     // Without a signal: the same phases, durations only.
-    let o = run(&[
-        "cut",
-        s(&path),
-        "--at-events",
-        "Foot Strike",
-        "--context",
-        "Left",
-        "--no-files",
-        "--json",
-    ]);
+    let o = cut_at_strikes(s(&path), "Left", &["--no-files", "--json"]);
     assert_exit(&o, 0);
     let r = json(&o);
     assert_eq!(boundary_frames(&r), strikes);
@@ -281,15 +298,7 @@ fn treadmill_cut_at_left_foot_strikes() {
 fn too_few_events_lists_what_the_file_has() {
     crate::util::require_corpus!();
     let path = corpus_file(TREADMILL);
-    let o = run(&[
-        "cut",
-        s(&path),
-        "--at-events",
-        "Foot Strike",
-        "--context",
-        "Middle",
-        "--no-files",
-    ]);
+    let o = cut_at_strikes(s(&path), "Middle", &["--no-files"]);
     assert_exit(&o, 1);
     let e = stderr(&o);
     for want in [
@@ -307,17 +316,10 @@ fn too_few_events_lists_what_the_file_has() {
 /// what it has.
 #[test]
 fn the_sample_is_cut_at_its_catch_events() {
-    let o = run(&[
-        "cut",
-        SAMPLE,
-        "--at-events",
-        "Catch",
-        "--no-files",
-        "--json",
-    ]);
+    let o = cut(&[SAMPLE], &["--at-events", "Catch", "--no-files", "--json"]);
     assert_exit(&o, 0);
     assert_eq!(boundary_frames(&json(&o)), [106, 356, 606]);
-    let o = run(&["cut", SAMPLE, "--at-events", "Finish", "--no-files"]);
+    let o = cut(&[SAMPLE], &["--at-events", "Finish", "--no-files"]);
     assert_exit(&o, 1);
     assert!(
         stderr(&o).contains("\"Catch\" (General) ×3"),
@@ -335,18 +337,7 @@ fn the_half_reach_stroke_is_the_only_outlier() {
     let path = dir.path("odd.c3d");
     std::fs::write(&path, session(Some(5))).expect("write session");
     let catches: Vec<u64> = make_sample::CATCHES.iter().map(|&c| c as u64 + 1).collect();
-    let o = run(&[
-        "cut",
-        s(&path),
-        "--at-events",
-        "Catch",
-        "-m",
-        "LFIN",
-        "-r",
-        "ERGO",
-        "--no-files",
-        "--json",
-    ]);
+    let o = cut_at_catches(s(&path), &["--no-files", "--json"]);
     assert_exit(&o, 0);
     let r = json(&o);
     assert_eq!(boundary_frames(&r), catches);
@@ -364,33 +355,12 @@ fn the_half_reach_stroke_is_the_only_outlier() {
     // The same session without the odd stroke has no outlier.
     let even = dir.path("even.c3d");
     std::fs::write(&even, session(None)).expect("write session");
-    let o = run(&[
-        "cut",
-        s(&even),
-        "--at-events",
-        "Catch",
-        "-m",
-        "LFIN",
-        "-r",
-        "ERGO",
-        "--no-files",
-        "--json",
-    ]);
+    let o = cut_at_catches(s(&even), &["--no-files", "--json"]);
     assert_exit(&o, 0);
     assert_eq!(outliers(&json(&o)), Vec::<u64>::new());
 
     // The text table shows it in its outlier column and in the summary line.
-    let o = run(&[
-        "cut",
-        s(&path),
-        "--at-events",
-        "Catch",
-        "-m",
-        "LFIN",
-        "-r",
-        "ERGO",
-        "--no-files",
-    ]);
+    let o = cut_at_catches(s(&path), &["--no-files"]);
     let text = String::from_utf8(o.stdout).expect("utf-8");
     let header = text.lines().nth(1).expect("table header");
     assert!(
@@ -405,19 +375,7 @@ fn the_half_reach_stroke_is_the_only_outlier() {
 
     // --curves: one row per phase and percent.
     let curves = dir.path("curves.csv");
-    let o = run(&[
-        "cut",
-        s(&path),
-        "--at-events",
-        "Catch",
-        "-m",
-        "LFIN",
-        "-r",
-        "ERGO",
-        "--no-files",
-        "--curves",
-        s(&curves),
-    ]);
+    let o = cut_at_catches(s(&path), &["--no-files", "--curves", s(&curves)]);
     assert_exit(&o, 0);
     let mut rdr = csv::Reader::from_path(&curves).expect("curves written");
     assert_eq!(
@@ -431,19 +389,7 @@ fn the_half_reach_stroke_is_the_only_outlier() {
     let odd: Vec<&csv::StringRecord> = rows.iter().filter(|r| &r[6] == "true").collect();
     assert!(odd.len() == 101 && odd.iter().all(|r| &r[1] == "5"));
     // Refused without --force.
-    let again = run(&[
-        "cut",
-        s(&path),
-        "--at-events",
-        "Catch",
-        "--no-files",
-        "-m",
-        "LFIN",
-        "-r",
-        "ERGO",
-        "--curves",
-        s(&curves),
-    ]);
+    let again = cut_at_catches(s(&path), &["--no-files", "--curves", s(&curves)]);
     assert_exit(&again, 2);
 }
 
@@ -503,20 +449,10 @@ fn batch_of_eight_with_one_truncated() {
         .collect();
 
     let batch = |jobs: &str, fmt: &[&str], summary: &Path| -> Output {
-        let mut a = vec![
-            "cut",
-            s(&session),
-            s(&extra),
-            "-m",
-            "LFIN",
-            "-r",
-            "ERGO",
-            "--no-files",
-            "--jobs",
-            jobs,
-            "--summary",
-            s(summary),
-        ];
+        let mut a = rowing_args(
+            &[s(&session), s(&extra)],
+            &["--no-files", "--jobs", jobs, "--summary", s(summary)],
+        );
         a.extend_from_slice(fmt);
         run(&a)
     };
@@ -528,16 +464,7 @@ fn batch_of_eight_with_one_truncated() {
     assert_eq!(reports.len(), 7);
     for (r, path) in reports.iter().zip(&good) {
         assert_eq!(r["file"], s(path), "input order");
-        let lone = run(&[
-            "cut",
-            s(path),
-            "-m",
-            "LFIN",
-            "-r",
-            "ERGO",
-            "--no-files",
-            "--json",
-        ]);
+        let lone = cut_rowing(&[s(path)], &["--no-files", "--json"]);
         assert_exit(&lone, 0);
         assert_eq!(*r, json(&lone), "{} alone", s(path));
         let t = &r["totals"];
@@ -627,7 +554,7 @@ fn batch_of_eight_with_one_truncated() {
     assert_eq!(text4.stdout, text1.stdout);
     let mut lone_text = Vec::new();
     for p in &good {
-        let lone = run(&["cut", s(p), "-m", "LFIN", "-r", "ERGO", "--no-files"]);
+        let lone = cut_rowing(&[s(p)], &["--no-files"]);
         lone_text.extend_from_slice(&lone.stdout);
     }
     assert_eq!(
@@ -650,7 +577,7 @@ fn batch_writes_phase_files_beside_each_input_and_skips_them_later() {
     for n in ["one.c3d", "two.c3d"] {
         std::fs::copy(SAMPLE, session.join(n)).expect("copy");
     }
-    let args = ["cut", s(&session), "-m", "LFIN", "-r", "ERGO", "--json"];
+    let args = rowing_args(&[s(&session)], &["--json"]);
     let o = run(&args);
     assert_exit(&o, 0);
     assert_eq!(json(&o).as_array().expect("array").len(), 2);
@@ -666,17 +593,10 @@ fn batch_writes_phase_files_beside_each_input_and_skips_them_later() {
     // Two inputs with the same stem into one -o folder would overwrite each other.
     std::fs::create_dir_all(dir.path("other")).expect("mkdir");
     std::fs::copy(SAMPLE, dir.path("other/one.c3d")).expect("copy");
-    let clash = run(&[
-        "cut",
-        s(&session.join("one.c3d")),
-        s(&dir.path("other/one.c3d")),
-        "-m",
-        "LFIN",
-        "-r",
-        "ERGO",
-        "-o",
-        s(&dir.path("out")),
-    ]);
+    let clash = cut_rowing(
+        &[s(&session.join("one.c3d")), s(&dir.path("other/one.c3d"))],
+        &["-o", s(&dir.path("out"))],
+    );
     assert_exit(&clash, 2);
     assert!(
         stderr(&clash).contains("would both write"),
@@ -699,20 +619,7 @@ fn plot_is_valid_svg_with_both_panels_and_every_boundary() {
     let odd = dir.path("odd.c3d");
     std::fs::write(&odd, session(Some(5))).expect("write");
     let svg = dir.path("odd.svg");
-    let o = run(&[
-        "cut",
-        s(&odd),
-        "--at-events",
-        "Catch",
-        "-m",
-        "LFIN",
-        "-r",
-        "ERGO",
-        "--no-files",
-        "--json",
-        "--plot",
-        s(&svg),
-    ]);
+    let o = cut_at_catches(s(&odd), &["--no-files", "--json", "--plot", s(&svg)]);
     assert_exit(&o, 0);
     let report = json(&o);
     let bounds = boundary_frames(&report);
@@ -761,19 +668,10 @@ fn plot_is_valid_svg_with_both_panels_and_every_boundary() {
     // Several files and --plot DIR: one SVG per file, each with its own boundaries (the
     // detector's on the sample, with its midline).
     let plots = dir.path("plots");
-    let o = run(&[
-        "cut",
-        s(&odd),
-        SAMPLE,
-        "-m",
-        "LFIN",
-        "-r",
-        "ERGO",
-        "--no-files",
-        "--json",
-        "--plot",
-        s(&plots),
-    ]);
+    let o = cut_rowing(
+        &[s(&odd), SAMPLE],
+        &["--no-files", "--json", "--plot", s(&plots)],
+    );
     assert_exit(&o, 0);
     let reports = json(&o);
     let mut names: Vec<String> = std::fs::read_dir(&plots)
@@ -804,15 +702,16 @@ fn plot_is_valid_svg_with_both_panels_and_every_boundary() {
         assert!(has("local midline") && has("hysteresis band"), "{name}");
     }
     // --plot needs a signal.
-    let o = run(&[
-        "cut",
-        SAMPLE,
-        "--at-events",
-        "Catch",
-        "--no-files",
-        "--plot",
-        s(&dir.path("x.svg")),
-    ]);
+    let o = cut(
+        &[SAMPLE],
+        &[
+            "--at-events",
+            "Catch",
+            "--no-files",
+            "--plot",
+            s(&dir.path("x.svg")),
+        ],
+    );
     assert_exit(&o, 2);
 }
 
@@ -894,16 +793,10 @@ fn a_bare_name_two_subjects_share_is_ambiguous() {
         );
         assert!(o.stdout.is_empty());
     }
-    let o = run(&[
-        "cut",
-        s(&path),
-        "-m",
-        "Ben:LFIN",
-        "-r",
-        "ERGO",
-        "--no-files",
-        "--json",
-    ]);
+    let o = cut(
+        &[s(&path)],
+        &["-m", "Ben:LFIN", "-r", "ERGO", "--no-files", "--json"],
+    );
     assert_exit(&o, 0);
     assert!(json(&o)["signal"]
         .as_str()
@@ -931,17 +824,7 @@ fn batch_with_a_terminal_on_stderr_draws_a_bar_and_finishes() {
     for k in 0..4 {
         std::fs::copy(SAMPLE, folder.join(format!("r{k}.c3d"))).expect("copy");
     }
-    let args = [
-        "cut",
-        s(&folder),
-        "-m",
-        "LFIN",
-        "-r",
-        "ERGO",
-        "--no-files",
-        "--jobs",
-        "2",
-    ];
+    let args = rowing_args(&[s(&folder)], &["--no-files", "--jobs", "2"]);
     // The real process, with stderr a pipe: no bar.
     let piped = crate::util::spawn(&args);
     assert_exit(&piped, 0);

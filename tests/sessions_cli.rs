@@ -70,8 +70,8 @@ fn write(
     std::fs::write(path, bytes).expect("save");
 }
 
-/// `c3dcut cut FILE -m LFIN -r ERGO --json` plus `args`.
-fn cut(path: &std::path::Path, args: &[&str]) -> Value {
+/// `c3dcut cut FILE -m LFIN -r ERGO` plus `args`, as an argument list.
+fn cut_args<'a>(path: &'a std::path::Path, args: &[&'a str]) -> Vec<&'a str> {
     let mut a = vec![
         "cut",
         path.to_str().expect("utf-8"),
@@ -79,10 +79,16 @@ fn cut(path: &std::path::Path, args: &[&str]) -> Value {
         "LFIN",
         "-r",
         "ERGO",
-        "--json",
     ];
     a.extend_from_slice(args);
-    run_json(&a)
+    a
+}
+
+/// `c3dcut cut FILE -m LFIN -r ERGO --json` plus `args`.
+fn cut(path: &std::path::Path, args: &[&str]) -> Value {
+    let mut a = vec!["--json"];
+    a.extend_from_slice(args);
+    run_json(&cut_args(path, &a))
 }
 
 /// Boundaries as 0-based samples (the file's first frame is 1).
@@ -93,34 +99,15 @@ fn boundaries(report: &Value) -> Vec<usize> {
         .collect()
 }
 
-/// Worst distance to a true catch; panics on a missed or false boundary.
-fn check(s: &Session, found: &[usize], tol: usize, what: &str) -> usize {
-    assert_eq!(
-        found.len(),
-        s.catches.len(),
-        "{what}: {} boundaries for {} catches",
-        found.len(),
-        s.catches.len()
-    );
-    let worst = found
-        .iter()
-        .zip(&s.catches)
-        .map(|(f, t)| f.abs_diff(*t))
-        .max()
-        .unwrap_or(0);
-    assert!(worst <= tol, "{what}: a boundary {worst} frames off");
-    worst
-}
-
 /// The session clean (exact) and with 1 % noise (±3 frames), through the CLI.
 fn clean_and_noisy(name: &str, s: &Session) {
     let dir = TempDir::new("sessions");
     let clean = dir.path("clean.c3d");
     write(s, 0, 0.0, 0.0, 1, &clean);
-    check(s, &boundaries(&cut(&clean, &["--no-files"])), 0, name);
+    s.check(&boundaries(&cut(&clean, &["--no-files"])), 0, name);
     let noisy = dir.path("noisy.c3d");
     write(s, 0, 0.0, 0.01, 2, &noisy);
-    let worst = check(s, &boundaries(&cut(&noisy, &["--no-files"])), 3, name);
+    let worst = s.check(&boundaries(&cut(&noisy, &["--no-files"])), 3, name);
     println!(
         "cli {name}: {} catches, clean exact, 1 % noise worst {worst} frames",
         s.catches.len()
@@ -228,7 +215,7 @@ fn cli_one_hour_at_200_hz_with_1_percent_noise() {
     let dir = TempDir::new("hour");
     let file = dir.path("hour.c3d");
     write(&s, 0, 0.0, 0.01, 12, &file);
-    let worst = check(&s, &boundaries(&cut(&file, &["--no-files"])), 3, "hour");
+    let worst = s.check(&boundaries(&cut(&file, &["--no-files"])), 3, "hour");
     println!(
         "cli one hour: {} frames, {} catches, 1 % noise worst {worst} frames",
         s.d.len(),
@@ -244,7 +231,7 @@ fn cli_ten_minutes_40_markers_with_1_5_mm_noise() {
     let file = dir.path("row.c3d");
     write(&s, 38, 1.5, 0.0, 22, &file);
     let report = cut(&file, &["--no-files"]);
-    let worst = check(&s, &boundaries(&report), 3, "40 markers");
+    let worst = s.check(&boundaries(&report), 3, "40 markers");
     let paper = boundaries(&cut(&file, &["--no-files", "--method", "paper"]));
     println!(
         "cli 10 min, 40 markers: {} catches, robust worst {worst} frames; paper finds {} boundaries",
@@ -262,34 +249,13 @@ fn cli_csv_carries_the_local_threshold() {
     let dir = TempDir::new("csv-local");
     let file = dir.path("steps.c3d");
     write(&s, 0, 0.0, 0.01, 5, &file);
-    let path = file.to_str().expect("utf-8");
     let csv = |method: &str| {
-        let o = crate::util::run(&[
-            "cut",
-            path,
-            "-m",
-            "LFIN",
-            "-r",
-            "ERGO",
-            "--no-files",
-            "--csv",
-            "--method",
-            method,
-        ]);
+        let o = crate::util::run(&cut_args(
+            &file,
+            &["--no-files", "--csv", "--method", method],
+        ));
         assert_eq!(o.status.code(), Some(0), "{o:?}");
-        let text = String::from_utf8(o.stdout).expect("utf-8");
-        let mut reader = csv::Reader::from_reader(text.as_bytes());
-        let header: Vec<String> = reader
-            .headers()
-            .expect("header")
-            .iter()
-            .map(str::to_string)
-            .collect();
-        let rows: Vec<Vec<String>> = reader
-            .records()
-            .map(|r| r.expect("row").iter().map(str::to_string).collect())
-            .collect();
-        (header, rows)
+        crate::cli::csv_rows(&o.stdout)
     };
     let fields = ["midline", "band", "period_s", "min_phase_s"];
     let (header, rows) = csv("robust");

@@ -15,38 +15,18 @@ fn robust(s: &Session) -> Segmentation {
     detect(&s.d, s.rate_hz, &Config::robust()).expect("robust")
 }
 
-/// Largest distance from a true catch to its boundary; panics on a missed
-/// or a false boundary.
-fn check(s: &Session, found: &[usize], tol: usize, what: &str) -> usize {
-    assert_eq!(
-        found.len(),
-        s.catches.len(),
-        "{what}: {} boundaries for {} catches",
-        found.len(),
-        s.catches.len()
-    );
-    let worst = found
-        .iter()
-        .zip(&s.catches)
-        .map(|(f, t)| f.abs_diff(*t))
-        .max()
-        .unwrap_or(0);
-    assert!(worst <= tol, "{what}: a boundary {worst} frames off");
-    worst
-}
-
 /// The clean session exactly (both methods), then with 1 % noise (three
 /// seeds) within ±3 frames.
 fn clean_and_noisy(name: &str, s: Session) -> Segmentation {
     let r = robust(&s);
-    check(&s, &r.boundary_indices(), 0, name);
+    s.check(&r.boundary_indices(), 0, name);
     let paper = detect(&s.d, s.rate_hz, &Config::paper()).expect("paper");
     assert_eq!(r.boundary_indices(), paper.boundary_indices(), "{name}");
     let mut worst = 0;
     for seed in 1..=3 {
         let noisy = s.clone().with_noise(0.01, seed);
         let rn = robust(&noisy);
-        worst = worst.max(check(&noisy, &rn.boundary_indices(), 3, name));
+        worst = worst.max(noisy.check(&rn.boundary_indices(), 3, name));
     }
     println!(
         "{name}: {:.0} s at {} Hz, {} catches, clean exact, 1 % noise worst {worst} frames",
@@ -139,7 +119,7 @@ fn rests_at_the_catch_put_no_boundary_inside() {
     let r = robust(&s);
     // Clean: the boundary is the arrival at the catch, the first frame of
     // the hold, as in the paper.
-    check(&s, &r.boundary_indices(), 0, "catch rests");
+    s.check(&r.boundary_indices(), 0, "catch rests");
     assert_rests_match(&s, &rests_flagged(&r), &rests, "catch rests");
     // Noisy: one boundary per held catch, none inside the rest; it goes
     // where the descent meets the rest's level.
@@ -147,12 +127,7 @@ fn rests_at_the_catch_put_no_boundary_inside() {
     for seed in 4..=7 {
         let noisy = s.clone().with_noise(0.01, seed);
         let rn = robust(&noisy);
-        worst = worst.max(check(
-            &noisy,
-            &rn.boundary_indices(),
-            3,
-            "catch rests, noisy",
-        ));
+        worst = worst.max(noisy.check(&rn.boundary_indices(), 3, "catch rests, noisy"));
         let rest_phases = rn
             .phases
             .iter()
@@ -182,9 +157,9 @@ fn one_hour_at_200_hz_with_1_percent_noise() {
     let strokes = session::wandering(2.0, 2.6, 0.05, 3600.0, 11);
     let s = session::sample(200.0, &strokes, 0.35);
     let r = robust(&s);
-    check(&s, &r.boundary_indices(), 0, "hour, clean");
+    s.check(&r.boundary_indices(), 0, "hour, clean");
     let noisy = s.with_noise(0.01, 12);
-    let worst = check(&noisy, &robust(&noisy).boundary_indices(), 3, "hour, noisy");
+    let worst = noisy.check(&robust(&noisy).boundary_indices(), 3, "hour, noisy");
     println!(
         "one hour: {} samples, {} catches, clean exact, 1 % noise worst {worst} frames",
         noisy.d.len(),
@@ -209,7 +184,7 @@ fn ten_minutes_of_markers_with_1_5_mm_noise() {
     let post: Vec<_> = s.d.iter().map(|_| p(0.0)).collect();
     let d = motion_phases::signal::distance(&hand, &post).expect("distance");
     let r = detect(&d, s.rate_hz, &Config::robust()).expect("robust");
-    let worst = check(&s, &r.boundary_indices(), 3, "40 markers");
+    let worst = s.check(&r.boundary_indices(), 3, "40 markers");
     println!(
         "10 min with 1.5 mm marker noise: {} catches, worst {worst} frames",
         s.catches.len()

@@ -14,6 +14,7 @@
 //! where a parabola coming onto the rest's level meets it to where one
 //! leaving it departs (see [`held`]).
 
+use super::refine::arrival_sse;
 use super::threshold::Thresholds;
 use crate::config::RobustOptions;
 use crate::result::{Phase, PhaseFlag, PhaseLocal, Warning};
@@ -184,21 +185,8 @@ fn fit_edge(pts: &[(f64, f64)]) -> Option<f64> {
     if pts.len() < 5 {
         return None;
     }
-    let sse = |t0: f64| {
-        let (mut qq, mut qr, mut rr) = (0.0, 0.0, 0.0);
-        for &(t, r) in pts {
-            rr += r * r;
-            if t < t0 {
-                let q = (t0 - t) * (t0 - t);
-                qq += q * q;
-                qr += q * r;
-            }
-        }
-        let c = if qq > 0.0 { (qr / qq).max(0.0) } else { 0.0 };
-        rr - 2.0 * c * qr + c * c * qq
-    };
     pts.iter()
-        .map(|&(t, _)| (t, sse(t)))
+        .map(|&(t, _)| (t, arrival_sse(pts, t)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(t, _)| t)
 }

@@ -3,31 +3,11 @@
 
 use std::f64::consts::PI;
 
-/// SplitMix64: a tiny seeded generator, so tests need no `rand`.
-pub struct Rng(u64);
+pub mod session;
 
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed)
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Standard normal (Box-Muller).
-    pub fn normal(&mut self) -> f64 {
-        let u = self.uniform().max(1e-300);
-        let v = self.uniform();
-        (-2.0 * u.ln()).sqrt() * (2.0 * PI * v).cos()
-    }
-}
+/// SplitMix64 with Box-Muller normals, seeded, so tests need no `rand`: the
+/// session generator's.
+pub use session::Noise as Rng;
 
 /// One stroke: from a catch (minimum) up to a finish (maximum), an optional
 /// hold at the finish, and down to the next catch; half-cosine flanks.

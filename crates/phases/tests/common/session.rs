@@ -62,7 +62,8 @@ impl Noise {
     pub fn new(seed: u64) -> Self {
         Noise(seed)
     }
-    fn next_u64(&mut self) -> u64 {
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -142,6 +143,26 @@ impl Session {
             *v += fraction * RANGE * rng.normal();
         }
         self
+    }
+
+    /// Largest distance from a true catch to its boundary in `found`;
+    /// panics on a missed or a false boundary, or one more than `tol` off.
+    pub fn check(&self, found: &[usize], tol: usize, what: &str) -> usize {
+        assert_eq!(
+            found.len(),
+            self.catches.len(),
+            "{what}: {} boundaries for {} catches",
+            found.len(),
+            self.catches.len()
+        );
+        let worst = found
+            .iter()
+            .zip(&self.catches)
+            .map(|(f, t)| f.abs_diff(*t))
+            .max()
+            .unwrap_or(0);
+        assert!(worst <= tol, "{what}: a boundary {worst} frames off");
+        worst
     }
 
     /// Length in seconds.
