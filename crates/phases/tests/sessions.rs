@@ -15,38 +15,18 @@ fn robust(s: &Session) -> Segmentation {
     detect(&s.d, s.rate_hz, &Config::robust()).expect("robust")
 }
 
-/// Largest distance from a true catch to its boundary; panics on a missed
-/// or a false boundary.
-fn check(s: &Session, found: &[usize], tol: usize, what: &str) -> usize {
-    assert_eq!(
-        found.len(),
-        s.catches.len(),
-        "{what}: {} boundaries for {} catches",
-        found.len(),
-        s.catches.len()
-    );
-    let worst = found
-        .iter()
-        .zip(&s.catches)
-        .map(|(f, t)| f.abs_diff(*t))
-        .max()
-        .unwrap_or(0);
-    assert!(worst <= tol, "{what}: a boundary {worst} frames off");
-    worst
-}
-
 /// The clean session exactly (both methods), then with 1 % noise (three
 /// seeds) within ±3 frames.
 fn clean_and_noisy(name: &str, s: Session) -> Segmentation {
     let r = robust(&s);
-    check(&s, &r.boundary_indices(), 0, name);
+    s.check(&r.boundary_indices(), 0, name);
     let paper = detect(&s.d, s.rate_hz, &Config::paper()).expect("paper");
     assert_eq!(r.boundary_indices(), paper.boundary_indices(), "{name}");
     let mut worst = 0;
     for seed in 1..=3 {
         let noisy = s.clone().with_noise(0.01, seed);
         let rn = robust(&noisy);
-        worst = worst.max(check(&noisy, &rn.boundary_indices(), 3, name));
+        worst = worst.max(noisy.check(&rn.boundary_indices(), 3, name));
     }
     println!(
         "{name}: {:.0} s at {} Hz, {} catches, clean exact, 1 % noise worst {worst} frames",
@@ -55,6 +35,42 @@ fn clean_and_noisy(name: &str, s: Session) -> Segmentation {
         s.catches.len()
     );
     r
+}
+
+/// The rests flagged on `seg`'s phases: (start, frames, seconds).
+fn rests_flagged(seg: &Segmentation) -> Vec<(usize, usize, f64)> {
+    seg.phases
+        .iter()
+        .filter_map(|p| {
+            p.flags.iter().find_map(|f| match f {
+                PhaseFlag::Rest {
+                    start,
+                    frames,
+                    seconds,
+                } => Some((*start, *frames, *seconds)),
+                _ => None,
+            })
+        })
+        .collect()
+}
+
+/// Each flagged rest starts within 0.1 s of the generator's hold and lasts
+/// its hold, `want` seconds (and the held samples), within 0.1 s.
+fn assert_rests_match(s: &Session, flagged: &[(usize, usize, f64)], want: &[f64], what: &str) {
+    let tol = (0.1 * s.rate_hz).round() as usize;
+    assert_eq!(s.rests.len(), want.len(), "{what}: the generator's rests");
+    for ((&(start, frames, seconds), &(true_start, true_frames)), want) in
+        flagged.iter().zip(&s.rests).zip(want)
+    {
+        assert!(
+            (seconds - want).abs() < 0.1,
+            "{what}: rest {seconds} s for {want} s"
+        );
+        assert!(
+            start.abs_diff(true_start) <= tol && frames.abs_diff(true_frames) <= tol,
+            "{what}: rest at {start} for {frames} frames, held at {true_start} for {true_frames}"
+        );
+    }
 }
 
 #[test]
@@ -87,24 +103,10 @@ fn intervals_with_rests_at_the_finish() {
     let strokes = session::intervals(26.0, 90.0, &rests, false);
     let s = session::sample(100.0, &strokes, 0.35);
     let r = clean_and_noisy("intervals", s.clone());
-    for (clean, seg) in [(true, r), (false, robust(&s.with_noise(0.01, 9)))] {
-        let flagged: Vec<f64> = seg
-            .phases
-            .iter()
-            .filter_map(|p| {
-                p.flags.iter().find_map(|f| match f {
-                    PhaseFlag::Rest { seconds, .. } => Some(*seconds),
-                    _ => None,
-                })
-            })
-            .collect();
+    for (clean, seg) in [(true, r), (false, robust(&s.clone().with_noise(0.01, 9)))] {
+        let flagged = rests_flagged(&seg);
         assert_eq!(flagged.len(), rests.len(), "clean {clean}: {flagged:?}");
-        for (got, want) in flagged.iter().zip(rests) {
-            assert!(
-                (got - want).abs() < 1.0,
-                "clean {clean}: rest {got} s for {want} s"
-            );
-        }
+        assert_rests_match(&s, &flagged, &rests, &format!("intervals, clean {clean}"));
         println!("intervals (clean {clean}): rests flagged {flagged:?}");
     }
 }
@@ -117,25 +119,22 @@ fn rests_at_the_catch_put_no_boundary_inside() {
     let r = robust(&s);
     // Clean: the boundary is the arrival at the catch, the first frame of
     // the hold, as in the paper.
-    check(&s, &r.boundary_indices(), 0, "catch rests");
+    s.check(&r.boundary_indices(), 0, "catch rests");
+    assert_rests_match(&s, &rests_flagged(&r), &rests, "catch rests");
     // Noisy: one boundary per held catch, none inside the rest; it goes
     // where the descent meets the rest's level.
     let mut worst = 0;
     for seed in 4..=7 {
         let noisy = s.clone().with_noise(0.01, seed);
         let rn = robust(&noisy);
-        worst = worst.max(check(
-            &noisy,
-            &rn.boundary_indices(),
-            3,
-            "catch rests, noisy",
-        ));
+        worst = worst.max(noisy.check(&rn.boundary_indices(), 3, "catch rests, noisy"));
         let rest_phases = rn
             .phases
             .iter()
             .filter(|p| p.flags.iter().any(|f| matches!(f, PhaseFlag::Rest { .. })))
             .count();
         assert_eq!(rest_phases, rests.len());
+        assert_rests_match(&noisy, &rests_flagged(&rn), &rests, "catch rests, noisy");
     }
     let rest_phases = rests.len();
     println!("catch rests: clean exact, 1 % noise worst {worst} frames, {rest_phases} rest phases");
@@ -158,9 +157,9 @@ fn one_hour_at_200_hz_with_1_percent_noise() {
     let strokes = session::wandering(2.0, 2.6, 0.05, 3600.0, 11);
     let s = session::sample(200.0, &strokes, 0.35);
     let r = robust(&s);
-    check(&s, &r.boundary_indices(), 0, "hour, clean");
+    s.check(&r.boundary_indices(), 0, "hour, clean");
     let noisy = s.with_noise(0.01, 12);
-    let worst = check(&noisy, &robust(&noisy).boundary_indices(), 3, "hour, noisy");
+    let worst = noisy.check(&robust(&noisy).boundary_indices(), 3, "hour, noisy");
     println!(
         "one hour: {} samples, {} catches, clean exact, 1 % noise worst {worst} frames",
         noisy.d.len(),
@@ -185,7 +184,7 @@ fn ten_minutes_of_markers_with_1_5_mm_noise() {
     let post: Vec<_> = s.d.iter().map(|_| p(0.0)).collect();
     let d = motion_phases::signal::distance(&hand, &post).expect("distance");
     let r = detect(&d, s.rate_hz, &Config::robust()).expect("robust");
-    let worst = check(&s, &r.boundary_indices(), 3, "40 markers");
+    let worst = s.check(&r.boundary_indices(), 3, "40 markers");
     println!(
         "10 min with 1.5 mm marker noise: {} catches, worst {worst} frames",
         s.catches.len()
