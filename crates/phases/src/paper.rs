@@ -4,7 +4,7 @@
 use crate::config::{Boundary, Method};
 use crate::metrics::{build_phases, SampleInfo};
 use crate::result::{BoundaryInfo, Params, Reason, Segmentation, Warning};
-use crate::runs::{first_extreme, near_gap, runs_beyond};
+use crate::runs::{first_extreme, near_gap, runs_beyond, Run};
 use crate::{stats, Error};
 
 /// Runs the paper's method on `d` (NaN = invalid) at `rate_hz`.
@@ -43,39 +43,7 @@ pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segm
     });
     let runs = runs_beyond(n, sides);
 
-    let sign = boundary.sign();
-    let mut boundaries = Vec::new();
-    let mut rejected = Vec::new();
-    for run in runs {
-        let Some(index) = first_extreme(d, &valid, run.start, run.end, sign) else {
-            continue;
-        };
-        let value = d.get(index).copied().unwrap_or(f64::NAN);
-        let near_gap = near_gap(&valid, index);
-        if run.bounded {
-            boundaries.push(BoundaryInfo {
-                index,
-                value,
-                threshold: midline,
-                near_gap,
-                reason: Reason::RunExtreme {
-                    run_start: run.start,
-                    run_end: run.end,
-                },
-            });
-        } else {
-            rejected.push(BoundaryInfo {
-                index,
-                value,
-                threshold: midline,
-                near_gap,
-                reason: Reason::EdgeRun {
-                    run_start: run.start,
-                    run_end: run.end,
-                },
-            });
-        }
-    }
+    let (boundaries, rejected) = run_extremes(d, &valid, runs, midline, boundary);
 
     let mut warnings = Vec::new();
     if n_valid < n {
@@ -112,4 +80,37 @@ pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segm
             robust: None,
         },
     })
+}
+
+/// Each run's extreme: a boundary where the run is bounded by crossings on both sides, a
+/// rejected candidate where it touches an end of the signal.
+fn run_extremes(
+    d: &[f64],
+    valid: &[bool],
+    runs: Vec<Run>,
+    midline: f64,
+    boundary: Boundary,
+) -> (Vec<BoundaryInfo>, Vec<BoundaryInfo>) {
+    let sign = boundary.sign();
+    let mut boundaries = Vec::new();
+    let mut rejected = Vec::new();
+    for run in runs {
+        let Some(index) = first_extreme(d, valid, run.start, run.end, sign) else {
+            continue;
+        };
+        let (run_start, run_end) = (run.start, run.end);
+        let (reason, list) = if run.bounded {
+            (Reason::RunExtreme { run_start, run_end }, &mut boundaries)
+        } else {
+            (Reason::EdgeRun { run_start, run_end }, &mut rejected)
+        };
+        list.push(BoundaryInfo {
+            index,
+            value: d.get(index).copied().unwrap_or(f64::NAN),
+            threshold: midline,
+            near_gap: near_gap(valid, index),
+            reason,
+        });
+    }
+    (boundaries, rejected)
 }
