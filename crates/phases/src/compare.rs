@@ -12,10 +12,10 @@
 use serde::Serialize;
 
 use crate::config::Boundary;
+use crate::error::Error;
 use crate::gaps::{fill_all, find_gaps};
 use crate::metrics::{build_phases, SampleInfo};
 use crate::result::Phase;
-use crate::Error;
 
 /// The usual number of points of a time-normalised cycle (0 to 100 %).
 pub const DEFAULT_POINTS: usize = 101;

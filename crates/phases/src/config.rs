@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use crate::Error;
+use crate::error::Error;
 
 /// Which detector runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]

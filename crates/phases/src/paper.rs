@@ -2,10 +2,11 @@
 //! run bounded by crossings. It is the reference, so it has no options.
 
 use crate::config::{Boundary, Method};
+use crate::error::Error;
 use crate::metrics::{build_phases, SampleInfo};
 use crate::result::{BoundaryInfo, Params, Reason, Segmentation, Warning};
 use crate::runs::{first_extreme, near_gap, runs_beyond, Run};
-use crate::{stats, Error};
+use crate::stats;
 
 /// Runs the paper's method on `d` (NaN = invalid) at `rate_hz`.
 pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segmentation, Error> {

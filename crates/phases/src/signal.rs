@@ -4,7 +4,7 @@
 //! invalid sample, and every helper turns it into `NaN` in the output, the
 //! crate's one convention for "no value here".
 
-use crate::Error;
+use crate::error::Error;
 
 /// One marker sample: `None` when the marker is invalid (occluded, or a C3D
 /// residual below zero).

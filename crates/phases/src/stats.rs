@@ -1,5 +1,22 @@
 //! Small NaN-aware statistics shared by the detectors.
 
+/// The residual sum of squares of the least-squares fit of `c (t0 - t)^2`
+/// before `t0` and 0 from `t0` on (`c` at least 0) to `pts` (position,
+/// residual off the level).
+pub(crate) fn arrival_sse(pts: &[(f64, f64)], t0: f64) -> f64 {
+    let (mut qq, mut qr, mut rr) = (0.0, 0.0, 0.0);
+    for &(t, r) in pts {
+        rr += r * r;
+        if t < t0 {
+            let q = (t0 - t) * (t0 - t);
+            qq += q * q;
+            qr += q * r;
+        }
+    }
+    let c = if qq > 0.0 { (qr / qq).max(0.0) } else { 0.0 };
+    rr - 2.0 * c * qr + c * c * qq
+}
+
 #[cfg(test)]
 /// `p`-th percentile (0..=100, linear interpolation) of the finite values,
 /// `None` when there are none. Runs in O(n) by selection.

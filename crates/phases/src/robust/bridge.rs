@@ -5,10 +5,10 @@
 
 use super::clean::Cleaned;
 use crate::config::RobustOptions;
+use crate::error::Error;
 use crate::filter::Butterworth;
 use crate::gaps::{fill_all, find_gaps, interpolate, Gap};
 use crate::result::Warning;
-use crate::Error;
 
 /// The detection signal after stage 2.
 pub(super) struct Bridged {

@@ -14,10 +14,10 @@
 //! where a parabola coming onto the rest's level meets it to where one
 //! leaving it departs (see [`held`]).
 
-use super::refine::arrival_sse;
 use super::threshold::Thresholds;
 use crate::config::RobustOptions;
 use crate::result::{Phase, PhaseFlag, PhaseLocal, Warning};
+use crate::stats::arrival_sse;
 
 /// Block length for judging stillness, in seconds.
 const STILL_BLOCK_S: f64 = 0.25;

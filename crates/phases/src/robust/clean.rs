@@ -3,8 +3,9 @@
 //! sample far from the median of its 5-sample neighbourhood.
 
 use crate::config::RobustOptions;
+use crate::error::Error;
 use crate::result::Warning;
-use crate::{stats, Error};
+use crate::stats;
 
 /// The signal after stage 1.
 pub(super) struct Cleaned {

@@ -28,13 +28,14 @@ mod runs;
 mod threshold;
 
 use crate::config::{Boundary, Method, RobustOptions};
+use crate::error::Error;
 use crate::metrics::{build_phases, SampleInfo};
 use crate::period::estimate_period;
 use crate::result::{
     BoundaryInfo, LocalThreshold, Params, Reason, RobustParams, Segmentation, Warning,
 };
 use crate::runs::near_gap;
-use crate::{stats, Error};
+use crate::stats;
 
 use bridge::Bridged;
 use checks::Rest;

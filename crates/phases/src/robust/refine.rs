@@ -13,6 +13,7 @@ use super::extremes::raw_extreme;
 use super::threshold::{noise_sd, Thresholds};
 use crate::result::Located;
 use crate::runs::Run;
+use crate::stats::arrival_sse;
 
 /// Noise SD (from third differences near an extreme, second differences
 /// in a rest), as a fraction of the local range, below which a signal
@@ -258,23 +259,6 @@ fn fit_arrival(x: &[f64], valid: &[bool], lo: usize, hi: usize, level: f64) -> O
         .map(|t| (t as f64, arrival_sse(&pts, t as f64)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(t, _)| t)
-}
-
-/// The residual sum of squares of the least-squares fit of `c (t0 - t)^2`
-/// before `t0` and 0 from `t0` on (`c` at least 0) to `pts` (position,
-/// residual off the level).
-pub(super) fn arrival_sse(pts: &[(f64, f64)], t0: f64) -> f64 {
-    let (mut qq, mut qr, mut rr) = (0.0, 0.0, 0.0);
-    for &(t, r) in pts {
-        rr += r * r;
-        if t < t0 {
-            let q = (t0 - t) * (t0 - t);
-            qq += q * q;
-            qr += q * r;
-        }
-    }
-    let c = if qq > 0.0 { (qr / qq).max(0.0) } else { 0.0 };
-    rr - 2.0 * c * qr + c * c * qq
 }
 
 /// `out[j]` = (sum, count) of the finite values among `y[..j]`. A moving
