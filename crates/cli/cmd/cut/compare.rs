@@ -1,12 +1,10 @@
-//! The comparison of a file's phases as reported, the per-file totals, and the batch CSV files
-//! (`--summary`, `--curves`).
+//! The comparison of a file's phases as reported, and its summary lines under the text table.
 
 use std::io::Write;
 
 use motion_phases::compare::{self as cmp, Spread};
 use serde::Serialize;
 
-use super::{PhaseRow, Report};
 use crate::output::CliError;
 
 /// The phases compared: the time-normalised mean and SD curves, each phase's distance from the
@@ -123,41 +121,6 @@ pub fn build(
     })
 }
 
-/// A file's totals, for the JSON report and batch summaries.
-#[derive(Debug, Serialize)]
-pub struct Totals {
-    pub phases: usize,
-    /// Frames from the first phase's start to the last phase's end, inclusive.
-    pub frames: u64,
-    /// The sum of the phase durations.
-    pub duration_s: f64,
-    pub mean_duration_s: Option<f64>,
-    /// Phases per minute over the whole span.
-    pub rate_per_min: Option<f64>,
-    pub flagged: usize,
-    pub outliers: usize,
-}
-
-impl Totals {
-    pub fn of(phases: &[PhaseRow]) -> Totals {
-        let duration_s: f64 = phases.iter().map(|p| p.duration_s).sum();
-        let n = phases.len();
-        let frames = match (phases.first(), phases.last()) {
-            (Some(a), Some(b)) => b.end_frame - a.start_frame + 1,
-            _ => 0,
-        };
-        Totals {
-            phases: n,
-            frames,
-            duration_s,
-            mean_duration_s: (n > 0).then(|| duration_s / n as f64),
-            rate_per_min: (duration_s > 0.0).then(|| 60.0 * n as f64 / duration_s),
-            flagged: phases.iter().filter(|p| !p.flags.is_empty()).count(),
-            outliers: phases.iter().filter(|p| p.outlier).count(),
-        }
-    }
-}
-
 /// The summary lines under the text table.
 pub fn write_text_summary(
     out: &mut dyn Write,
@@ -215,86 +178,5 @@ pub fn write_text_summary(
         comparison.phases.len(),
         comparison.points
     )?;
-    Ok(())
-}
-
-/// `--summary`: one row per phase of every file.
-pub fn write_summary(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
-    let mut writer = csv::Writer::from_writer(out);
-    writer.write_record([
-        "file",
-        "phase",
-        "start_frame",
-        "end_frame",
-        "frames",
-        "duration_s",
-        "max",
-        "min",
-        "mean",
-        "rate_per_min",
-        "rms_from_mean",
-        "outlier",
-        "flags",
-    ])?;
-    let num = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
-    for report in reports {
-        for phase in &report.phases {
-            let flags: Vec<String> = phase
-                .flags
-                .iter()
-                .map(|f| serde_json::to_string(f).unwrap_or_default())
-                .collect();
-            writer.write_record([
-                report.file.clone(),
-                phase.phase.to_string(),
-                phase.start_frame.to_string(),
-                phase.end_frame.to_string(),
-                phase.frames.to_string(),
-                phase.duration_s.to_string(),
-                num(phase.max),
-                num(phase.min),
-                num(phase.mean),
-                num(phase.rate_per_min),
-                num(phase.rms_from_mean),
-                phase.outlier.to_string(),
-                flags.join(";"),
-            ])?;
-        }
-    }
-    writer.flush()?;
-    Ok(())
-}
-
-/// `--curves`: one row per phase and percent of every file, with the mean and SD curves.
-pub fn write_curves(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
-    let mut writer = csv::Writer::from_writer(out);
-    writer.write_record(["file", "phase", "percent", "value", "mean", "sd", "outlier"])?;
-    for report in reports {
-        let Some(comparison) = &report.comparison else {
-            continue;
-        };
-        let last = comparison.points.saturating_sub(1).max(1) as f64;
-        for (phase, curve) in &comparison.curves {
-            let outlier = comparison.phase(*phase).is_some_and(|p| p.outlier);
-            for (k, v) in curve.iter().enumerate() {
-                writer.write_record([
-                    report.file.clone(),
-                    phase.to_string(),
-                    (100.0 * k as f64 / last).to_string(),
-                    v.to_string(),
-                    comparison
-                        .mean
-                        .get(k)
-                        .map_or_else(String::new, |m| m.to_string()),
-                    comparison
-                        .sd
-                        .get(k)
-                        .map_or_else(String::new, |m| m.to_string()),
-                    outlier.to_string(),
-                ])?;
-            }
-        }
-    }
-    writer.flush()?;
     Ok(())
 }

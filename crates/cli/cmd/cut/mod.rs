@@ -3,14 +3,16 @@
 //! The phases come from a signal (`detect`) or from the file's own events (`--at-events`);
 //! either way every report compares them (`compare`), and several inputs are cut in parallel
 //! (`batch`) with the output in input order. This module holds the configuration, the run
-//! and the cut of one file; `signal` builds what is segmented and `report` writes the
-//! text table, JSON and CSV.
+//! and the cut of one file; `signal` builds what is segmented, `report` writes the
+//! text table, JSON and CSV, and `tables` the CSV files of a whole run (`--summary`,
+//! `--curves`).
 
 mod batch;
 mod compare;
 mod events;
 mod report;
 mod signal;
+mod tables;
 
 use rayon::prelude::*;
 use std::io::Write;
@@ -22,10 +24,11 @@ use crate::output::{diag, AtomicFile, CliError};
 use crate::Progress;
 use motion_phases::{Boundary, Config};
 
-use self::compare::{ComparisonReport, Totals};
+use self::compare::ComparisonReport;
 use self::events::EventsUsed;
-use self::report::{PhaseRow, Report};
+use self::report::{PhaseRow, Report, Totals};
 use self::signal::{build_signal, wants_signal, Signal};
+use self::tables::Tables;
 
 /// Runs `c3dcut cut`: cuts every input (in parallel), reports each in input order, and
 /// returns 2 when a file could not be cut, 1 when one had no phase, 0 otherwise.
@@ -52,40 +55,6 @@ pub fn run(
     }
     tables.write(&tally.reports)?;
     Ok(tally.exit_code(files.len(), err))
-}
-
-/// The CSV files of a whole run (`--summary`, `--curves`), opened before any work so that an
-/// existing one is refused before anything is cut.
-struct Tables {
-    summary: Option<AtomicFile>,
-    curves: Option<AtomicFile>,
-}
-
-impl Tables {
-    fn open(args: &CutArgs, files: &[PathBuf]) -> Result<Tables, CliError> {
-        let inputs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
-        let open = |path: Option<&Path>| {
-            path.map(|p| AtomicFile::create(p, args.force, &inputs))
-                .transpose()
-        };
-        Ok(Tables {
-            summary: open(args.summary.as_deref())?,
-            curves: open(args.curves.as_deref())?,
-        })
-    }
-
-    /// Writes and commits the tables of `reports`.
-    fn write(self, reports: &[Report]) -> Result<(), CliError> {
-        if let Some(mut file) = self.summary {
-            compare::write_summary(file.writer(), reports)?;
-            file.commit_unsynced()?;
-        }
-        if let Some(mut file) = self.curves {
-            compare::write_curves(file.writer(), reports)?;
-            file.commit_unsynced()?;
-        }
-        Ok(())
-    }
 }
 
 /// What the files of a run gave: the reports of those that were cut, and how many failed or

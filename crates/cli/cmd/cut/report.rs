@@ -8,7 +8,7 @@ use crate::cmd::info::WarningInfo;
 use crate::output::CliError;
 use motion_phases::Boundary;
 
-use super::compare::{self, ComparisonReport, Totals};
+use super::compare::{self, ComparisonReport};
 use super::events::EventsUsed;
 
 /// What was segmented, ready to report.
@@ -285,4 +285,39 @@ pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), C
     }
     writer.flush()?;
     Ok(())
+}
+
+/// A file's totals, for the JSON report and batch summaries.
+#[derive(Debug, Serialize)]
+pub struct Totals {
+    pub phases: usize,
+    /// Frames from the first phase's start to the last phase's end, inclusive.
+    pub frames: u64,
+    /// The sum of the phase durations.
+    pub duration_s: f64,
+    pub mean_duration_s: Option<f64>,
+    /// Phases per minute over the whole span.
+    pub rate_per_min: Option<f64>,
+    pub flagged: usize,
+    pub outliers: usize,
+}
+
+impl Totals {
+    pub fn of(phases: &[PhaseRow]) -> Totals {
+        let duration_s: f64 = phases.iter().map(|p| p.duration_s).sum();
+        let n = phases.len();
+        let frames = match (phases.first(), phases.last()) {
+            (Some(a), Some(b)) => b.end_frame - a.start_frame + 1,
+            _ => 0,
+        };
+        Totals {
+            phases: n,
+            frames,
+            duration_s,
+            mean_duration_s: (n > 0).then(|| duration_s / n as f64),
+            rate_per_min: (duration_s > 0.0).then(|| 60.0 * n as f64 / duration_s),
+            flagged: phases.iter().filter(|p| !p.flags.is_empty()).count(),
+            outliers: phases.iter().filter(|p| p.outlier).count(),
+        }
+    }
 }
