@@ -25,7 +25,9 @@ pub(crate) fn percentile(values: impl Iterator<Item = f64>, p: f64) -> Option<f6
     percentile_in_place(&mut v, p)
 }
 
-/// As [`percentile`], reusing the caller's buffer (its order is destroyed).
+/// The `p`-th percentile (0..=100, linear interpolation) of `v`, which holds only finite
+/// values, in O(n) by selection; `None` when `v` is empty. The buffer is the caller's, and
+/// its order is destroyed.
 pub(crate) fn percentile_in_place(v: &mut [f64], p: f64) -> Option<f64> {
     if v.is_empty() {
         return None;
