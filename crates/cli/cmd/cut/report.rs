@@ -246,12 +246,6 @@ pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), C
     ])?;
     for report in reports {
         for phase in &report.phases {
-            let flags: Vec<String> = phase
-                .flags
-                .iter()
-                .map(|f| serde_json::to_string(f).unwrap_or_default())
-                .collect();
-            let num = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
             writer.write_record([
                 report.file.clone(),
                 phase.phase.to_string(),
@@ -272,7 +266,7 @@ pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), C
                 phase
                     .valid_frames
                     .map_or_else(String::new, |v| v.to_string()),
-                flags.join(";"),
+                phase.flags_cell(),
                 phase.file.clone().unwrap_or_default(),
                 num(phase.rms_from_mean),
                 phase.outlier.to_string(),
@@ -320,4 +314,21 @@ impl Totals {
             outliers: phases.iter().filter(|p| p.outlier).count(),
         }
     }
+}
+
+impl PhaseRow {
+    /// The flags as a CSV cell: each flag's JSON, separated by `;`.
+    pub(super) fn flags_cell(&self) -> String {
+        let flags: Vec<String> = self
+            .flags
+            .iter()
+            .map(|f| serde_json::to_string(f).unwrap_or_default())
+            .collect();
+        flags.join(";")
+    }
+}
+
+/// A number as a CSV cell: empty when there is none.
+pub(super) fn num(v: Option<f64>) -> String {
+    v.map_or_else(String::new, |v| v.to_string())
 }
