@@ -133,7 +133,7 @@ impl AtomicFile {
     pub fn create(target: &Path, force: bool, inputs: &[&Path]) -> Result<AtomicFile, CliError> {
         // A target that does not exist is no input (one `stat` per output, which counts when
         // a cut writes hundreds of them).
-        if std::fs::symlink_metadata(target).is_ok() {
+        if occupied(target) {
             if inputs.iter().any(|input| same_file(input, target)) {
                 return Err(CliError::msg(format!(
                     "{}: refusing to write over an input file",
@@ -222,6 +222,12 @@ impl Drop for AtomicFile {
             let _ = std::fs::remove_file(&self.temp);
         }
     }
+}
+
+/// Whether something already has the name `path` (a file, a folder, or a link, even one that
+/// points nowhere): what an output refuses to replace without `--force`.
+pub fn occupied(path: &Path) -> bool {
+    std::fs::symlink_metadata(path).is_ok()
 }
 
 /// This process's id, asked of the system once (`getpid` is a system call each time).

@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 
 use super::info::WarningInfo;
 use crate::cli::{BoundaryArg, CutArgs, MethodArg};
-use crate::output::{diag, AtomicFile, CliError};
+use crate::output::{diag, occupied, AtomicFile, CliError};
 use crate::Progress;
 use motion_phases::{Boundary, Config};
 
@@ -390,7 +390,7 @@ fn write_phase_files(
         .collect();
     // Check every target first, so a refusal leaves nothing half-written.
     if !args.force {
-        if let Some(existing) = targets.iter().flatten().find(|t| t.exists()) {
+        if let Some(existing) = targets.iter().flatten().find(|t| occupied(t)) {
             return Err(CliError::msg(format!(
                 "{}: already exists (use --force to overwrite)",
                 existing.display()
