@@ -183,7 +183,13 @@ fn cut_one(
     plot: Option<&Path>,
     err: &mut dyn Write,
 ) -> Result<Report, CliError> {
-    let data = c3d::FileData::open_populated(path)?;
+    // Every frame is read when there is a signal or phase files to write: map them all at
+    // once then; a cut at events into a report only needs the header and parameters.
+    let data = if wants_signal(args) || !args.no_files {
+        c3d::FileData::open_populated(path)?
+    } else {
+        c3d::FileData::open(path)?
+    };
     let file = data.parse()?;
     super::print_warnings(err, path, &file);
     let fail = |m: String| CliError::msg(format!("{}: {m}", path.display()));
