@@ -327,9 +327,7 @@ impl Decoder {
                 // (a load and a store each, no branch on the data) keeps many fetches in
                 // flight; decoding them one by one would let only a few frames' worth be.
                 let mut raw = [[0u8; 16]; TRAJECTORY_BLOCK];
-                let block_bytes = TRAJECTORY_BLOCK * self.frame_size;
-                let mut frames = self.frames.chunks(block_bytes);
-                for block in &mut frames {
+                for block in self.frames.chunks(TRAJECTORY_BLOCK * self.frame_size) {
                     let n = block.len() / self.frame_size;
                     for &(k, at) in &self.offsets {
                         let frames = raw.iter_mut().zip(block.chunks_exact(self.frame_size));
