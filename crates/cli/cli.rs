@@ -178,7 +178,8 @@ least 4 phases).
 
 Signals (--signal): distance (3-D, default), planar:xy|xz|yz, x|y|z (a coordinate of
 the marker, or of marker − reference when --reference is given), speed (of the marker),
-analog:CHANNEL (an analog channel averaged per frame).";
+analog:CHANNEL (an analog channel, every sample at its own rate: boundaries at the sample,
+phase files in the whole frames holding them).";
 
 /// `--method`.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -242,6 +243,10 @@ pub struct CutArgs {
     /// Robust: gaps up to this long (seconds) are interpolated for detection (default 0.25).
     #[arg(long, value_name = "S")]
     pub max_gap: Option<f64>,
+    /// Cut only frames A..B (numbered as in the file, inclusive; `A..` or `..B` leave that end
+    /// open), as for `crop`: the same phases as cropping to A..B first, then cutting.
+    #[arg(long, short = 'f', value_name = "A..B", value_parser = parse_range)]
+    pub frames: Option<FrameRange>,
     /// Folder for the phase files (default: `<file stem>_phases` beside each input).
     #[arg(long, short = 'o', value_name = "DIR")]
     pub out_dir: Option<PathBuf>,

@@ -19,15 +19,15 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::info::WarningInfo;
-use crate::cli::{BoundaryArg, CutArgs, MethodArg};
+use crate::cli::{BoundaryArg, CutArgs, FrameRange, MethodArg};
 use crate::output::{diag, occupied, AtomicFile, CliError};
 use crate::Progress;
 use motion_phases::{Boundary, Config};
 
 use self::compare::ComparisonReport;
 use self::events::EventsUsed;
-use self::report::{PhaseRow, Report, Totals};
-use self::signal::{build_signal, wants_signal, Signal};
+use self::report::{BoundaryRow, PhaseRow, Report, Totals};
+use self::signal::{build_signal, wants_signal, Sampling, Signal};
 use self::tables::Tables;
 
 /// Runs `c3dcut cut`: cuts every input (in parallel), reports each in input order, and
@@ -170,7 +170,8 @@ fn config(args: &CutArgs) -> Result<Config, CliError> {
 /// A phase's place and, with a signal, its statistics.
 struct Cut {
     phase: usize,
-    /// 0-based sample indices.
+    /// 0-based sample indices of the signal (frame indices without a signal, or for a marker
+    /// signal; see [`Sampling`]).
     start: usize,
     end: usize,
     stats: Option<motion_phases::Phase>,
@@ -190,45 +191,69 @@ fn cut_one(
     } else {
         c3d::FileData::open(path)?
     };
-    let file = data.parse()?;
-    super::print_warnings(err, path, &file);
+    let whole = data.parse()?;
+    super::print_warnings(err, path, &whole);
     let fail = |m: String| CliError::msg(format!("{}: {m}", path.display()));
-    let signal = if wants_signal(args) {
-        Some(build_signal(args, &file, path)?)
-    } else {
-        None
+    // `--frames A..B`: the window, cropped as `crop` crops it, so the cut is the cut of the
+    // cropped file.
+    let window = args
+        .frames
+        .map(|range| crop_window(&whole, range).map_err(fail))
+        .transpose()?;
+    let (file_first, file_frames) = (whole.first_frame(), whole.frame_count());
+    let file = match &window {
+        Some((bytes, _)) => c3d::C3dFile::parse(bytes).map_err(|e| fail(e.to_string()))?,
+        None => whole,
     };
+    // Frames of the capture before the window (`crop` checked that it starts in the file).
+    let skipped = file.first_frame().saturating_sub(file_first) as usize;
     let rate = file.points().rate;
     if !(rate.is_finite() && rate > 0.0) {
         return Err(fail(format!("the point rate {rate} Hz is not usable")));
     }
+    let (signal, sampling) = if wants_signal(args) {
+        let (signal, sampling) = build_signal(args, &file, path)?;
+        (Some(signal), sampling.starting(skipped))
+    } else {
+        (None, Sampling::frames(rate).starting(skipped))
+    };
     let first = u64::from(file.first_frame());
     let values = signal.as_ref().map(|s| s.0.as_slice());
     let found = match &args.at_events {
-        Some(label) => cuts_at_events(args, config, &file, label, values, rate),
-        None => cuts_detected(config, values.unwrap_or_default(), rate).map_err(fail)?,
+        Some(label) => cuts_at_events(args, config, &file, label, values, sampling),
+        None => cuts_detected(config, values.unwrap_or_default(), sampling).map_err(fail)?,
     };
     let Found {
         cuts,
+        bounds,
         segmentation,
         at_events,
         warnings,
     } = found;
+    let boundaries: Vec<BoundaryRow> = bounds
+        .iter()
+        .map(|&k| BoundaryRow {
+            frame: first + sampling.frame_of(k) as u64,
+            time_s: sampling.time_of(k),
+        })
+        .collect();
     let out_dir = (!args.no_files).then(|| {
         args.out_dir
             .clone()
             .unwrap_or_else(|| path.with_file_name(format!("{}_phases", stem(path))))
     });
     let phase_files = match &out_dir {
-        Some(dir) if !cuts.is_empty() => write_phase_files(args, &file, path, dir, &cuts)?,
+        Some(dir) if !cuts.is_empty() => {
+            write_phase_files(args, &file, path, dir, &cuts, sampling)?
+        }
         _ => vec![None; cuts.len()],
     };
     let stats: Vec<motion_phases::Phase> = cuts.iter().filter_map(|c| c.stats.clone()).collect();
     let comparison = (!cuts.is_empty())
-        .then(|| compare::build(values, &stats, &cuts_durations(&cuts, rate)))
+        .then(|| compare::build(values, &stats, &cuts_durations(&cuts, sampling.rate)))
         .transpose()
         .map_err(|e| fail(e.to_string()))?;
-    let phases = phase_rows(&cuts, phase_files, comparison.as_ref(), rate, first);
+    let phases = phase_rows(&cuts, phase_files, comparison.as_ref(), sampling, first);
     if let Some(target) = plot {
         let Some(signal) = &signal else {
             return Err(fail("--plot needs a signal: give --marker".into()));
@@ -239,12 +264,18 @@ fn cut_one(
             cuts: &cuts,
             phases: &phases,
             comparison: comparison.as_ref(),
-            rate,
-            first,
+            // The plot draws every sample of the signal, at its own rate, from the start of
+            // the capture: sample k at (origin + k) / rate (the plot's time is
+            // (first + k − 1) / rate).
+            rate: sampling.rate,
+            first: 1 + sampling.origin as u64,
         };
         write_plot(args, path, target, &drawn)?;
     }
     let totals = Totals::of(&phases);
+    let note = signal
+        .as_ref()
+        .and_then(|s| sampling_note(&s.1, sampling, rate));
     let (signal, units) = match signal {
         Some((_, what, units)) => (Some(what), units),
         None => (None, String::new()),
@@ -262,9 +293,14 @@ fn cut_one(
         method,
         boundary: config.boundary,
         midline: segmentation.as_ref().map(|s| s.midline),
+        sample_rate_hz: sampling.rate,
+        samples_per_frame: sampling.per_frame,
+        sampling: note,
+        boundaries,
         at_events,
-        first_frame: file.first_frame(),
-        frame_count: file.frame_count(),
+        first_frame: file_first,
+        frame_count: file_frames,
+        window: window.as_ref().map(|(_, range)| *range),
         phases,
         comparison,
         totals,
@@ -274,9 +310,38 @@ fn cut_one(
     })
 }
 
+/// The frames `range` of `file` (open ends are the file's own), cropped as `crop` crops them:
+/// the bytes of a C3D file holding just those frames, numbered as in `file`, and the range.
+fn crop_window(file: &c3d::C3dFile<'_>, range: FrameRange) -> Result<(Vec<u8>, [u32; 2]), String> {
+    let first = range.first.unwrap_or(file.first_frame());
+    let last = range.last.unwrap_or(file.last_frame());
+    let mut editor = c3d::Editor::new(file);
+    editor
+        .frames(first, last)
+        .map_err(|e| format!("--frames {first}..{last}: {e}"))?;
+    let bytes = editor
+        .to_vec()
+        .map_err(|e| format!("--frames {first}..{last}: {e}"))?;
+    Ok((bytes, [first, last]))
+}
+
+/// What the report says when the signal's samples are finer than the frames: `analog Angle at
+/// 1250 Hz, frames at 1 Hz: boundaries at the sample, phase files in whole frames`.
+fn sampling_note(what: &str, sampling: Sampling, frame_rate: f64) -> Option<String> {
+    (sampling.per_frame > 1).then(|| {
+        format!(
+            "{what} at {} Hz, frames at {} Hz: boundaries at the sample, phase files in whole frames",
+            sampling.rate, frame_rate
+        )
+    })
+}
+
 /// The phases found in one file, how, and what to warn about.
 struct Found {
     cuts: Vec<Cut>,
+    /// Every boundary, as a sample of the signal, sorted: the detector's accepted ones, or the
+    /// events' frames; there may be one and no phase.
+    bounds: Vec<usize>,
     /// The detector's result; `None` for `--at-events`.
     segmentation: Option<motion_phases::Segmentation>,
     /// `--at-events`: the events cut at.
@@ -292,9 +357,9 @@ fn cuts_at_events(
     file: &c3d::C3dFile<'_>,
     label: &str,
     values: Option<&[f64]>,
-    rate: f64,
+    sampling: Sampling,
 ) -> Found {
-    let first = u64::from(file.first_frame());
+    let first = file.first_frame();
     let used = events::select(file, label, args.context.as_deref());
     let warnings = used
         .problem
@@ -306,15 +371,23 @@ fn cuts_at_events(
         })
         .into_iter()
         .collect();
+    // Each event at the first sample of its frame (`select` keeps only the file's frames).
     let bounds: Vec<usize> = used
         .frames
         .iter()
-        .map(|&f| (u64::from(f) - first) as usize)
+        .filter_map(|&f| f.checked_sub(first))
+        .map(|f| sampling.sample_of(f as usize))
         .collect();
     let stats = match values {
         Some(values) => {
-            let max_gap = (config.robust.max_gap_s * rate).round().max(0.0) as usize;
-            motion_phases::compare::phases_between(values, rate, &bounds, config.boundary, max_gap)
+            let max_gap = (config.robust.max_gap_s * sampling.rate).round().max(0.0) as usize;
+            motion_phases::compare::phases_between(
+                values,
+                sampling.rate,
+                &bounds,
+                config.boundary,
+                max_gap,
+            )
         }
         None => Vec::new(),
     };
@@ -333,6 +406,7 @@ fn cuts_at_events(
         .collect();
     Found {
         cuts,
+        bounds,
         segmentation: None,
         at_events: Some(used),
         warnings,
@@ -340,8 +414,9 @@ fn cuts_at_events(
 }
 
 /// The detector's phases in the signal; an error as its message.
-fn cuts_detected(config: &Config, values: &[f64], rate: f64) -> Result<Found, String> {
-    let segmentation = motion_phases::detect(values, rate, config).map_err(|e| e.to_string())?;
+fn cuts_detected(config: &Config, values: &[f64], sampling: Sampling) -> Result<Found, String> {
+    let segmentation =
+        motion_phases::detect(values, sampling.rate, config).map_err(|e| e.to_string())?;
     let warnings = segmentation
         .warnings
         .iter()
@@ -357,8 +432,10 @@ fn cuts_detected(config: &Config, values: &[f64], rate: f64) -> Result<Found, St
             stats: Some(p.clone()),
         })
         .collect();
+    let bounds = segmentation.boundaries.iter().map(|b| b.index).collect();
     Ok(Found {
         cuts,
+        bounds,
         segmentation: Some(segmentation),
         at_events: None,
         warnings,
@@ -379,6 +456,7 @@ fn write_phase_files(
     path: &Path,
     dir: &Path,
     cuts: &[Cut],
+    sampling: Sampling,
 ) -> Result<Vec<Option<PathBuf>>, CliError> {
     let fail = |m: String| CliError::msg(format!("{}: {m}", path.display()));
     let stem = stem(path);
@@ -407,8 +485,9 @@ fn write_phase_files(
     // are written on every core, and in a batch a thread that has finished its files helps
     // with another's instead of waiting (the kernel's copy into the page cache is the cost).
     let write_one = |cut: &Cut, target: &Path| -> Result<(), CliError> {
-        let first_frame = first + cut.start as u64;
-        let last_frame = first + cut.end as u64;
+        // The whole frames holding the boundary samples.
+        let first_frame = first + sampling.frame_of(cut.start) as u64;
+        let last_frame = first + sampling.frame_of(cut.end) as u64;
         let mut editor = c3d::Editor::new(file);
         editor
             .frames(first_frame as u32, last_frame as u32)
@@ -433,7 +512,7 @@ fn phase_rows(
     cuts: &[Cut],
     phase_files: Vec<Option<PathBuf>>,
     comparison: Option<&ComparisonReport>,
-    rate: f64,
+    sampling: Sampling,
     first: u64,
 ) -> Vec<PhaseRow> {
     cuts.iter()
@@ -441,18 +520,23 @@ fn phase_rows(
         .map(|(cut, phase_file)| {
             let stats = cut.stats.as_ref();
             let compared = comparison.and_then(|c| c.phase(cut.phase));
-            let duration_s = (cut.end - cut.start) as f64 / rate;
+            let (start_time_s, end_time_s) =
+                (sampling.time_of(cut.start), sampling.time_of(cut.end));
+            let duration_s = (cut.end - cut.start) as f64 / sampling.rate;
+            let (start, end) = (sampling.frame_of(cut.start), sampling.frame_of(cut.end));
             PhaseRow {
                 phase: cut.phase,
-                start_frame: first + cut.start as u64,
-                end_frame: first + cut.end as u64,
-                frames: cut.end - cut.start + 1,
+                start_frame: first + start as u64,
+                end_frame: first + end as u64,
+                start_time_s,
+                end_time_s,
+                frames: end - start + 1,
                 max: stats.map(|s| s.max),
                 min: stats.map(|s| s.min),
                 mean: stats.map(|s| s.mean),
                 range: stats.map(|s| s.range),
                 duration_s,
-                finish_frame: stats.map(|s| first + s.opposite as u64),
+                finish_frame: stats.map(|s| first + sampling.frame_of(s.opposite) as u64),
                 drive_s: stats.map(|s| s.drive_s),
                 recovery_s: stats.map(|s| s.recovery_s),
                 drive_recovery_ratio: stats.and_then(|s| s.drive_recovery_ratio),

@@ -24,10 +24,22 @@ pub(super) struct Report {
     pub(super) boundary: Boundary,
     /// The detector's midline; `None` for `--at-events`.
     pub(super) midline: Option<f64>,
+    /// The signal's samples per second: the frame rate, or an analog channel's own rate.
+    pub(super) sample_rate_hz: f64,
+    /// The signal's samples in each frame (1 for a marker signal).
+    pub(super) samples_per_frame: usize,
+    /// When the samples are finer than the frames, the sentence that says so.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) sampling: Option<String>,
+    /// Every boundary found, whatever the count (one gives no phase).
+    pub(super) boundaries: Vec<BoundaryRow>,
     /// `--at-events`: the events cut at.
     pub(super) at_events: Option<EventsUsed>,
     pub(super) first_frame: u32,
     pub(super) frame_count: usize,
+    /// `--frames`: the first and last frame cut, numbered as in the file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) window: Option<[u32; 2]>,
     pub(super) phases: Vec<PhaseRow>,
     pub(super) comparison: Option<ComparisonReport>,
     pub(super) totals: Totals,
@@ -37,6 +49,14 @@ pub(super) struct Report {
     pub(super) out_dir: Option<String>,
 }
 
+/// A boundary: the frame holding it, numbered as in the file, and its time from the start of
+/// the capture at the signal's own resolution (the sample's time).
+#[derive(Debug, Serialize)]
+pub(super) struct BoundaryRow {
+    pub(super) frame: u64,
+    pub(super) time_s: f64,
+}
+
 /// One phase, frames numbered as in the original file. The statistics of the signal are
 /// `None` for `--at-events` without a signal.
 #[derive(Debug, Serialize)]
@@ -44,6 +64,10 @@ pub(super) struct PhaseRow {
     pub(super) phase: usize,
     pub(super) start_frame: u64,
     pub(super) end_frame: u64,
+    /// The start boundary's time from the start of the capture (the sample's time).
+    pub(super) start_time_s: f64,
+    /// The end boundary's time from the start of the capture.
+    pub(super) end_time_s: f64,
     pub(super) frames: usize,
     pub(super) max: Option<f64>,
     pub(super) min: Option<f64>,
@@ -89,7 +113,17 @@ pub(super) fn write_json(
 /// The text report: a header line, the phase table, the comparison and the warnings.
 pub(super) fn write_text(out: &mut dyn Write, report: &Report) -> Result<(), CliError> {
     write_heading(out, report)?;
+    if let Some(note) = &report.sampling {
+        writeln!(out, "  {note}")?;
+    }
     if report.phases.is_empty() {
+        if let [b] = report.boundaries.as_slice() {
+            writeln!(
+                out,
+                "  1 boundary, at frame {} ({:.3} s); a phase needs 2",
+                b.frame, b.time_s
+            )?;
+        }
         return Ok(());
     }
     write_phase_table(out, &report.phases)?;
@@ -228,6 +262,8 @@ pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), C
         "mean",
         "start_frame",
         "end_frame",
+        "start_time_s",
+        "end_time_s",
         "duration_s",
         "finish_frame",
         "drive_s",
@@ -255,6 +291,8 @@ pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), C
                 num(phase.mean),
                 phase.start_frame.to_string(),
                 phase.end_frame.to_string(),
+                phase.start_time_s.to_string(),
+                phase.end_time_s.to_string(),
                 phase.duration_s.to_string(),
                 phase
                     .finish_frame

@@ -9,13 +9,67 @@ use motion_phases::signal;
 /// A signal's values, its description and its units.
 pub(super) type Signal = (Vec<f64>, String, String);
 
-/// The signal named by `--signal`, with a description and its units.
+/// How a signal's samples sit in the file's frames: a marker signal has one sample per frame,
+/// an analog channel its own rate (ANALOG:RATE, `per_frame` samples in each frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Sampling {
+    /// Samples per second.
+    pub(super) rate: f64,
+    /// Samples per frame, at least 1: sample `k` lies in frame `k / per_frame` (0-based).
+    pub(super) per_frame: usize,
+    /// Samples of the capture before the signal's first (`cut --frames` starting after the
+    /// file's first frame), so that times are from the start of the capture.
+    pub(super) origin: usize,
+}
+
+impl Sampling {
+    /// One sample per frame, at the frame rate.
+    pub(super) fn frames(rate: f64) -> Sampling {
+        Sampling {
+            rate,
+            per_frame: 1,
+            origin: 0,
+        }
+    }
+
+    /// The 0-based frame holding sample `k`.
+    pub(super) fn frame_of(self, k: usize) -> usize {
+        k / self.per_frame
+    }
+
+    /// The first sample of the 0-based frame `f`.
+    pub(super) fn sample_of(self, f: usize) -> usize {
+        f * self.per_frame
+    }
+
+    /// The time of sample `k` from the start of the capture, in seconds.
+    pub(super) fn time_of(self, k: usize) -> f64 {
+        (self.origin + k) as f64 / self.rate
+    }
+
+    /// The same samples in a window of the capture that starts `frames` frames in.
+    pub(super) fn starting(self, frames: usize) -> Sampling {
+        Sampling {
+            origin: frames * self.per_frame,
+            ..self
+        }
+    }
+}
+
+/// The signal named by `--signal`, with a description and its units, and how its samples
+/// sit in the frames.
 pub(super) fn build_signal(
     args: &CutArgs,
     file: &c3d::C3dFile<'_>,
     path: &Path,
-) -> Result<Signal, CliError> {
-    let (m, r) = trajectories(file, args, path)?;
+) -> Result<(Signal, Sampling), CliError> {
+    let frames = Sampling::frames(file.points().rate);
+    // An analog signal needs no marker: decode none (a pass over every frame saved).
+    let (m, r) = if matches!(args.signal, SignalSpec::Analog(_)) {
+        (None, None)
+    } else {
+        trajectories(file, args, path)?
+    };
     let units = marker_units(file, args.marker.as_deref());
     let need = |v: Option<Vec<signal::Point>>, flag: &str| {
         v.ok_or_else(|| fail(path, format!("--signal {} needs {flag}", args.signal)))
@@ -24,7 +78,7 @@ pub(super) fn build_signal(
         args.marker.clone().unwrap_or_default() + s + &args.reference.clone().unwrap_or_default()
     };
     let ph = |e: motion_phases::Error| fail(path, e.to_string());
-    Ok(match &args.signal {
+    let signal = match &args.signal {
         SignalSpec::Distance => {
             let (m, r) = (need(m, "--marker")?, need(r, "--reference")?);
             (
@@ -65,8 +119,9 @@ pub(super) fn build_signal(
                 format!("{units}/s"),
             )
         }
-        SignalSpec::Analog(channel) => analog_signal(file, channel, path)?,
-    })
+        SignalSpec::Analog(channel) => return analog_signal(file, channel, path),
+    };
+    Ok((signal, frames))
 }
 
 /// An error about the file at `path`.
@@ -116,8 +171,13 @@ fn marker(
     Ok(Some(index))
 }
 
-/// The analog channel `channel`, averaged over each frame's samples (NaN where none is finite).
-fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str, path: &Path) -> Result<Signal, CliError> {
+/// The analog channel `channel`, every sample at the channel's own rate (NaN where a sample is
+/// missing), and how its samples sit in the frames.
+fn analog_signal(
+    file: &c3d::C3dFile<'_>,
+    channel: &str,
+    path: &Path,
+) -> Result<(Signal, Sampling), CliError> {
     let c = file.analog_index(channel).ok_or_else(|| {
         fail(
             path,
@@ -127,9 +187,23 @@ fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str, path: &Path) -> Result<
             ),
         )
     })?;
-    let values = file.analog_frame_means(c);
+    let per_frame = file.analog().samples_per_frame;
+    if per_frame == 0 {
+        return Err(fail(
+            path,
+            format!("analog channel {channel:?} has no samples in the frames"),
+        ));
+    }
+    // Sample k lies in frame k / per_frame, so the sample rate is the frame rate times the
+    // samples per frame (which ANALOG:RATE is, or the reader warned).
+    let sampling = Sampling {
+        rate: file.points().rate * per_frame as f64,
+        per_frame,
+        origin: 0,
+    };
+    let values = file.analog_channel(c);
     let units = file.analog().units.get(c).cloned().unwrap_or_default();
-    Ok((values, format!("analog {channel} (mean per frame)"), units))
+    Ok(((values, format!("analog {channel}"), units), sampling))
 }
 
 /// Whether the report has a signal: always when detecting; with `--at-events`, when a marker
