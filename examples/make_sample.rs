@@ -76,10 +76,14 @@ pub fn rowing() -> C3d {
                     ..Point::default()
                 }
             } else {
+                // The int16 codes the file stores (steps of POINT:SCALE = 0.1 mm), so the
+                // writer keeps that scale.
+                let code =
+                    |v: f64| ((f64::from(v as f32) / f64::from(0.1f32)).round() as f32) * 0.1;
                 Point {
-                    x: p[0] as f32,
-                    y: p[1] as f32,
-                    z: p[2] as f32,
+                    x: code(p[0]),
+                    y: code(p[1]),
+                    z: code(p[2]),
                     residual: 0.1 * (3 + (i + k) % 5) as f32,
                     cameras: 0b0111_1011,
                 }

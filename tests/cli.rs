@@ -866,18 +866,21 @@ mod export {
                 if p.is_valid() {
                     valid += 1;
                     assert_cell_f32(&row[b + 3], p.residual, &header[b + 3]);
+                    assert_eq!(
+                        row[b + 4],
+                        p.cameras.to_string(),
+                        "frame {} {}",
+                        frame.number(),
+                        header[b + 4]
+                    );
                 } else {
+                    // An invalid sample has no residual and no camera mask (the stored byte,
+                    // often 127, means nothing): both cells are empty, as the coordinates are.
                     invalid += 1;
                     assert_eq!(row[b + 3], "", "frame {} {}", frame.number(), header[b + 3]);
+                    assert_eq!(row[b + 4], "", "frame {} {}", frame.number(), header[b + 4]);
                     assert_eq!(row[b..b + 3], ["", "", ""]);
                 }
-                assert_eq!(
-                    row[b + 4],
-                    p.cameras.to_string(),
-                    "frame {} {}",
-                    frame.number(),
-                    header[b + 4]
-                );
             }
         }
         assert!(valid > 0 && invalid > 0, "valid {valid} invalid {invalid}");
@@ -1004,10 +1007,15 @@ mod export {
                 let p = frame.point(j).expect("point");
                 let r = &line["residuals"][k];
                 match p.is_valid() {
-                    true => assert_eq!(r.as_f64().map(|v| v as f32), Some(p.residual)),
-                    false => assert!(r.is_null(), "{r}"),
+                    true => {
+                        assert_eq!(r.as_f64().map(|v| v as f32), Some(p.residual));
+                        assert_eq!(line["cameras"][k], p.cameras);
+                    }
+                    false => {
+                        assert!(r.is_null(), "{r}");
+                        assert!(line["cameras"][k].is_null(), "{}", line["cameras"][k]);
+                    }
                 }
-                assert_eq!(line["cameras"][k], p.cameras);
             }
         }
         assert!(

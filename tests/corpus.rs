@@ -49,7 +49,8 @@ struct Ours {
     /// Per frame index: per point, `None` when invalid.
     points: Vec<Vec<Option<[f64; 3]>>>,
     residuals: Vec<Vec<Option<f64>>>,
-    cameras: Vec<Vec<u8>>,
+    /// `None` where the point is invalid (export leaves its camera cell empty).
+    cameras: Vec<Vec<Option<u8>>>,
     /// Per frame index: per sample, per channel.
     analog: Vec<Vec<Vec<f64>>>,
 }
@@ -93,7 +94,16 @@ fn ours(path: &Path) -> Option<Ours> {
                 _ => None,
             });
             fr.push(cell(&rec[b + 3]));
-            fc.push(rec[b + 4].parse().expect("camera mask"));
+            fc.push(match &rec[b + 4] {
+                "" => {
+                    assert!(
+                        fp.last().is_some_and(Option::is_none),
+                        "{p}: an empty camera cell on a valid point"
+                    );
+                    None
+                }
+                c => Some(c.parse().expect("camera mask")),
+            });
         }
         points.push(fp);
         residuals.push(fr);
@@ -267,8 +277,16 @@ fn compare(ours: &Ours, reader: &'static str, r: &Value) -> Vec<Mismatch> {
         for (idx, cams) in at {
             let i: usize = idx.parse().expect("frame index");
             for (j, v) in cams.as_array().into_iter().flatten().enumerate() {
-                let mine = ours.cameras.get(i).and_then(|f| f.get(j).copied());
-                if mine.map(u64::from) != v.as_u64() {
+                let Some(mine) = ours.cameras.get(i).and_then(|f| f.get(j).copied()) else {
+                    push(
+                        "cameras",
+                        format!("frame index {i} point {j}: not exported"),
+                    );
+                    continue;
+                };
+                // An invalid point's mask is not exported (the byte means nothing there).
+                let Some(mine) = mine else { continue };
+                if Some(u64::from(mine)) != v.as_u64() {
                     push(
                         "cameras",
                         format!("frame index {i} point {j}: ours {mine:?} theirs {v}"),

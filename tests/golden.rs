@@ -26,7 +26,7 @@ fn golden_dir() -> PathBuf {
 }
 
 /// The bundled sample, by its absolute path (normalised to `<repo>/samples/rowing.c3d`).
-fn sample() -> String {
+pub(crate) fn sample() -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("samples/rowing.c3d")
         .to_str()
@@ -34,7 +34,7 @@ fn sample() -> String {
         .to_owned()
 }
 
-fn s(p: &Path) -> &str {
+pub(crate) fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
 }
 
@@ -56,7 +56,7 @@ fn normalise(bytes: &[u8], tmp: Option<&Path>) -> String {
 /// Compares `got` with the golden file `name`, or (blessing) writes it. `None` means the output
 /// must be empty and there must be no golden file.
 #[track_caller]
-fn compare(name: &str, got: Option<&str>) {
+pub(crate) fn compare(name: &str, got: Option<&str>) {
     let path = golden_dir().join(name);
     let want = std::fs::read_to_string(&path).ok();
     if want.as_deref() == got {
@@ -163,12 +163,18 @@ fn diff(want: &str, got: &str) -> String {
 /// `<name>.stderr.txt` (or empty), after normalising the paths, and its exit code `code`.
 /// `head` keeps only the first lines of stdout (for the long exports). Returns the run.
 #[track_caller]
-fn golden(name: &str, ext: &str, args: &[&str], code: i32, tmp: Option<&TempDir>) -> Output {
+pub(crate) fn golden(
+    name: &str,
+    ext: &str,
+    args: &[&str],
+    code: i32,
+    tmp: Option<&TempDir>,
+) -> Output {
     golden_head(name, ext, args, code, tmp, usize::MAX)
 }
 
 #[track_caller]
-fn golden_head(
+pub(crate) fn golden_head(
     name: &str,
     ext: &str,
     args: &[&str],

@@ -143,7 +143,10 @@ fn cut_errors_and_empty_results() {
     assert_eq!(missing.status.code(), Some(2));
     let err = String::from_utf8_lossy(&missing.stderr);
     assert!(
-        err.starts_with("c3dcut: ") && err.contains("\"NOPE\"") && err.contains("LFIN"),
+        err.starts_with("c3dcut: ")
+            && err.contains("\"NOPE\"")
+            && err.contains("of 4 markers")
+            && err.contains("c3dcut info"),
         "{err}"
     );
     assert_eq!(err.lines().count(), 1, "{err}");

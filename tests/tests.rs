@@ -8,6 +8,7 @@ mod corpus;
 mod edit;
 mod encodings;
 mod golden;
+mod numbering;
 mod phases_corpus;
 mod readme;
 mod readme_examples;

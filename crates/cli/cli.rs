@@ -118,9 +118,12 @@ pub struct ParamsArgs {
     /// The C3D file.
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
-    /// Only this group (case ignored).
+    /// Only this group (case ignored); `GROUP:NAME` is taken as `--param GROUP:NAME`.
     #[arg(long, short = 'g', value_name = "G")]
     pub group: Option<String>,
+    /// Only this parameter (`GROUP:NAME`, case ignored), its values in full.
+    #[arg(long, short = 'p', value_name = "GROUP:NAME", conflicts_with = "group")]
+    pub param: Option<String>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -141,6 +144,16 @@ pub struct ExportArgs {
     /// Export the analog channels instead of the points.
     #[arg(long)]
     pub analog: bool,
+    /// With `--analog`, only these channels, comma-separated, in this order (matched as
+    /// `--markers` are).
+    #[arg(
+        long,
+        short = 'c',
+        value_delimiter = ',',
+        value_name = "A,B",
+        requires = "analog"
+    )]
+    pub channels: Vec<String>,
     /// Only frames A..B (numbered as in the file, inclusive; `A..` or `..B` leave that end
     /// open), as for `crop`.
     #[arg(long, short = 'f', value_name = "A..B", value_parser = parse_range)]

@@ -84,7 +84,7 @@ pub use encoding::{Processor, Storage};
 pub use error::{Malformed, OpenError, ReadError, Warning, WarningCode, WriteError};
 pub use limits::Limits;
 pub use model::C3d;
-pub use read::events::{Event, EventSource};
+pub use read::events::{Clock, Event, EventSource};
 pub use read::file::C3dFile;
 pub use read::frames::{Frame, Frames, Point};
 pub use read::header::{Header, HeaderEvent};

@@ -456,18 +456,24 @@ impl C3d {
             analog_gen_scale: analog_info.gen_scale as f32,
             analog_unsigned: analog_info.unsigned,
             analog,
-            events: file
-                .events()
-                .iter()
-                .filter(|e| e.source == EventSource::Parameters)
-                .map(|e| Event {
-                    label: e.label.clone(),
-                    context: e.context.clone(),
-                    description: e.description.clone(),
-                    subject: e.subject.clone(),
-                    time_s: e.time_s as f32,
-                })
-                .collect(),
+            // As stored (the file's `events()` are in time order): the model is the file's
+            // contents, and a rewrite keeps the EVENT group's order.
+            events: crate::read::events::stored(
+                header,
+                file.parameters(),
+                file.clock(),
+                &mut crate::error::Warnings::new(),
+            )
+            .iter()
+            .filter(|e| e.source == EventSource::Parameters)
+            .map(|e| Event {
+                label: e.label.clone(),
+                context: e.context.clone(),
+                description: e.description.clone(),
+                subject: e.subject.clone(),
+                time_s: e.time_s as f32,
+            })
+            .collect(),
             header_events: header
                 .used_events()
                 .iter()

@@ -11,7 +11,22 @@ pub fn run(args: &ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
     let data = c3d::FileData::open(&args.file)?;
     let file = data.parse()?;
     super::print_warnings(err, &args.file, &file);
-    let selected = select_markers(&file, &args.markers, &args.file)?;
+    if args.analog && !args.markers.is_empty() {
+        // `-m` picks markers; with --analog the names are meant as channels: check them as
+        // channels (an unknown one gets the closest channel names), then say which flag.
+        select_channels(&file, &args.markers, &args.file)?;
+        return Err(CliError::msg(format!(
+            "{}: --markers picks markers; with --analog, pick channels with --channels {}",
+            args.file.display(),
+            args.markers.join(",")
+        )));
+    }
+    let selected = if args.analog {
+        Vec::new()
+    } else {
+        select_markers(&file, &args.markers, &args.file)?
+    };
+    let channels = select_channels(&file, &args.channels, &args.file)?;
     let mut rows = rows(&file, &selected, args.analog, &args.file, err);
     if let Some(range) = args.frames {
         let only = frame_indices(&file, range, &args.file)?;
@@ -23,8 +38,8 @@ pub fn run(args: &ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
     match (args.analog, args.format.json) {
         (false, false) => points_csv(&file, &selected, args.residuals, rows, w)?,
         (false, true) => points_json(&file, &selected, args.residuals, rows, w)?,
-        (true, false) => analog_csv(&file, rows, w)?,
-        (true, true) => analog_json(&file, rows, w)?,
+        (true, false) => analog_csv(&file, &channels, rows, w)?,
+        (true, true) => analog_json(&file, &channels, rows, w)?,
     }
     sink.finish()?;
     Ok(0)
@@ -96,22 +111,37 @@ pub fn select_markers(
         .map(|n| {
             super::find_marker(file, n, path)?.ok_or_else(|| {
                 CliError::msg(format!(
-                    "{}: no marker {n:?} (markers: {})",
+                    "{}: {}",
                     path.display(),
-                    file.points().labels.join(", ")
+                    super::unknown_name("marker", n, &file.points().labels, path)
                 ))
             })
         })
         .collect()
 }
 
-/// Seconds from the start of the capture: frame 1 is time 0, as for events.
-fn frame_time(frame: u64, rate: f64) -> f64 {
-    if rate > 0.0 {
-        (frame as f64 - 1.0) / rate
-    } else {
-        0.0
+/// The indices of the analog channels asked for (`--channels`, matched as markers are), or of
+/// all channels.
+fn select_channels(
+    file: &c3d::C3dFile<'_>,
+    names: &[String],
+    path: &std::path::Path,
+) -> Result<Vec<usize>, CliError> {
+    if names.is_empty() {
+        return Ok((0..file.analog().channels).collect());
     }
+    names
+        .iter()
+        .map(|n| {
+            file.analog_index(n).ok_or_else(|| {
+                CliError::msg(format!(
+                    "{}: {}",
+                    path.display(),
+                    super::unknown_name("analog channel", n, &file.analog().labels, path)
+                ))
+            })
+        })
+        .collect()
 }
 
 fn points_csv(
@@ -135,14 +165,14 @@ fn points_csv(
         }
     }
     csv_header(out, &header)?;
-    let rate = file.points().rate;
+    let clock = file.clock();
     let mut points = vec![c3d::Point::default(); file.points().count];
     let mut row = Rows::new();
     for frame in file.frames().skip(rows.start).take(rows.len()) {
         frame.points_into(&mut points);
         row.int(frame.number());
         row.push(b',');
-        row.csv_f64(frame_time(frame.number(), rate));
+        row.csv_f64(clock.time(frame_number(&frame)));
         for &j in selected {
             let point = points[j];
             match point.position() {
@@ -155,12 +185,15 @@ fn points_csv(
                 None => row.extend(b",,,"),
             }
             if residuals {
+                // An invalid sample has neither: both cells stay empty, as its coordinates do.
                 row.push(b',');
                 if point.is_valid() {
                     row.csv_f32(point.residual);
+                    row.push(b',');
+                    row.int(point.cameras);
+                } else {
+                    row.push(b',');
                 }
-                row.push(b',');
-                row.int(point.cameras);
             }
         }
         row.end_line(out)?;
@@ -282,7 +315,7 @@ enum Line<'a> {
         #[serde(skip_serializing_if = "Option::is_none")]
         residuals: Option<Vec<Option<f32>>>,
         #[serde(skip_serializing_if = "Option::is_none")]
-        cameras: Option<Vec<u8>>,
+        cameras: Option<Vec<Option<u8>>>,
     },
     AnalogHeader {
         labels: Vec<&'a str>,
@@ -321,6 +354,7 @@ fn points_json(
             units: &info.units,
         },
     )?;
+    let clock = file.clock();
     let mut points = vec![c3d::Point::default(); info.count];
     let mut row = Rows::new();
     for frame in file.frames().skip(rows.start).take(rows.len()) {
@@ -328,7 +362,7 @@ fn points_json(
         frame_json(
             &mut row,
             frame.number(),
-            frame_time(frame.number(), info.rate),
+            clock.time(frame_number(&frame)),
             selected.iter().map(|&j| points[j]),
             residuals,
         );
@@ -387,7 +421,11 @@ fn frame_json(
             if k > 0 {
                 row.push(b',');
             }
-            row.int(p.cameras);
+            if p.is_valid() {
+                row.int(p.cameras);
+            } else {
+                row.extend(b"null");
+            }
         }
         row.push(b']');
     }
@@ -396,12 +434,13 @@ fn frame_json(
 
 fn analog_csv(
     file: &c3d::C3dFile<'_>,
+    channels: &[usize],
     rows: std::ops::Range<usize>,
     w: &mut dyn Write,
 ) -> Result<(), CliError> {
     let a = file.analog();
     let mut header = vec!["frame".to_string(), "sample".into(), "time".into()];
-    header.extend(a.labels.iter().cloned());
+    header.extend(channels.iter().map(|&c| a.labels[c].clone()));
     csv_header(w, &header)?;
     let mut values = vec![0.0f64; a.channels * a.samples_per_frame];
     let mut row = Rows::new();
@@ -412,11 +451,12 @@ fn analog_csv(
             row.push(b',');
             row.int(s);
             row.push(b',');
-            row.csv_f64(analog_time(file, frame.number(), s));
-            for v in &values[s * a.channels..(s + 1) * a.channels] {
+            row.csv_f64(analog_time(file, &frame, s));
+            let sample = &values[s * a.channels..(s + 1) * a.channels];
+            for &c in channels {
                 row.push(b',');
                 // Scales are stored as float32; more digits than that would be noise.
-                row.csv_f32(*v as f32);
+                row.csv_f32(sample[c] as f32);
             }
             row.end_line(w)?;
         }
@@ -425,42 +465,55 @@ fn analog_csv(
     Ok(())
 }
 
-fn analog_time(file: &c3d::C3dFile<'_>, frame: u64, sample: usize) -> f64 {
-    let rate = file.analog().rate;
-    let spf = file.analog().samples_per_frame as f64;
-    if rate > 0.0 {
-        ((frame as f64 - 1.0) * spf + sample as f64) / rate
-    } else {
-        0.0
-    }
+/// The time of sample `sample` of `frame`, on the file's clock ([`c3d::Clock`]).
+fn analog_time(file: &c3d::C3dFile<'_>, frame: &c3d::Frame<'_>, sample: usize) -> f64 {
+    let a = file.analog();
+    file.clock()
+        .sample_time(frame_number(frame), sample, a.samples_per_frame, a.rate)
+}
+
+/// A frame's number as the signed number [`c3d::Clock`] counts in (frame numbers are at most
+/// 2³² + 2³², far inside `i64`).
+fn frame_number(frame: &c3d::Frame<'_>) -> i64 {
+    i64::try_from(frame.number()).unwrap_or(i64::MAX)
 }
 
 fn analog_json(
     file: &c3d::C3dFile<'_>,
+    channels: &[usize],
     rows: std::ops::Range<usize>,
     w: &mut dyn Write,
 ) -> Result<(), CliError> {
     let a = file.analog();
+    let units: Vec<String> = channels
+        .iter()
+        .map(|&c| a.units.get(c).cloned().unwrap_or_default())
+        .collect();
     json_line(
         w,
         &Line::AnalogHeader {
-            labels: a.labels.iter().map(String::as_str).collect(),
-            units: &a.units,
+            labels: channels.iter().map(|&c| a.labels[c].as_str()).collect(),
+            units: &units,
             rate: a.rate,
             samples_per_frame: a.samples_per_frame,
         },
     )?;
     let mut values = vec![0.0f64; a.channels * a.samples_per_frame];
+    let mut chosen = vec![0.0f64; channels.len()];
     let mut row = Rows::new();
     for frame in file.frames().skip(rows.start).take(rows.len()) {
         frame.analog_into(&mut values);
         for s in 0..a.samples_per_frame {
+            let sample = &values[s * a.channels..(s + 1) * a.channels];
+            for (v, &c) in chosen.iter_mut().zip(channels) {
+                *v = sample[c];
+            }
             sample_json(
                 &mut row,
                 frame.number(),
                 s,
-                analog_time(file, frame.number(), s),
-                &values[s * a.channels..(s + 1) * a.channels],
+                analog_time(file, &frame, s),
+                &chosen,
             );
             row.end_line(w)?;
         }
@@ -537,7 +590,11 @@ mod tests {
                             .map(|p| p.is_valid().then_some(p.residual))
                             .collect()
                     }),
-                    cameras: residuals.then(|| pts.iter().map(|p| p.cameras).collect()),
+                    cameras: residuals.then(|| {
+                        pts.iter()
+                            .map(|p| p.is_valid().then_some(p.cameras))
+                            .collect()
+                    }),
                 })
                 .expect("serialises");
                 assert_eq!(String::from_utf8(row.buf).expect("utf-8"), want);

@@ -83,6 +83,14 @@ pub fn run(args: &ParamsArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
     let file = data.parse()?;
     super::print_warnings(err, &args.file, &file);
     let parameters = file.parameters();
+    // `-g POINT:LABELS` means the parameter.
+    let param = args
+        .param
+        .as_deref()
+        .or_else(|| args.group.as_deref().filter(|g| g.contains(':')));
+    if let Some(wanted) = param {
+        return one_parameter(&file, wanted, args, out);
+    }
     let groups = groups_out(parameters, args.group.as_deref());
     if let Some(wanted) = &args.group {
         if groups.is_empty() {
@@ -124,31 +132,115 @@ pub fn run(args: &ParamsArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
             group.description
         )?;
         for parameter in &group.parameters {
-            let dims = parameter
-                .dims
-                .iter()
-                .map(|d| d.to_string())
+            param_line(out, &group.name, parameter, Some(100))?;
+        }
+    }
+    Ok(0)
+}
+
+/// One parameter's line: `  GROUP:NAME type[dims] locked = values`, the values cut to
+/// `limit` bytes (with `…`) when a limit is given.
+fn param_line(
+    out: &mut dyn Write,
+    group: &str,
+    parameter: &ParamOut,
+    limit: Option<usize>,
+) -> Result<(), CliError> {
+    let dims = parameter
+        .dims
+        .iter()
+        .map(|d| d.to_string())
+        .collect::<Vec<_>>()
+        .join("×");
+    let mut values = parameter.values.to_string();
+    if let Some(limit) = limit.filter(|&l| values.len() > l) {
+        let cut = (0..=limit)
+            .rev()
+            .find(|&i| values.is_char_boundary(i))
+            .unwrap_or(0);
+        values.truncate(cut);
+        values.push('…');
+    }
+    writeln!(
+        out,
+        "  {}:{} {}[{}]{} = {}",
+        group,
+        parameter.name,
+        parameter.data_type,
+        dims,
+        if parameter.locked { " locked" } else { "" },
+        values
+    )?;
+    Ok(())
+}
+
+/// `--param GROUP:NAME`: every parameter of that name (a file may hold duplicates), in
+/// full: the text line uncut, then the description; JSON, the parameter objects of
+/// `--json` with the group's name.
+fn one_parameter(
+    file: &c3d::C3dFile<'_>,
+    wanted: &str,
+    args: &ParamsArgs,
+    out: &mut dyn Write,
+) -> Result<u8, CliError> {
+    let path = args.file.display();
+    let Some((group, name)) = wanted.split_once(':') else {
+        return Err(CliError::msg(format!(
+            "{path}: --param takes GROUP:NAME, e.g. POINT:LABELS (got {wanted:?})"
+        )));
+    };
+    let parameters = file.parameters();
+    let Some(g) = parameters
+        .groups()
+        .find(|g| g.name_lossy().eq_ignore_ascii_case(group.trim()))
+    else {
+        return Err(CliError::msg(format!(
+            "{path}: no group {group:?} (groups: {})",
+            parameters
+                .groups()
+                .map(|g| g.name_lossy())
                 .collect::<Vec<_>>()
-                .join("×");
-            let mut values = parameter.values.to_string();
-            if values.len() > 100 {
-                let cut = (0..=100)
-                    .rev()
-                    .find(|&i| values.is_char_boundary(i))
-                    .unwrap_or(0);
-                values.truncate(cut);
-                values.push('…');
-            }
-            writeln!(
-                out,
-                "  {}:{} {}[{}]{} = {}",
-                group.name,
-                parameter.name,
-                parameter.data_type,
-                dims,
-                if parameter.locked { " locked" } else { "" },
-                values
-            )?;
+                .join(", ")
+        )));
+    };
+    let group_name = g.name_lossy();
+    let found: Vec<ParamOut> = parameters
+        .parameters_of(g.id)
+        .filter(|p| p.name_lossy().eq_ignore_ascii_case(name.trim()))
+        .map(param_out)
+        .collect();
+    if found.is_empty() {
+        return Err(CliError::msg(format!(
+            "{path}: no parameter {name:?} in group {group_name} (its parameters: {})",
+            parameters
+                .parameters_of(g.id)
+                .map(|p| p.name_lossy())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    if args.json {
+        #[derive(Serialize)]
+        struct One<'p> {
+            group: &'p str,
+            #[serde(flatten)]
+            parameter: &'p ParamOut,
+        }
+        let doc: Vec<One<'_>> = found
+            .iter()
+            .map(|parameter| One {
+                group: &group_name,
+                parameter,
+            })
+            .collect();
+        serde_json::to_writer_pretty(&mut *out, &doc)?;
+        writeln!(out)?;
+        return Ok(0);
+    }
+    for parameter in &found {
+        param_line(out, &group_name, parameter, None)?;
+        if !parameter.description.is_empty() {
+            writeln!(out, "    {}", parameter.description)?;
         }
     }
     Ok(0)

@@ -34,9 +34,11 @@ pub struct Event {
     pub description: String,
     /// The subject (EVENT:SUBJECTS), empty when there is none.
     pub subject: String,
-    /// Seconds from the start of the capture: frame 1 is at time 0.
+    /// Seconds from the start of the capture (see [`Clock`]: frame 1 is at time 0, or frame 0
+    /// in a file numbered from 0).
     pub time_s: f64,
-    /// The frame number the time falls on, numbered as in the file: round(time × rate) + 1.
+    /// The frame number the time falls on, numbered as in the file: [`Clock::frame`], that is
+    /// round(time × rate) + 1 (+ 0 in a file numbered from 0).
     pub frame: i64,
     /// The header's display flag; `None` for parameter events.
     pub display: Option<bool>,
@@ -44,19 +46,102 @@ pub struct Event {
     pub source: EventSource,
 }
 
-/// The frame number of a time, frame 1 being time 0.
-pub(crate) fn frame_of(time_s: f64, rate: f64) -> i64 {
-    if rate > 0.0 && time_s.is_finite() {
-        (time_s * rate).round() as i64 + 1
-    } else {
-        1
+/// How a file's frame numbers map to seconds from the start of the capture, and back: the one
+/// place the crate (and the CLI's export, events and reports) turns frames into times.
+///
+/// Time is `(frame − origin) / rate`, where the origin is the frame at time 0: frame 1, as the
+/// C3D convention numbers a capture (a Vicon trial trimmed to start at frame 300 keeps the
+/// numbering, and its event times, of the whole capture: frame 300 is at 299 / rate), or
+/// frame 0 in a file whose first frame is 0 (OptiTrack numbers captures from 0). The
+/// arithmetic is signed, so no frame number wraps.
+///
+/// ```
+/// let clock = c3d::Clock::new(0, 160.0);
+/// assert_eq!((clock.origin(), clock.time(0), clock.frame(0.5)), (0, 0.0, 80));
+/// let clock = c3d::Clock::new(10, 50.0);
+/// assert_eq!((clock.origin(), clock.time(10), clock.frame(0.18)), (1, 0.18, 10));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clock {
+    origin: i64,
+    rate: f64,
+}
+
+impl Clock {
+    /// The clock of a file whose first frame is `first_frame`, at `rate` frames per second.
+    pub fn new(first_frame: u32, rate: f64) -> Clock {
+        Clock {
+            origin: i64::from(first_frame.min(1)),
+            rate,
+        }
+    }
+
+    /// The frame number at time 0: 0 for a file numbered from 0, otherwise 1.
+    pub fn origin(&self) -> i64 {
+        self.origin
+    }
+
+    /// The frame rate (frames per second) the clock counts in.
+    pub fn rate(&self) -> f64 {
+        self.rate
+    }
+
+    /// Seconds from the start of the capture of frame `frame` (numbered as in the file);
+    /// 0 when the rate is not positive.
+    pub fn time(&self, frame: i64) -> f64 {
+        if self.rate > 0.0 {
+            (frame - self.origin) as f64 / self.rate
+        } else {
+            0.0
+        }
+    }
+
+    /// The time of analog sample `sample` (0-based) of frame `frame`, with `samples_per_frame`
+    /// samples per frame at `analog_rate` samples per second; 0 when that rate is not positive.
+    pub fn sample_time(
+        &self,
+        frame: i64,
+        sample: usize,
+        samples_per_frame: usize,
+        analog_rate: f64,
+    ) -> f64 {
+        if analog_rate > 0.0 {
+            ((frame - self.origin) as f64 * samples_per_frame as f64 + sample as f64) / analog_rate
+        } else {
+            0.0
+        }
+    }
+
+    /// The frame (numbered as in the file) that time `time_s` falls on: the nearest;
+    /// the origin when the rate is not positive or the time not finite.
+    pub fn frame(&self, time_s: f64) -> i64 {
+        if self.rate > 0.0 && time_s.is_finite() {
+            // `as` saturates: an absurd time gives an absurd but finite frame.
+            ((time_s * self.rate).round() as i64).saturating_add(self.origin)
+        } else {
+            self.origin
+        }
     }
 }
 
+/// The events of the header and the EVENT group in time order (stable: at equal times, header
+/// events first, then each source's own order).
 pub(crate) fn collect(
     header: &Header,
     params: &Parameters<'_>,
-    rate: f64,
+    clock: Clock,
+    warnings: &mut Warnings,
+) -> Vec<Event> {
+    let mut out = stored(header, params, clock, warnings);
+    out.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    out
+}
+
+/// The events as stored: the header's, then the EVENT group's, each in its own order.
+pub(crate) fn stored(
+    header: &Header,
+    params: &Parameters<'_>,
+    clock: Clock,
     warnings: &mut Warnings,
 ) -> Vec<Event> {
     let mut out = Vec::new();
@@ -69,7 +154,7 @@ pub(crate) fn collect(
             description: String::new(),
             subject: String::new(),
             time_s: time,
-            frame: frame_of(time, rate),
+            frame: clock.frame(time),
             display: Some(e.display),
             source: EventSource::Header,
         });
@@ -113,7 +198,7 @@ pub(crate) fn collect(
             description: at(&descriptions, i),
             subject: at(&subjects, i),
             time_s: time,
-            frame: frame_of(time, rate),
+            frame: clock.frame(time),
             display: None,
             source: EventSource::Parameters,
         });

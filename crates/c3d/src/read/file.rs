@@ -70,7 +70,12 @@ impl<'a> C3dFile<'a> {
         let layout = layout(processor, storage, start, &section, frames);
         let points = point_info(params, point_count, scale, point_rate, warnings);
         let analog = analog_info(params, &shape, warnings);
-        let events = events::collect(&header, params, point_rate, warnings);
+        let events = events::collect(
+            &header,
+            params,
+            events::Clock::new(layout.first_frame, point_rate),
+            warnings,
+        );
         let rotation = rotation_info(params, point_rate);
         let decoder = Decoder::new(&layout, &points, &analog);
         check_point_words(data, &layout, point_count, warnings);
@@ -128,7 +133,8 @@ impl<'a> C3dFile<'a> {
         &self.analog
     }
 
-    /// Header and EVENT-group events, header ones first.
+    /// Header and EVENT-group events in time order (a stable sort: events at the same time
+    /// keep the header's first, then each source's stored order).
     pub fn events(&self) -> &[Event] {
         &self.events
     }
@@ -157,6 +163,12 @@ impl<'a> C3dFile<'a> {
     /// Everything recoverable that was off, in the order found.
     pub fn warnings(&self) -> &[Warning] {
         &self.warnings
+    }
+
+    /// How this file's frame numbers map to seconds from the start of the capture (at the
+    /// point rate): see [`Clock`](crate::Clock).
+    pub fn clock(&self) -> events::Clock {
+        events::Clock::new(self.layout.first_frame, self.points.rate)
     }
 
     /// The number of the first frame, as the file numbers it.

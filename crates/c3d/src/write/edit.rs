@@ -873,8 +873,14 @@ impl Changes {
     /// Keeps the EVENT group's events whose frame lies in `first..=last`, filtering every EVENT
     /// parameter that has one entry per event.
     fn events(&mut self, file: &C3dFile<'_>, first: u32, last: u32) -> Result<(), WriteError> {
-        let param_events: Vec<&crate::read::events::Event> = file
-            .events()
+        // In stored order (`file.events()` is in time order), to line up with the parameters.
+        let stored = crate::read::events::stored(
+            file.header(),
+            file.parameters(),
+            file.clock(),
+            &mut crate::error::Warnings::new(),
+        );
+        let param_events: Vec<&crate::read::events::Event> = stored
             .iter()
             .filter(|e| e.source == crate::read::events::EventSource::Parameters)
             .collect();
@@ -1185,12 +1191,12 @@ fn header_events(
 ) -> Result<(), WriteError> {
     use spec::header as h;
     let hdr = file.header();
-    let rate = file.points().rate;
+    let clock = file.clock();
     let used = hdr.used_events();
     let kept: Vec<&crate::read::header::HeaderEvent> = used
         .iter()
         .filter(|e| {
-            let fr = crate::read::events::frame_of(f64::from(e.time), rate);
+            let fr = clock.frame(f64::from(e.time));
             fr >= i64::from(first) && fr <= i64::from(last)
         })
         .collect();

@@ -196,9 +196,15 @@ fn analog_records(recs: &mut Vec<Record>, model: &C3d, plan: &Plan) {
         "GEN_SCALE",
         Value::float(model.analog_gen_scale),
     );
+    // Negative offsets without ANALOG:FORMAT leave a reader to guess (ours warns): say SIGNED.
+    let negative = (0..channels).any(|c| {
+        recode(c).map_or(model.analog_offsets.get(c).copied().unwrap_or(0), |re| {
+            re.offset
+        }) < 0
+    });
     if model.analog_unsigned {
         records::set(recs, "ANALOG", "FORMAT", Value::string("UNSIGNED"));
-    } else if records::get(recs, "ANALOG", "FORMAT").is_some() {
+    } else if negative || records::get(recs, "ANALOG", "FORMAT").is_some() {
         records::set(recs, "ANALOG", "FORMAT", Value::string("SIGNED"));
     }
 }

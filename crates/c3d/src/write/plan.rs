@@ -97,8 +97,11 @@ impl Plan {
                 source: FloatRangeError { value: scale },
             });
         }
-        let first = u64::from(model.first_frame.max(1));
-        // No frames: the header's range is empty (last = first − 1), as C3D writes it.
+        // A first frame of 0 (OptiTrack's numbering) is kept: the header's 0..0 of one frame
+        // (or of none) is told apart by POINT:FRAMES, which is always written.
+        let first = u64::from(model.first_frame);
+        // No frames: the header's range is empty (last = first − 1, or 0..0 from frame 0), as
+        // C3D writes it.
         let last = (first + frames as u64).saturating_sub(1);
         // 65535 itself is ambiguous (POINT:FRAMES = 0xFFFF is how files say "more"), so it
         // is written the long way too.
@@ -118,16 +121,21 @@ impl Plan {
     }
 }
 
-/// How one analog channel is re-coded for int16 storage when its raw samples or offset do not
-/// fit 16 bits: value = (raw − OFFSET) × SCALE is kept by a new offset, and, when the values
-/// span more than 65536 counts, by a coarser step (SCALE × `step`), rounding to half a step.
+/// How one analog channel is re-coded for int16 storage when its raw samples are not int16
+/// codes already (a float32 source) or do not fit 16 bits with their offset: value =
+/// (raw − OFFSET) × SCALE is kept by a new offset and a new step (SCALE × `step`), rounding to
+/// half a step. Integer samples that overflow keep whole codes (a whole `step`); others get
+/// the finest step that spans their range, so the values err by at most half of
+/// range / 65534, the range taking in 0 (an int16 OFFSET can only move the codes' window by
+/// 65535 steps, so it always holds the value 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Recode {
     pub(super) step: f64,
     pub(super) offset: i32,
 }
 
-/// Per channel, `None` when the stored samples and offset already fit; otherwise the re-coding.
+/// Per channel, `None` when the stored samples are int16 codes that fit with their offset
+/// (the source's own codes, kept); otherwise the re-coding.
 fn analog_recoding(model: &C3d) -> Vec<Option<Recode>> {
     let channels = model.analog_channels();
     let (lo, hi) = if model.analog_unsigned {
@@ -143,18 +151,29 @@ fn analog_recoding(model: &C3d) -> Vec<Option<Recode>> {
                 .iter()
                 .skip(c)
                 .step_by(channels)
-                .map(|&v| f64::from(v).round());
+                .map(|&v| f64::from(v))
+                .filter(|v| v.is_finite());
             let (mut min, mut max) = (offset, offset);
-            for r in samples.clone() {
+            let mut whole = true;
+            for r in samples {
+                whole &= r.fract() == 0.0;
                 min = min.min(r);
                 max = max.max(r);
             }
-            if min >= lo && max <= hi {
+            if whole && min >= lo && max <= hi {
                 return None;
             }
             // Counts relative to the offset, with 0 in the range so the new offset fits too.
             let (cmin, cmax) = ((min - offset).min(0.0), (max - offset).max(0.0));
-            let step = ((cmax - cmin) / (hi - lo)).ceil().max(1.0);
+            let step = if whole {
+                ((cmax - cmin) / (hi - lo)).ceil().max(1.0)
+            } else if cmax > cmin {
+                // One count short of the full span, so that rounding both ends cannot
+                // overflow.
+                (cmax - cmin) / (hi - lo - 1.0)
+            } else {
+                1.0
+            };
             let new_min = (cmin / step).round();
             let offset = (lo - new_min.min(0.0)) as i32;
             Some(Recode { step, offset })
@@ -162,11 +181,23 @@ fn analog_recoding(model: &C3d) -> Vec<Option<Recode>> {
         .collect()
 }
 
-/// The int16 scale: the model's when no coordinate overflows with it, otherwise the smallest
-/// that fits the largest coordinate.
+/// The int16 POINT:SCALE: the model's when its coordinates are already whole multiples of it
+/// that fit (a source stored as int16: its own codes are kept), otherwise the finest scale
+/// under which the largest coordinate fits, so a float-to-int16 conversion errs by at most
+/// half of max |coordinate| / 32766; but never so fine that the largest residual (stored in
+/// a byte, in units of the scale) no longer fits its 255 units.
 fn int16_scale(model: &C3d) -> Result<f32, WriteError> {
     let points = model.point_count().max(1);
+    let scale = model.point_scale.abs();
+    let scale = if scale > 0.0 && scale.is_finite() {
+        scale
+    } else {
+        1.0
+    };
+    let unit = f64::from(scale);
     let mut max_abs = 0f32;
+    let mut max_residual = 0f32;
+    let mut codes = true;
     for (i, point) in model.points.iter().enumerate() {
         if point.is_valid() {
             if !(point.x.is_finite() && point.y.is_finite() && point.z.is_finite()) {
@@ -175,22 +206,22 @@ fn int16_scale(model: &C3d) -> Result<f32, WriteError> {
                     point: i % points,
                 });
             }
-            max_abs = max_abs
-                .max(point.x.abs())
-                .max(point.y.abs())
-                .max(point.z.abs());
+            if point.residual.is_finite() {
+                max_residual = max_residual.max(point.residual);
+            }
+            for v in [point.x, point.y, point.z] {
+                max_abs = max_abs.max(v.abs());
+                // A code × scale read back as float32 is within a few ulps of the code.
+                let code = f64::from(v) / unit;
+                codes &= (code - code.round()).abs() <= 0.01;
+            }
         }
     }
-    let scale = model.point_scale.abs();
-    let scale = if scale > 0.0 && scale.is_finite() {
-        scale
-    } else {
-        1.0
-    };
-    if (f64::from(max_abs) / f64::from(scale)).round() <= 32767.0 {
+    let fits = (f64::from(max_abs) / unit).round() <= 32767.0;
+    if (codes && fits) || max_abs == 0.0 {
         Ok(scale)
     } else {
-        // Leave headroom so that rounding can never reach 32768.
-        Ok(max_abs / 32000.0)
+        // One count of headroom, so that rounding can never reach 32768.
+        Ok((max_abs / 32766.0).max(max_residual / 255.0))
     }
 }

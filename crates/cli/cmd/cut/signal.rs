@@ -107,9 +107,11 @@ fn marker(
     let index = super::super::find_marker(file, name, path)?.ok_or_else(|| {
         fail(
             path,
-            format!(
-                "no {what} marker {name:?} (markers: {})",
-                file.points().labels.join(", ")
+            super::super::unknown_name(
+                &format!("{what} marker"),
+                name,
+                &file.points().labels,
+                path,
             ),
         )
     })?;
@@ -121,10 +123,7 @@ fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str, path: &Path) -> Result<
     let c = file.analog_index(channel).ok_or_else(|| {
         fail(
             path,
-            format!(
-                "no analog channel {channel:?} (channels: {})",
-                file.analog().labels.join(", ")
-            ),
+            super::super::unknown_name("analog channel", channel, &file.analog().labels, path),
         )
     })?;
     let values = file.analog_frame_means(c);
