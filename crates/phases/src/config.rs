@@ -86,7 +86,11 @@ pub struct RobustOptions {
     pub rest_min_s: f64,
     /// A sample further than this fraction of the robust range from the
     /// median of its 5-sample neighbourhood is a spike and treated as
-    /// invalid. `None` disables it. Default `Some(0.5)`.
+    /// invalid, when such a deviation (at most 2 samples) is short against
+    /// the signal: at most a tenth of its period (given, or estimated),
+    /// i.e. at least 20 samples per period; at fewer (1 Hz frames of a 3 s
+    /// movement) real extremes stand as far from their neighbours and
+    /// nothing is removed. `None` disables it. Default `Some(0.5)`.
     pub spike_fraction: Option<f64>,
     /// Zero-phase Butterworth low-pass cutoff before detection, in Hz.
     /// `None` (default) filters nothing.

@@ -202,8 +202,30 @@ pub enum Reason {
         /// How the extreme was located inside the excursion.
         located: Located,
     },
+    /// Accepted (robust): the extreme of a run that touches the start or end
+    /// of the valid data (or a gap too long to bridge), so it has no
+    /// crossing on that side, but is clear there: it is not the first or
+    /// last sample, and the signal rises from it towards the open side by
+    /// at least the full hysteresis band (`2 * band`).
+    EdgeExtreme {
+        /// First sample of the run.
+        run_start: usize,
+        /// Last sample of the run.
+        run_end: usize,
+        /// How the extreme was located inside the run.
+        located: Located,
+        /// How far the signal rises from the extreme towards the open side
+        /// (the smaller rise when both sides are open), in the signal's units.
+        rise: f64,
+        /// The rise needed: the full hysteresis band width there.
+        needed: f64,
+    },
     /// Rejected: the run touches the start or end of the signal, so it has
-    /// no crossing on that side (the paper drops it; so does the robust one).
+    /// no crossing on that side. The paper drops every such run; the robust
+    /// method drops it when its extreme is not clear there (see
+    /// [`Reason::EdgeExtreme`]): the extreme is the first or last valid
+    /// sample, or the signal does not rise from it by the full hysteresis
+    /// band towards that edge (a slope still running into the edge).
     EdgeRun {
         /// First sample of the run.
         run_start: usize,
@@ -218,9 +240,11 @@ pub enum Reason {
         /// The minimum phase duration, in samples.
         min_frames: usize,
     },
-    /// Rejected: the excursion's extreme lies next to a gap too long to
-    /// bridge, so the true extreme is hidden in the gap; the phase holding
-    /// the gap is flagged instead.
+    /// Rejected: the excursion runs into a gap too long to bridge and its
+    /// extreme is not clear there (it lies next to the gap, or the signal
+    /// does not rise from it towards the gap by the full hysteresis band),
+    /// so the true extreme may be hidden in the gap; the phase holding the
+    /// gap is flagged instead.
     HiddenInGap {
         /// First sample of the run.
         run_start: usize,

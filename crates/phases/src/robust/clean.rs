@@ -1,11 +1,24 @@
 //! Stage 1, clean and despike: work on `x = sign * d` (so boundaries are
 //! always minima), take the robust extremes, and mark as invalid every
-//! sample far from the median of its 5-sample neighbourhood.
+//! sample far from the median of its 5-sample neighbourhood, when such a
+//! sample is short against the signal's own period.
 
 use crate::config::RobustOptions;
 use crate::error::Error;
+use crate::gaps::{fill_all, find_gaps};
+use crate::period::estimate_period;
 use crate::result::Warning;
 use crate::stats;
+
+/// A spike lasts at most this many samples: what the median of five
+/// samples removes.
+const SPIKE_SAMPLES: f64 = 2.0;
+
+/// A deviation of [`SPIKE_SAMPLES`] is short only while it spans at most
+/// this fraction of the signal's period: with fewer than 20 samples per
+/// period (1 Hz frames of a 3 s movement), a real extreme stands as far
+/// from its neighbours' median as a spike would, so nothing is removed.
+const SPIKE_PERIOD_FRACTION: f64 = 0.1;
 
 /// The signal after stage 1.
 pub(super) struct Cleaned {
@@ -25,6 +38,7 @@ pub(super) struct Cleaned {
 pub(super) fn clean(
     d: &[f64],
     sign: f64,
+    rate_hz: f64,
     options: &RobustOptions,
     warnings: &mut Vec<Warning>,
 ) -> Result<Cleaned, Error> {
@@ -47,7 +61,10 @@ pub(super) fn clean(
     let (mut lo, mut hi) =
         robust_extremes(&x, &valid, options.percentile).unwrap_or((raw_lo, raw_hi));
     if let Some(f) = options.spike_fraction {
-        let spikes = find_spikes(&x, &valid, f * (hi - lo));
+        let mut spikes = find_spikes(&x, &valid, f * (hi - lo));
+        if !spikes.is_empty() && !short_against_period(&x, &valid, rate_hz, options) {
+            spikes.clear();
+        }
         if !spikes.is_empty() {
             for &s in &spikes {
                 if let Some(v) = valid.get_mut(s) {
@@ -77,6 +94,18 @@ pub(super) fn clean(
         lo,
         hi,
     })
+}
+
+/// Whether a deviation of [`SPIKE_SAMPLES`] is short against the signal's
+/// period (given, or estimated on the finite samples, gaps filled): at most
+/// [`SPIKE_PERIOD_FRACTION`] of it. Without a period, as short as a spike
+/// can be judged.
+fn short_against_period(x: &[f64], valid: &[bool], rate_hz: f64, options: &RobustOptions) -> bool {
+    let period_s = options.period_s.or_else(|| {
+        let filled = fill_all(x, &find_gaps(valid));
+        estimate_period(&filled, rate_hz, options.max_period_s)
+    });
+    period_s.is_none_or(|p| SPIKE_SAMPLES <= SPIKE_PERIOD_FRACTION * p * rate_hz)
 }
 
 /// Percentiles `p` and `100 - p` of the samples marked valid.
@@ -154,7 +183,7 @@ mod tests {
         d[50] = 30.0;
         d[60] = f64::NAN;
         let mut w = Vec::new();
-        let c = clean(&d, 1.0, &RobustOptions::default(), &mut w).unwrap();
+        let c = clean(&d, 1.0, 100.0, &RobustOptions::default(), &mut w).unwrap();
         assert!(!c.valid[50] && !c.valid[60] && c.valid[51]);
         assert_eq!(c.finite, 199);
         assert!(c.hi < 1.0 && c.lo > -1.0);
@@ -162,6 +191,27 @@ mod tests {
         assert!(w
             .iter()
             .any(|w| matches!(w, Warning::SpikesRemoved { first, .. } if first == &[50])));
+    }
+
+    #[test]
+    fn at_a_few_samples_per_period_real_extremes_are_no_spikes() {
+        // 1 Hz samples of a 3.2 s movement: each extreme stands far from the
+        // median of its five neighbours, yet it is real.
+        let d: Vec<f64> = (0..30)
+            .map(|i| (2.0 * std::f64::consts::PI * i as f64 / 3.2).cos())
+            .collect();
+        let mut w = Vec::new();
+        let c = clean(&d, 1.0, 1.0, &RobustOptions::default(), &mut w).unwrap();
+        assert!(c.valid.iter().all(|&v| v), "{w:?}");
+        assert!(!w.iter().any(|w| matches!(w, Warning::SpikesRemoved { .. })));
+        // The same samples taken as 100 Hz (32 samples per period, as if
+        // every sample were a jump) still lose their lone outliers.
+        let mut e: Vec<f64> = (0..400)
+            .map(|i| (2.0 * std::f64::consts::PI * i as f64 / 32.0).cos())
+            .collect();
+        e[100] = 5.0;
+        let c = clean(&e, 1.0, 100.0, &RobustOptions::default(), &mut Vec::new()).unwrap();
+        assert!(!c.valid[100] && c.valid[99] && c.valid[101]);
     }
 
     #[test]
@@ -184,10 +234,10 @@ mod tests {
             spike_fraction: None,
             ..RobustOptions::default()
         };
-        let c = clean(&d, -1.0, &options, &mut Vec::new()).unwrap();
+        let c = clean(&d, -1.0, 100.0, &options, &mut Vec::new()).unwrap();
         assert_eq!(c.x, vec![-1.0, -3.0, -2.0]);
         assert!(matches!(
-            clean(&[2.0; 4], 1.0, &RobustOptions::default(), &mut Vec::new()),
+            clean(&[2.0; 4], 1.0, 100.0, &RobustOptions::default(), &mut Vec::new()),
             Err(Error::Constant { value }) if value == 2.0
         ));
     }

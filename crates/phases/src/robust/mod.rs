@@ -10,7 +10,9 @@
 //!    ([`CYCLE_PASSES`] times): midline and band from the extremes and the
 //!    noise of each cycle and the cycle on each side.
 //! 4. [`runs`]: a Schmitt trigger on that threshold gives one run per
-//!    excursion.
+//!    excursion, on each stretch of valid data; [`edges`] decides when the
+//!    extreme of a run open at the data's start or end (or at a long gap)
+//!    is a boundary.
 //! 5. [`extremes`]: one candidate per run, kept apart by a minimum phase
 //!    duration of half the local period (the median of the neighbouring
 //!    intervals).
@@ -22,6 +24,7 @@
 mod bridge;
 mod checks;
 mod clean;
+mod edges;
 mod extremes;
 mod refine;
 mod runs;
@@ -72,7 +75,7 @@ pub(crate) fn detect(
     options.validate(rate_hz)?;
     let sign = boundary.sign();
     let mut warnings = Vec::new();
-    let cleaned = clean::clean(d, sign, options, &mut warnings)?;
+    let cleaned = clean::clean(d, sign, rate_hz, options, &mut warnings)?;
     let bridged = bridge::bridge(&cleaned, rate_hz, options, &mut warnings)?;
     let seed = seed(&bridged, rate_hz, options, &mut warnings);
     let thresholds = local_threshold(&bridged, &cleaned, &seed, rate_hz, options);
@@ -198,7 +201,7 @@ fn local_threshold(
     for _ in 0..CYCLE_PASSES {
         let cuts = extremes::separated(
             &bridged.y,
-            &runs::schmitt(&bridged.y, &thresholds),
+            &runs::runs(&bridged.y, &thresholds),
             rate_hz,
             options,
         );
@@ -235,22 +238,39 @@ fn place(
     };
     let mut candidates = Vec::new();
     let mut rejected = Vec::new();
-    for run in runs::schmitt(&bridged.y, thresholds) {
+    for excursion in runs::schmitt(&bridged.y, thresholds) {
+        let run = excursion.run;
         let (run_start, run_end) = (run.start, run.end);
-        match (locator.locate(run), run.bounded) {
-            (None, _) => rejected.push(info(run_start, Reason::AllInvalid { run_start, run_end })),
-            (Some((i, _)), false) => rejected.push(info(i, Reason::EdgeRun { run_start, run_end })),
-            (Some((i, _)), true) if next_to_long_gap(&bridged.y, i) => {
-                rejected.push(info(i, Reason::HiddenInGap { run_start, run_end }))
-            }
-            (Some((i, located)), true) => candidates.push(info(
+        let Some((i, located)) = locator.locate(run) else {
+            rejected.push(info(run_start, Reason::AllInvalid { run_start, run_end }));
+            continue;
+        };
+        if run.bounded {
+            candidates.push(info(
                 i,
                 Reason::Excursion {
                     run_start,
                     run_end,
                     located,
                 },
+            ));
+            continue;
+        }
+        match open_run(cleaned, thresholds, &excursion, i) {
+            edges::Edge::Clear { rise, needed } => candidates.push(info(
+                i,
+                Reason::EdgeExtreme {
+                    run_start,
+                    run_end,
+                    located,
+                    rise,
+                    needed,
+                },
             )),
+            edges::Edge::Unclear if gap_side(&excursion, &bridged.y) => {
+                rejected.push(info(i, Reason::HiddenInGap { run_start, run_end }))
+            }
+            edges::Edge::Unclear => rejected.push(info(i, Reason::EdgeRun { run_start, run_end })),
         }
     }
     let indices: Vec<usize> = candidates.iter().map(|boundary| boundary.index).collect();
@@ -282,10 +302,34 @@ fn place(
     }
 }
 
-/// True when a neighbour of `i` lies in a gap that was not bridged.
-fn next_to_long_gap(y: &[f64], i: usize) -> bool {
-    let nan = |k: Option<usize>| k.and_then(|k| y.get(k)).is_some_and(|v| v.is_nan());
-    nan(i.checked_sub(1)) || nan(Some(i + 1))
+/// The edge rule on an open run whose boundary was located at `located`:
+/// its raw extreme must be clear ([`edges::judge`]), and the boundary must
+/// not be the first or last sample of its stretch of valid data either.
+fn open_run(
+    cleaned: &Cleaned,
+    thresholds: &Thresholds,
+    e: &runs::Excursion,
+    located: usize,
+) -> edges::Edge {
+    let run = e.run;
+    let Some(raw) = extremes::raw_extreme(&cleaned.x, &cleaned.valid, run.start, run.end) else {
+        return edges::Edge::Unclear;
+    };
+    let band = thresholds.band.get(raw).copied().unwrap_or(f64::NAN);
+    let at_edge =
+        (e.open_start && located <= e.stretch_start) || (e.open_end && located >= e.stretch_end);
+    if at_edge {
+        return edges::Edge::Unclear;
+    }
+    edges::judge(&cleaned.x, &cleaned.valid, e, raw, band)
+}
+
+/// True when an open side of `e` is a gap too long to bridge (valid data
+/// lies beyond it), not the start or end of the valid data.
+fn gap_side(e: &runs::Excursion, y: &[f64]) -> bool {
+    let any = |part: Option<&[f64]>| part.is_some_and(|p| p.iter().any(|v| v.is_finite()));
+    (e.open_start && any(y.get(..e.stretch_start)))
+        || (e.open_end && any(y.get(e.stretch_end + 1..)))
 }
 
 /// The summary of the threshold actually used, in the signal's own sign.
