@@ -211,6 +211,20 @@ fn zeni_signal(f: &c3d::C3dFile<'_>, g: &GaitSide) -> Vec<f64> {
         .collect()
 }
 
+/// Heel strikes the lab left unmarked, each one stride from a marked one on
+/// the same side: in `c3dorg-s09-PlugInC3D.c3d` the left heel's valid data
+/// starts at frame 26 at 108 mm, rises to a peak of 334 mm at frame 36 and
+/// falls to 4 mm by frame 60 (the left strikes are marked at 109 and 182,
+/// 73 frames apart); the right heel rises from -270 mm at frame 190 to a
+/// peak of 412 mm at frame 210 and falls to -61 mm by its last valid frame,
+/// 239 (right strikes marked at 68 and 140, 72 apart). Both are clear
+/// extremes of the same shape as every marked strike; the lab marked only
+/// the strikes between frames 68 and 182.
+const UNMARKED: [(&str, &str, i64); 2] = [
+    ("c3dorg-s09-PlugInC3D.c3d", "Left", 36),
+    ("c3dorg-s09-PlugInC3D.c3d", "Right", 210),
+];
+
 #[test]
 fn every_lab_foot_strike_has_a_boundary_on_the_heel_forward_extreme() {
     crate::util::require_corpus!();
@@ -218,6 +232,7 @@ fn every_lab_foot_strike_has_a_boundary_on_the_heel_forward_extreme() {
     let (mut strikes_total, mut found_total) = (0, 0);
     let mut errors_ms: Vec<f64> = Vec::new();
     let mut problems = Vec::new();
+    let mut unmarked_seen = Vec::new();
     for g in &GAIT {
         let data = std::fs::read(corpus_file(g.file)).expect("file");
         let f = c3d::C3dFile::parse(&data).expect("parses");
@@ -272,7 +287,11 @@ fn every_lab_foot_strike_has_a_boundary_on_the_heel_forward_extreme() {
             }
         }
         for &x in &b {
-            if !strikes.iter().any(|s| (x - s).abs() <= quarter) {
+            let unmarked = UNMARKED.contains(&(g.file, g.side, x + first));
+            if unmarked {
+                unmarked_seen.push((g.file, g.side, x + first));
+            }
+            if !unmarked && !strikes.iter().any(|s| (x - s).abs() <= quarter) {
                 problems.push(format!(
                     "{} {}: boundary at frame {} where the lab marked no strike ({:?})",
                     g.file,
@@ -306,6 +325,8 @@ fn every_lab_foot_strike_has_a_boundary_on_the_heel_forward_extreme() {
     );
     assert!(problems.is_empty(), "{}", problems.join("\n"));
     assert_eq!(found_total, strikes_total);
+    // The strikes the lab left unmarked are found too.
+    assert_eq!(unmarked_seen, UNMARKED);
 }
 
 /// The hand–post distance of the bundled sample and its rate.

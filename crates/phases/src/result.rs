@@ -205,8 +205,10 @@ pub enum Reason {
     /// Accepted (robust): the extreme of a run that touches the start or end
     /// of the valid data (or a gap too long to bridge), so it has no
     /// crossing on that side, but is clear there: it is not the first or
-    /// last sample, and the signal rises from it towards the open side by
-    /// at least the full hysteresis band (`2 * band`).
+    /// last valid sample, and the signal turns back from it towards the
+    /// open side by `2 * noise_band` local noise SDs and 1 % of the local
+    /// range (a run open on both sides also rises by the band's full width
+    /// on one of them).
     EdgeExtreme {
         /// First sample of the run.
         run_start: usize,
@@ -217,15 +219,15 @@ pub enum Reason {
         /// How far the signal rises from the extreme towards the open side
         /// (the smaller rise when both sides are open), in the signal's units.
         rise: f64,
-        /// The rise needed: the full hysteresis band width there.
+        /// The rise needed towards an open side.
         needed: f64,
     },
     /// Rejected: the run touches the start or end of the signal, so it has
     /// no crossing on that side. The paper drops every such run; the robust
     /// method drops it when its extreme is not clear there (see
     /// [`Reason::EdgeExtreme`]): the extreme is the first or last valid
-    /// sample, or the signal does not rise from it by the full hysteresis
-    /// band towards that edge (a slope still running into the edge).
+    /// sample, or the signal does not turn back from it clearly towards
+    /// that edge (a slope still running into the edge).
     EdgeRun {
         /// First sample of the run.
         run_start: usize,
@@ -242,7 +244,7 @@ pub enum Reason {
     },
     /// Rejected: the excursion runs into a gap too long to bridge and its
     /// extreme is not clear there (it lies next to the gap, or the signal
-    /// does not rise from it towards the gap by the full hysteresis band),
+    /// does not turn back from it clearly towards the gap),
     /// so the true extreme may be hidden in the gap; the phase holding the
     /// gap is flagged instead.
     HiddenInGap {

@@ -91,19 +91,31 @@ fn judge(w: &Window, seg: &Segmentation, tol: usize) -> (Vec<String>, usize) {
 
 /// Runs both methods on every window of every rate, clean and noisy.
 fn run_windows(strokes_between: usize, check: impl Fn(&Window, &Segmentation) -> Vec<String>) {
+    run_windows_at(&AT, &[7], strokes_between, check);
+}
+
+/// [`run_windows`] with windows starting and ending at `at`, and noise of
+/// each seed offset in `seeds`.
+fn run_windows_at(
+    at: &[f64],
+    seeds: &[u64],
+    strokes_between: usize,
+    check: impl Fn(&Window, &Segmentation) -> Vec<String>,
+) {
     let mut problems = Vec::new();
     let mut worst = [0usize; 2];
     let mut count = 0;
+    let noise = std::iter::once(None).chain(seeds.iter().map(Some));
     for (k, &spm) in RATES.iter().enumerate() {
         let (s, p) = session(spm, strokes_between + 4);
-        for (noisy, tol) in [(false, 1usize), (true, 4)] {
-            let s = if noisy {
-                s.clone().with_noise(0.01, 7 + k as u64)
-            } else {
-                s.clone()
+        for seed in noise.clone() {
+            let (noisy, tol) = (seed.is_some(), if seed.is_some() { 4 } else { 1 });
+            let s = match seed {
+                Some(seed) => s.clone().with_noise(0.01, seed + k as u64),
+                None => s.clone(),
             };
-            for &fs in &AT {
-                for &fe in &AT {
+            for &fs in at {
+                for &fe in at {
                     let kind = if noisy { "1 % noise" } else { "clean" };
                     let w = window(
                         &s,
@@ -138,7 +150,7 @@ fn run_windows(strokes_between: usize, check: impl Fn(&Window, &Segmentation) ->
         }
     }
     println!(
-        "{count} windows of {strokes_between} strokes: worst error clean {} frames, noisy {} frames; {} problems",
+        "{count} windows of {strokes_between} strokes ({at:?}): worst error clean {} frames, noisy {} frames; {} problems",
         worst[0],
         worst[1],
         problems.len()
@@ -188,5 +200,16 @@ fn a_window_of_one_catch_lists_its_boundary() {
         } else {
             Vec::new()
         }
+    });
+}
+
+#[test]
+fn a_slope_into_the_edge_gives_no_boundary() {
+    // Windows that start just after a catch (the signal rising from the
+    // first sample) or end just before one (still falling into the last),
+    // and those that hold a catch a few frames from an edge: no boundary is
+    // false, with three noise seeds.
+    run_windows_at(&[0.02, 0.05, 0.95, 0.98], &[11, 12, 13], 3, |_, _| {
+        Vec::new()
     });
 }

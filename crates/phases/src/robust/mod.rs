@@ -256,7 +256,14 @@ fn place(
             ));
             continue;
         }
-        match open_run(cleaned, thresholds, &excursion, i) {
+        match open_run(
+            cleaned,
+            &bridged.y,
+            thresholds,
+            options.noise_band,
+            &excursion,
+            i,
+        ) {
             edges::Edge::Clear { rise, needed } => candidates.push(info(
                 i,
                 Reason::EdgeExtreme {
@@ -303,11 +310,16 @@ fn place(
 }
 
 /// The edge rule on an open run whose boundary was located at `located`:
-/// its raw extreme must be clear ([`edges::judge`]), and the boundary must
-/// not be the first or last sample of its stretch of valid data either.
+/// its raw extreme must be clear ([`edges::judge`]: towards the open side a
+/// rise of the noise part of the band's full width, `2 * noise_band` noise
+/// SDs of the run (from `y`), and [`edges::EDGE_MIN_RISE`] of the local
+/// range), and the boundary must not be the first or last sample of its
+/// stretch of valid data either.
 fn open_run(
     cleaned: &Cleaned,
+    y: &[f64],
     thresholds: &Thresholds,
+    noise_band: f64,
     e: &runs::Excursion,
     located: usize,
 ) -> edges::Edge {
@@ -315,13 +327,22 @@ fn open_run(
     let Some(raw) = extremes::raw_extreme(&cleaned.x, &cleaned.valid, run.start, run.end) else {
         return edges::Edge::Unclear;
     };
-    let band = thresholds.band.get(raw).copied().unwrap_or(f64::NAN);
     let at_edge =
         (e.open_start && located <= e.stretch_start) || (e.open_end && located >= e.stretch_end);
     if at_edge {
         return edges::Edge::Unclear;
     }
-    edges::judge(&cleaned.x, &cleaned.valid, e, raw, band)
+    let band = thresholds.band.get(raw).copied().unwrap_or(f64::NAN);
+    let range = thresholds.range.get(raw).copied().unwrap_or(f64::NAN);
+    let sigma = y
+        .get(run.start..=run.end)
+        .and_then(|part| threshold::noise_sd(part, &mut Vec::new()))
+        .unwrap_or(0.0);
+    let need = edges::Need {
+        edge: (2.0 * noise_band * sigma).max(edges::EDGE_MIN_RISE * range),
+        excursion: 2.0 * band,
+    };
+    edges::judge(&cleaned.x, &cleaned.valid, e, raw, need)
 }
 
 /// True when an open side of `e` is a gap too long to bridge (valid data
