@@ -34,7 +34,7 @@ fn sample() -> String {
         .to_owned()
 }
 
-fn s(p: &Path) -> &str {
+pub(crate) fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
 }
 
@@ -45,7 +45,7 @@ fn blessing() -> bool {
 
 /// `bytes` as text with the machine's folders replaced: `tmp` (when given) by `<tmp>`, the
 /// checkout by `<repo>`.
-fn normalise(bytes: &[u8], tmp: Option<&Path>) -> String {
+pub(crate) fn normalise(bytes: &[u8], tmp: Option<&Path>) -> String {
     let mut text = String::from_utf8(bytes.to_vec()).expect("the output is UTF-8");
     if let Some(tmp) = tmp {
         text = text.replace(s(tmp), "<tmp>");
@@ -56,7 +56,7 @@ fn normalise(bytes: &[u8], tmp: Option<&Path>) -> String {
 /// Compares `got` with the golden file `name`, or (blessing) writes it. `None` means the output
 /// must be empty and there must be no golden file.
 #[track_caller]
-fn compare(name: &str, got: Option<&str>) {
+pub(crate) fn compare(name: &str, got: Option<&str>) {
     let path = golden_dir().join(name);
     let want = std::fs::read_to_string(&path).ok();
     if want.as_deref() == got {
@@ -163,7 +163,13 @@ fn diff(want: &str, got: &str) -> String {
 /// `<name>.stderr.txt` (or empty), after normalising the paths, and its exit code `code`.
 /// `head` keeps only the first lines of stdout (for the long exports). Returns the run.
 #[track_caller]
-fn golden(name: &str, ext: &str, args: &[&str], code: i32, tmp: Option<&TempDir>) -> Output {
+pub(crate) fn golden(
+    name: &str,
+    ext: &str,
+    args: &[&str],
+    code: i32,
+    tmp: Option<&TempDir>,
+) -> Output {
     golden_head(name, ext, args, code, tmp, usize::MAX)
 }
 

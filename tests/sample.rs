@@ -254,7 +254,7 @@ fn cut_json_warnings_are_objects_like_info_gives() {
         .unwrap_or_else(|| panic!("{warnings:?}"));
     assert!(few["message"]
         .as_str()
-        .is_some_and(|m| m.contains("boundaries")));
+        .is_some_and(|m| m.contains("found 1 boundary; at least 2 are needed")));
     assert!(few["offset"].is_null(), "{few}");
     // The text report keeps the message on stderr, as before.
     let text = run(&["cut", short, "-m", "LFIN", "-r", "ERGO", "--no-files"]);

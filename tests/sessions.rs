@@ -498,7 +498,8 @@ fn batch_of_eight_with_one_truncated() {
             "rate_per_min",
             "rms_from_mean",
             "outlier",
-            "flags"
+            "flags",
+            "events"
         ]
     );
     let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.expect("row")).collect();

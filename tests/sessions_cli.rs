@@ -259,14 +259,21 @@ fn cli_csv_carries_the_local_threshold() {
     };
     let fields = ["midline", "band", "period_s", "min_phase_s"];
     let (header, rows) = csv("robust");
-    let at = header.len() - fields.len();
+    // The local threshold's columns come last but the phase's events.
+    assert_eq!(header.last().map(String::as_str), Some("events"));
+    let at = header.len() - 1 - fields.len();
+    let local = at..at + fields.len();
     let want: Vec<String> = fields.iter().map(|f| format!("local_{f}")).collect();
-    assert_eq!(header[at..], want[..], "the local columns come last");
+    assert_eq!(
+        header[local.clone()],
+        want[..],
+        "the local columns come last"
+    );
     let report = cut(&file, &["--no-files"]);
     let phases = report["phases"].as_array().expect("phases");
     assert_eq!(rows.len(), phases.len());
     for (row, phase) in rows.iter().zip(phases) {
-        for (cell, field) in row[at..].iter().zip(fields) {
+        for (cell, field) in row[local.clone()].iter().zip(fields) {
             let want = phase["local"][field].as_f64().expect("local field");
             let got: f64 = cell.parse().expect("a number");
             // serde_json's parsing may be one unit in the last place off.
@@ -282,5 +289,5 @@ fn cli_csv_carries_the_local_threshold() {
     assert!(!paper_rows.is_empty());
     assert!(paper_rows
         .iter()
-        .all(|row| row[at..].iter().all(String::is_empty)));
+        .all(|row| row[local.clone()].iter().all(String::is_empty)));
 }

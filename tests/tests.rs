@@ -5,6 +5,7 @@ mod util;
 mod bounded;
 mod cli;
 mod corpus;
+mod cut_events;
 mod edit;
 mod encodings;
 mod golden;

@@ -14,6 +14,7 @@
 
 pub mod cli;
 pub mod cmd;
+pub mod numbers;
 mod output;
 mod plot;
 

@@ -37,11 +37,11 @@ pub fn run(args: &ConvertArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resu
         diag(
             err,
             format_args!(
-                "{}: {} {}, {} frames",
+                "{}: {} {}, {}",
                 args.out.output.display(),
                 check.processor(),
                 check.storage(),
-                check.frame_count()
+                crate::numbers::count(check.frame_count(), "frame", "frames")
             ),
         );
     }

@@ -23,9 +23,9 @@ pub fn run(args: &CropArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<
         diag(
             err,
             format_args!(
-                "{}: frames {first}..{last} ({} frames)",
+                "{}: frames {first}..{last} ({})",
                 args.out.output.display(),
-                last - first + 1
+                crate::numbers::count((last - first + 1) as usize, "frame", "frames")
             ),
         );
     }

@@ -168,10 +168,10 @@ fn write_text(out: &mut dyn Write, info: &Info, file: &c3d::C3dFile<'_>) -> Resu
     } else {
         writeln!(
             out,
-            "  frames     {}..{} ({} frames, {:.3} s at {} Hz)",
+            "  frames     {}..{} ({}, {:.3} s at {} Hz)",
             info.first_frame,
             info.last_frame,
-            info.frame_count,
+            crate::numbers::count(info.frame_count, "frame", "frames"),
             if info.point_rate > 0.0 {
                 info.frame_count as f64 / info.point_rate
             } else {
@@ -193,9 +193,9 @@ fn write_text(out: &mut dyn Write, info: &Info, file: &c3d::C3dFile<'_>) -> Resu
     )?;
     writeln!(
         out,
-        "  analog     {} channels × {} samples per frame at {} Hz{}",
-        info.analog_channels,
-        info.analog_samples_per_frame,
+        "  analog     {} × {} per frame at {} Hz{}",
+        crate::numbers::count(info.analog_channels, "channel", "channels"),
+        crate::numbers::count(info.analog_samples_per_frame, "sample", "samples"),
         info.analog_rate,
         if file.analog().unsigned {
             ", unsigned"

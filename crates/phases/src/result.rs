@@ -363,37 +363,77 @@ impl Warning {
     }
 }
 
+/// `singular` for exactly one, `plural` otherwise: `1 gap`, `2 gaps`.
+fn noun<'a>(n: usize, singular: &'a str, plural: &'a str) -> &'a str {
+    if n == 1 {
+        singular
+    } else {
+        plural
+    }
+}
+
+/// `phases [2, 5] are` / `phase 2 is`: a list of numbers with its noun and verb.
+fn numbers_are(noun_: (&str, &str), list: &[usize], verb: (&str, &str)) -> String {
+    match list {
+        [one] => format!("{} {one} {}", noun_.0, verb.0),
+        _ => format!("{} {list:?} {}", noun_.1, verb.1),
+    }
+}
+
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Warning::FewBoundaries { found } => {
-                write!(f, "found {found} boundaries; at least 2 are needed for a phase")
-            }
-            Warning::InvalidSamples { count } => write!(f, "{count} samples are invalid"),
-            Warning::GapsInterpolated { gaps, samples } => {
-                write!(f, "{gaps} short gaps ({samples} samples) interpolated for detection")
-            }
+            Warning::FewBoundaries { found } => write!(
+                f,
+                "found {found} {}; at least 2 are needed for a phase",
+                noun(*found, "boundary", "boundaries")
+            ),
+            Warning::InvalidSamples { count } => write!(
+                f,
+                "{count} {}",
+                noun(*count, "sample is invalid", "samples are invalid")
+            ),
+            Warning::GapsInterpolated { gaps, samples } => write!(
+                f,
+                "{gaps} short {} ({samples} {}) interpolated for detection",
+                noun(*gaps, "gap", "gaps"),
+                noun(*samples, "sample", "samples")
+            ),
             Warning::LongGaps { gaps, longest } => write!(
                 f,
-                "{gaps} gaps too long to interpolate (longest {longest} samples); phases holding them are flagged"
+                "{gaps} {} too long to interpolate (longest {longest} {}); phases holding them are flagged",
+                noun(*gaps, "gap", "gaps"),
+                noun(*longest, "sample", "samples")
             ),
-            Warning::SpikesRemoved { count, first } => {
-                write!(f, "{count} spike samples treated as invalid (first: {first:?})")
-            }
+            Warning::SpikesRemoved { count, first } => write!(
+                f,
+                "{count} spike {} treated as invalid (first: {first:?})",
+                noun(*count, "sample", "samples")
+            ),
             Warning::NoPeriod => write!(
                 f,
                 "no period found: the seed threshold is global"
             ),
-            Warning::LongPhases { phases } => {
-                write!(f, "phases {phases:?} are much longer than their neighbours")
-            }
-            Warning::Rests { phases } => write!(f, "phases {phases:?} span a rest"),
-            Warning::BoundariesNearGap { indices } => {
-                write!(f, "boundaries {indices:?} sit next to a gap")
-            }
-            Warning::OnMidline { count } => {
-                write!(f, "{count} samples lie exactly on the midline and kept the previous state")
-            }
+            Warning::LongPhases { phases } => write!(
+                f,
+                "{} much longer than their neighbours",
+                numbers_are(("phase", "phases"), phases, ("is", "are"))
+            ),
+            Warning::Rests { phases } => write!(
+                f,
+                "{} a rest",
+                numbers_are(("phase", "phases"), phases, ("spans", "span"))
+            ),
+            Warning::BoundariesNearGap { indices } => write!(
+                f,
+                "{} next to a gap",
+                numbers_are(("boundary", "boundaries"), indices, ("sits", "sit"))
+            ),
+            Warning::OnMidline { count } => write!(
+                f,
+                "{count} {} exactly on the midline and kept the previous state",
+                noun(*count, "sample lies", "samples lie")
+            ),
         }
     }
 }

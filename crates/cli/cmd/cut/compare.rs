@@ -5,6 +5,7 @@ use std::io::Write;
 use motion_phases::compare::{self as cmp, Spread};
 use serde::Serialize;
 
+use crate::numbers;
 use crate::output::CliError;
 
 /// The phases compared: the time-normalised mean and SD curves, each phase's distance from the
@@ -132,26 +133,29 @@ pub fn write_text_summary(
     } else {
         format!(" {units}")
     };
-    let spread = |s: &Spread, digits: usize, unit: &str| -> String {
+    // The mean with the decimals its SD needs (see `numbers::mean_sd`); the CV, a percent of
+    // the mean, to 0.1 percentage point.
+    let spread = |s: &Spread, unit: &str| -> String {
         if s.n == 0 {
             return "-".into();
         }
         let cv =
             s.cv.map_or_else(String::new, |cv| format!(" (CV {:.1}%)", 100.0 * cv));
-        format!("{:.digits$} ± {:.digits$}{unit}{cv}", s.mean, s.sd)
+        let (mean, sd) = numbers::mean_sd(s.mean, s.sd);
+        format!("{mean} ± {sd}{unit}{cv}")
     };
     write!(
         out,
         "  spread: duration {}",
-        spread(&comparison.spread.duration_s, 3, " s")
+        spread(&comparison.spread.duration_s, " s")
     )?;
     if comparison.spread.max.n > 0 {
         write!(
             out,
             ", max {}, min {}, mean {}",
-            spread(&comparison.spread.max, 2, &unit),
-            spread(&comparison.spread.min, 2, &unit),
-            spread(&comparison.spread.mean, 2, &unit)
+            spread(&comparison.spread.max, &unit),
+            spread(&comparison.spread.min, &unit),
+            spread(&comparison.spread.mean, &unit)
         )?;
     }
     writeln!(out)?;
@@ -170,12 +174,12 @@ pub fn write_text_summary(
     };
     let threshold = comparison.outlier_threshold.map_or_else(
         || "too few phases to tell".to_string(),
-        |t| format!("rms_mean above {t:.2}{unit}"),
+        |t| format!("rms_mean above {}{unit}", numbers::fmt(t)),
     );
     writeln!(
         out,
-        "  comparison: {} phases at {} points; outliers: {outliers} ({threshold}; median + 3 × 1.4826 × MAD, at least 5% of the mean curve's range)",
-        comparison.phases.len(),
+        "  comparison: {} at {} points; outliers: {outliers} ({threshold}; median + 3 × 1.4826 × MAD, at least 5% of the mean curve's range)",
+        numbers::count(comparison.phases.len(), "phase", "phases"),
         comparison.points
     )?;
     Ok(())

@@ -205,7 +205,7 @@ fn cut_one(
     let first = u64::from(file.first_frame());
     let values = signal.as_ref().map(|s| s.0.as_slice());
     let found = match &args.at_events {
-        Some(label) => cuts_at_events(args, config, &file, label, values, rate),
+        Some(label) => cuts_at_events(args, config, &file, label, values, rate).map_err(fail)?,
         None => cuts_detected(config, values.unwrap_or_default(), rate).map_err(fail)?,
     };
     let Found {
@@ -228,7 +228,11 @@ fn cut_one(
         .then(|| compare::build(values, &stats, &cuts_durations(&cuts, rate)))
         .transpose()
         .map_err(|e| fail(e.to_string()))?;
-    let phases = phase_rows(&cuts, phase_files, comparison.as_ref(), rate, first);
+    let timeline = events::timeline(&file);
+    let mut phases = phase_rows(&cuts, phase_files, comparison.as_ref(), rate, first);
+    for row in &mut phases {
+        row.events = events::within(&timeline, row.start_frame, row.end_frame);
+    }
     if let Some(target) = plot {
         let Some(signal) = &signal else {
             return Err(fail("--plot needs a signal: give --marker".into()));
@@ -285,7 +289,8 @@ struct Found {
 }
 
 /// `--at-events`: phase k runs from event k to event k+1, with the signal's statistics when
-/// there is a signal.
+/// there is a signal. An error when the label's events have several contexts and none was
+/// chosen.
 fn cuts_at_events(
     args: &CutArgs,
     config: &Config,
@@ -293,9 +298,9 @@ fn cuts_at_events(
     label: &str,
     values: Option<&[f64]>,
     rate: f64,
-) -> Found {
+) -> Result<Found, String> {
     let first = u64::from(file.first_frame());
-    let used = events::select(file, label, args.context.as_deref());
+    let used = events::select(file, label, args.context.as_deref())?;
     let warnings = used
         .problem
         .clone()
@@ -331,12 +336,12 @@ fn cuts_at_events(
             _ => None,
         })
         .collect();
-    Found {
+    Ok(Found {
         cuts,
         segmentation: None,
         at_events: Some(used),
         warnings,
-    }
+    })
 }
 
 /// The detector's phases in the signal; an error as its message.
@@ -463,6 +468,7 @@ fn phase_rows(
                 rms_from_mean: compared.and_then(|c| c.rms_from_mean),
                 outlier: compared.is_some_and(|c| c.outlier),
                 file: phase_file.map(|f| f.display().to_string()),
+                events: Vec::new(),
             }
         })
         .collect()

@@ -9,7 +9,8 @@ use crate::output::CliError;
 use motion_phases::Boundary;
 
 use super::compare::{self, ComparisonReport};
-use super::events::EventsUsed;
+use super::events::{EventsUsed, PhaseEvent};
+use crate::numbers;
 
 /// What was segmented, ready to report.
 #[derive(Debug, Serialize)]
@@ -66,6 +67,8 @@ pub(super) struct PhaseRow {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) local: Option<motion_phases::PhaseLocal>,
     pub(super) file: Option<String>,
+    /// The file's events in the phase's frames (both ends), in time order.
+    pub(super) events: Vec<PhaseEvent>,
 }
 
 /// The JSON report: one object for a single input, otherwise an array in input order.
@@ -92,7 +95,8 @@ pub(super) fn write_text(out: &mut dyn Write, report: &Report) -> Result<(), Cli
     if report.phases.is_empty() {
         return Ok(());
     }
-    write_phase_table(out, &report.phases)?;
+    write_phase_table(out, &report.phases, report.at_events.as_ref())?;
+    write_event_summary(out, &report.phases, report.at_events.as_ref())?;
     if let Some(comparison) = &report.comparison {
         compare::write_text_summary(out, comparison, &report.units)?;
     }
@@ -112,9 +116,9 @@ fn write_heading(out: &mut dyn Write, report: &Report) -> Result<(), CliError> {
     match (&report.at_events, &report.signal) {
         (Some(events), signal) => writeln!(
             out,
-            "{}: {} phases between {} events{}",
+            "{}: {} between {} events{}",
             report.file,
-            report.phases.len(),
+            numbers::count(report.phases.len(), "phase", "phases"),
             events.describe(),
             signal.as_ref().map_or_else(String::new, |s| format!(
                 ", statistics of the {s} ({units})"
@@ -122,12 +126,12 @@ fn write_heading(out: &mut dyn Write, report: &Report) -> Result<(), CliError> {
         )?,
         (None, signal) => writeln!(
             out,
-            "{}: {} phases of the {} ({units}), {} method, midline {:.2}",
+            "{}: {} of the {} ({units}), {} method, midline {}",
             report.file,
-            report.phases.len(),
+            numbers::count(report.phases.len(), "phase", "phases"),
             signal.as_deref().unwrap_or("signal"),
             report.method,
-            report.midline.unwrap_or(f64::NAN)
+            numbers::fmt(report.midline.unwrap_or(f64::NAN))
         )?,
     }
     Ok(())
@@ -135,17 +139,27 @@ fn write_heading(out: &mut dyn Write, report: &Report) -> Result<(), CliError> {
 
 /// The phase table: a column header, then one line per phase. Where the
 /// detector reports a local threshold (robust), its midline, band and period
-/// come before the file.
-fn write_phase_table(out: &mut dyn Write, phases: &[PhaseRow]) -> Result<(), CliError> {
+/// come next; then the median percent of each event (other than those cut at)
+/// in the phase, then the file, then the phase's flags in words.
+fn write_phase_table(
+    out: &mut dyn Write,
+    phases: &[PhaseRow],
+    cut_at: Option<&EventsUsed>,
+) -> Result<(), CliError> {
     let with_local = phases.iter().any(|p| p.local.is_some());
     let local_head = if with_local {
         format!(" {:>10} {:>7} {:>8}", "midline", "band", "period_s")
     } else {
         String::new()
     };
+    let marks = event_columns(phases, cut_at);
+    let marks_head: String = marks
+        .iter()
+        .map(|(name, width)| format!(" {:>width$}", format!("{name} %")))
+        .collect();
     writeln!(
         out,
-        "{:>5} {:>6} {:>10} {:>10} {:>10} {:>7} {:>7} {:>8} {:>7} {:>9} {:>7}{local_head}  file",
+        "{:>5} {:>6} {:>10} {:>10} {:>10} {:>7} {:>7} {:>8} {:>7} {:>9} {:>7}{local_head}{marks_head}  file",
         "phase",
         "frames",
         "max",
@@ -159,7 +173,7 @@ fn write_phase_table(out: &mut dyn Write, phases: &[PhaseRow]) -> Result<(), Cli
         "outlier"
     )?;
     let num = |v: Option<f64>, width: usize| match v {
-        Some(v) => format!("{v:>width$.2}"),
+        Some(v) => format!("{:>width$}", numbers::fmt(v)),
         None => format!("{:>width$}", "-"),
     };
     let finite = |v: f64| Some(v).filter(|v| v.is_finite());
@@ -172,14 +186,23 @@ fn write_phase_table(out: &mut dyn Write, phases: &[PhaseRow]) -> Result<(), Cli
                     " {} {} {}",
                     num(l.and_then(|l| finite(l.midline)), 10),
                     num(l.and_then(|l| finite(l.band)), 7),
-                    l.and_then(|l| finite(l.period_s))
-                        .map_or_else(|| format!("{:>8}", "-"), |v| format!("{v:>8.3}"))
+                    num(l.and_then(|l| finite(l.period_s)), 8),
                 )
             }
         };
+        let marks: String = marks
+            .iter()
+            .map(|(name, width)| {
+                let cell = phase
+                    .median_percent(name)
+                    .map_or_else(|| "-".to_string(), |p| format!("{p:.1}"));
+                format!(" {cell:>width$}")
+            })
+            .collect();
+        let flags = phase.flag_words();
         writeln!(
             out,
-            "{:>5} {:>6} {} {} {} {:>7} {:>7} {:>8.3} {:>7} {} {:>7}{local}  {}{}",
+            "{:>5} {:>6} {} {} {} {:>7} {:>7} {} {} {} {:>7}{local}{marks}  {}{}",
             phase.phase,
             phase.frames,
             num(phase.max, 10),
@@ -187,21 +210,86 @@ fn write_phase_table(out: &mut dyn Write, phases: &[PhaseRow]) -> Result<(), Cli
             num(phase.mean, 10),
             phase.start_frame,
             phase.end_frame,
-            phase.duration_s,
-            phase
-                .rate_per_min
-                .map_or_else(|| "-".into(), |v| format!("{v:.1}")),
+            num(Some(phase.duration_s), 8),
+            num(phase.rate_per_min, 7),
             num(phase.rms_from_mean, 9),
             if phase.outlier { "yes" } else { "-" },
             phase.file.as_deref().unwrap_or("-"),
-            if phase.flags.is_empty() {
-                ""
+            if flags.is_empty() {
+                String::new()
             } else {
-                "  (flagged)"
+                format!("  ({})", flags.join("; "))
             }
         )?;
     }
     Ok(())
+}
+
+/// The line under the table that sums up the event columns: for each event, the median over
+/// the phases of its percent, the range, and how many phases hold it
+/// (`  events: Left Foot Off at 61.9% (61.6–63.2%, 10 of 10 phases)`). Nothing without events.
+fn write_event_summary(
+    out: &mut dyn Write,
+    phases: &[PhaseRow],
+    cut_at: Option<&EventsUsed>,
+) -> Result<(), CliError> {
+    let items: Vec<String> = event_columns(phases, cut_at)
+        .into_iter()
+        .filter_map(|(name, _)| {
+            let mut percents: Vec<f64> = phases
+                .iter()
+                .filter_map(|p| p.median_percent(&name))
+                .collect();
+            percents.sort_by(f64::total_cmp);
+            let median = median_of_sorted(&percents)?;
+            let (lo, hi) = (percents.first()?, percents.last()?);
+            Some(format!(
+                "{name} at {median:.1}% ({lo:.1}–{hi:.1}%, {} of {})",
+                percents.len(),
+                numbers::count(phases.len(), "phase", "phases")
+            ))
+        })
+        .collect();
+    if !items.is_empty() {
+        writeln!(out, "  events: {}", items.join(", "))?;
+    }
+    Ok(())
+}
+
+/// The median of sorted values; `None` for none.
+fn median_of_sorted(v: &[f64]) -> Option<f64> {
+    let n = v.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => v.get(n / 2).copied(),
+        _ => Some((v.get(n / 2 - 1)? + v.get(n / 2)?) / 2.0),
+    }
+}
+
+/// The event columns of the text table: each event name (`Left Foot Off`) found in a phase,
+/// in order of first appearance, with its column's width; the events cut at are left out
+/// (they are at 0 and 100 % by construction).
+fn event_columns(phases: &[PhaseRow], cut_at: Option<&EventsUsed>) -> Vec<(String, usize)> {
+    let is_cut_at = |e: &PhaseEvent| {
+        cut_at.is_some_and(|c| {
+            e.label.eq_ignore_ascii_case(c.label.trim())
+                && c.context
+                    .as_deref()
+                    .is_none_or(|ctx| e.context.eq_ignore_ascii_case(ctx.trim()))
+        })
+    };
+    let mut names: Vec<(String, usize)> = Vec::new();
+    for e in phases.iter().flat_map(|p| &p.events) {
+        if is_cut_at(e) {
+            continue;
+        }
+        let name = e.name();
+        if !names.iter().any(|(n, _)| *n == name) {
+            let width = (name.chars().count() + 2).max(7);
+            names.push((name, width));
+        }
+    }
+    names
 }
 
 /// A field of a phase's local threshold as a CSV cell: empty without one
@@ -243,6 +331,7 @@ pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), C
         "local_band",
         "local_period_s",
         "local_min_phase_s",
+        "events",
     ])?;
     for report in reports {
         for phase in &report.phases {
@@ -274,6 +363,7 @@ pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), C
                 local(phase, |l| l.band),
                 local(phase, |l| l.period_s),
                 local(phase, |l| l.min_phase_s),
+                phase.events_cell(),
             ])?;
         }
     }
@@ -317,14 +407,60 @@ impl Totals {
 }
 
 impl PhaseRow {
-    /// The flags as a CSV cell: each flag's JSON, separated by `;`.
+    /// The flags as a CSV cell: each flag in words (see [`PhaseRow::flag_words`]), separated
+    /// by `; `.
     pub(super) fn flags_cell(&self) -> String {
-        let flags: Vec<String> = self
-            .flags
+        self.flag_words().join("; ")
+    }
+
+    /// Each flag in words: `gap 12 frames bridged`, `gap 40 frames not bridged`, `long ×1.8`
+    /// (its frames over the median of its neighbours'), `rest 5.0 s`.
+    pub(super) fn flag_words(&self) -> Vec<String> {
+        use motion_phases::PhaseFlag;
+        self.flags
             .iter()
-            .map(|f| serde_json::to_string(f).unwrap_or_default())
+            .map(|f| match f {
+                PhaseFlag::InterpolatedGap { frames } => {
+                    format!("gap {} bridged", numbers::count(*frames, "frame", "frames"))
+                }
+                PhaseFlag::LongGap { frames } => {
+                    format!(
+                        "gap {} not bridged",
+                        numbers::count(*frames, "frame", "frames")
+                    )
+                }
+                PhaseFlag::Long { median_frames } => format!(
+                    "long ×{:.1}",
+                    self.frames as f64 / (*median_frames).max(1) as f64
+                ),
+                PhaseFlag::Rest { seconds, .. } => format!("rest {seconds:.1} s"),
+            })
+            .collect()
+    }
+
+    /// The events as a CSV cell: `<name> at <frame> (<percent>%)` for each, in time order,
+    /// separated by `; ` (`Left Foot Off at 190 (61.2%)`); empty when there is none.
+    pub(super) fn events_cell(&self) -> String {
+        let events: Vec<String> = self
+            .events
+            .iter()
+            .map(|e| format!("{} at {} ({:.1}%)", e.name(), e.frame, e.percent))
             .collect();
-        flags.join(";")
+        events.join("; ")
+    }
+
+    /// The median percent of the events named `name` (`Left Foot Off`) that this phase holds;
+    /// an event on the phase's last frame belongs to the next phase (where it is at 0 %).
+    /// `None` when there is none.
+    fn median_percent(&self, name: &str) -> Option<f64> {
+        let mut percents: Vec<f64> = self
+            .events
+            .iter()
+            .filter(|e| e.frame < self.end_frame && e.name() == name)
+            .map(|e| e.percent)
+            .collect();
+        percents.sort_by(f64::total_cmp);
+        median_of_sorted(&percents)
     }
 }
 

@@ -60,6 +60,7 @@ fn write_summary(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError
         "rms_from_mean",
         "outlier",
         "flags",
+        "events",
     ])?;
     for report in reports {
         for phase in &report.phases {
@@ -77,6 +78,7 @@ fn write_summary(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError
                 num(phase.rms_from_mean),
                 phase.outlier.to_string(),
                 phase.flags_cell(),
+                phase.events_cell(),
             ])?;
         }
     }
