@@ -468,3 +468,103 @@ impl PhaseRow {
 pub(super) fn num(v: Option<f64>) -> String {
     v.map_or_else(String::new, |v| v.to_string())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use motion_phases::PhaseFlag;
+
+    /// A phase of 181 frames (105..=285) with `flags` and the given events.
+    fn row(flags: Vec<PhaseFlag>, events: Vec<PhaseEvent>) -> PhaseRow {
+        PhaseRow {
+            phase: 1,
+            start_frame: 105,
+            end_frame: 285,
+            frames: 181,
+            max: None,
+            min: None,
+            mean: None,
+            range: None,
+            duration_s: 1.8,
+            finish_frame: None,
+            drive_s: None,
+            recovery_s: None,
+            drive_recovery_ratio: None,
+            rate_per_min: None,
+            valid_frames: None,
+            flags,
+            rms_from_mean: None,
+            outlier: false,
+            local: None,
+            file: None,
+            events,
+        }
+    }
+
+    fn event(label: &str, context: &str, frame: u64) -> PhaseEvent {
+        PhaseEvent {
+            label: label.into(),
+            context: context.into(),
+            frame,
+            time_s: (frame - 1) as f64 / 100.0,
+            percent: 100.0 * (frame - 105) as f64 / 180.0,
+        }
+    }
+
+    #[test]
+    fn every_flag_kind_is_said_in_words() {
+        let r = row(
+            vec![
+                PhaseFlag::InterpolatedGap { frames: 12 },
+                PhaseFlag::InterpolatedGap { frames: 1 },
+                PhaseFlag::LongGap { frames: 40 },
+                PhaseFlag::Long { median_frames: 100 },
+                PhaseFlag::Rest {
+                    start: 120,
+                    frames: 500,
+                    seconds: 5.0,
+                },
+            ],
+            Vec::new(),
+        );
+        assert_eq!(
+            r.flag_words(),
+            [
+                "gap 12 frames bridged",
+                "gap 1 frame bridged",
+                "gap 40 frames not bridged",
+                "long ×1.8",
+                "rest 5.0 s"
+            ]
+        );
+        assert_eq!(
+            r.flags_cell(),
+            "gap 12 frames bridged; gap 1 frame bridged; gap 40 frames not bridged; long ×1.8; rest 5.0 s"
+        );
+        assert_eq!(row(Vec::new(), Vec::new()).flags_cell(), "");
+    }
+
+    #[test]
+    fn the_events_cell_and_the_median_percent() {
+        let r = row(
+            Vec::new(),
+            vec![
+                event("Foot Strike", "Left", 105),
+                event("Foot Off", "Left", 150),
+                event("Foot Off", "Left", 213),
+                event("Foot Off", "Left", 240),
+                event("Foot Strike", "Left", 285),
+            ],
+        );
+        assert_eq!(
+            r.events_cell(),
+            "Left Foot Strike at 105 (0.0%); Left Foot Off at 150 (25.0%); \
+             Left Foot Off at 213 (60.0%); Left Foot Off at 240 (75.0%); \
+             Left Foot Strike at 285 (100.0%)"
+        );
+        assert_eq!(r.median_percent("Left Foot Off"), Some(60.0));
+        // The event on the last frame belongs to the next phase.
+        assert_eq!(r.median_percent("Left Foot Strike"), Some(0.0));
+        assert_eq!(r.median_percent("Right Foot Off"), None);
+    }
+}
