@@ -45,7 +45,7 @@ fn blessing() -> bool {
 
 /// `bytes` as text with the machine's folders replaced: `tmp` (when given) by `<tmp>`, the
 /// checkout by `<repo>`.
-fn normalise(bytes: &[u8], tmp: Option<&Path>) -> String {
+pub(crate) fn normalise(bytes: &[u8], tmp: Option<&Path>) -> String {
     let mut text = String::from_utf8(bytes.to_vec()).expect("the output is UTF-8");
     if let Some(tmp) = tmp {
         text = text.replace(s(tmp), "<tmp>");
