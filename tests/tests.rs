@@ -9,6 +9,7 @@ mod edit;
 mod encodings;
 mod golden;
 mod phases_corpus;
+mod plot;
 mod readme;
 mod readme_examples;
 mod roundtrip;

@@ -164,8 +164,8 @@ Examples:
       the paper's table only, as CSV
   c3dcut cut walk.c3d -m LHEE --signal y --boundary max -o cycles --plot cycles/signal.svg
       gait cycles at the heel's most forward position, with a plot
-  c3dcut cut session/ -m LFIN -r ERGO --summary strokes.csv --plot plots/
-      every file of a folder, in parallel; one CSV row per stroke, one SVG per file
+  c3dcut cut session/ -m LFIN -r ERGO --summary strokes.csv --plot plots/ --plot-format png
+      every file of a folder, in parallel; one CSV row per stroke, one PNG plot per file
   c3dcut cut walk.c3d --at-events \"Foot Strike\" --context Left -m LKneeAngles --signal x
       gait cycles at the lab's own Left Foot Strike events, knee flexion compared
   c3dcut cut row.c3d -m LFIN -r ERGO --curves curves.csv --no-files
@@ -187,6 +187,15 @@ pub enum MethodArg {
     Paper,
     /// Gap-, spike- and drift-proof (default).
     Robust,
+}
+
+/// `--plot-format`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum PlotFormatArg {
+    /// SVG text (default).
+    Svg,
+    /// PNG images, rasterised with an embedded font.
+    Png,
 }
 
 /// `--boundary`.
@@ -254,10 +263,17 @@ pub struct CutArgs {
     /// Overwrite existing phase files, plots and CSV files.
     #[arg(long)]
     pub force: bool,
-    /// Draw the signal and the normalised phases as SVG: this file for one input; for several
-    /// inputs (or an existing folder) this folder, with one `<stem>.svg` per file.
-    #[arg(long, value_name = "SVG|DIR")]
+    /// Draw the signal, the session (each phase's duration and max) and the normalised
+    /// phases: this file for one input, SVG or PNG by its extension (`.svg`, `.png`); for
+    /// several inputs, an existing folder or a path ending in `/`, this folder (created if
+    /// missing), with one `<stem>.svg` per file (`--plot-format png` for PNGs). Missing
+    /// parent folders are created.
+    #[arg(long, value_name = "FILE.svg|FILE.png|DIR")]
     pub plot: Option<PathBuf>,
+    /// The format of the plots written into a --plot folder (a --plot file's extension
+    /// chooses its own).
+    #[arg(long, value_enum, value_name = "FORMAT", requires = "plot")]
+    pub plot_format: Option<PlotFormatArg>,
     /// Write every phase's time-normalised curve (0–100 %, 101 points) as CSV: one row per
     /// phase and percent, with the mean and SD curves.
     #[arg(long, value_name = "FILE.csv")]

@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use crate::cli::CutArgs;
+use crate::cli::{CutArgs, PlotFormatArg};
 use crate::output::CliError;
+use crate::plot::Format;
 use crate::Progress;
 
 /// The files to cut: each FILE as given, and each folder's `.c3d` files (any letter case),
@@ -80,6 +81,7 @@ fn walk(dir: &Path, files: &mut Vec<PathBuf>, depth: usize) -> Result<(), CliErr
 /// same file.
 pub struct Plan {
     plots: Vec<Option<PathBuf>>,
+    format: Format,
 }
 
 impl Plan {
@@ -117,13 +119,14 @@ impl Plan {
                     .to_string_lossy()
                     .ends_with(std::path::is_separator)
         });
+        let format = plot_format(args, plot_dir.is_some(), files.len())?;
         // Shared folders: the phase files of -o DIR, and the plots of --plot DIR.
         let shared: Vec<(&str, &Path, &str)> = [
             args.out_dir
                 .as_deref()
                 .filter(|_| !args.no_files)
                 .map(|d| ("-o", d, "_phaseNN.c3d")),
-            plot_dir.map(|d| ("--plot", d.as_path(), ".svg")),
+            plot_dir.map(|d| ("--plot", d.as_path(), format.dot_extension())),
         ]
         .into_iter()
         .flatten()
@@ -149,17 +152,57 @@ impl Plan {
         let plots = files
             .iter()
             .map(|f| match (&args.plot, plot_dir) {
-                (_, Some(d)) => Some(d.join(format!("{}.svg", stem(f)))),
+                (_, Some(d)) => Some(d.join(format!("{}{}", stem(f), format.dot_extension()))),
                 (Some(p), None) => Some(p.clone()),
                 (None, None) => None,
             })
             .collect();
-        Ok(Plan { plots })
+        Ok(Plan { plots, format })
+    }
+
+    /// The plots' format.
+    pub fn plot_format(&self) -> Format {
+        self.format
     }
 
     /// Where file `k`'s plot goes, if anywhere.
     pub fn plot(&self, k: usize) -> Option<&Path> {
         self.plots.get(k).and_then(|p| p.as_deref())
+    }
+}
+
+/// The format of the plots, checked before any work: a --plot file's extension (`.svg` or
+/// `.png`) chooses it, and must; a folder's plots are `--plot-format` (default SVG).
+fn plot_format(args: &CutArgs, folder: bool, files: usize) -> Result<Format, CliError> {
+    let asked = args.plot_format.map(|f| match f {
+        PlotFormatArg::Svg => Format::Svg,
+        PlotFormatArg::Png => Format::Png,
+    });
+    let Some(plot) = args.plot.as_deref() else {
+        return Ok(Format::Svg);
+    };
+    let named = Format::of_path(plot);
+    if folder {
+        if let (Some(_), false) = (named, plot.is_dir()) {
+            return Err(CliError::msg(format!(
+                "--plot {}: one plot file, but {files} files are cut: give a folder (--plot-format chooses SVG or PNG)",
+                plot.display()
+            )));
+        }
+        return Ok(asked.unwrap_or(Format::Svg));
+    }
+    match (named, asked) {
+        (None, _) => Err(CliError::msg(format!(
+            "--plot {}: the extension chooses the format: .svg or .png (a folder of plots ends in /)",
+            plot.display()
+        ))),
+        (Some(n), Some(a)) if n != a => Err(CliError::msg(format!(
+            "--plot {} is .{}, but --plot-format is {}",
+            plot.display(),
+            n.extension(),
+            a.extension()
+        ))),
+        (Some(n), _) => Ok(n),
     }
 }
 

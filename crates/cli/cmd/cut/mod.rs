@@ -21,6 +21,7 @@ use std::path::{Path, PathBuf};
 use super::info::WarningInfo;
 use crate::cli::{BoundaryArg, CutArgs, MethodArg};
 use crate::output::{diag, occupied, AtomicFile, CliError};
+use crate::plot::Format;
 use crate::Progress;
 use motion_phases::{Boundary, Config};
 
@@ -44,37 +45,75 @@ pub fn run(
     let tables = Tables::open(args, &files)?;
     let outcomes = batch::map_in_order(files.len(), args.jobs, progress, |k| {
         let mut diagnostics = Vec::new();
-        let cut = cut_one(args, &config, &files[k], plan.plot(k), &mut diagnostics);
-        (cut, diagnostics)
+        let target = plan.plot(k).map(|p| (p, plan.plot_format()));
+        let mut plot = Ok(());
+        let cut = cut_one(
+            args,
+            &config,
+            &files[k],
+            target,
+            &mut diagnostics,
+            &mut plot,
+        );
+        Outcome {
+            cut,
+            plot,
+            diagnostics,
+        }
     })?;
-    let tally = report_each(args, outcomes, &files, out, err)?;
+    let mut tally = report_each(args, outcomes, &files, out, err)?;
     if args.format.json {
         report::write_json(out, &tally.reports, files.len() == 1)?;
     } else if args.format.csv {
         report::write_csv(out, &tally.reports)?;
     }
+    // A plot that could not be written never loses the report: the error comes after it.
+    out.flush()?;
+    for e in tally.plot_errors.drain(..) {
+        diag(err, e);
+    }
     tables.write(&tally.reports)?;
     Ok(tally.exit_code(files.len(), err))
 }
 
-/// What the files of a run gave: the reports of those that were cut, and how many failed or
-/// had no phase.
+/// What cutting one file gave: its report (or why not), whether its plot was written, and the
+/// diagnostics to print before the report.
+struct Outcome {
+    cut: Result<Report, CliError>,
+    plot: Result<(), CliError>,
+    diagnostics: Vec<u8>,
+}
+
+/// What the files of a run gave: the reports of those that were cut, how many failed or had
+/// no phase, and the plots that could not be written (reported after the reports).
 struct Tally {
     reports: Vec<Report>,
     failures: usize,
     empty: usize,
+    plot_errors: Vec<CliError>,
+    plot_failures: usize,
 }
 
 impl Tally {
-    /// 2 when a file failed (with a count of them for a batch), 1 when one had no phase.
+    /// 2 when a file failed or its plot could not be written (with a count of them for a
+    /// batch), 1 when one had no phase.
     fn exit_code(&self, files: usize, err: &mut dyn Write) -> u8 {
-        if self.failures > 0 {
-            if files > 1 {
-                diag(
-                    err,
-                    format_args!("{} of {files} files could not be cut", self.failures),
-                );
-            }
+        if files > 1 && self.failures > 0 {
+            diag(
+                err,
+                format_args!("{} of {files} files could not be cut", self.failures),
+            );
+        }
+        if files > 1 && self.plot_failures > 0 {
+            diag(
+                err,
+                format_args!(
+                    "{} of {files} plots could not be written",
+                    self.plot_failures
+                ),
+            );
+        }
+        if self.failures > 0 || self.plot_failures > 0 {
             2
         } else if self.empty > 0 {
             1
@@ -88,7 +127,7 @@ impl Tally {
 /// in input order; says which files had no phase and why. A closed stdout stops the run.
 fn report_each(
     args: &CutArgs,
-    outcomes: Vec<(Result<Report, CliError>, Vec<u8>)>,
+    outcomes: Vec<Outcome>,
     files: &[PathBuf],
     out: &mut dyn Write,
     err: &mut dyn Write,
@@ -97,8 +136,16 @@ fn report_each(
         reports: Vec::new(),
         failures: 0,
         empty: 0,
+        plot_errors: Vec::new(),
+        plot_failures: 0,
     };
-    for ((cut, diagnostics), path) in outcomes.into_iter().zip(files) {
+    let text = !args.format.json && !args.format.csv;
+    for (outcome, path) in outcomes.into_iter().zip(files) {
+        let Outcome {
+            cut,
+            plot,
+            diagnostics,
+        } = outcome;
         err.write_all(&diagnostics)?;
         match cut {
             Ok(report) => {
@@ -115,10 +162,19 @@ fn report_each(
                     );
                     tally.empty += 1;
                 }
-                if !args.format.json && !args.format.csv {
+                if text {
                     report::write_text(out, &report)?;
                 }
                 tally.reports.push(report);
+                if let Err(e) = plot {
+                    tally.plot_failures += 1;
+                    if text {
+                        out.flush()?;
+                        diag(err, e);
+                    } else {
+                        tally.plot_errors.push(e);
+                    }
+                }
             }
             Err(e) if e.is_broken_pipe() => return Err(e),
             Err(e) => {
@@ -176,12 +232,16 @@ struct Cut {
     stats: Option<motion_phases::Phase>,
 }
 
+/// Cuts one file into its report; its plot, when asked for, is drawn into `target`, and
+/// whether that worked goes to `plotted`, so that a plot that cannot be written does not
+/// lose the report.
 fn cut_one(
     args: &CutArgs,
     config: &Config,
     path: &Path,
-    plot: Option<&Path>,
+    target: Option<(&Path, Format)>,
     err: &mut dyn Write,
+    plotted: &mut Result<(), CliError>,
 ) -> Result<Report, CliError> {
     // Every frame is read when there is a signal or phase files to write: map them all at
     // once then; a cut at events into a report only needs the header and parameters.
@@ -229,20 +289,21 @@ fn cut_one(
         .transpose()
         .map_err(|e| fail(e.to_string()))?;
     let phases = phase_rows(&cuts, phase_files, comparison.as_ref(), rate, first);
-    if let Some(target) = plot {
-        let Some(signal) = &signal else {
-            return Err(fail("--plot needs a signal: give --marker".into()));
+    if let Some(target) = target {
+        *plotted = match &signal {
+            Some(signal) => {
+                let drawn = Drawn {
+                    signal,
+                    segmentation: segmentation.as_ref(),
+                    cuts: &cuts,
+                    phases: &phases,
+                    comparison: comparison.as_ref(),
+                    rate,
+                };
+                write_plot(args, path, target, &drawn)
+            }
+            None => Err(fail("--plot needs a signal: give --marker".into())),
         };
-        let drawn = Drawn {
-            signal,
-            segmentation: segmentation.as_ref(),
-            cuts: &cuts,
-            phases: &phases,
-            comparison: comparison.as_ref(),
-            rate,
-            first,
-        };
-        write_plot(args, path, target, &drawn)?;
     }
     let totals = Totals::of(&phases);
     let (signal, units) = match signal {
@@ -476,14 +537,14 @@ struct Drawn<'a> {
     phases: &'a [PhaseRow],
     comparison: Option<&'a ComparisonReport>,
     rate: f64,
-    first: u64,
 }
 
-/// Draws the signal and the normalised phases to the SVG `target`.
+/// Draws the plot into `target` in `format`, creating its missing parent folders as `-o`
+/// does.
 fn write_plot(
     args: &CutArgs,
     path: &Path,
-    target: &Path,
+    (target, format): (&Path, Format),
     drawn: &Drawn<'_>,
 ) -> Result<(), CliError> {
     let (values, what, units) = drawn.signal;
@@ -500,7 +561,6 @@ fn write_plot(
         units,
         values,
         rate: drawn.rate,
-        first: drawn.first,
         midline: segmentation.map(|s| s.midline),
         thresholds: segmentation
             .map(|s| {
@@ -519,6 +579,7 @@ fn write_plot(
                 phase: row.phase,
                 start: cut.start,
                 end: cut.end,
+                max: row.max,
                 flagged: !row.flags.is_empty(),
                 outlier: row.outlier,
                 local: row.local.as_ref().map(|l| (l.midline, l.band)),
@@ -528,10 +589,19 @@ fn write_plot(
         mean: comparison.map(|c| c.mean.as_slice()).unwrap_or_default(),
         sd: comparison.map(|c| c.sd.as_slice()).unwrap_or_default(),
     };
-    let svg = crate::plot::svg(&input)
+    let bytes = crate::plot::render(&input, format)
         .map_err(|e| CliError::msg(format!("{}: plot: {e}", path.display())))?;
+    if let Some(parent) = target.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| {
+            CliError::msg(format!(
+                "{}: plot: {}: {e}",
+                path.display(),
+                parent.display()
+            ))
+        })?;
+    }
     let mut output = AtomicFile::create(target, args.force, &[path])?;
-    output.writer().write_all(svg.as_bytes())?;
+    output.writer().write_all(&bytes)?;
     // Like the phase files: a batch writes one per input, and a sync each would cost more
     // than the drawing.
     output.commit_unsynced()?;
