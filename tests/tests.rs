@@ -11,6 +11,7 @@ mod encodings;
 mod golden;
 mod numbering;
 mod phases_corpus;
+mod plot;
 mod readme;
 mod readme_examples;
 mod roundtrip;
