@@ -213,3 +213,28 @@ fn a_slope_into_the_edge_gives_no_boundary() {
         Vec::new()
     });
 }
+
+#[test]
+fn a_one_stroke_window_gives_its_phase_whatever_the_period_says() {
+    // The estimate finds no period in 1.5 strokes; a period given wrong (a
+    // third, twice or five times the stroke) only sizes the seed windows,
+    // and the phase is still found.
+    for &spm in &RATES {
+        let (s, p) = session(spm, 6);
+        let w = window(&s, p, 1, 0.75, 3, 0.25, &format!("{spm}/min"));
+        let truth: Vec<usize> = w.catches.iter().map(|c| c.0).collect();
+        assert_eq!(truth.len(), 2, "{}", w.what);
+        for factor in [None, Some(1.0 / 3.0), Some(2.0), Some(5.0)] {
+            let mut config = Config::robust();
+            config.robust.period_s = factor.map(|f| f * 60.0 / spm);
+            let seg = detect(&w.d, RATE_HZ, &config).expect("robust");
+            assert_eq!(
+                seg.boundary_indices(),
+                truth,
+                "{}, period {factor:?} of a stroke",
+                w.what
+            );
+            assert_eq!(seg.phases.len(), 1);
+        }
+    }
+}
