@@ -428,3 +428,33 @@ fn unknown_names_get_the_closest() {
         assert!(text.len() < 300, "{o}: short: {text}");
     }
 }
+
+/// A float channel converted to int16 keeps its fractions: Fx1 = −6.094582 is no longer −6,
+/// the offsets that come out negative are declared SIGNED, and the result reads back without a
+/// warning.
+#[test]
+fn int16_conversion_keeps_fractional_analog_values() {
+    let dir = TempDir::new("numbering-int16");
+    let file = numbered(&dir, 0);
+    let out = dir.path("int16.c3d");
+    let o = run(&["convert", s(&file), "--storage", "int16", "-o", s(&out)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&out).expect("written");
+    let back = C3dFile::parse(&bytes).expect("parses");
+    assert!(back.warnings().is_empty(), "{:?}", back.warnings());
+    let format = back
+        .parameters()
+        .get("ANALOG", "FORMAT")
+        .and_then(|p| p.string());
+    assert_eq!(format.as_deref().map(str::trim), Some("SIGNED"));
+    let first = back.frame(0).expect("a frame");
+    let mut values = vec![0.0; 4];
+    first.analog_into(&mut values);
+    // Fx1 spans −6.09 … −5.09 (with 0: a range of 6.09), Fz1 450 … 700.
+    let (fx_step, fz_step) = (6.094582 / 65534.0, 700.0 / 65534.0);
+    assert!((values[0] - -6.094582).abs() <= fx_step, "{}", values[0]);
+    assert!((values[1] - 700.0).abs() <= fz_step, "{}", values[1]);
+    // The points: the largest coordinate is 1300 mm, so the step is 1300 / 32766.
+    let p = first.point(0).and_then(|p| p.position()).expect("HAND");
+    assert!((p[0] - 1300.0).abs() <= 1300.0 / 32766.0, "{}", p[0]);
+}

@@ -67,3 +67,116 @@ fn corpus_converts_to_every_encoding_and_back() {
     }
     assert!(converted >= 58 * 6);
 }
+
+/// Nothing we write makes our own reader warn: every corpus file, converted to each of the six
+/// encodings, reads back without a warning, except for one the source gives itself and the
+/// conversion keeps as it was (its message is the source's, word for word: a parameter the
+/// model copies unchanged, such as a bad description or label array).
+#[test]
+fn converted_corpus_files_read_back_without_warnings() {
+    crate::util::require_corpus!();
+    let mut checked = 0;
+    let mut kept = 0;
+    let mut new = Vec::new();
+    for path in corpus_files() {
+        let data = std::fs::read(&path).expect("file");
+        let Ok(file) = C3dFile::parse(&data) else {
+            continue;
+        };
+        let name = path
+            .file_name()
+            .expect("name")
+            .to_string_lossy()
+            .into_owned();
+        let source: Vec<String> = file.warnings().iter().map(|w| w.message.clone()).collect();
+        let model = C3d::from_file(&file);
+        for (processor, storage) in ENCODINGS {
+            let bytes = to_vec(&model, &WriteOptions::new(processor, storage))
+                .unwrap_or_else(|e| panic!("{name} → {processor} {storage}: {e}"));
+            let back = C3dFile::parse(&bytes).expect("our output parses");
+            for w in back.warnings() {
+                if source.contains(&w.message) {
+                    kept += 1;
+                } else {
+                    new.push(format!("{name} → {processor} {storage}: {w}"));
+                }
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 58 * 6, "{checked}");
+    assert!(
+        new.is_empty(),
+        "{} warnings of our own making:\n{}",
+        new.len(),
+        new.join("\n")
+    );
+    eprintln!("{checked} conversions; {kept} warnings kept from their sources");
+}
+
+/// A float32 source converted to int16 keeps each analog value within one step of
+/// range / 65534 (the range taking in 0): half a step where the samples were fractions, and
+/// whole codes (a whole step of `ceil(range / 65535)`, so at most one step) where whole
+/// samples overflowed; int16 sources keep their codes.
+#[test]
+fn int16_conversion_errs_by_at_most_half_a_step_of_the_range() {
+    crate::util::require_corpus!();
+    let mut float_sources = 0;
+    for path in corpus_files() {
+        let data = std::fs::read(&path).expect("file");
+        let Ok(file) = C3dFile::parse(&data) else {
+            continue;
+        };
+        let name = path
+            .file_name()
+            .expect("name")
+            .to_string_lossy()
+            .into_owned();
+        let model = C3d::from_file(&file);
+        let bytes = to_vec(&model, &WriteOptions::new(file.processor(), Storage::Int16))
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let back = C3dFile::parse(&bytes).expect("parses");
+        let a = file.analog();
+        if file.storage() == Storage::Int16 {
+            // The source's own codes are kept.
+            let again = C3d::from_file(&back);
+            assert_eq!(again.analog, model.analog, "{name}: analog codes");
+            continue;
+        }
+        float_sources += 1;
+        let (mut want, mut got) = (
+            vec![0.0; a.channels * a.samples_per_frame],
+            vec![0.0; a.channels * a.samples_per_frame],
+        );
+        let mut lo = vec![0f64; a.channels];
+        let mut hi = vec![0f64; a.channels];
+        for frame in file.frames() {
+            frame.analog_into(&mut want);
+            for (i, v) in want.iter().enumerate().filter(|(_, v)| v.is_finite()) {
+                let c = i % a.channels.max(1);
+                lo[c] = lo[c].min(*v);
+                hi[c] = hi[c].max(*v);
+            }
+        }
+        for (frame, other) in file.frames().zip(back.frames()) {
+            frame.analog_into(&mut want);
+            other.analog_into(&mut got);
+            for (i, (w, g)) in want
+                .iter()
+                .zip(&got)
+                .enumerate()
+                .filter(|(_, (w, _))| w.is_finite())
+            {
+                let c = i % a.channels.max(1);
+                let step = (hi[c] - lo[c]) / 65534.0;
+                // One step, plus float32's rounding of the stored scale and of the value.
+                let tol = step * 1.001 + 1e-6 * w.abs().max(1e-30);
+                assert!(
+                    (w - g).abs() <= tol,
+                    "{name}: channel {c} sample {i}: {w} → {g} (step {step})"
+                );
+            }
+        }
+    }
+    assert!(float_sources >= 10, "{float_sources}");
+}
