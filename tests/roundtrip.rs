@@ -119,7 +119,7 @@ fn converted_corpus_files_read_back_without_warnings() {
 /// whole codes (a whole step of `ceil(range / 65535)`, so at most one step) where whole
 /// samples overflowed; int16 sources keep their codes.
 #[test]
-fn int16_conversion_errs_by_at_most_half_a_step_of_the_range() {
+fn int16_conversion_errs_by_at_most_a_step_of_the_range() {
     crate::util::require_corpus!();
     let mut float_sources = 0;
     for path in corpus_files() {
