@@ -430,8 +430,7 @@ fn unknown_names_get_the_closest() {
 }
 
 /// A float channel converted to int16 keeps its fractions: Fx1 = −6.094582 is no longer −6,
-/// the offsets that come out negative are declared SIGNED, and the result reads back without a
-/// warning.
+/// and the result reads back without a warning.
 #[test]
 fn int16_conversion_keeps_fractional_analog_values() {
     let dir = TempDir::new("numbering-int16");
@@ -442,16 +441,17 @@ fn int16_conversion_keeps_fractional_analog_values() {
     let bytes = std::fs::read(&out).expect("written");
     let back = C3dFile::parse(&bytes).expect("parses");
     assert!(back.warnings().is_empty(), "{:?}", back.warnings());
-    let format = back
+    // Fractional signed samples get an OFFSET of 0 (read alike by every reader).
+    let offsets = back
         .parameters()
-        .get("ANALOG", "FORMAT")
-        .and_then(|p| p.string());
-    assert_eq!(format.as_deref().map(str::trim), Some("SIGNED"));
+        .get("ANALOG", "OFFSET")
+        .and_then(|p| p.i16s());
+    assert_eq!(offsets, Some(vec![0, 0]));
     let first = back.frame(0).expect("a frame");
     let mut values = vec![0.0; 4];
     first.analog_into(&mut values);
     // Fx1 spans −6.09 … −5.09 (with 0: a range of 6.09), Fz1 450 … 700.
-    let (fx_step, fz_step) = (6.094582 / 65534.0, 700.0 / 65534.0);
+    let (fx_step, fz_step) = (6.094582 / 65532.0, 700.0 / 65532.0);
     assert!((values[0] - -6.094582).abs() <= fx_step, "{}", values[0]);
     assert!((values[1] - 700.0).abs() <= fz_step, "{}", values[1]);
     // The points: the largest coordinate is 1300 mm, so the step is 1300 / 32766.

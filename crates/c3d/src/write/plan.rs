@@ -124,10 +124,10 @@ impl Plan {
 /// How one analog channel is re-coded for int16 storage when its raw samples are not int16
 /// codes already (a float32 source) or do not fit 16 bits with their offset: value =
 /// (raw − OFFSET) × SCALE is kept by a new offset and a new step (SCALE × `step`), rounding to
-/// half a step. Integer samples that overflow keep whole codes (a whole `step`); others get
-/// the finest step that spans their range, so the values err by at most half of
-/// range / 65534, the range taking in 0 (an int16 OFFSET can only move the codes' window by
-/// 65535 steps, so it always holds the value 0).
+/// half a step. Integer samples that overflow keep whole codes (a whole `step`); fractional
+/// signed samples get OFFSET 0 and the finest step under which the largest |value| fits, so
+/// they err by at most half of max |value| / 32766 (at most a step of range / 65535, the range
+/// taking in 0); fractional unsigned samples get the finest step spanning their range.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Recode {
     pub(super) step: f64,
@@ -165,6 +165,14 @@ fn analog_recoding(model: &C3d) -> Vec<Option<Recode>> {
             }
             // Counts relative to the offset, with 0 in the range so the new offset fits too.
             let (cmin, cmax) = ((min - offset).min(0.0), (max - offset).max(0.0));
+            if !whole && !model.analog_unsigned {
+                // Fractional samples, signed: codes centred on 0 with an OFFSET of 0, the
+                // finest step under which the largest |value| fits (one count of headroom).
+                // A zero offset is read alike by every reader (ezc3d takes |OFFSET|).
+                let peak = cmax.max(-cmin);
+                let step = if peak > 0.0 { peak / 32766.0 } else { 1.0 };
+                return Some(Recode { step, offset: 0 });
+            }
             let step = if whole {
                 ((cmax - cmin) / (hi - lo)).ceil().max(1.0)
             } else if cmax > cmin {
