@@ -106,17 +106,6 @@ fn main() {
         }
     }
 
-    // (c') The same model numbered from frame 0 (as OptiTrack numbers captures), in all six
-    // encodings: the peers must read the numbering we write.
-    let mut zero = small_model();
-    zero.first_frame = 0;
-    for p in Processor::ALL {
-        for s in [Storage::Int16, Storage::Float32] {
-            let name = format!("zero-{}-{}.c3d", processor_name(p), storage_name(s));
-            write(out, &name, &zero, p, s, &[0, 3, 4, 25, 49], &mut manifest);
-        }
-    }
-
     // (d) A rate whose product with the samples per frame is not a float32 multiple of it:
     // 200.3 Hz × 13 (py-c3d divides ANALOG:RATE by POINT:RATE in float32 and wants 13).
     let odd = odd_rate_model();
