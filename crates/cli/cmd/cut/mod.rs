@@ -280,7 +280,9 @@ fn cut_one(
     let first = u64::from(file.first_frame());
     let values = signal.as_ref().map(|s| s.0.as_slice());
     let found = match &args.at_events {
-        Some(label) => cuts_at_events(args, config, &file, label, values, sampling).map_err(fail)?,
+        Some(label) => {
+            cuts_at_events(args, config, &file, label, values, sampling).map_err(fail)?
+        }
         None => cuts_detected(config, values.unwrap_or_default(), sampling).map_err(fail)?,
     };
     let Found {
