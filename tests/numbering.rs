@@ -304,6 +304,39 @@ fn cut_reports_frames_as_numbered() {
     };
     let (zero, ten) = (phases(0), phases(10));
     assert!(zero.len() >= 4, "{zero:?}");
+    // Its times are on the clock export and the events use: (frame − origin) / rate, for the
+    // boundaries and for every phase's start and end.
+    for first in [0u32, 10] {
+        let dir = TempDir::new(&format!("numbering-cut-times-{first}"));
+        let file = numbered(&dir, first);
+        let report = run_json(&[
+            "cut",
+            s(&file),
+            "-m",
+            "HAND",
+            "-r",
+            "BASE",
+            "--no-files",
+            "--json",
+        ]);
+        let clock = |frame: i64| (frame - origin(first)) as f64 / f64::from(RATE);
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
+        let boundaries = report["boundaries"].as_array().expect("boundaries");
+        assert!(boundaries.len() >= 5, "{boundaries:?}");
+        for b in boundaries {
+            let frame = b["frame"].as_i64().expect("frame");
+            assert!(
+                close(b["time_s"].as_f64().expect("time"), clock(frame)),
+                "{b}"
+            );
+        }
+        for p in report["phases"].as_array().expect("phases") {
+            for (frame, time) in [("start_frame", "start_time_s"), ("end_frame", "end_time_s")] {
+                let frame = p[frame].as_i64().expect("frame");
+                assert!(close(p[time].as_f64().expect("time"), clock(frame)), "{p}");
+            }
+        }
+    }
     assert!(zero[0].0 >= 0 && zero.last().expect("a phase").1 < FRAMES as i64);
     let shifted: Vec<(i64, i64)> = zero.iter().map(|&(a, b)| (a + 10, b + 10)).collect();
     assert_eq!(ten, shifted);

@@ -261,6 +261,7 @@ fn cut_one(
         .map(|range| crop_window(&whole, range).map_err(fail))
         .transpose()?;
     let (file_first, file_frames) = (whole.first_frame(), whole.frame_count());
+    let start_s = whole.clock().time(i64::from(file_first));
     let file = match &window {
         Some((bytes, _)) => c3d::C3dFile::parse(bytes).map_err(|e| fail(e.to_string()))?,
         None => whole,
@@ -277,6 +278,7 @@ fn cut_one(
     } else {
         (None, Sampling::frames(rate).starting(skipped))
     };
+    let sampling = sampling.from_capture_start(start_s);
     let first = u64::from(file.first_frame());
     let values = signal.as_ref().map(|s| s.0.as_slice());
     let found = match &args.at_events {

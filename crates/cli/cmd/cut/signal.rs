@@ -20,6 +20,9 @@ pub(super) struct Sampling {
     /// Samples of the capture before the signal's first (`cut --frames` starting after the
     /// file's first frame), so that times are from the start of the capture.
     pub(super) origin: usize,
+    /// Seconds from the start of the capture to the file's first frame: 0 for a file numbered
+    /// from 0 or 1; (first − 1) / rate for a trimmed one (`c3d::Clock`, as export and events).
+    pub(super) start_s: f64,
 }
 
 impl Sampling {
@@ -29,6 +32,7 @@ impl Sampling {
             rate,
             per_frame: 1,
             origin: 0,
+            start_s: 0.0,
         }
     }
 
@@ -44,7 +48,13 @@ impl Sampling {
 
     /// The time of sample `k` from the start of the capture, in seconds.
     pub(super) fn time_of(self, k: usize) -> f64 {
-        (self.origin + k) as f64 / self.rate
+        self.start_s + (self.origin + k) as f64 / self.rate
+    }
+
+    /// The same samples, timed from the start of the capture of a file whose first frame
+    /// lies `start_s` seconds into it.
+    pub(super) fn from_capture_start(self, start_s: f64) -> Sampling {
+        Sampling { start_s, ..self }
     }
 
     /// The same samples in a window of the capture that starts `frames` frames in.
@@ -199,6 +209,7 @@ fn analog_signal(
         rate: file.points().rate * per_frame as f64,
         per_frame,
         origin: 0,
+        start_s: 0.0,
     };
     let values = file.analog_channel(c);
     let units = file.analog().units.get(c).cloned().unwrap_or_default();
