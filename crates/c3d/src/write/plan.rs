@@ -145,6 +145,11 @@ fn analog_recoding(model: &C3d) -> Vec<Option<Recode>> {
     };
     (0..channels)
         .map(|c| {
+            let scale = model.analog_scales.get(c).copied().unwrap_or(1.0);
+            let exact = |recode: Recode| Recode {
+                step: exact_step(scale, recode.step),
+                ..recode
+            };
             let offset = f64::from(model.analog_offsets.get(c).copied().unwrap_or(0));
             let samples = model
                 .analog
@@ -171,7 +176,7 @@ fn analog_recoding(model: &C3d) -> Vec<Option<Recode>> {
                 // A zero offset is read alike by every reader (ezc3d takes |OFFSET|).
                 let peak = cmax.max(-cmin);
                 let step = if peak > 0.0 { peak / 32766.0 } else { 1.0 };
-                return Some(Recode { step, offset: 0 });
+                return Some(exact(Recode { step, offset: 0 }));
             }
             let step = if whole {
                 ((cmax - cmin) / (hi - lo)).ceil().max(1.0)
@@ -184,9 +189,24 @@ fn analog_recoding(model: &C3d) -> Vec<Option<Recode>> {
             };
             let new_min = (cmin / step).round();
             let offset = (lo - new_min.min(0.0)) as i32;
-            Some(Recode { step, offset })
+            Some(exact(Recode { step, offset }))
         })
         .collect()
+}
+
+/// The step a reader will see: the channel's new ANALOG:SCALE is `scale × step` stored as an
+/// `f32`, so the codes are computed against that rounded product (as a step of the old scale);
+/// otherwise the rounding of the scale, times codes up to 32767, adds up to 0.002 of a step to
+/// the half step a conversion may err by. Slightly finer or coarser than asked (by 2^-24), which
+/// the count of headroom in every step absorbs.
+fn exact_step(scale: f32, step: f64) -> f64 {
+    let scale = f64::from(scale);
+    let written = f64::from((scale * step) as f32);
+    if scale != 0.0 && scale.is_finite() && written != 0.0 && written.is_finite() {
+        written / scale
+    } else {
+        step
+    }
 }
 
 /// The int16 POINT:SCALE: the model's when its coordinates are already whole multiples of it
