@@ -308,20 +308,6 @@ fn tick_label(v: f64, decimals: usize) -> String {
     }
 }
 
-/// A number for a reader, with at least 4 significant digits (more before the point when it
-/// is large): `0.7912`, `12.35`, `1600`.
-fn sig4(v: f64) -> String {
-    if !v.is_finite() {
-        return format!("{v}");
-    }
-    if v == 0.0 {
-        return "0".into();
-    }
-    let magnitude = v.abs().log10().floor() as i32;
-    let decimals = (3 - magnitude).max(0) as usize;
-    tick_label(v, decimals)
-}
-
 /// A range that plotters can draw: widened when empty or not finite.
 fn span(lo: f64, hi: f64) -> (f64, f64) {
     if !(lo.is_finite() && hi.is_finite()) {
@@ -408,12 +394,12 @@ mod tests {
 
     #[test]
     fn other_numbers_have_4_significant_digits() {
-        assert_eq!(sig4(0.79123), "0.7912");
-        assert_eq!(sig4(12.3456), "12.35");
-        assert_eq!(sig4(1600.4), "1600");
-        assert_eq!(sig4(123456.0), "123456");
-        assert_eq!(sig4(0.0), "0");
-        assert_eq!(sig4(-2.0), "-2.000");
+        assert_eq!(crate::numbers::fmt(0.79123), "0.7912");
+        assert_eq!(crate::numbers::fmt(12.3456), "12.35");
+        assert_eq!(crate::numbers::fmt(1600.4), "1600");
+        assert_eq!(crate::numbers::fmt(123456.0), "123456");
+        assert_eq!(crate::numbers::fmt(0.0), "0");
+        assert_eq!(crate::numbers::fmt(-2.0), "-2.000");
     }
 
     #[test]

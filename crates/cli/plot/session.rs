@@ -4,8 +4,10 @@
 
 use plotters::prelude::*;
 
+use crate::numbers::fmt;
+
 use super::{
-    chart, min_max, sig4, span, time, time_span, Area, Chart, DrawResult, Legend, Mark, PlotInput,
+    chart, min_max, span, time, time_span, Area, Chart, DrawResult, Legend, Mark, PlotInput,
     PlotPhase, FLAGGED_MARK, MIDLINE, OUTLIER, SIGNAL,
 };
 
@@ -50,11 +52,11 @@ pub(super) fn panel(area: &Area<'_>, input: &PlotInput<'_>) -> DrawResult<Legend
     };
     let caption = match (median(&durations), median(&maxima)) {
         (None, _) => "session: no phase".to_string(),
-        (Some(d), None) => format!("session: each phase's duration (median {} s)", sig4(d)),
+        (Some(d), None) => format!("session: each phase's duration (median {} s)", fmt(d)),
         (Some(d), Some(m)) => format!(
             "session: each phase's duration and max (medians {} s, {}{units})",
-            sig4(d),
-            sig4(m)
+            fmt(d),
+            fmt(m)
         ),
     };
     let max_desc = if input.units.is_empty() {

@@ -278,7 +278,7 @@ fn cut_one(
     } else {
         (None, Sampling::frames(rate).starting(skipped))
     };
-    let sampling = sampling.from_capture_start(start_s);
+    let sampling = sampling.timed_from(start_s);
     let first = u64::from(file.first_frame());
     let values = signal.as_ref().map(|s| s.0.as_slice());
     let found = match &args.at_events {

@@ -53,7 +53,7 @@ impl Sampling {
 
     /// The same samples, timed from the start of the capture of a file whose first frame
     /// lies `start_s` seconds into it.
-    pub(super) fn from_capture_start(self, start_s: f64) -> Sampling {
+    pub(super) fn timed_from(self, start_s: f64) -> Sampling {
         Sampling { start_s, ..self }
     }
 
