@@ -610,11 +610,11 @@ fn cli_cut_frames_equals_crop_then_cut() {
         let mut whole = run_json(&cut_args(&cropped, &["--json", "-o", b_s]));
         assert!(!json_boundaries(&windowed).is_empty(), "{range}");
         // The window is numbered as in the file, and its times are from the start of the
-        // capture: the cropped file's shifted by the frames before the window.
+        // capture; so are the cropped file's, whose clock (`c3d::Clock`: frame 1 at 0 s) puts
+        // its first frame, `start`, at (start − 1) / rate: the times are the same.
         let start = windowed["window"][0].as_u64().expect("window");
         assert_eq!(windowed["first_frame"].as_u64(), Some(1));
         assert_eq!(whole["first_frame"].as_u64(), Some(start));
-        let shift = (start - 1) as f64 / 100.0;
         let times = |r: &mut Value| -> Vec<f64> {
             let mut t = Vec::new();
             let mut take = |v: &mut Value| t.push(v.take().as_f64().expect("a time"));
@@ -631,7 +631,7 @@ fn cli_cut_frames_equals_crop_then_cut() {
         assert_eq!(tw.len(), tc.len());
         for (w, c) in tw.iter().zip(&tc) {
             assert!(
-                (w - shift - c).abs() < 1e-9,
+                (w - c).abs() < 1e-9,
                 "--frames {range}: {w} s, cropped {c} s"
             );
         }
