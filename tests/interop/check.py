@@ -555,12 +555,16 @@ def compare(exp, got, f, reader, excused, geometry):
             e, g = frame[c], a[c]
             s = abs(scales[c]) if c < len(scales) else 1.0
             atol = (0.5 * s * 1.001 if int16 else 0.0) + 1e-6 * s + 1e-30
-            ok = len(e) == len(g) and all(close(x, y, atol, 1e-6) for x, y in zip(g, e))
+            # The expected values are our export's shortest f32 text: known to half an f32 ulp
+            # (2.4e-7 relative covers it), which adds to the half step as for the points.
+            f32 = 2.4e-7 if int16 else 0.0
+            ok = len(e) == len(g) and all(close(x, y, atol + f32 * abs(y), 1e-6)
+                                          for x, y in zip(g, e))
             if not ok and reader == "ezc3d" and len(e) == len(g) and (
                     f["analog_unsigned"] or (c < len(f["analog_offsets"])
                                              and f["analog_offsets"][c] < 0)):
                 pred = [ezc3d_predicted(x, c, f, int16) for x in e]
-                if all(close(x, y, atol, 1e-6) for x, y in zip(g, pred)):
+                if all(close(x, y, atol + f32 * abs(y), 1e-6) for x, y in zip(g, pred)):
                     fault_channels.add(label)
                     ok = True
             if not ok:
