@@ -273,23 +273,28 @@ fn convert_in_every_encoding_keeps_the_numbering() {
     }
 }
 
+/// `cut --json` of the file numbered from `first`, without phase files.
+fn cut_json(first: u32) -> serde_json::Value {
+    let dir = TempDir::new(&format!("numbering-cut-{first}"));
+    let file = numbered(&dir, first);
+    run_json(&[
+        "cut",
+        s(&file),
+        "-m",
+        "HAND",
+        "-r",
+        "BASE",
+        "--no-files",
+        "--json",
+    ])
+}
+
 /// `cut` numbers its phases as the file does: the same signal numbered from 0 and from 10
 /// gives the same phases, 10 frames apart.
 #[test]
 fn cut_reports_frames_as_numbered() {
     let phases = |first: u32| -> Vec<(i64, i64)> {
-        let dir = TempDir::new(&format!("numbering-cut-{first}"));
-        let file = numbered(&dir, first);
-        let report = run_json(&[
-            "cut",
-            s(&file),
-            "-m",
-            "HAND",
-            "-r",
-            "BASE",
-            "--no-files",
-            "--json",
-        ]);
+        let report = cut_json(first);
         report["phases"]
             .as_array()
             .expect("phases")
@@ -307,18 +312,7 @@ fn cut_reports_frames_as_numbered() {
     // Its times are on the clock export and the events use: (frame − origin) / rate, for the
     // boundaries and for every phase's start and end.
     for first in [0u32, 10] {
-        let dir = TempDir::new(&format!("numbering-cut-times-{first}"));
-        let file = numbered(&dir, first);
-        let report = run_json(&[
-            "cut",
-            s(&file),
-            "-m",
-            "HAND",
-            "-r",
-            "BASE",
-            "--no-files",
-            "--json",
-        ]);
+        let report = cut_json(first);
         let clock = |frame: i64| (frame - origin(first)) as f64 / f64::from(RATE);
         let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
         let boundaries = report["boundaries"].as_array().expect("boundaries");
