@@ -58,7 +58,7 @@ fn benches(c: &mut Criterion) {
     )
     .expect("the trial writes");
     let file = C3dFile::parse(&bytes).expect("parses");
-    let markers = file.points().count;
+    let markers = file.point_info().count;
     let mut points = Vec::with_capacity(file.frame_count() * markers);
     let mut buf = vec![Point::default(); markers];
     for frame in file.frames() {

@@ -127,8 +127,8 @@ fn check(input: &Input, bytes: &[u8]) {
     assert_eq!(f.processor(), input.processor, "{name}");
     assert_eq!(f.storage(), input.storage, "{name}");
     assert_eq!(f.frame_count(), input.frames, "{name}");
-    assert_eq!(f.points().count, input.points, "{name}");
-    assert_eq!(f.analog().channels, input.channels, "{name}");
+    assert_eq!(f.point_info().count, input.points, "{name}");
+    assert_eq!(f.analog_info().channels, input.channels, "{name}");
 
     let (frames, valid) = decode_points(&f, &mut vec![Point::default(); input.points]);
     assert_eq!(frames, input.frames, "{name}: frames decoded");
@@ -143,7 +143,7 @@ fn check(input: &Input, bytes: &[u8]) {
         "{name}: marker 0, first frame"
     );
 
-    let per_frame = input.channels * f.analog().samples_per_frame;
+    let per_frame = input.channels * f.analog_info().samples_per_frame;
     // The throughputs below split each frame into its point and analog bytes.
     assert_eq!(
         f.layout().frame_size,
@@ -193,7 +193,7 @@ fn synthetic() -> C3d {
     for i in 0..SYN_FRAMES {
         for k in 0..SYN_MARKERS {
             let t = i as f32 * 0.01 + k as f32;
-            m.points.push(if k == 5 && i % 10 == 0 {
+            m.point_data.push(if k == 5 && i % 10 == 0 {
                 Point {
                     residual: -1.0,
                     ..Point::default()
@@ -260,9 +260,9 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("decode_points");
     g.sample_size(20);
     for (input, f) in &parsed {
-        let bytes = f.frame_count() * f.points().count * point_bytes(f);
+        let bytes = f.frame_count() * f.point_info().count * point_bytes(f);
         g.throughput(Throughput::Bytes(bytes as u64));
-        let mut buf = vec![Point::default(); f.points().count];
+        let mut buf = vec![Point::default(); f.point_info().count];
         g.bench_function(BenchmarkId::from_parameter(input.name), |b| {
             b.iter(|| decode_points(black_box(f), black_box(&mut buf)))
         });
@@ -272,10 +272,10 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("decode_analog");
     g.sample_size(20);
     for (input, f) in &parsed {
-        let a = f.analog();
+        let a = f.analog_info();
         let bytes = f.frame_count() * a.channels * a.samples_per_frame * f.storage().word_size();
         g.throughput(Throughput::Bytes(bytes as u64));
-        let mut buf = vec![0.0; f.analog().channels * f.analog().samples_per_frame];
+        let mut buf = vec![0.0; f.analog_info().channels * f.analog_info().samples_per_frame];
         g.bench_function(BenchmarkId::from_parameter(input.name), |b| {
             b.iter(|| decode_analog(black_box(f), black_box(&mut buf)))
         });
@@ -290,7 +290,7 @@ fn benches(c: &mut Criterion) {
             let bytes = c3d::write::to_vec(&model, &WriteOptions::new(processor, storage))
                 .expect("the synthetic model writes");
             let f = C3dFile::parse(&bytes).expect("parses");
-            let mut buf = vec![Point::default(); f.points().count];
+            let mut buf = vec![Point::default(); f.point_info().count];
             let (frames, valid) = decode_points(&f, &mut buf);
             assert_eq!(
                 (frames, valid),
@@ -300,13 +300,13 @@ fn benches(c: &mut Criterion) {
                 .frame(7)
                 .and_then(|fr| fr.point(3))
                 .and_then(|p| p.position());
-            let want = model.points[7 * SYN_MARKERS + 3];
+            let want = model.point_data[7 * SYN_MARKERS + 3];
             let tol = if storage == Storage::Int16 { 0.05 } else { 0.0 };
             let [x, y, z] = p.expect("valid point");
             assert!(
                 (x - want.x).abs() <= tol && (y - want.y).abs() <= tol && (z - want.z).abs() <= tol
             );
-            let n = f.frame_count() * f.points().count * point_bytes(&f);
+            let n = f.frame_count() * f.point_info().count * point_bytes(&f);
             g.throughput(Throughput::Bytes(n as u64));
             let id = format!("{}-{}", processor.name(), storage.name());
             g.bench_function(BenchmarkId::from_parameter(id), |b| {

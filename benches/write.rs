@@ -18,7 +18,7 @@ fn capture() -> C3d {
     m.frame_count = frames;
     m.point_labels = (0..markers).map(|j| format!("M{j:02}")).collect();
     m.point_descriptions = vec![String::new(); markers];
-    m.points = (0..frames * markers)
+    m.point_data = (0..frames * markers)
         .map(|i| {
             let (f, j) = ((i / markers) as f32, (i % markers) as f32);
             if (i * 7919) % 53 == 0 {
@@ -42,7 +42,7 @@ fn capture() -> C3d {
     m.analog_samples_per_frame = spf;
     m.analog_scales = vec![0.01; channels];
     m.analog_offsets = vec![0; channels];
-    m.analog = (0..frames * spf * channels)
+    m.analog_data = (0..frames * spf * channels)
         .map(|i| ((i * 31) % 20000) as f32 - 10000.0)
         .collect();
     m
@@ -106,7 +106,7 @@ fn from_file(c: &mut Criterion) {
     )
     .expect("writes");
     let file = C3dFile::parse(&bytes).expect("parses");
-    assert_eq!(C3d::from_file(&file).points.len(), 6000 * 60);
+    assert_eq!(C3d::from_file(&file).point_data.len(), 6000 * 60);
     let mut group = c.benchmark_group("from_file");
     group.sample_size(10);
     group.throughput(Throughput::Bytes(bytes.len() as u64));

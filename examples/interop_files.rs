@@ -27,7 +27,6 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use c3d::model::ModelEvent;
 use c3d::write::LongFrames;
 use c3d::{C3d, Processor, Storage, WriteOptions};
 use serde_json::{json, Value};
@@ -132,7 +131,7 @@ fn main() {
 
     // (f) No frames at all, numbered from 10.
     let mut empty = points_only_model();
-    empty.points.clear();
+    empty.point_data.clear();
     empty.frame_count = 0;
     empty.events.clear();
     write(
@@ -175,7 +174,7 @@ fn long_model() -> C3d {
     m.analog_samples_per_frame = 1;
     m.analog_scales = vec![0.5];
     m.analog_offsets = vec![0];
-    m.analog = (0..frames).map(|f| (f % 2000) as f32 - 1000.0).collect();
+    m.analog_data = (0..frames).map(|f| (f % 2000) as f32 - 1000.0).collect();
     m
 }
 
@@ -203,7 +202,7 @@ fn labels2_model() -> C3d {
     m.analog_samples_per_frame = 1;
     m.analog_scales = (0..n).map(|j| 0.25 * (1 + j % 4) as f32).collect();
     m.analog_offsets = (0..n).map(|j| (j % 3) as i32 * 10).collect();
-    m.analog = (0..frames)
+    m.analog_data = (0..frames)
         .flat_map(|f| (0..n).map(move |j| (j as i32 * 7 - f as i32 * 13) as f32))
         .collect();
     m
@@ -239,7 +238,7 @@ fn small_model() -> C3d {
     m.analog_offsets = vec![0, 100, 2048, 7];
     m.analog_gen_scale = 0.8;
     let spf = m.analog_samples_per_frame;
-    m.analog = (0..frames * spf)
+    m.analog_data = (0..frames * spf)
         .flat_map(|s| {
             let s = s as f32;
             [
@@ -252,14 +251,14 @@ fn small_model() -> C3d {
         })
         .collect();
     m.events = vec![
-        ModelEvent {
+        c3d::model::Event {
             label: "Foot Strike".into(),
             context: "Left".into(),
             description: "heel".into(),
             subject: "synthetic".into(),
             time_s: 0.12,
         },
-        ModelEvent {
+        c3d::model::Event {
             label: "Foot Off".into(),
             context: "Right".into(),
             description: "toe".into(),
@@ -274,12 +273,12 @@ fn small_model() -> C3d {
 fn odd_rate_model() -> C3d {
     let mut m = small_model();
     let frames = 40;
-    let keep: Vec<_> = m.points[..frames * m.point_count()].to_vec();
-    m.points = keep;
+    let keep: Vec<_> = m.point_data[..frames * m.point_count()].to_vec();
+    m.point_data = keep;
     m.frame_count = frames;
     m.point_rate = 200.3;
     m.analog_samples_per_frame = 13;
-    m.analog = (0..frames * 13 * 4)
+    m.analog_data = (0..frames * 13 * 4)
         .map(|i| ((i * 37) % 4001) as f32 - 2000.0)
         .collect();
     m
@@ -292,7 +291,7 @@ fn points_only_model() -> C3d {
     m.analog_descriptions.clear();
     m.analog_scales.clear();
     m.analog_offsets.clear();
-    m.analog.clear();
+    m.analog_data.clear();
     m
 }
 

@@ -10,7 +10,6 @@
 //! analog channel peaks during each drive. A little noise, a 0.12 s marker gap and a slow
 //! drift of the stroke length make it a real-looking test for the detector.
 
-use c3d::model::ModelEvent;
 use c3d::{C3d, Point, Processor, Storage, WriteOptions};
 
 /// Catch frames of the generated strokes as 0-based indices (frame numbers are one more, the
@@ -99,8 +98,8 @@ pub fn rowing() -> C3d {
             analog.push(((force + 4.0 * noise()) / 0.05).round() as f32);
         }
     }
-    m.points = points;
-    m.analog = analog;
+    m.point_data = points;
+    m.analog_data = analog;
     m.set_parameter("POINT", "UNITS", c3d::model::Value::string("mm"));
     m.set_parameter("ANALOG", "UNITS", c3d::model::Value::strings(&["N"], 4));
     m.set_parameter(
@@ -111,7 +110,7 @@ pub fn rowing() -> C3d {
     m.events = CATCHES
         .iter()
         .take(3)
-        .map(|&c| ModelEvent {
+        .map(|&c| c3d::model::Event {
             label: "Catch".into(),
             context: "General".into(),
             description: "handle nearest the post".into(),

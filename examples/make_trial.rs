@@ -96,8 +96,8 @@ pub fn trial(frames: usize) -> C3d {
             }
         }
     }
-    m.points = points;
-    m.analog = analog;
+    m.point_data = points;
+    m.analog_data = analog;
     m.set_parameter("POINT", "UNITS", c3d::model::Value::string("mm"));
     m
 }

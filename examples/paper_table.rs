@@ -15,7 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect()
     };
     let d = signal::distance(&track("LFIN"), &track("ERGO"))?;
-    let seg = detect(&d, file.points().rate, &Config::paper())?;
+    let seg = detect(&d, file.point_info().rate, &Config::paper())?;
     let first = u64::from(file.first_frame());
     for p in &seg.phases {
         println!(

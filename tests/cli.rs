@@ -378,8 +378,8 @@ mod info {
         let lib = data.parse().expect("parse");
         assert_eq!(i.frame_count, lib.frame_count());
         assert_eq!(i.first_frame, lib.first_frame());
-        assert_eq!(i.point_labels, lib.points().labels);
-        assert_eq!(i.analog_labels, lib.analog().labels);
+        assert_eq!(i.point_labels, lib.point_info().labels);
+        assert_eq!(i.analog_labels, lib.analog_info().labels);
     }
 
     /// `info --json` on several files is an array in argument order; each element is what
@@ -536,8 +536,8 @@ mod info {
             let data = c3d::FileData::open(f).expect("open");
             let lib = data.parse().expect("parse");
             assert_eq!(i.frame_count, lib.frame_count(), "{}", i.file);
-            assert_eq!(i.point_labels, lib.points().labels, "{}", i.file);
-            assert_eq!(i.analog_channels, lib.analog().channels, "{}", i.file);
+            assert_eq!(i.point_labels, lib.point_info().labels, "{}", i.file);
+            assert_eq!(i.analog_channels, lib.analog_info().channels, "{}", i.file);
             assert_eq!(i.warnings.len(), lib.warnings().len(), "{}", i.file);
         }
     }
@@ -591,7 +591,7 @@ mod params {
             .collect();
         let data = c3d::FileData::open(&f).expect("open");
         let lib = data.parse().expect("parse");
-        assert_eq!(labels[..26], lib.points().labels[..]);
+        assert_eq!(labels[..26], lib.point_info().labels[..]);
         assert_eq!(lib.layout().data_start_block, 11);
     }
 
@@ -662,7 +662,7 @@ mod export {
         let (header, rows) = csv_rows(&o.stdout);
         let data = c3d::FileData::open(&f).expect("open");
         let lib = data.parse().expect("parse");
-        let labels = &lib.points().labels;
+        let labels = &lib.point_info().labels;
         let mut want = vec!["frame".to_string(), "time".to_string()];
         for l in labels {
             want.extend([format!("{l}_x"), format!("{l}_y"), format!("{l}_z")]);
@@ -735,7 +735,7 @@ mod export {
         for (row, frame) in rows.iter().zip(lib.frames()) {
             for (k, l) in ["pv4", "RFT2", "PV2"].into_iter().enumerate() {
                 let j = lib
-                    .points()
+                    .point_info()
                     .labels
                     .iter()
                     .position(|x| x == l)
@@ -794,7 +794,7 @@ mod export {
             let idx: Vec<usize> = labels
                 .iter()
                 .map(|l| {
-                    lib.points()
+                    lib.point_info()
                         .labels
                         .iter()
                         .position(|x| x == l)
@@ -903,7 +903,7 @@ mod export {
             let (header, rows) = csv_rows(&o.stdout);
             let data = c3d::FileData::open(&f).expect("open");
             let lib = data.parse().expect("parse");
-            let a = lib.analog();
+            let a = lib.analog_info();
             assert_eq!(header[..3], ["frame", "sample", "time"], "{name}");
             assert_eq!(header[3..], a.labels[..], "{name}");
             assert_eq!(
@@ -949,7 +949,7 @@ mod export {
         assert_eq!(h["rate"], 50.0);
         assert_eq!(h["units"], "mm");
         let labels: Vec<String> = serde_json::from_value(h["labels"].clone()).expect("labels");
-        assert_eq!(labels, lib.points().labels);
+        assert_eq!(labels, lib.point_info().labels);
         let mut nulls = 0;
         for (line, frame) in lines[1..].iter().zip(lib.frames()) {
             assert_eq!(line["type"], "frame");
@@ -1034,7 +1034,7 @@ mod export {
         let lines = json_lines(&out);
         let data = c3d::FileData::open(&f).expect("open");
         let lib = data.parse().expect("parse");
-        let a = lib.analog();
+        let a = lib.analog_info();
         assert_eq!(lines.len(), 1 + 450 * 4);
         let h = &lines[0];
         assert_eq!(h["type"], "analog_header");

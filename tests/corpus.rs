@@ -369,8 +369,8 @@ fn excuse(
     match (m.reader, file) {
         ("ezc3d", _)
             if f == "analog"
-                && (parsed.analog().unsigned
-                    || parsed.analog().offsets.iter().any(|&o| o < 0.0))
+                && (parsed.analog_info().unsigned
+                    || parsed.analog_info().offsets.iter().any(|&o| o < 0.0))
                 && agrees_elsewhere("analog") =>
         {
             // Spec (ANALOG:FORMAT, ANALOG:OFFSET): value = (raw − OFFSET) × SCALE × GEN_SCALE,
@@ -549,7 +549,7 @@ fn kistler_analog_matches_ezc3d_sample_by_sample() {
     let refs = reference(&path);
     let data = std::fs::read(&path).expect("file");
     let f = c3d::C3dFile::parse(&data).expect("parses");
-    let spf = f.analog().samples_per_frame;
+    let spf = f.analog_info().samples_per_frame;
     assert_eq!(spf, 10);
     let at = refs["ezc3d"]["analogs_at"].as_object().expect("analogs_at");
     assert!(!at.is_empty());

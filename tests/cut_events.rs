@@ -8,7 +8,7 @@
 
 use std::path::PathBuf;
 
-use c3d::model::{ModelEvent, Value};
+use c3d::model::{self, Value};
 use c3d::write::{to_vec, WriteOptions};
 use c3d::{C3d, Processor, Storage};
 use serde_json::Value as Json;
@@ -41,7 +41,7 @@ fn walk(dir: &TempDir) -> PathBuf {
     m.add_point("LHEE", &heel);
     m.add_point("PELV", &vec![Some([0.0, 0.0, 0.9]); 1000]);
     m.set_parameter("POINT", "UNITS", Value::string("m"));
-    let event = |label: &str, context: &str, frame: usize| ModelEvent {
+    let event = |label: &str, context: &str, frame: usize| model::Event {
         label: label.into(),
         context: context.into(),
         description: String::new(),

@@ -51,11 +51,11 @@ fn sub_range_crop_holds_exactly_the_original_frames() {
         assert_eq!(g.first_frame(), a, "{name}");
         assert_eq!(g.frame_count(), (b - a + 1) as usize, "{name}");
         assert_eq!(g.last_frame(), b, "{name}");
-        assert_eq!(g.points().labels, f.points().labels, "{name}");
-        assert_eq!(g.analog().channels, f.analog().channels, "{name}");
+        assert_eq!(g.point_info().labels, f.point_info().labels, "{name}");
+        assert_eq!(g.analog_info().channels, f.analog_info().channels, "{name}");
         assert_eq!(
-            g.analog().samples_per_frame,
-            f.analog().samples_per_frame,
+            g.analog_info().samples_per_frame,
+            f.analog_info().samples_per_frame,
             "{name}"
         );
         for (k, frame) in g.frames().enumerate() {
@@ -94,11 +94,11 @@ fn dropping_and_renaming_points_keeps_the_rest_raw() {
         .rename_point(1, "RIGHT_FOOT_2");
     let out = e.to_vec().expect("write");
     let g = C3dFile::parse(&out).expect("parses");
-    assert_eq!(g.points().count, 24);
-    assert_eq!(g.points().labels[0], "RIGHT_FOOT_2");
-    assert_eq!(g.points().labels[1..], f.points().labels[3..]);
-    assert_eq!(g.analog().channels, 15);
-    assert_eq!(g.analog().labels[1..], f.analog().labels[2..]);
+    assert_eq!(g.point_info().count, 24);
+    assert_eq!(g.point_info().labels[0], "RIGHT_FOOT_2");
+    assert_eq!(g.point_info().labels[1..], f.point_info().labels[3..]);
+    assert_eq!(g.analog_info().channels, 15);
+    assert_eq!(g.analog_info().labels[1..], f.analog_info().labels[2..]);
     for (fa, fb) in f.frames().zip(g.frames()) {
         assert_eq!(fb.point(0), fa.point(1));
         assert_eq!(fb.point(1), fa.point(3));
@@ -119,7 +119,7 @@ fn set_parameter_changes_one_record_only() {
         .set_parameter("SESSION", "NOTE", c3d::model::Value::string("erg, 20 spm"));
     let out = e.to_vec().expect("write");
     let g = C3dFile::parse(&out).expect("parses");
-    assert_eq!(g.points().units, "m");
+    assert_eq!(g.point_info().units, "m");
     assert_eq!(
         g.parameters()
             .get("SUBJECT", "NAME")
@@ -165,7 +165,7 @@ fn write_to_file_writes_what_to_vec_does() {
             e.frames(f.first_frame() + k / 4, f.first_frame() + k * 3 / 4)
                 .expect("range");
             edits.push(e.clone());
-            if f.points().count > 1 {
+            if f.point_info().count > 1 {
                 e.drop_points(&[0]);
                 edits.push(e);
             }
@@ -207,7 +207,7 @@ fn a_crop_of_the_phasespace_file_without_parameters_is_told_by_its_header() {
         (100, 199, 100)
     );
     assert_eq!(g.parameters().records.len(), 0);
-    assert_eq!(g.points().count, 40);
+    assert_eq!(g.point_info().count, 40);
     for (k, frame) in g.frames().enumerate() {
         assert!(frame.raw() == f.frame(99 + k).expect("frame").raw());
     }

@@ -28,14 +28,14 @@ fn six_encodings_of_eb015_decode_equal() {
         assert_eq!((f.processor(), f.storage()), e);
     }
     let base = &files[0];
-    let scale = base.points().scale.abs();
+    let scale = base.point_info().scale.abs();
     for (name, f) in NAMES.iter().zip(&files).skip(1) {
         assert_eq!(f.frame_count(), base.frame_count(), "{name}");
         assert_eq!(f.first_frame(), base.first_frame(), "{name}");
-        assert_eq!(f.points().labels, base.points().labels, "{name}");
-        assert_eq!(f.analog().labels, base.analog().labels, "{name}");
-        assert_eq!(f.points().rate, base.points().rate, "{name}");
-        assert_eq!(f.analog().rate, base.analog().rate, "{name}");
+        assert_eq!(f.point_info().labels, base.point_info().labels, "{name}");
+        assert_eq!(f.analog_info().labels, base.analog_info().labels, "{name}");
+        assert_eq!(f.point_info().rate, base.point_info().rate, "{name}");
+        assert_eq!(f.analog_info().rate, base.analog_info().rate, "{name}");
         assert_eq!(f.events(), base.events(), "{name}");
         let mut analog_a = vec![0.0; 64];
         let mut analog_b = vec![0.0; 64];

@@ -47,7 +47,7 @@ fn numbered(dir: &TempDir, first: u32) -> PathBuf {
         .collect();
     m.add_point("HAND", &hand);
     m.add_point("BASE", &vec![Some([0.0, 0.0, 600.0]); FRAMES]);
-    for (k, p) in m.points.iter_mut().enumerate() {
+    for (k, p) in m.point_data.iter_mut().enumerate() {
         if p.is_valid() {
             *p = Point {
                 residual: 0.5 + (k % 3) as f32,
@@ -62,7 +62,7 @@ fn numbered(dir: &TempDir, first: u32) -> PathBuf {
     m.analog_samples_per_frame = 2;
     m.analog_scales = vec![1.0, 1.0];
     m.analog_offsets = vec![0, 0];
-    m.analog = (0..FRAMES * 2)
+    m.analog_data = (0..FRAMES * 2)
         .flat_map(|i| [-6.094582 + i as f32 * 0.001, 700.0 - i as f32 * 0.25])
         .collect();
     let time = |frame: i64| ((frame - origin(first)) as f64 / f64::from(RATE)) as f32;
@@ -406,7 +406,7 @@ fn unknown_names_get_the_closest() {
     m.analog_descriptions = vec![String::new(); m.analog_labels.len()];
     m.analog_scales = vec![1.0; m.analog_labels.len()];
     m.analog_offsets = vec![0; m.analog_labels.len()];
-    m.analog = vec![0.0; m.analog_labels.len()];
+    m.analog_data = vec![0.0; m.analog_labels.len()];
     let p = dir.path("many.c3d");
     let bytes = to_vec(&m, &WriteOptions::new(Processor::Intel, Storage::Float32)).expect("writes");
     std::fs::write(&p, bytes).expect("written");

@@ -236,7 +236,7 @@ fn every_lab_foot_strike_has_a_boundary_on_the_heel_forward_extreme() {
     for g in &GAIT {
         let data = std::fs::read(corpus_file(g.file)).expect("file");
         let f = c3d::C3dFile::parse(&data).expect("parses");
-        let rate = f.points().rate;
+        let rate = f.point_info().rate;
         let first = i64::from(f.first_frame());
         let mut strikes: Vec<i64> = f
             .events()
@@ -341,7 +341,7 @@ fn sample_distance() -> (Vec<f64>, f64) {
             .collect()
     };
     let d = motion_phases::signal::distance(&track("LFIN"), &track("ERGO")).expect("distance");
-    (d, f.points().rate)
+    (d, f.point_info().rate)
 }
 
 #[test]

@@ -263,7 +263,7 @@ fn a_frame_0_file_has_a_time_axis_from_0_to_its_duration() {
     }
     let bytes = renumbered(0);
     let f = c3d::C3dFile::parse(&bytes).expect("parses");
-    let duration = (f.frame_count() - 1) as f64 / f.points().rate;
+    let duration = (f.frame_count() - 1) as f64 / f.point_info().rate;
     let ticks = time_ticks(&plots[0]);
     assert!(ticks.len() >= 3, "{ticks:?}");
     assert_eq!(ticks.first(), Some(&0.0), "{ticks:?}");

@@ -47,7 +47,11 @@ fn corpus_converts_to_every_encoding_and_back() {
                 "{what}: not byte-stable"
             );
             let back = read_back(&to_vec(&converted_model, &back_options).expect("convert back"));
-            let step = C3dFile::parse(&bytes).expect("parse").points().scale.abs();
+            let step = C3dFile::parse(&bytes)
+                .expect("parse")
+                .point_info()
+                .scale
+                .abs();
             let (tol, res_tol) = match (file.storage(), storage) {
                 (Storage::Float32, Storage::Float32) => (0.0, 0.0),
                 (Storage::Int16, Storage::Int16) => (0.0, 0.0),
@@ -57,7 +61,7 @@ fn corpus_converts_to_every_encoding_and_back() {
                     let s = step;
                     (
                         s / 2.0 * 1.0001,
-                        s / 2.0 * 1.0001 + file.points().scale.abs(),
+                        s / 2.0 * 1.0001 + file.point_info().scale.abs(),
                     )
                 }
             };
@@ -136,11 +140,11 @@ fn int16_conversion_errs_by_at_most_a_step_of_the_range() {
         let bytes = to_vec(&model, &WriteOptions::new(file.processor(), Storage::Int16))
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         let back = C3dFile::parse(&bytes).expect("parses");
-        let a = file.analog();
+        let a = file.analog_info();
         if file.storage() == Storage::Int16 {
             // The source's own codes are kept.
             let again = C3d::from_file(&back);
-            assert_eq!(again.analog, model.analog, "{name}: analog codes");
+            assert_eq!(again.analog_data, model.analog_data, "{name}: analog codes");
             continue;
         }
         float_sources += 1;

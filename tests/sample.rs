@@ -99,7 +99,7 @@ fn cut_finds_every_stroke_and_writes_each_phase() {
         let g = c3d::C3dFile::parse(&bytes).expect("phase file parses");
         assert_eq!(u64::from(g.first_frame()), start);
         assert_eq!(u64::from(g.last_frame()), end);
-        assert_eq!(g.analog().samples_per_frame, 10);
+        assert_eq!(g.analog_info().samples_per_frame, 10);
         for (i, frame) in g.frames().enumerate() {
             let orig = f.frame((start - 1) as usize + i).expect("frame");
             assert!(frame.raw() == orig.raw());

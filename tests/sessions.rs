@@ -114,7 +114,7 @@ fn session_with_travel(odd: Option<usize>, travel: f32) -> Vec<u8> {
     if let Some(k) = odd {
         let (a, b) = (make_sample::CATCHES[k - 1], make_sample::CATCHES[k]);
         for i in a..=b {
-            let p = &mut m.points[i * labels + lfin];
+            let p = &mut m.point_data[i * labels + lfin];
             if p.residual >= 0.0 {
                 // At the catch the hand is 380 mm from the post; scale the travel beyond it.
                 p.x = 380.0 + travel * (p.x - 380.0);
@@ -123,7 +123,7 @@ fn session_with_travel(odd: Option<usize>, travel: f32) -> Vec<u8> {
     }
     m.events = make_sample::CATCHES
         .iter()
-        .map(|&c| c3d::model::ModelEvent {
+        .map(|&c| c3d::model::Event {
             label: "Catch".into(),
             context: "General".into(),
             description: String::new(),

@@ -322,7 +322,7 @@ fn write_analog(
     m.analog_scales = vec![1.0];
     m.analog_offsets = vec![0];
     let rate = frame_rate * per_frame as f64;
-    m.analog = (0..frames * per_frame)
+    m.analog_data = (0..frames * per_frame)
         .map(|k| (value(k as f64 / rate) + noise * rng.normal()) as f32)
         .collect();
     m.set_parameter(

@@ -9,8 +9,8 @@ fn exercise(data: &[u8]) {
     let Ok(f) = c3d::C3dFile::parse(data) else {
         return;
     };
-    let mut points = vec![c3d::Point::default(); f.points().count];
-    let mut analog = vec![0.0; f.analog().channels * f.analog().samples_per_frame];
+    let mut points = vec![c3d::Point::default(); f.point_info().count];
+    let mut analog = vec![0.0; f.analog_info().channels * f.analog_info().samples_per_frame];
     let mut n = 0;
     for frame in f.frames() {
         frame.points_into(&mut points);
@@ -19,7 +19,7 @@ fn exercise(data: &[u8]) {
     }
     assert_eq!(n, f.frame_count());
     assert!(f.frame_count() * f.layout().frame_size <= data.len());
-    for j in 0..f.points().count.min(3) {
+    for j in 0..f.point_info().count.min(3) {
         assert_eq!(f.trajectory(j).len(), f.frame_count());
     }
 }

@@ -173,8 +173,8 @@ fn walk_parameters(f: &C3dFile<'_>) {
 /// Every frame, point, sample, trajectory and channel, checked against each other.
 fn walk_frames(f: &C3dFile<'_>) {
     let layout = *f.layout();
-    let pc = f.points().count;
-    let (ch, spf) = (f.analog().channels, f.analog().samples_per_frame);
+    let pc = f.point_info().count;
+    let (ch, spf) = (f.analog_info().channels, f.analog_info().samples_per_frame);
     let words = ch * spf;
     let end = layout
         .frame_size
@@ -294,7 +294,7 @@ fn walk_frames(f: &C3dFile<'_>) {
     }
     assert!(f.analog_channel(ch).is_empty());
 
-    let labels = &f.points().labels;
+    let labels = &f.point_info().labels;
     assert_eq!(labels.len(), pc, "point labels");
     for l in labels {
         let k = f.point_index(l);
@@ -303,7 +303,7 @@ fn walk_frames(f: &C3dFile<'_>) {
             "point label {l:?} is not found"
         );
     }
-    let labels = &f.analog().labels;
+    let labels = &f.analog_info().labels;
     assert_eq!(labels.len(), ch, "analog labels");
     for l in labels {
         let k = f.analog_index(l);
@@ -330,7 +330,7 @@ fn same_point(a: &Point, b: &Point) -> bool {
 
 /// Every point of every frame, frame by frame.
 fn all_points(f: &C3dFile<'_>) -> Vec<Point> {
-    let pc = f.points().count;
+    let pc = f.point_info().count;
     let mut out = Vec::with_capacity(f.frame_count() * pc);
     let mut buf = vec![Point::default(); pc];
     for frame in f.frames() {
@@ -373,12 +373,16 @@ pub fn roundtrip(data: &[u8]) -> Outcome {
     assert_eq!(g.processor(), f.processor(), "processor");
     assert_eq!(g.storage(), f.storage(), "storage");
     assert_eq!(g.frame_count(), f.frame_count(), "frame count");
-    assert_eq!(g.points().labels, f.points().labels, "point labels");
-    assert_eq!(g.analog().labels, f.analog().labels, "analog labels");
+    assert_eq!(g.point_info().labels, f.point_info().labels, "point labels");
+    assert_eq!(
+        g.analog_info().labels,
+        f.analog_info().labels,
+        "analog labels"
+    );
     let (a, b) = (all_points(&f), all_points(&g));
     assert_eq!(a.len(), b.len(), "points");
-    let pc = f.points().count.max(1);
-    let step = g.points().scale.abs();
+    let pc = f.point_info().count.max(1);
+    let step = g.point_info().scale.abs();
     for (k, (p, q)) in a.iter().zip(&b).enumerate() {
         let at = format!("frame {}, point {}", k / pc, k % pc);
         assert_eq!(
@@ -445,18 +449,18 @@ pub fn encodings_agree(data: &[u8]) -> Outcome {
         assert_eq!(g.storage(), Storage::Float32, "{p}: storage");
         assert_eq!(g.frame_count(), intel.frame_count(), "{p}: frame count");
         assert_eq!(
-            g.points().labels,
-            intel.points().labels,
+            g.point_info().labels,
+            intel.point_info().labels,
             "{p}: point labels"
         );
         assert_eq!(
-            g.analog().labels,
-            intel.analog().labels,
+            g.analog_info().labels,
+            intel.analog_info().labels,
             "{p}: analog labels"
         );
         let points = all_points(g);
         assert_eq!(points.len(), reference.len(), "{p}: points");
-        let pc = intel.points().count.max(1);
+        let pc = intel.point_info().count.max(1);
         for (k, (a, b)) in reference.iter().zip(&points).enumerate() {
             let at = format!("{p}: frame {}, point {}", k / pc, k % pc);
             assert_eq!(
@@ -549,11 +553,15 @@ pub fn crop(data: &[u8]) -> Outcome {
         "frames in the crop to {first}..{last}"
     );
     assert_eq!(g.last_frame(), last, "last frame of the crop");
-    assert_eq!(g.points().labels, f.points().labels, "point labels");
-    assert_eq!(g.analog().channels, f.analog().channels, "analog channels");
+    assert_eq!(g.point_info().labels, f.point_info().labels, "point labels");
     assert_eq!(
-        g.analog().samples_per_frame,
-        f.analog().samples_per_frame,
+        g.analog_info().channels,
+        f.analog_info().channels,
+        "analog channels"
+    );
+    assert_eq!(
+        g.analog_info().samples_per_frame,
+        f.analog_info().samples_per_frame,
         "analog samples per frame"
     );
     assert_eq!(g.layout().frame_size, f.layout().frame_size, "frame size");

@@ -231,15 +231,6 @@ pub struct HeaderEvent {
     pub display: bool,
 }
 
-/// The earlier name of [`Record`], kept so that code written against it still compiles.
-pub type ModelRecord = Record;
-
-/// The earlier name of [`Event`], kept so that code written against it still compiles.
-pub type ModelEvent = Event;
-
-/// The earlier name of [`HeaderEvent`], kept so that code written against it still compiles.
-pub type ModelHeaderEvent = HeaderEvent;
-
 /// An owned C3D file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct C3d {
@@ -258,8 +249,8 @@ pub struct C3d {
     pub point_labels: Vec<String>,
     /// POINT:DESCRIPTIONS, one per point.
     pub point_descriptions: Vec<String>,
-    /// Points, frame by frame: `frame_count × point_labels.len()`.
-    pub points: Vec<Point>,
+    /// The points, frame by frame: `frame_count × point_labels.len()` (see [`C3d::point`]).
+    pub point_data: Vec<Point>,
     /// ANALOG:LABELS, one per channel.
     pub analog_labels: Vec<String>,
     /// ANALOG:DESCRIPTIONS, one per channel.
@@ -275,7 +266,7 @@ pub struct C3d {
     /// ANALOG:FORMAT UNSIGNED.
     pub analog_unsigned: bool,
     /// Raw analog samples as stored, before offset and scale: frame, then sample, then channel.
-    pub analog: Vec<f32>,
+    pub analog_data: Vec<f32>,
     /// The EVENT group's events.
     pub events: Vec<Event>,
     /// The header's event slots (up to 18); when empty, the writer fills them from `events`.
@@ -295,7 +286,7 @@ impl Default for C3d {
             max_interpolation_gap: 0,
             point_labels: Vec::new(),
             point_descriptions: Vec::new(),
-            points: Vec::new(),
+            point_data: Vec::new(),
             analog_labels: Vec::new(),
             analog_descriptions: Vec::new(),
             analog_samples_per_frame: 1,
@@ -303,7 +294,7 @@ impl Default for C3d {
             analog_offsets: Vec::new(),
             analog_gen_scale: 1.0,
             analog_unsigned: false,
-            analog: Vec::new(),
+            analog_data: Vec::new(),
             events: Vec::new(),
             header_events: Vec::new(),
             records: Vec::new(),
@@ -332,14 +323,14 @@ impl C3d {
 
     /// Point `j` of frame `i` (0-based).
     pub fn point(&self, frame: usize, j: usize) -> Option<&Point> {
-        self.points.get(frame * self.point_count() + j)
+        self.point_data.get(frame * self.point_count() + j)
     }
 
     /// An analog sample, scaled: (raw − OFFSET) × SCALE × GEN_SCALE.
     pub fn analog_value(&self, frame: usize, sample: usize, channel: usize) -> Option<f64> {
         let ch = self.analog_channels();
         let at = (frame * self.analog_samples_per_frame + sample) * ch + channel;
-        let raw = f64::from(*self.analog.get(at)?);
+        let raw = f64::from(*self.analog_data.get(at)?);
         let offset = f64::from(*self.analog_offsets.get(channel)?);
         let scale = f64::from(*self.analog_scales.get(channel)?);
         Some((raw - offset) * scale * f64::from(self.analog_gen_scale))
@@ -355,7 +346,7 @@ impl C3d {
         let frames = self.frame_count;
         let mut points = Vec::with_capacity(frames * (old + 1));
         for f in 0..frames {
-            points.extend_from_slice(self.points.get(f * old..(f + 1) * old).unwrap_or(&[]));
+            points.extend_from_slice(self.point_data.get(f * old..(f + 1) * old).unwrap_or(&[]));
             points.push(match trajectory.get(f).copied().flatten() {
                 Some([x, y, z]) => Point {
                     x,
@@ -370,7 +361,7 @@ impl C3d {
                 },
             });
         }
-        self.points = points;
+        self.point_data = points;
         self.point_labels.push(label.to_string());
         self.point_descriptions.push(String::new());
     }
@@ -399,8 +390,8 @@ impl C3d {
     /// Copies a parsed file into an owned model: every point, raw analog sample, event and
     /// parameter record.
     pub fn from_file(file: &C3dFile<'_>) -> C3d {
-        let points_info = file.points();
-        let analog_info = file.analog();
+        let points_info = file.point_info();
+        let analog_info = file.analog_info();
         let mut points = Vec::with_capacity(file.frame_count() * points_info.count);
         let mut buf = vec![Point::default(); points_info.count];
         let mut analog = Vec::with_capacity(
@@ -443,7 +434,7 @@ impl C3d {
             max_interpolation_gap: header.max_interpolation_gap,
             point_labels: points_info.labels.clone(),
             point_descriptions: points_info.descriptions.clone(),
-            points,
+            point_data: points,
             analog_labels: analog_info.labels.clone(),
             analog_descriptions: analog_info.descriptions.clone(),
             analog_samples_per_frame: analog_info.samples_per_frame,
@@ -455,7 +446,7 @@ impl C3d {
                 .collect(),
             analog_gen_scale: analog_info.gen_scale as f32,
             analog_unsigned: analog_info.unsigned,
-            analog,
+            analog_data: analog,
             // As stored (the file's `events()` are in time order): the model is the file's
             // contents, and a rewrite keeps the EVENT group's order.
             events: crate::read::events::stored(

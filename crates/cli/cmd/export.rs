@@ -75,7 +75,7 @@ fn rows(
     path: &std::path::Path,
     err: &mut dyn Write,
 ) -> std::ops::Range<usize> {
-    let a = file.analog();
+    let a = file.analog_info();
     let nothing = if analog {
         (a.channels == 0).then(|| match a.samples_per_frame {
             0 | 1 => "the file has no analog channels: no sample rows".to_string(),
@@ -104,7 +104,7 @@ pub fn select_markers(
     path: &std::path::Path,
 ) -> Result<Vec<usize>, CliError> {
     if names.is_empty() {
-        return Ok((0..file.points().count).collect());
+        return Ok((0..file.point_info().count).collect());
     }
     names
         .iter()
@@ -113,7 +113,7 @@ pub fn select_markers(
                 CliError::msg(format!(
                     "{}: {}",
                     path.display(),
-                    super::unknown_name("marker", n, &file.points().labels, path)
+                    super::unknown_name("marker", n, &file.point_info().labels, path)
                 ))
             })
         })
@@ -128,7 +128,7 @@ fn select_channels(
     path: &std::path::Path,
 ) -> Result<Vec<usize>, CliError> {
     if names.is_empty() {
-        return Ok((0..file.analog().channels).collect());
+        return Ok((0..file.analog_info().channels).collect());
     }
     names
         .iter()
@@ -137,7 +137,7 @@ fn select_channels(
                 CliError::msg(format!(
                     "{}: {}",
                     path.display(),
-                    super::unknown_name("analog channel", n, &file.analog().labels, path)
+                    super::unknown_name("analog channel", n, &file.analog_info().labels, path)
                 ))
             })
         })
@@ -151,7 +151,7 @@ fn points_csv(
     rows: std::ops::Range<usize>,
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let labels = &file.points().labels;
+    let labels = &file.point_info().labels;
     let mut header = vec!["frame".to_string(), "time".to_string()];
     for &j in selected {
         let label = &labels[j];
@@ -166,7 +166,7 @@ fn points_csv(
     }
     csv_header(out, &header)?;
     let clock = file.clock();
-    let mut points = vec![c3d::Point::default(); file.points().count];
+    let mut points = vec![c3d::Point::default(); file.point_info().count];
     let mut row = Rows::new();
     for frame in file.frames().skip(rows.start).take(rows.len()) {
         frame.points_into(&mut points);
@@ -345,7 +345,7 @@ fn points_json(
     rows: std::ops::Range<usize>,
     w: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let info = file.points();
+    let info = file.point_info();
     json_line(
         w,
         &Line::Header {
@@ -438,7 +438,7 @@ fn analog_csv(
     rows: std::ops::Range<usize>,
     w: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let a = file.analog();
+    let a = file.analog_info();
     let mut header = vec!["frame".to_string(), "sample".into(), "time".into()];
     header.extend(channels.iter().map(|&c| a.labels[c].clone()));
     csv_header(w, &header)?;
@@ -467,7 +467,7 @@ fn analog_csv(
 
 /// The time of sample `sample` of `frame`, on the file's clock ([`c3d::Clock`]).
 fn analog_time(file: &c3d::C3dFile<'_>, frame: &c3d::Frame<'_>, sample: usize) -> f64 {
-    let a = file.analog();
+    let a = file.analog_info();
     file.clock()
         .sample_time(frame_number(frame), sample, a.samples_per_frame, a.rate)
 }
@@ -484,7 +484,7 @@ fn analog_json(
     rows: std::ops::Range<usize>,
     w: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let a = file.analog();
+    let a = file.analog_info();
     let units: Vec<String> = channels
         .iter()
         .map(|&c| a.units.get(c).cloned().unwrap_or_default())

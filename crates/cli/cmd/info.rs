@@ -80,14 +80,14 @@ impl Info {
             first_frame: f.first_frame(),
             last_frame: f.last_frame(),
             frame_count: f.frame_count(),
-            point_count: f.points().count,
-            point_rate: f.points().rate,
-            point_units: f.points().units.clone(),
-            analog_channels: f.analog().channels,
-            analog_rate: f.analog().rate,
-            analog_samples_per_frame: f.analog().samples_per_frame,
-            point_labels: f.points().labels.clone(),
-            analog_labels: f.analog().labels.clone(),
+            point_count: f.point_info().count,
+            point_rate: f.point_info().rate,
+            point_units: f.point_info().units.clone(),
+            analog_channels: f.analog_info().channels,
+            analog_rate: f.analog_info().rate,
+            analog_samples_per_frame: f.analog_info().samples_per_frame,
+            point_labels: f.point_info().labels.clone(),
+            analog_labels: f.analog_info().labels.clone(),
             events: f
                 .events()
                 .iter()
@@ -189,7 +189,7 @@ fn write_text(out: &mut dyn Write, info: &Info, file: &c3d::C3dFile<'_>) -> Resu
         } else {
             &info.point_units
         },
-        file.points().scale
+        file.point_info().scale
     )?;
     writeln!(
         out,
@@ -197,7 +197,7 @@ fn write_text(out: &mut dyn Write, info: &Info, file: &c3d::C3dFile<'_>) -> Resu
         crate::numbers::count(info.analog_channels, "channel", "channels"),
         crate::numbers::count(info.analog_samples_per_frame, "sample", "samples"),
         info.analog_rate,
-        if file.analog().unsigned {
+        if file.analog_info().unsigned {
             ", unsigned"
         } else {
             ""

@@ -62,7 +62,7 @@ pub(crate) fn find_marker(
     name: &str,
     path: &std::path::Path,
 ) -> Result<Option<usize>, CliError> {
-    let labels = &file.points().labels;
+    let labels = &file.point_info().labels;
     if !name.contains(':') && !labels.iter().any(|l| l.eq_ignore_ascii_case(name)) {
         let matching: Vec<&str> = labels
             .iter()

@@ -123,14 +123,22 @@ impl<'a> C3dFile<'a> {
         self.layout.storage
     }
 
-    /// The 3-D points' description.
-    pub fn points(&self) -> &PointInfo {
+    /// The 3-D points' description: count, labels, scale, rate, units (the data is in each
+    /// [`Frame`], or across frames in [`C3dFile::trajectory`]).
+    pub fn point_info(&self) -> &PointInfo {
         &self.points
     }
 
-    /// The analog channels' description.
-    pub fn analog(&self) -> &AnalogInfo {
+    /// The analog channels' description: count, labels, scales, rate (the data is in each
+    /// [`Frame`], or across frames in [`C3dFile::analog_channel`]).
+    pub fn analog_info(&self) -> &AnalogInfo {
         &self.analog
+    }
+
+    /// The point rate, frames per second (POINT:RATE, or header words 11–12):
+    /// [`PointInfo::rate`], the rate that [`C3dFile::clock`] counts in.
+    pub fn rate(&self) -> f64 {
+        self.points.rate
     }
 
     /// Header and EVENT-group events in time order (a stable sort: events at the same time
@@ -1127,7 +1135,7 @@ mod tests {
         m.analog_samples_per_frame = 3;
         m.analog_scales = vec![1.0, 0.5];
         m.analog_offsets = vec![0, 10];
-        m.analog = (0..frames)
+        m.analog_data = (0..frames)
             .flat_map(|i| (0..3).flat_map(move |s| (0..2).map(move |c| (i, s, c))))
             .map(|(i, s, c)| f(i, s, c))
             .collect();
@@ -1166,7 +1174,7 @@ mod tests {
         // No frames: no means.
         let bytes = analog_file(0, |_, _, _| 1.0);
         let file = super::C3dFile::parse(&bytes).expect("parses");
-        assert_eq!(file.analog().channels, 2);
+        assert_eq!(file.analog_info().channels, 2);
         assert!(file.analog_frame_means(0).is_empty());
     }
 

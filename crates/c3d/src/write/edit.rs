@@ -197,8 +197,8 @@ impl Selection {
     /// Checks the dropped indices and works out what is kept.
     fn new(editor: &Editor<'_, '_>) -> Result<Selection, WriteError> {
         let file = editor.file;
-        let n_points = file.points().count;
-        let channels = file.analog().channels;
+        let n_points = file.point_info().count;
+        let channels = file.analog_info().channels;
         if let Some(i) = editor.drop_points.iter().find(|&&i| i >= n_points) {
             return Err(WriteError::NoSuchPoint {
                 index: *i,
@@ -253,7 +253,7 @@ impl Selection {
 
     /// The size of an output frame.
     fn frame_size(&self, file: &C3dFile<'_>) -> usize {
-        let spf = file.analog().samples_per_frame;
+        let spf = file.analog_info().samples_per_frame;
         (self.new_points * 4 + self.new_channels * spf) * file.storage().word_size()
     }
 }
@@ -295,8 +295,8 @@ impl EditPlan {
     /// The parameter records the edit changes, keyed by record index.
     fn changes(editor: &Editor<'_, '_>, sel: &Selection) -> Result<Changes, WriteError> {
         let file = editor.file;
-        let n_points = file.points().count;
-        let channels = file.analog().channels;
+        let n_points = file.point_info().count;
+        let channels = file.analog_info().channels;
         let mut changes = Changes::new(file);
         // A full-range crop changes nothing, even where the file's own counts disagree.
         if sel.range_changed {
@@ -455,7 +455,7 @@ impl EditPlan {
             put16(&mut header, spec::header::DATA_START, block);
         }
         if sel.drops {
-            let words = sel.new_channels * file.analog().samples_per_frame;
+            let words = sel.new_channels * file.analog_info().samples_per_frame;
             put16(
                 &mut header,
                 spec::header::POINT_COUNT,
@@ -506,9 +506,9 @@ impl EditPlan {
     ) -> Result<usize, WriteError> {
         let sel = &self.sel;
         let layout = file.layout();
-        let n_points = file.points().count;
-        let channels = file.analog().channels;
-        let spf = file.analog().samples_per_frame;
+        let n_points = file.point_info().count;
+        let channels = file.analog_info().channels;
+        let spf = file.analog_info().samples_per_frame;
         let fs = layout.frame_size;
         let frames = self.frame_bytes(file);
         if !sel.drops {
@@ -1518,7 +1518,7 @@ mod tests {
         e.rename_point(0, &long[..spec::MAX_STRING_ENTRY]);
         let out = e.to_vec().unwrap();
         let back = C3dFile::parse(&out).unwrap();
-        assert_eq!(back.points().labels, [&long[..255]]);
+        assert_eq!(back.point_info().labels, [&long[..255]]);
     }
 
     /// [`sample`] with its frame range moved to start at `first` (header words 4 and 5).
@@ -1686,7 +1686,7 @@ mod tests {
         let g = e.to_vec().unwrap();
         let g = C3dFile::parse(&g).unwrap();
         assert_eq!(
-            (g.points().count, g.frame_count(), g.first_frame()),
+            (g.point_info().count, g.frame_count(), g.first_frame()),
             (0, 10, 6)
         );
         // Frame 0 alone: a POINT group is added, with POINT:FRAMES = 1.

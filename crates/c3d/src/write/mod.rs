@@ -479,7 +479,7 @@ fn write_frames<W: Write>(
     for frame in 0..model.frame_count {
         buf.clear();
         for pt in model
-            .points
+            .point_data
             .get(frame * n_points..(frame + 1) * n_points)
             .unwrap_or(&[])
         {
@@ -494,7 +494,7 @@ fn write_frames<W: Write>(
             )?;
         }
         let raw = model
-            .analog
+            .analog_data
             .get(frame * per_frame_analog..(frame + 1) * per_frame_analog)
             .unwrap_or(&[]);
         for (i, &v) in raw.iter().enumerate() {
@@ -629,7 +629,7 @@ mod tests {
     fn inconsistent_shapes_name_their_counts() {
         let mut m = C3d::new(100.0);
         m.add_point("A", &[Some([0.0; 3]); 3]);
-        m.points.pop();
+        m.point_data.pop();
         assert!(matches!(
             to_vec(&m, &WriteOptions::default()),
             Err(WriteError::PointsShape {

@@ -30,9 +30,9 @@ impl Plan {
         let channels = model.analog_channels();
         let frames = model.frame_count;
         let expect_points = frames.checked_mul(n_points);
-        if expect_points != Some(model.points.len()) {
+        if expect_points != Some(model.point_data.len()) {
             return Err(WriteError::PointsShape {
-                points: model.points.len(),
+                points: model.point_data.len(),
                 frames,
                 labels: n_points,
             });
@@ -47,9 +47,9 @@ impl Plan {
         let expect_analog = frames
             .checked_mul(spf)
             .and_then(|v| v.checked_mul(channels));
-        if expect_analog != Some(model.analog.len()) {
+        if expect_analog != Some(model.analog_data.len()) {
             return Err(WriteError::AnalogShape {
-                samples: model.analog.len(),
+                samples: model.analog_data.len(),
                 frames,
                 samples_per_frame: spf,
                 channels,
@@ -152,7 +152,7 @@ fn analog_recoding(model: &C3d) -> Vec<Option<Recode>> {
             };
             let offset = f64::from(model.analog_offsets.get(c).copied().unwrap_or(0));
             let samples = model
-                .analog
+                .analog_data
                 .iter()
                 .skip(c)
                 .step_by(channels)
@@ -226,7 +226,7 @@ fn int16_scale(model: &C3d) -> Result<f32, WriteError> {
     let mut max_abs = 0f32;
     let mut max_residual = 0f32;
     let mut codes = true;
-    for (i, point) in model.points.iter().enumerate() {
+    for (i, point) in model.point_data.iter().enumerate() {
         if point.is_valid() {
             if !(point.x.is_finite() && point.y.is_finite() && point.z.is_finite()) {
                 return Err(WriteError::NonFinite {

@@ -40,8 +40,8 @@ pub fn assert_same_data(a: &C3d, b: &C3d, tol: f32, res_tol: f32, what: &str) {
         "{what}: analog format"
     );
     assert_eq!(a.events, b.events, "{what}: events");
-    assert_eq!(a.points.len(), b.points.len(), "{what}: points");
-    for (i, (p, q)) in a.points.iter().zip(&b.points).enumerate() {
+    assert_eq!(a.point_data.len(), b.point_data.len(), "{what}: points");
+    for (i, (p, q)) in a.point_data.iter().zip(&b.point_data).enumerate() {
         assert_eq!(p.is_valid(), q.is_valid(), "{what}: validity of point {i}");
         if p.is_valid() {
             assert_eq!(p.cameras, q.cameras, "{what}: cameras of point {i}");
@@ -66,7 +66,11 @@ pub fn assert_same_data(a: &C3d, b: &C3d, tol: f32, res_tol: f32, what: &str) {
             }
         }
     }
-    assert_eq!(a.analog.len(), b.analog.len(), "{what}: analog count");
+    assert_eq!(
+        a.analog_data.len(),
+        b.analog_data.len(),
+        "{what}: analog count"
+    );
     // Raw samples may be re-coded to fit int16 (a new offset, and a coarser step where the
     // values span more than 16 bits), so compare the scaled values:
     // (raw − OFFSET) × SCALE × GEN_SCALE, within half the coarser step.

@@ -11,7 +11,6 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 
-use c3d::model::ModelEvent;
 use c3d::write::{to_vec, WriteOptions};
 use c3d::{C3d, C3dFile, Point, Processor, Storage};
 
@@ -292,7 +291,7 @@ fn seed_model(frames: usize, with_points: bool, channels: usize) -> C3d {
                 .collect();
             m.add_point(label, &t);
         }
-        for (k, p) in m.points.iter_mut().enumerate() {
+        for (k, p) in m.point_data.iter_mut().enumerate() {
             if p.is_valid() {
                 *p = Point {
                     residual: 0.1 * (k % 4) as f32,
@@ -312,19 +311,19 @@ fn seed_model(frames: usize, with_points: bool, channels: usize) -> C3d {
         m.analog_scales.push(0.01 * (c + 1) as f32);
         m.analog_offsets.push(10 * c as i32);
     }
-    m.analog = (0..frames * 2 * channels)
+    m.analog_data = (0..frames * 2 * channels)
         .map(|i| (i as f32 * 37.0) % 2000.0 - 1000.0)
         .collect();
     if channels > 0 && with_points {
         m.events = vec![
-            ModelEvent {
+            c3d::model::Event {
                 label: "Foot Strike".into(),
                 context: "Left".into(),
                 description: "heel contact".into(),
                 subject: "S1".into(),
                 time_s: 0.01,
             },
-            ModelEvent {
+            c3d::model::Event {
                 label: "Foot Off".into(),
                 context: "Right".into(),
                 description: String::new(),

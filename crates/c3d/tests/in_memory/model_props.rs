@@ -2,7 +2,7 @@
 //! int16 within half the scale), every extra parameter comes back with its type, dimensions,
 //! value and locked flag, and writing what was read gives the same bytes.
 
-use c3d::model::{ModelEvent, ModelRecord, Value};
+use c3d::model::{self, Value};
 use c3d::write::{to_vec, WriteOptions};
 use c3d::{C3d, C3dFile, Point, Storage};
 use proptest::prelude::*;
@@ -38,7 +38,7 @@ fn arb_value() -> impl Strategy<Value = Value> {
     })
 }
 
-fn arb_extra_records() -> impl Strategy<Value = Vec<ModelRecord>> {
+fn arb_extra_records() -> impl Strategy<Value = Vec<model::Record>> {
     prop::collection::vec(
         (
             any::<bool>(),
@@ -50,14 +50,14 @@ fn arb_extra_records() -> impl Strategy<Value = Vec<ModelRecord>> {
         let mut out = Vec::new();
         for (g, (locked, params)) in groups.into_iter().enumerate() {
             let id = 100 + g as u8;
-            out.push(ModelRecord::Group {
+            out.push(model::Record::Group {
                 id,
                 name: format!("EXTRA{g}"),
                 locked,
                 description: format!("generated group {g}"),
             });
             for (k, (locked, value)) in params.into_iter().enumerate() {
-                out.push(ModelRecord::Parameter {
+                out.push(model::Record::Parameter {
                     group_id: id,
                     name: format!("P{k}"),
                     locked,
@@ -104,7 +104,7 @@ prop_compose! {
         // otherwise cost too much to shrink).
         let mut state = seed | 1;
         let mut next = move || { state ^= state << 13; state ^= state >> 7; state ^= state << 17; state };
-        m.points = (0..frames * n_points).map(|_| {
+        m.point_data = (0..frames * n_points).map(|_| {
             let r = next();
             if r % 9 == 0 {
                 Point { residual: -1.0, ..Point::default() }
@@ -119,11 +119,11 @@ prop_compose! {
         m.analog_unsigned = unsigned;
         m.analog_scales = (0..channels).map(|c| 0.001 * (c + 1) as f32).collect();
         m.analog_offsets = (0..channels).map(|c| if unsigned { 32768 } else { c as i32 * 10 - 20 }).collect();
-        m.analog = (0..frames * spf * channels).map(|_| {
+        m.analog_data = (0..frames * spf * channels).map(|_| {
             let r = next();
             if unsigned { (r % 65536) as f32 } else { (r % 65536) as f32 - 32768.0 }
         }).collect();
-        m.events = events.into_iter().map(|(label, context, frame)| ModelEvent {
+        m.events = events.into_iter().map(|(label, context, frame)| model::Event {
             label, context, description: String::new(), subject: String::new(), time_s: frame as f32 / rate,
         }).collect();
         m.records = extra;
@@ -131,12 +131,12 @@ prop_compose! {
     }
 }
 
-fn extra_records(m: &C3d) -> Vec<ModelRecord> {
+fn extra_records(m: &C3d) -> Vec<model::Record> {
     m.records
         .iter()
         .filter(|r| match r {
-            ModelRecord::Group { id, .. } => *id >= 100,
-            ModelRecord::Parameter { group_id, .. } => *group_id >= 100,
+            model::Record::Group { id, .. } => *id >= 100,
+            model::Record::Parameter { group_id, .. } => *group_id >= 100,
         })
         .cloned()
         .collect()
@@ -159,7 +159,7 @@ proptest! {
             let (tol, res_tol) = match storage {
                 Storage::Float32 => (0.0, 0.0),
                 Storage::Int16 => {
-                    let s = file.points().scale.abs();
+                    let s = file.point_info().scale.abs();
                     (s / 2.0 * 1.0001, s / 2.0 + m.point_scale)
                 }
             };

@@ -3,7 +3,7 @@
 //! operand, header events, and malformed input that must be refused with the right error at
 //! the right offset.
 
-use c3d::model::{ModelEvent, Value};
+use c3d::model::{self, Value};
 use c3d::write::{to_vec, LongFrames, WriteOptions};
 use c3d::{C3d, C3dFile, Editor, Malformed, Processor, ReadError, Storage};
 
@@ -23,7 +23,7 @@ pub fn moving_points(frames: usize) -> C3d {
     m.analog_scales = vec![0.5];
     m.analog_offsets = vec![0];
     m.analog_samples_per_frame = 2;
-    m.analog = (0..frames * 2)
+    m.analog_data = (0..frames * 2)
         .map(|i| (i % 2000) as f32 - 1000.0)
         .collect();
     m
@@ -89,7 +89,7 @@ fn over_65535_frames_in_each_encoding() {
         // The last frame is really there: its values are the model's.
         let last = f.frame(69_999).expect("last frame");
         let got = last.point(0).and_then(|p| p.position()).expect("valid");
-        let half_step = f.points().scale / 2.0;
+        let half_step = f.point_info().scale / 2.0;
         for (g, want) in got.iter().zip([69_999.0 * 0.5, 100.0, 999.0]) {
             assert!((g - want).abs() <= half_step, "{style:?}: {got:?}");
         }
@@ -145,7 +145,7 @@ fn labels2_continues_point_and_analog_labels() {
     m.analog_descriptions = vec![String::new(); 260];
     m.analog_scales = vec![1.0; 260];
     m.analog_offsets = vec![0; 260];
-    m.analog = (0..4 * 260).map(|i| (i % 260) as f32).collect();
+    m.analog_data = (0..4 * 260).map(|i| (i % 260) as f32).collect();
     for (p, s) in [
         (Processor::Intel, Storage::Float32),
         (Processor::Mips, Storage::Int16),
@@ -165,8 +165,8 @@ fn labels2_continues_point_and_analog_labels() {
         assert!(
             params.get("ANALOG", "SCALE2").is_some() && params.get("ANALOG", "OFFSET2").is_some()
         );
-        assert_eq!(f.points().labels, m.point_labels);
-        assert_eq!(f.analog().labels, m.analog_labels);
+        assert_eq!(f.point_info().labels, m.point_labels);
+        assert_eq!(f.analog_info().labels, m.analog_labels);
         assert_eq!(f.point_index("m299"), Some(299));
         let fr = f.frame(3).expect("frame");
         assert_eq!(
@@ -183,13 +183,13 @@ fn unsigned_analog_reads_samples_and_offsets_as_0_to_65535() {
     m.analog_unsigned = true;
     m.analog_offsets = vec![32768];
     m.analog_scales = vec![0.01];
-    m.analog = (0..20)
+    m.analog_data = (0..20)
         .map(|i| if i % 2 == 0 { 65535.0 } else { 0.0 })
         .collect();
     let bytes = to_vec(&m, &WriteOptions::new(Processor::Intel, Storage::Int16)).expect("write");
     let f = C3dFile::parse(&bytes).expect("parses");
-    assert!(f.analog().unsigned);
-    assert_eq!(f.analog().offsets, vec![32768.0]);
+    assert!(f.analog_info().unsigned);
+    assert_eq!(f.analog_info().offsets, vec![32768.0]);
     // As signed words these would be −1 and −32768; unsigned they span the converter's range.
     let fr = f.frame(0).expect("frame");
     let v0 = fr.analog(0, 0).expect("sample");
@@ -227,14 +227,14 @@ fn dec_reserved_operand_is_never_a_number() {
 fn header_events_and_event_group_are_read_as_one_list() {
     let mut m = moving_points(300);
     m.events = vec![
-        ModelEvent {
+        model::Event {
             label: "Foot Strike".into(),
             context: "Left".into(),
             description: String::new(),
             subject: "S1".into(),
             time_s: 0.5,
         },
-        ModelEvent {
+        model::Event {
             label: "Foot Off".into(),
             context: "Right".into(),
             description: "toe off".into(),

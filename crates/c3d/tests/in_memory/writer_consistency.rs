@@ -27,7 +27,7 @@ fn with_analog(frames: usize) -> C3d {
     m.analog_descriptions = vec![String::new(); 2];
     m.analog_scales = vec![0.25, -0.5];
     m.analog_offsets = vec![0, -12];
-    m.analog = (0..frames * 4 * 2)
+    m.analog_data = (0..frames * 4 * 2)
         .map(|i| (i % 300) as f32 - 150.0)
         .collect();
     m
@@ -118,8 +118,8 @@ fn assert_consistent(bytes: &[u8], m: &C3d, what: &str) {
             "{what}: ANALOG:RATE = POINT:RATE × word 10"
         );
     }
-    assert_eq!(f.analog().channels, channels, "{what}");
-    assert_eq!(f.analog().samples_per_frame, spf, "{what}");
+    assert_eq!(f.analog_info().channels, channels, "{what}");
+    assert_eq!(f.analog_info().samples_per_frame, spf, "{what}");
     assert_eq!(f.frame_count(), m.frame_count, "{what}");
 }
 

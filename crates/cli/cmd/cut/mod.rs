@@ -268,7 +268,7 @@ fn cut_one(
     };
     // Frames of the capture before the window (`crop` checked that it starts in the file).
     let skipped = file.first_frame().saturating_sub(file_first) as usize;
-    let rate = file.points().rate;
+    let rate = file.point_info().rate;
     if !(rate.is_finite() && rate > 0.0) {
         return Err(fail(format!("the point rate {rate} Hz is not usable")));
     }

@@ -73,7 +73,7 @@ pub(super) fn build_signal(
     file: &c3d::C3dFile<'_>,
     path: &Path,
 ) -> Result<(Signal, Sampling), CliError> {
-    let frames = Sampling::frames(file.points().rate);
+    let frames = Sampling::frames(file.point_info().rate);
     // An analog signal needs no marker: decode none (a pass over every frame saved).
     let (m, r) = if matches!(args.signal, SignalSpec::Analog(_)) {
         (None, None)
@@ -124,7 +124,7 @@ pub(super) fn build_signal(
         SignalSpec::Speed => {
             let m = need(m, "--marker")?;
             (
-                signal::speed(&m, file.points().rate).map_err(ph)?,
+                signal::speed(&m, file.point_info().rate).map_err(ph)?,
                 format!("speed of {}", name("")),
                 format!("{units}/s"),
             )
@@ -175,7 +175,7 @@ fn marker(
             super::super::unknown_name(
                 &format!("{what} marker"),
                 name,
-                &file.points().labels,
+                &file.point_info().labels,
                 path,
             ),
         )
@@ -193,10 +193,10 @@ fn analog_signal(
     let c = file.analog_index(channel).ok_or_else(|| {
         fail(
             path,
-            super::super::unknown_name("analog channel", channel, &file.analog().labels, path),
+            super::super::unknown_name("analog channel", channel, &file.analog_info().labels, path),
         )
     })?;
-    let per_frame = file.analog().samples_per_frame;
+    let per_frame = file.analog_info().samples_per_frame;
     if per_frame == 0 {
         return Err(fail(
             path,
@@ -206,13 +206,13 @@ fn analog_signal(
     // Sample k lies in frame k / per_frame, so the sample rate is the frame rate times the
     // samples per frame (which ANALOG:RATE is, or the reader warned).
     let sampling = Sampling {
-        rate: file.points().rate * per_frame as f64,
+        rate: file.point_info().rate * per_frame as f64,
         per_frame,
         origin: 0,
         start_s: 0.0,
     };
     let values = file.analog_channel(c);
-    let units = file.analog().units.get(c).cloned().unwrap_or_default();
+    let units = file.analog_info().units.get(c).cloned().unwrap_or_default();
     Ok(((values, format!("analog {channel}"), units), sampling))
 }
 
@@ -228,11 +228,11 @@ pub(super) fn wants_signal(args: &CutArgs) -> bool {
 /// software stores as points (listed in POINT:ANGLES, FORCES, MOMENTS or POWERS), whose units
 /// are POINT:ANGLE_UNITS and so on.
 fn marker_units(file: &c3d::C3dFile<'_>, marker: Option<&str>) -> String {
-    let base = file.points().units.clone();
+    let base = file.point_info().units.clone();
     let Some(j) = marker.and_then(|m| file.point_index(m)) else {
         return base;
     };
-    let Some(label) = file.points().labels.get(j) else {
+    let Some(label) = file.point_info().labels.get(j) else {
         return base;
     };
     let p = file.parameters();
