@@ -59,7 +59,7 @@ fn benches(c: &mut Criterion) {
         .iter()
         .map(|&(a, b)| {
             let mut e = Editor::new(&file);
-            e.frames(a, b).expect("range");
+            e.crop(i64::from(a)..=i64::from(b)).expect("range");
             e
         })
         .collect();

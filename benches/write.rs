@@ -83,7 +83,7 @@ fn crop(c: &mut Criterion) {
     let mut group = c.benchmark_group("crop");
     group.sample_size(20);
     let mut half = Editor::new(&file);
-    half.frames(1501, 4500).expect("range");
+    half.crop(1501..=4500).expect("range");
     let out = half.to_vec().expect("crops");
     assert_eq!(C3dFile::parse(&out).expect("parses").frame_count(), 3000);
     group.throughput(Throughput::Bytes(out.len() as u64));

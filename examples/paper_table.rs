@@ -16,7 +16,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let d = signal::distance(&track("LFIN"), &track("ERGO"))?;
     let seg = detect(&d, file.point_info().rate, &Config::paper())?;
-    let first = u64::from(file.first_frame());
+    let first = file.first_frame();
     for p in &seg.phases {
         println!(
             "{:>3} {:>4} frames  {:.2} {:.2} {:.2}  {}..{}",
@@ -25,8 +25,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             p.max,
             p.min,
             p.mean,
-            first + p.start as u64,
-            first + p.end as u64
+            first + p.start as i64,
+            first + p.end as i64
         );
     }
     Ok(())

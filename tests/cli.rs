@@ -377,7 +377,7 @@ mod info {
         let data = c3d::FileData::open(&f).expect("open");
         let lib = data.parse().expect("parse");
         assert_eq!(i.frame_count, lib.frame_count());
-        assert_eq!(i.first_frame, lib.first_frame());
+        assert_eq!(i64::from(i.first_frame), lib.first_frame());
         assert_eq!(i.point_labels, lib.point_info().labels);
         assert_eq!(i.analog_labels, lib.analog_info().labels);
     }

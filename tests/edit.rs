@@ -18,7 +18,7 @@ fn unchanged_write_is_byte_identical_for_every_corpus_file() {
         assert!(out == data, "{}: unchanged write differs", path.display());
         if f.frame_count() > 0 {
             let mut e = Editor::new(&f);
-            e.frames(f.first_frame(), f.last_frame())
+            e.crop(f.first_frame()..=f.last_frame())
                 .expect("full range");
             let out = e.to_vec().expect("write");
             assert!(out == data, "{}: full-range crop differs", path.display());
@@ -40,11 +40,11 @@ fn sub_range_crop_holds_exactly_the_original_frames() {
             continue;
         }
         let name = path.display();
-        let n = f.frame_count() as u32;
+        let n = f.frame_count() as i64;
         let a = f.first_frame() + n / 4;
         let b = f.first_frame() + n * 3 / 4;
         let mut e = Editor::new(&f);
-        e.frames(a, b).expect("range");
+        e.crop(a..=b).expect("range");
         let out = e.to_vec().expect("write");
         let g =
             C3dFile::parse(&out).unwrap_or_else(|err| panic!("{name}: crop does not parse: {err}"));
@@ -67,7 +67,7 @@ fn sub_range_crop_holds_exactly_the_original_frames() {
             );
         }
         // Events outside the range are gone; those inside are kept with their times.
-        let inside = |e: &&c3d::Event| e.frame >= i64::from(a) && e.frame <= i64::from(b);
+        let inside = |e: &&c3d::Event| e.frame >= a && e.frame <= b;
         let want: Vec<&c3d::Event> = f.events().iter().filter(inside).collect();
         let got: Vec<&c3d::Event> = g.events().iter().collect();
         assert_eq!(got, want, "{name}: events");
@@ -90,8 +90,9 @@ fn dropping_and_renaming_points_keeps_the_rest_raw() {
     let f = C3dFile::parse(&data).expect("parses");
     let mut e = Editor::new(&f);
     e.drop_points(&[0, 2])
-        .drop_analog(&[1])
-        .rename_point(1, "RIGHT_FOOT_2");
+        .and_then(|e| e.drop_analog(&[1]))
+        .and_then(|e| e.rename_point(1, "RIGHT_FOOT_2"))
+        .expect("edits");
     let out = e.to_vec().expect("write");
     let g = C3dFile::parse(&out).expect("parses");
     assert_eq!(g.point_info().count, 24);
@@ -115,8 +116,9 @@ fn set_parameter_changes_one_record_only() {
     let f = C3dFile::parse(&data).expect("parses");
     let mut e = Editor::new(&f);
     e.set_parameter("POINT", "UNITS", c3d::model::Value::string("m"))
-        .set_parameter("SUBJECT", "NAME", c3d::model::Value::string("rower01"))
-        .set_parameter("SESSION", "NOTE", c3d::model::Value::string("erg, 20 spm"));
+        .and_then(|e| e.set_parameter("SUBJECT", "NAME", c3d::model::Value::string("rower01")))
+        .and_then(|e| e.set_parameter("SESSION", "NOTE", c3d::model::Value::string("erg, 20 spm")))
+        .expect("set");
     let out = e.to_vec().expect("write");
     let g = C3dFile::parse(&out).expect("parses");
     assert_eq!(g.point_info().units, "m");
@@ -160,13 +162,13 @@ fn write_to_file_writes_what_to_vec_does() {
         let name = path.display();
         let mut edits = vec![Editor::new(&f)];
         if f.frame_count() >= 3 {
-            let k = f.frame_count() as u32;
+            let k = f.frame_count() as i64;
             let mut e = Editor::new(&f);
-            e.frames(f.first_frame() + k / 4, f.first_frame() + k * 3 / 4)
+            e.crop(f.first_frame() + k / 4..=f.first_frame() + k * 3 / 4)
                 .expect("range");
             edits.push(e.clone());
             if f.point_info().count > 1 {
-                e.drop_points(&[0]);
+                e.drop_points(&[0]).expect("drop");
                 edits.push(e);
             }
         }
@@ -194,7 +196,7 @@ fn a_crop_of_the_phasespace_file_without_parameters_is_told_by_its_header() {
     assert_eq!(f.parameters().records.len(), 0);
     assert_eq!((f.first_frame(), f.frame_count()), (1, 701));
     let mut e = Editor::new(&f);
-    e.frames(100, 199).expect("range");
+    e.crop(100..=199).expect("range");
     let out = e.to_vec().expect("write");
     let word = |at: usize| u16::from_le_bytes([out[at], out[at + 1]]);
     // Header words 4, 5 and 9: the new range, the data where it was.

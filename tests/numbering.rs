@@ -37,7 +37,7 @@ fn origin(first: u32) -> i64 {
 /// first + 300, first + 100, first + 200).
 fn numbered(dir: &TempDir, first: u32) -> PathBuf {
     let mut m = C3d::new(RATE);
-    m.first_frame = first;
+    m.first_frame = i64::from(first);
     let hand: Vec<Option<[f32; 3]>> = (0..FRAMES)
         .map(|f| {
             let t = f as f64 / f64::from(RATE);
@@ -260,7 +260,7 @@ fn convert_in_every_encoding_keeps_the_numbering() {
                 "{what}"
             );
             assert!(back.warnings().is_empty(), "{what}: {:?}", back.warnings());
-            assert_eq!(back.first_frame(), first, "{what}");
+            assert_eq!(back.first_frame(), i64::from(first), "{what}");
             assert_eq!(back.frame_count(), FRAMES, "{what}");
             assert_eq!(
                 back.header().first_frame,

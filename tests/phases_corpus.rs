@@ -53,7 +53,7 @@ fn treadmill_heel_extremes_fall_on_the_recorded_foot_strikes() {
         }
         // … and none is missed, except strikes too near the ends of the trial to be bounded
         // by a full cycle on both sides (the paper drops edge runs).
-        let (first, last) = (i64::from(f.first_frame()), i64::from(f.last_frame()));
+        let (first, last) = (f.first_frame(), f.last_frame());
         for s in strikes.iter().filter(|&&s| s - first > 60 && last - s > 60) {
             assert!(
                 b.iter().any(|x| (x - s).abs() <= 5),
@@ -237,7 +237,7 @@ fn every_lab_foot_strike_has_a_boundary_on_the_heel_forward_extreme() {
         let data = std::fs::read(corpus_file(g.file)).expect("file");
         let f = c3d::C3dFile::parse(&data).expect("parses");
         let rate = f.point_info().rate;
-        let first = i64::from(f.first_frame());
+        let first = f.first_frame();
         let mut strikes: Vec<i64> = f
             .events()
             .iter()

@@ -241,7 +241,7 @@ fn renumbered(first: u16) -> Vec<u8> {
     bytes[6..8].copy_from_slice(&first.to_le_bytes());
     bytes[8..10].copy_from_slice(&(first + frames - 1).to_le_bytes());
     let f = c3d::C3dFile::parse(&bytes).expect("renumbered parses");
-    assert_eq!(u32::from(first), f.first_frame());
+    assert_eq!(i64::from(first), f.first_frame());
     bytes
 }
 

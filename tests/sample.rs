@@ -97,8 +97,8 @@ fn cut_finds_every_stroke_and_writes_each_phase() {
         let path = p["file"].as_str().expect("phase file");
         let bytes = std::fs::read(path).expect("phase file written");
         let g = c3d::C3dFile::parse(&bytes).expect("phase file parses");
-        assert_eq!(u64::from(g.first_frame()), start);
-        assert_eq!(u64::from(g.last_frame()), end);
+        assert_eq!(g.first_frame(), start as i64);
+        assert_eq!(g.last_frame(), end as i64);
         assert_eq!(g.analog_info().samples_per_frame, 10);
         for (i, frame) in g.frames().enumerate() {
             let orig = f.frame((start - 1) as usize + i).expect("frame");

@@ -222,7 +222,7 @@ fn treadmill_cut_at_left_foot_strikes() {
     assert_eq!(r["totals"]["phases"], 10);
     assert_eq!(r["totals"]["outliers"], 0);
 
-    let first = u64::from(f.first_frame());
+    let first = f.first_frame().unsigned_abs();
     for p in r["phases"].as_array().expect("phases") {
         let (a, b) = (
             p["start_frame"].as_u64().expect("start"),
@@ -233,7 +233,10 @@ fn treadmill_cut_at_left_foot_strikes() {
         let g_bytes = std::fs::read(p["file"].as_str().expect("phase file")).expect("written");
         let g = c3d::C3dFile::parse(&g_bytes).expect("phase file parses");
         assert_eq!(
-            (u64::from(g.first_frame()), u64::from(g.last_frame())),
+            (
+                g.first_frame().unsigned_abs(),
+                g.last_frame().unsigned_abs()
+            ),
             (a, b)
         );
         for (i, frame) in g.frames().enumerate() {

@@ -315,7 +315,7 @@ fn write_analog(
     let mut rng = Noise::new(seed);
     let mut m = C3d::new(frame_rate as f32);
     m.frame_count = frames;
-    m.first_frame = first_frame.max(1);
+    m.first_frame = i64::from(first_frame.max(1));
     m.analog_labels = vec![label.into()];
     m.analog_descriptions = vec![String::new()];
     m.analog_samples_per_frame = per_frame;

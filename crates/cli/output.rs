@@ -2,7 +2,7 @@
 
 use std::fmt;
 use std::io::{self, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A command's failure: a message for stderr, with its cause chain.
 #[derive(Debug)]
@@ -118,12 +118,12 @@ pub fn sink<'o>(
 
 /// A file written beside its target under a temporary name and renamed into place on
 /// [`AtomicFile::commit`]; dropped uncommitted, it is removed, so no half-written output is
-/// ever left under the target's name.
+/// ever left under the target's name. The temporary file and the rename are the library's
+/// ([`c3d::write::AtomicFile`], which [`c3d::Editor::write_to_path`] writes through too); this
+/// adds the refusal to write over an input, a buffer, and the CLI's messages.
 pub struct AtomicFile {
-    target: PathBuf,
-    temp: PathBuf,
     /// `None` once committed (commit consumes the value, so only `Drop` sees that state).
-    file: Option<io::BufWriter<std::fs::File>>,
+    file: Option<io::BufWriter<c3d::write::AtomicFile>>,
     /// What `writer` hands out if the file is gone, so it needs no panic.
     nowhere: io::Sink,
 }
@@ -131,36 +131,11 @@ pub struct AtomicFile {
 impl AtomicFile {
     /// Refuses an existing target without `force`, and any target that is one of `inputs`.
     pub fn create(target: &Path, force: bool, inputs: &[&Path]) -> Result<AtomicFile, CliError> {
-        // A target that does not exist is no input (one `stat` per output, which counts when
-        // a cut writes hundreds of them).
-        if occupied(target) {
-            if inputs.iter().any(|input| same_file(input, target)) {
-                return Err(CliError::msg(format!(
-                    "{}: refusing to write over an input file",
-                    target.display()
-                )));
-            }
-            if !force {
-                return Err(CliError::msg(format!(
-                    "{}: already exists (use --force to overwrite)",
-                    target.display()
-                )));
-            }
-        }
-        let dir = target
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "output".into());
-        let temp = dir.join(format!(".{name}.c3dcut-{}.tmp", process_id()));
-        let file = std::fs::File::create(&temp)
-            .map_err(|e| CliError::msg(format!("{}: {e}", target.display())))?;
+        refuse_inputs(target, inputs)?;
+        // Unsynced: `commit` syncs itself, `commit_unsynced` does not.
+        let options = c3d::write::SaveOptions::new().overwrite(force).sync(false);
+        let file = c3d::write::AtomicFile::create(target, options).map_err(save_error)?;
         Ok(AtomicFile {
-            target: target.to_path_buf(),
-            temp,
             file: Some(io::BufWriter::new(file)),
             nowhere: io::sink(),
         })
@@ -170,20 +145,6 @@ impl AtomicFile {
         match &mut self.file {
             Some(f) => f,
             None => &mut self.nowhere,
-        }
-    }
-
-    /// The file itself, for writers that make a few large writes of their own (what was
-    /// written through [`AtomicFile::writer`] is flushed first).
-    pub fn file(&mut self) -> Result<&mut std::fs::File, CliError> {
-        let target = &self.target;
-        let ctx = |e: io::Error| CliError::msg(format!("{}: {e}", target.display()));
-        match &mut self.file {
-            Some(f) => {
-                f.flush().map_err(ctx)?;
-                Ok(f.get_mut())
-            }
-            None => Err(ctx(io::Error::other("already committed"))),
         }
     }
 
@@ -203,38 +164,76 @@ impl AtomicFile {
     }
 
     fn finish(mut self, sync: bool) -> Result<(), CliError> {
-        let target = self.target.clone();
-        let ctx = |e: io::Error| CliError::msg(format!("{}: {e}", target.display()));
-        if let Some(f) = self.file.take() {
-            let f = f.into_inner().map_err(|e| ctx(e.into_error()))?;
-            if sync {
-                f.sync_all().map_err(ctx)?;
+        let Some(f) = self.file.take() else {
+            return Ok(());
+        };
+        let mut file = match f.into_inner() {
+            Ok(file) => file,
+            Err(e) => {
+                let (e, f) = e.into_parts();
+                let target = f.get_ref().target().display().to_string();
+                return Err(CliError::msg(format!("{target}: {e}")));
             }
+        };
+        if sync {
+            let target = file.target().display().to_string();
+            file.file()
+                .map_err(save_error)?
+                .sync_all()
+                .map_err(|e| CliError::msg(format!("{target}: {e}")))?;
         }
-        std::fs::rename(&self.temp, &self.target).map_err(ctx)?;
-        Ok(())
+        file.commit().map_err(save_error)
     }
 }
 
-impl Drop for AtomicFile {
-    fn drop(&mut self) {
-        if self.file.take().is_some() {
-            let _ = std::fs::remove_file(&self.temp);
-        }
+/// Writes `editor`'s file to `target` with [`c3d::Editor::write_to_path`] (whole or not at
+/// all), refusing an existing target without `force` and any target that is one of `inputs`;
+/// synced when `sync` (see [`AtomicFile::commit_unsynced`] for when not). `context` prefixes
+/// an error of the edit itself (the input's path, say).
+pub fn save_c3d(
+    editor: &c3d::Editor<'_, '_>,
+    target: &Path,
+    force: bool,
+    inputs: &[&Path],
+    sync: bool,
+    context: &dyn fmt::Display,
+) -> Result<(), CliError> {
+    refuse_inputs(target, inputs)?;
+    let options = c3d::write::SaveOptions::new().overwrite(force).sync(sync);
+    editor.write_to_path(target, options).map_err(|e| match e {
+        e @ (c3d::WriteError::Exists { .. } | c3d::WriteError::Path { .. }) => save_error(e),
+        other => CliError::msg(format!("{context}: {other}")),
+    })
+}
+
+/// Refuses a target that already exists and is one of `inputs`.
+fn refuse_inputs(target: &Path, inputs: &[&Path]) -> Result<(), CliError> {
+    // A target that does not exist is no input (one `stat` per output, which counts when
+    // a cut writes hundreds of them).
+    if occupied(target) && inputs.iter().any(|input| same_file(input, target)) {
+        return Err(CliError::msg(format!(
+            "{}: refusing to write over an input file",
+            target.display()
+        )));
+    }
+    Ok(())
+}
+
+/// The CLI's message for a failed save: the library's, which names the target, with the flag
+/// that overrides a refusal.
+fn save_error(e: c3d::WriteError) -> CliError {
+    match e {
+        c3d::WriteError::Exists { path } => CliError::msg(format!(
+            "{}: already exists (use --force to overwrite)",
+            path.display()
+        )),
+        other => CliError::msg(other.to_string()),
     }
 }
 
 /// Whether something already has the name `path` (a file, a folder, or a link, even one that
 /// points nowhere): what an output refuses to replace without `--force`.
-pub fn occupied(path: &Path) -> bool {
-    std::fs::symlink_metadata(path).is_ok()
-}
-
-/// This process's id, asked of the system once (`getpid` is a system call each time).
-fn process_id() -> u32 {
-    static ID: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
-    *ID.get_or_init(std::process::id)
-}
+pub use c3d::write::occupied;
 
 /// Whether two paths name one file: the same device and inode (so hard links and symbolic
 /// links count too), two `stat` calls rather than resolving both paths.

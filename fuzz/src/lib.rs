@@ -511,28 +511,24 @@ pub fn crop(data: &[u8]) -> Outcome {
     };
     let n = f.frame_count();
     if n == 0 {
-        let first = u32::from(u16::from_le_bytes([selector[0], selector[1]]));
-        let last = first.saturating_add(u32::from(u16::from_le_bytes([selector[2], selector[3]])));
+        let first = i64::from(u16::from_le_bytes([selector[0], selector[1]]));
+        let last = first + i64::from(u16::from_le_bytes([selector[2], selector[3]]));
         assert!(
-            Editor::new(&f).frames(first, last).is_err(),
+            Editor::new(&f).crop(first..=last).is_err(),
             "a file without frames accepts the range {first}..{last}"
         );
         return Outcome::Checked;
     }
     let (i0, len) = crop_range(*selector, n);
-    let base = u64::from(f.first_frame());
-    let (Ok(first), Ok(last)) = (
-        u32::try_from(base + i0 as u64),
-        u32::try_from(base + (i0 + len - 1) as u64),
-    ) else {
-        return Outcome::Rejected;
-    };
-    if u64::from(f.first_frame()) + n as u64 - 1 > u64::from(u32::MAX) {
-        // Frame numbers past u32::MAX cannot be addressed: the Editor sees fewer frames.
+    let base = f.first_frame();
+    let (first, last) = (base + i0 as i64, base + (i0 + len - 1) as i64);
+    if f.first_frame() + n as i64 - 1 > i64::from(u32::MAX) {
+        // Frame numbers past u32::MAX cannot be written (the header's and TRIAL's fields are
+        // unsigned 32-bit): the Editor refuses such a crop.
         return Outcome::Rejected;
     }
     let mut e = Editor::new(&f);
-    if let Err(err) = e.frames(first, last) {
+    if let Err(err) = e.crop(first..=last) {
         panic!(
             "the range {first}..{last} of frames {}..{} is refused: {err}",
             f.first_frame(),

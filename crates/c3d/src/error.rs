@@ -392,6 +392,13 @@ pub enum WriteError {
         /// Samples per channel per frame.
         samples_per_frame: usize,
     },
+    /// A first frame number that the header and TRIAL fields cannot hold: negative, or past
+    /// `u32::MAX`.
+    #[error("the model is inconsistent: first frame {first} is not within 0..={max}", max = u32::MAX)]
+    FirstFrame {
+        /// The model's first frame.
+        first: i64,
+    },
     /// The parameter section changed size after it was laid out: a writer bug, reported rather
     /// than written as a truncated section.
     #[error("the model is inconsistent: the parameter section changed size after DATA_START was set ({size} bytes for {blocks} blocks)")]
@@ -432,13 +439,13 @@ pub enum WriteError {
     #[error("frames {first}..{last} are not within the file's frames {file_first}..{file_last}")]
     FramesOutOfRange {
         /// The first frame asked for.
-        first: u32,
+        first: i64,
         /// The last frame asked for.
-        last: u32,
+        last: i64,
         /// The file's first frame.
-        file_first: u32,
+        file_first: i64,
         /// The file's last frame.
-        file_last: u32,
+        file_last: i64,
     },
     /// An edit names a point the file does not have.
     #[error("no point {index} to {action} (the file has {count})")]
@@ -470,6 +477,22 @@ pub enum WriteError {
         name: String,
         /// The longest entry's length.
         len: usize,
+    },
+    /// A save refused to replace what is already at its target
+    /// ([`crate::write::SaveOptions::overwrite`] not set).
+    #[error("{}: already exists", path.display())]
+    Exists {
+        /// The target.
+        path: std::path::PathBuf,
+    },
+    /// Making, writing, syncing or renaming the file at a target failed.
+    #[error("{}: {source}", path.display())]
+    Path {
+        /// The target.
+        path: std::path::PathBuf,
+        /// What failed.
+        #[source]
+        source: std::io::Error,
     },
     /// Writing failed.
     #[error(transparent)]

@@ -27,7 +27,7 @@
 //!
 //! // Crop frames 11..=20 byte for byte: the raw frame records are copied, not re-encoded.
 //! let mut edit = Editor::new(&file);
-//! edit.frames(11, 20)?;
+//! edit.crop(11..=20)?;
 //! let part = C3dFile::parse(&edit.to_vec()?)?.frame_count();
 //! assert_eq!(part, 10);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -47,7 +47,7 @@
 //! The crate has three layers, which its folders show: `read/` gives [`C3dFile`] (borrowed,
 //! lazy views over the bytes); [`model::C3d`] is an owned, editable file; `write/` writes a
 //! model in any encoding ([`mod@write`]) and edits a read file keeping every untouched byte
-//! ([`Editor`]). It has no Cargo features and no unsafe code outside the one
+//! ([`Editor`], which saves to a path through [`write::AtomicFile`]). It has no Cargo features and no unsafe code outside the one
 //! memory-map call in [`FileData::open`].
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
@@ -62,8 +62,9 @@
 // - `read/`: the borrowed, lazy reader (header → parameters → layout → frames → events → file;
 //   `open` maps a file);
 // - `model`: the owned file, built from a `read::file::C3dFile` or from scratch;
-// - `write/`: the writer of a model (`write`, with its `options` and `plan`) and the
-//   byte-preserving editor of a read file (`edit`).
+// - `write/`: the writer of a model (`write`, with its `options` and `plan`), the
+//   write-whole-or-not-at-all file (`atomic`) and the byte-preserving editor of a read file
+//   (`edit`).
 // No module imports one below it, and none imports a module that imports it back (a
 // submodule does not import its parent: `write::plan` takes `WriteOptions` from
 // `write::options`). `tests/in_memory/layers.rs` checks this order against the imports.

@@ -235,7 +235,7 @@ pub struct HeaderEvent {
 #[derive(Clone, Debug, PartialEq)]
 pub struct C3d {
     /// The first frame's number (header word 4; TRIAL fields past 65535).
-    pub first_frame: u32,
+    pub first_frame: i64,
     /// Frames in the file.
     pub frame_count: usize,
     /// POINT:RATE in Hz.

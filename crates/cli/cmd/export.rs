@@ -53,8 +53,8 @@ fn frame_indices(
     path: &std::path::Path,
 ) -> Result<std::ops::Range<usize>, CliError> {
     let (f0, f1) = (file.first_frame(), file.last_frame());
-    let first = range.first.unwrap_or(f0);
-    let last = range.last.unwrap_or(f1);
+    let first = range.first.map_or(f0, i64::from);
+    let last = range.last.map_or(f1, i64::from);
     if file.frame_count() == 0 || first > last || first < f0 || last > f1 {
         return Err(CliError::msg(format!(
             "{}: frames {first}..{last} are not within the file's frames {f0}..{f1}",
@@ -172,7 +172,7 @@ fn points_csv(
         frame.points_into(&mut points);
         row.int(frame.number());
         row.push(b',');
-        row.csv_f64(clock.time(frame_number(&frame)));
+        row.csv_f64(clock.time(frame.number()));
         for &j in selected {
             let point = points[j];
             match point.position() {
@@ -309,7 +309,7 @@ enum Line<'a> {
     // these variants are their schema, which the tests check the hand-written bytes against.
     #[allow(dead_code)]
     Frame {
-        frame: u64,
+        frame: i64,
         time: f64,
         points: Vec<Option<[f32; 3]>>,
         #[serde(skip_serializing_if = "Option::is_none")]
@@ -325,7 +325,7 @@ enum Line<'a> {
     },
     #[allow(dead_code)]
     Sample {
-        frame: u64,
+        frame: i64,
         sample: usize,
         time: f64,
         values: &'a [f64],
@@ -362,7 +362,7 @@ fn points_json(
         frame_json(
             &mut row,
             frame.number(),
-            clock.time(frame_number(&frame)),
+            clock.time(frame.number()),
             selected.iter().map(|&j| points[j]),
             residuals,
         );
@@ -376,7 +376,7 @@ fn points_json(
 /// [`Line::Frame`].
 fn frame_json(
     row: &mut Rows,
-    number: u64,
+    number: i64,
     time: f64,
     chosen: impl Iterator<Item = c3d::Point> + Clone,
     residuals: bool,
@@ -469,15 +469,11 @@ fn analog_csv(
 fn analog_time(file: &c3d::C3dFile<'_>, frame: &c3d::Frame<'_>, sample: usize) -> f64 {
     let a = file.analog_info();
     file.clock()
-        .sample_time(frame_number(frame), sample, a.samples_per_frame, a.rate)
+        .sample_time(frame.number(), sample, a.samples_per_frame, a.rate)
 }
 
 /// A frame's number as the signed number [`c3d::Clock`] counts in (frame numbers are at most
 /// 2³² + 2³², far inside `i64`).
-fn frame_number(frame: &c3d::Frame<'_>) -> i64 {
-    i64::try_from(frame.number()).unwrap_or(i64::MAX)
-}
-
 fn analog_json(
     file: &c3d::C3dFile<'_>,
     channels: &[usize],
@@ -524,7 +520,7 @@ fn analog_json(
 
 /// A `sample` line without its newline, byte for byte what `serde_json` makes of
 /// [`Line::Sample`].
-fn sample_json(row: &mut Rows, frame: u64, sample: usize, time: f64, values: &[f64]) {
+fn sample_json(row: &mut Rows, frame: i64, sample: usize, time: f64, values: &[f64]) {
     row.extend(br#"{"type":"sample","frame":"#);
     row.int(frame);
     row.extend(br#","sample":"#);

@@ -68,10 +68,11 @@ pub struct Clock {
 }
 
 impl Clock {
-    /// The clock of a file whose first frame is `first_frame`, at `rate` frames per second.
-    pub fn new(first_frame: u32, rate: f64) -> Clock {
+    /// The clock of a file whose first frame is `first_frame`, at `rate` frames per second:
+    /// origin 0 when the first frame is 0 (or, which no file has, below), otherwise 1.
+    pub fn new(first_frame: i64, rate: f64) -> Clock {
         Clock {
-            origin: i64::from(first_frame.min(1)),
+            origin: first_frame.clamp(0, 1),
             rate,
         }
     }

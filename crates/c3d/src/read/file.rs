@@ -180,14 +180,16 @@ impl<'a> C3dFile<'a> {
     }
 
     /// The number of the first frame, as the file numbers it.
-    pub fn first_frame(&self) -> u32 {
+    pub fn first_frame(&self) -> i64 {
         self.layout.first_frame
     }
 
     /// The number of the last frame read (the first when there are none).
-    pub fn last_frame(&self) -> u32 {
-        let n = u32::try_from(self.layout.frame_count).unwrap_or(u32::MAX);
-        self.layout.first_frame.saturating_add(n.saturating_sub(1))
+    pub fn last_frame(&self) -> i64 {
+        let n = i64::try_from(self.layout.frame_count).unwrap_or(i64::MAX);
+        self.layout
+            .first_frame
+            .saturating_add(n.saturating_sub(1).max(0))
     }
 
     /// Frames that can be read.
@@ -741,7 +743,7 @@ fn layout(
         data_start_block: start.block,
         data_offset: start.offset,
         frame_size: section.frame_size,
-        first_frame,
+        first_frame: i64::from(first_frame),
         frame_count,
         claimed_frame_count,
         frames_in_data: section.frames_in_data,

@@ -64,7 +64,7 @@ pub(crate) struct Decoder {
     residual_unit: f32,
     channels: usize,
     samples_per_frame: usize,
-    first_frame: u32,
+    first_frame: i64,
     /// SCALE × GEN_SCALE per channel.
     gains: Vec<f64>,
     offsets: Vec<f64>,
@@ -398,8 +398,9 @@ impl<'f> Frame<'f> {
     }
 
     /// The frame number as the file numbers it (first frame + index).
-    pub fn number(&self) -> u64 {
-        u64::from(self.decoder.first_frame) + self.index as u64
+    pub fn number(&self) -> i64 {
+        let index = i64::try_from(self.index).unwrap_or(i64::MAX);
+        self.decoder.first_frame.saturating_add(index)
     }
 
     /// The frame's raw bytes: points, then analog samples.

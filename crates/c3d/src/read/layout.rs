@@ -19,7 +19,7 @@ pub struct Layout {
     /// Bytes per frame: 3-D points, then analog samples.
     pub frame_size: usize,
     /// The first frame's number, as the file numbers it.
-    pub first_frame: u32,
+    pub first_frame: i64,
     /// Frames read: what the file claims, or fewer when the data section holds fewer.
     pub frame_count: usize,
     /// Frames the file claims (header, POINT:FRAMES, LONG_FRAMES or TRIAL).

@@ -7,6 +7,8 @@
 //! edit at all the output is the input, byte for byte.
 
 use std::io::Write;
+use std::ops::RangeInclusive;
+use std::path::Path;
 
 use crate::encoding::Processor;
 use crate::error::WriteError;
@@ -16,9 +18,15 @@ use crate::read::params::{DataType, Parameter, Record};
 use crate::record::{self, RecordFields};
 use crate::spec;
 use crate::text::{name_eq, trim_text};
+use crate::write::atomic::{AtomicFile, SaveOptions};
 use crate::write::encode_value;
 
-/// An edit of a parsed file, written with [`Editor::write_to`].
+/// An edit of a parsed file, written with [`Editor::write_to_path`], [`Editor::write_to`] or
+/// [`Editor::to_vec`].
+///
+/// Each edit is checked when it is made: one the file cannot take (an index it does not have,
+/// a name too long, frames outside its own) fails at its call and is not made, so a write
+/// fails only when the output cannot be written.
 #[derive(Clone, Debug)]
 pub struct Editor<'f, 'a> {
     file: &'f C3dFile<'a>,
@@ -28,6 +36,23 @@ pub struct Editor<'f, 'a> {
     analog_names: Vec<(usize, String)>,
     drop_points: Vec<usize>,
     drop_analog: Vec<usize>,
+}
+
+/// A frame number of the file as the header's and TRIAL's unsigned fields hold it (a file's
+/// numbers are never negative; past `u32::MAX`, as a file of 2³² frames might go, it saturates).
+fn header_u32(frame: i64) -> u32 {
+    u32::try_from(frame.max(0)).unwrap_or(u32::MAX)
+}
+
+/// The lengths of an [`Editor`]'s edit lists (and its crop), from before an edit.
+#[derive(Clone, Copy, Debug)]
+struct Mark {
+    range: Option<(u32, u32)>,
+    params: usize,
+    point_names: usize,
+    analog_names: usize,
+    drop_points: usize,
+    drop_analog: usize,
 }
 
 /// A parameter record in the output: the input's bytes, or new ones.
@@ -55,11 +80,14 @@ impl<'f, 'a> Editor<'f, 'a> {
         }
     }
 
-    /// Keeps frames `first..=last`, numbered as in the file.
+    /// Keeps the frames `frames`, numbered as in the file ([`C3dFile::first_frame`] to
+    /// [`C3dFile::last_frame`]); a later crop replaces an earlier one.
     ///
     /// # Errors
-    /// When the range is empty or outside the file's frames.
-    pub fn frames(&mut self, first: u32, last: u32) -> Result<&mut Self, WriteError> {
+    /// [`WriteError::FramesOutOfRange`] when the range is empty or outside the file's frames;
+    /// the edit is then not made.
+    pub fn crop(&mut self, frames: RangeInclusive<i64>) -> Result<&mut Self, WriteError> {
+        let (first, last) = (*frames.start(), *frames.end());
         let (f0, f1) = (self.file.first_frame(), self.file.last_frame());
         if self.file.frame_count() == 0 || first > last || first < f0 || last > f1 {
             return Err(WriteError::FramesOutOfRange {
@@ -69,40 +97,146 @@ impl<'f, 'a> Editor<'f, 'a> {
                 file_last: f1,
             });
         }
+        // Within the file's frames, whose numbers are those of a u32 header field.
+        let (Ok(first), Ok(last)) = (u32::try_from(first), u32::try_from(last)) else {
+            return Err(WriteError::FramesOutOfRange {
+                first,
+                last,
+                file_first: f0,
+                file_last: f1,
+            });
+        };
+        let before = self.mark();
         self.range = Some((first, last));
-        Ok(self)
+        self.checked(before)
     }
 
     /// Sets a parameter's value, replacing the first `group:name` or adding it (and the group).
-    pub fn set_parameter(&mut self, group: &str, name: &str, value: Value) -> &mut Self {
+    ///
+    /// # Errors
+    /// When the value cannot be written (a name or value the format cannot hold, or a section
+    /// past [`spec::MAX_PARAMETER_BLOCKS`] blocks); the edit is then not made.
+    pub fn set_parameter(
+        &mut self,
+        group: &str,
+        name: &str,
+        value: Value,
+    ) -> Result<&mut Self, WriteError> {
+        let before = self.mark();
         self.params
             .push((group.to_string(), name.to_string(), value));
-        self
+        self.checked(before)
     }
 
     /// Renames point `index`.
-    pub fn rename_point(&mut self, index: usize, name: &str) -> &mut Self {
+    ///
+    /// # Errors
+    /// [`WriteError::NoSuchPoint`] when the file has no point `index`,
+    /// [`WriteError::EntryTooLong`] for a name over [`spec::MAX_STRING_ENTRY`] bytes; the edit
+    /// is then not made.
+    pub fn rename_point(&mut self, index: usize, name: &str) -> Result<&mut Self, WriteError> {
+        let before = self.mark();
         self.point_names.push((index, name.to_string()));
-        self
+        self.checked(before)
     }
 
     /// Renames analog channel `index`.
-    pub fn rename_analog(&mut self, index: usize, name: &str) -> &mut Self {
+    ///
+    /// # Errors
+    /// As [`Editor::rename_point`], with [`WriteError::NoSuchChannel`].
+    pub fn rename_analog(&mut self, index: usize, name: &str) -> Result<&mut Self, WriteError> {
+        let before = self.mark();
         self.analog_names.push((index, name.to_string()));
-        self
+        self.checked(before)
     }
 
     /// Drops points from every frame and from the POINT group's per-point parameters.
-    pub fn drop_points(&mut self, indices: &[usize]) -> &mut Self {
+    ///
+    /// # Errors
+    /// [`WriteError::NoSuchPoint`] when an index is not a point of the file; the edit is then
+    /// not made.
+    pub fn drop_points(&mut self, indices: &[usize]) -> Result<&mut Self, WriteError> {
+        let before = self.mark();
         self.drop_points.extend_from_slice(indices);
-        self
+        self.checked(before)
     }
 
     /// Drops analog channels from every sample and from the ANALOG group's per-channel
     /// parameters.
-    pub fn drop_analog(&mut self, indices: &[usize]) -> &mut Self {
+    ///
+    /// # Errors
+    /// [`WriteError::NoSuchChannel`] when an index is not a channel of the file; the edit is
+    /// then not made.
+    pub fn drop_analog(&mut self, indices: &[usize]) -> Result<&mut Self, WriteError> {
+        let before = self.mark();
         self.drop_analog.extend_from_slice(indices);
-        self
+        self.checked(before)
+    }
+
+    /// How much of each kind of edit has been made, to undo the one being checked.
+    fn mark(&self) -> Mark {
+        Mark {
+            range: self.range,
+            params: self.params.len(),
+            point_names: self.point_names.len(),
+            analog_names: self.analog_names.len(),
+            drop_points: self.drop_points.len(),
+            drop_analog: self.drop_analog.len(),
+        }
+    }
+
+    /// Plans the edits made so far, so that an edit the file cannot take fails at its call (with
+    /// the error writing would give) rather than at the write; a failed edit is undone, back to
+    /// `before`.
+    fn checked(&mut self, before: Mark) -> Result<&mut Self, WriteError> {
+        match EditPlan::new(self) {
+            Ok(_) => Ok(self),
+            Err(e) => {
+                self.range = before.range;
+                self.params.truncate(before.params);
+                self.point_names.truncate(before.point_names);
+                self.analog_names.truncate(before.analog_names);
+                self.drop_points.truncate(before.drop_points);
+                self.drop_analog.truncate(before.drop_analog);
+                Err(e)
+            }
+        }
+    }
+
+    /// Writes the edited file to `path`, whole or not at all: into a temporary file in the same
+    /// folder, renamed into place once complete (see [`AtomicFile`]). The bytes are those of
+    /// [`Editor::write_to_file`].
+    ///
+    /// ```no_run
+    /// use c3d::write::SaveOptions;
+    /// let data = c3d::FileData::open("walk.c3d")?;
+    /// let file = data.parse()?;
+    /// let mut edit = c3d::Editor::new(&file);
+    /// edit.crop(100..=250)?;
+    /// edit.write_to_path("walk-part.c3d", SaveOptions::new())?; // refuses to replace a file
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// Writing over the file being edited is safe with `overwrite`: the rename replaces the
+    /// name, and the parsed bytes (a memory map) keep the old file until they are dropped.
+    ///
+    /// # Errors
+    /// [`WriteError::Exists`] when something is at `path` and `options` does not overwrite;
+    /// [`WriteError::Path`] naming `path` when writing fails.
+    pub fn write_to_path(
+        &self,
+        path: impl AsRef<Path>,
+        options: SaveOptions,
+    ) -> Result<(), WriteError> {
+        let mut out = AtomicFile::create(path, options)?;
+        self.write_to_file(out.file()?).map_err(|e| match e {
+            WriteError::Io(source) => WriteError::Path {
+                path: out.target().to_path_buf(),
+                source,
+            },
+            other => other,
+        })?;
+        out.commit()
     }
 
     /// Writes the edited file to a vector.
@@ -161,8 +295,8 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// Writes the edited file.
     ///
     /// # Errors
-    /// A [`WriteError`] when an index is out of range, a new value cannot be encoded, the
-    /// parameter section would outgrow [`spec::MAX_PARAMETER_BLOCKS`] blocks, or writing fails.
+    /// [`WriteError::Io`] when writing fails. The edits were checked when they were made, so
+    /// the other errors are theirs, given at their calls.
     pub fn write_to<W: Write>(&self, writer: W) -> Result<(), WriteError> {
         EditPlan::new(self)?.emit(self.file, writer)
     }
@@ -221,14 +355,15 @@ impl Selection {
             .collect();
         let new_points = keep_point.iter().filter(|&&k| k).count();
         let new_channels = keep_analog.iter().filter(|&&k| k).count();
-        let (first, last) = editor
-            .range
-            .unwrap_or((file.first_frame(), file.last_frame()));
+        let (first, last) = editor.range.unwrap_or((
+            header_u32(file.first_frame()),
+            header_u32(file.last_frame()),
+        ));
         let (i0, count) = if file.frame_count() == 0 {
             (0, 0)
         } else {
             (
-                (first - file.first_frame()) as usize,
+                (i64::from(first) - file.first_frame()) as usize,
                 (last - first) as usize + 1,
             )
         };
@@ -1264,7 +1399,7 @@ mod tests {
         let bytes = sample();
         let f = C3dFile::parse(&bytes).unwrap();
         let mut e = Editor::new(&f);
-        e.frames(11, 20).unwrap();
+        e.crop(11..=20).unwrap();
         let plan = EditPlan::new(&e).unwrap();
         assert_eq!((plan.sel.first, plan.sel.last), (11, 20));
         assert_eq!((plan.sel.i0, plan.sel.count), (10, 10));
@@ -1282,7 +1417,7 @@ mod tests {
         let bytes = sample();
         let f = C3dFile::parse(&bytes).unwrap();
         let mut e = Editor::new(&f);
-        e.drop_points(&[0]);
+        e.drop_points(&[0]).unwrap();
         let plan = EditPlan::new(&e).unwrap();
         assert_eq!(plan.sel.keep_point, [false, true]);
         assert_eq!(plan.sel.new_points, 1);
@@ -1296,9 +1431,8 @@ mod tests {
         let bytes = sample();
         let f = C3dFile::parse(&bytes).unwrap();
         let mut e = Editor::new(&f);
-        e.drop_points(&[2]);
         assert!(matches!(
-            EditPlan::new(&e),
+            e.drop_points(&[2]),
             Err(WriteError::NoSuchPoint {
                 index: 2,
                 count: 2,
@@ -1306,9 +1440,8 @@ mod tests {
             })
         ));
         let mut e = Editor::new(&f);
-        e.rename_analog(0, "X");
         assert!(matches!(
-            EditPlan::new(&e),
+            e.rename_analog(0, "X"),
             Err(WriteError::NoSuchChannel {
                 index: 0,
                 count: 0,
@@ -1317,7 +1450,7 @@ mod tests {
         ));
         let mut e = Editor::new(&f);
         assert!(matches!(
-            e.frames(5, 31),
+            e.crop(5..=31),
             Err(WriteError::FramesOutOfRange {
                 first: 5,
                 last: 31,
@@ -1336,7 +1469,7 @@ mod tests {
             dims: vec![255, 4],
             data: vec![0.0; 1020],
         };
-        e.set_parameter("VENDOR", "BIG", big);
+        e.set_parameter("VENDOR", "BIG", big).unwrap();
         let plan = EditPlan::new(&e).unwrap();
         let old = f.layout().data_offset;
         assert!(plan.rebuilt && plan.data_offset > old);
@@ -1425,7 +1558,7 @@ mod tests {
         let bytes = hand_made();
         let f = C3dFile::parse(&bytes).unwrap();
         let mut e = Editor::new(&f);
-        e.frames(2, 3).unwrap();
+        e.crop(2..=3).unwrap();
         let plan = EditPlan::new(&e).unwrap();
         assert!(plan.rebuilt);
         assert_eq!(plan.data_offset, 1536);
@@ -1456,7 +1589,7 @@ mod tests {
             dims: vec![3],
             data: vec![1, 2, 3],
         };
-        e.set_parameter("vendor", "x", value);
+        e.set_parameter("vendor", "x", value).unwrap();
         let plan = EditPlan::new(&e).unwrap();
         assert!(plan.rebuilt);
         assert_eq!(plan.data_offset, 1536);
@@ -1483,7 +1616,7 @@ mod tests {
         let bytes = hand_made();
         let f = C3dFile::parse(&bytes).unwrap();
         let mut e = Editor::new(&f);
-        e.set_parameter("New", "Y", Value::int16(-7));
+        e.set_parameter("New", "Y", Value::int16(-7)).unwrap();
         let plan = EditPlan::new(&e).unwrap();
         let params = region_parameters(&plan.region);
         assert_eq!(
@@ -1504,8 +1637,7 @@ mod tests {
         let f = C3dFile::parse(&bytes).unwrap();
         let mut e = Editor::new(&f);
         let long = "L".repeat(spec::MAX_STRING_ENTRY + 1);
-        e.rename_point(0, &long);
-        match EditPlan::new(&e) {
+        match e.rename_point(0, &long) {
             Err(WriteError::EntryTooLong { group, name, len }) => {
                 assert_eq!(
                     (group.as_str(), name.as_str(), len),
@@ -1514,8 +1646,9 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
-        let mut e = Editor::new(&f);
-        e.rename_point(0, &long[..spec::MAX_STRING_ENTRY]);
+        // The refused rename was not kept: the editor still plans, and takes a name that fits.
+        assert!(EditPlan::new(&e).is_ok_and(|p| !p.rebuilt));
+        e.rename_point(0, &long[..spec::MAX_STRING_ENTRY]).unwrap();
         let out = e.to_vec().unwrap();
         let back = C3dFile::parse(&out).unwrap();
         assert_eq!(back.point_info().labels, [&long[..255]]);
@@ -1546,10 +1679,10 @@ mod tests {
 
     /// Crops `first..=last`, checks that the output reads back with that range, the input's
     /// raw frames and a header that says both, and returns it.
-    fn crop_reads_back(bytes: &[u8], first: u32, last: u32) -> Vec<u8> {
+    fn crop_reads_back(bytes: &[u8], first: i64, last: i64) -> Vec<u8> {
         let f = C3dFile::parse(bytes).unwrap();
         let mut e = Editor::new(&f);
-        e.frames(first, last).unwrap();
+        e.crop(first..=last).unwrap();
         let out = e.to_vec().unwrap();
         let g = C3dFile::parse(&out).unwrap();
         let count = (last - first + 1) as usize;
@@ -1561,7 +1694,7 @@ mod tests {
         }
         let h = g.header();
         assert_eq!(
-            (u32::from(h.first_frame), u32::from(h.last_frame)),
+            (i64::from(h.first_frame), i64::from(h.last_frame)),
             (first, last)
         );
         assert_eq!(
@@ -1682,7 +1815,7 @@ mod tests {
         assert_eq!(xs, (5..15).map(|x| x as f32).collect::<Vec<_>>());
         // Dropping the point too: the header's count follows, with no POINT:USED to set.
         let mut e = Editor::new(&f);
-        e.frames(6, 15).unwrap().drop_points(&[0]);
+        e.crop(6..=15).unwrap().drop_points(&[0]).unwrap();
         let g = e.to_vec().unwrap();
         let g = C3dFile::parse(&g).unwrap();
         assert_eq!(

@@ -17,6 +17,9 @@ use crate::spec::{self, MAX_GROUP_ID};
 pub use options::{LongFrames, WriteOptions};
 use plan::Plan;
 
+pub use atomic::{occupied, AtomicFile, SaveOptions};
+
+mod atomic;
 pub mod edit;
 mod options;
 mod plan;

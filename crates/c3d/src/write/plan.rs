@@ -99,7 +99,11 @@ impl Plan {
         }
         // A first frame of 0 (OptiTrack's numbering) is kept: the header's 0..0 of one frame
         // (or of none) is told apart by POINT:FRAMES, which is always written.
-        let first = u64::from(model.first_frame);
+        let first = u32::try_from(model.first_frame)
+            .map(u64::from)
+            .map_err(|_| WriteError::FirstFrame {
+                first: model.first_frame,
+            })?;
         // No frames: the header's range is empty (last = first − 1, or 0..0 from frame 0), as
         // C3D writes it.
         let last = (first + frames as u64).saturating_sub(1);

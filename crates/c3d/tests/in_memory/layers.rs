@@ -27,6 +27,7 @@ const ORDER: &[&str] = &[
     "model.rs",
     "write/options.rs",
     "write/plan.rs",
+    "write/atomic.rs",
     "write/mod.rs",
     "write/edit.rs",
 ];

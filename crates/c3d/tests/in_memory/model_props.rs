@@ -85,7 +85,7 @@ prop_compose! {
         spf in 1usize..4,
         unsigned in any::<bool>(),
         scale in prop_oneof![Just(0.1f32), Just(0.05f32), Just(1.0f32)],
-        first in prop_oneof![Just(1u32), Just(0u32), 0u32..70_000],
+        first in prop_oneof![Just(1i64), Just(0i64), 0i64..70_000],
         rate in prop_oneof![Just(100.0f32), Just(60.0), Just(250.0)],
         // C3D strings are space-padded, so a trailing space cannot be stored.
         events in prop::collection::vec(("[ A-Za-z]{0,6}[A-Za-z]", "(Left|Right|General)", 0u32..1000), 0..5),

@@ -29,7 +29,7 @@ pub fn moving_points(frames: usize) -> C3d {
     m
 }
 
-fn long_file(style: LongFrames, first: u32) -> Vec<u8> {
+fn long_file(style: LongFrames, first: i64) -> Vec<u8> {
     let mut m = moving_points(70_000);
     m.first_frame = first;
     let opts = WriteOptions {
@@ -105,7 +105,7 @@ fn trial_fields_carry_a_first_frame_past_65535() {
     assert_eq!((f.first_frame(), f.last_frame()), (100_000, 169_999));
     // A crop in the middle keeps the 32-bit numbering.
     let mut e = Editor::new(&f);
-    e.frames(120_000, 150_000).expect("range");
+    e.crop(120_000..=150_000).expect("range");
     let g_bytes = e.to_vec().expect("crop");
     let g = C3dFile::parse(&g_bytes).expect("parses");
     assert_eq!(
@@ -124,7 +124,8 @@ fn float_point_frames_is_read_as_a_count() {
     let bytes = to_vec(&m, &WriteOptions::new(Processor::Dec, Storage::Float32)).expect("write");
     let f = C3dFile::parse(&bytes).expect("parses");
     let mut e = Editor::new(&f);
-    e.set_parameter("POINT", "FRAMES", Value::float(500.0));
+    e.set_parameter("POINT", "FRAMES", Value::float(500.0))
+        .expect("set");
     let bytes = e.to_vec().expect("edit");
     let g = C3dFile::parse(&bytes).expect("parses");
     assert_eq!(
@@ -382,16 +383,17 @@ fn with_rotations(frames: usize, ratio: usize, used: usize) -> Vec<u8> {
     bytes.resize(bytes.len().next_multiple_of(512), 0);
     let f = C3dFile::parse(&bytes).expect("parses");
     let mut e = Editor::new(&f);
-    e.set_parameter("ROTATION", "DATA_START", Value::int16(block as i16))
-        .set_parameter("ROTATION", "USED", Value::int16(used as i16))
-        .set_parameter("ROTATION", "RATIO", Value::int16(ratio as i16))
-        .set_parameter("ROTATION", "RATE", Value::float(100.0 * ratio as f32))
-        .set_parameter("ROTATION", "FRAMES", Value::int16(frames as i16))
-        .set_parameter(
-            "ROTATION",
-            "LABELS",
-            Value::strings(&["PELVIS", "THIGH"][..used], 6),
-        );
+    let set = [
+        ("DATA_START", Value::int16(block as i16)),
+        ("USED", Value::int16(used as i16)),
+        ("RATIO", Value::int16(ratio as i16)),
+        ("RATE", Value::float(100.0 * ratio as f32)),
+        ("FRAMES", Value::int16(frames as i16)),
+        ("LABELS", Value::strings(&["PELVIS", "THIGH"][..used], 6)),
+    ];
+    for (name, value) in set {
+        e.set_parameter("ROTATION", name, value).expect(name);
+    }
     e.to_vec().expect("edit")
 }
 
@@ -409,7 +411,7 @@ fn rotation_data_is_located_and_follows_edits() {
 
     // A crop moves the kept frames' rotations to the block after the kept frames.
     let mut e = Editor::new(&f);
-    e.frames(11, 30).expect("range");
+    e.crop(11..=30).expect("range");
     let g_bytes = e.to_vec().expect("crop");
     let g = C3dFile::parse(&g_bytes).expect("parses");
     let gr = g.rotation().expect("ROTATION group");
@@ -432,7 +434,8 @@ fn rotation_data_is_located_and_follows_edits() {
     let mut e = Editor::new(&f);
     let long_note = "x".repeat(200);
     for k in 0..6 {
-        e.set_parameter("NOTES", &format!("N{k}"), Value::string(&long_note));
+        e.set_parameter("NOTES", &format!("N{k}"), Value::string(&long_note))
+            .expect("set");
     }
     let h_bytes = e.to_vec().expect("edit");
     let h = C3dFile::parse(&h_bytes).expect("parses");
@@ -454,13 +457,15 @@ fn write_to_file_writes_what_to_vec_does() {
         let bytes = to_vec(&model, &WriteOptions::new(processor, storage)).expect("write");
         let file = C3dFile::parse(&bytes).expect("parse");
         let mut crop = Editor::new(&file);
-        crop.frames(file.first_frame() + 100, file.first_frame() + 1099)
+        crop.crop(file.first_frame() + 100..=file.first_frame() + 1099)
             .expect("range");
         let mut dropped = crop.clone();
-        dropped.drop_points(&[0]);
+        dropped.drop_points(&[0]).expect("drop");
         let mut grown = Editor::new(&file);
         let labels: Vec<String> = (0..200).map(|k| format!("LABEL{k:03}")).collect();
-        grown.set_parameter("POINT", "EXTRA", Value::strings(&labels, 32));
+        grown
+            .set_parameter("POINT", "EXTRA", Value::strings(&labels, 32))
+            .expect("set");
         for (what, edit) in [
             ("unchanged", Editor::new(&file)),
             ("cropped", crop),

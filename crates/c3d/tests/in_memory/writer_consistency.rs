@@ -170,7 +170,7 @@ fn derived_values_agree_in_every_encoding() {
 /// wrote last = 0, which py-c3d (last − first + 1, as a 16-bit count) took for 65527 frames.
 #[test]
 fn no_frames_is_an_empty_header_range_from_the_first_frame() {
-    for first in [1u32, 10, 65534] {
+    for first in [1i64, 10, 65534] {
         let mut m = points_only(0, 1);
         m.first_frame = first;
         for (p, s) in ENCODINGS {
@@ -178,8 +178,8 @@ fn no_frames_is_an_empty_header_range_from_the_first_frame() {
             let bytes = to_vec(&m, &WriteOptions::new(p, s)).expect("write");
             let f = C3dFile::parse(&bytes).unwrap_or_else(|e| panic!("{what}: {e}"));
             let h = f.header();
-            assert_eq!(u32::from(h.first_frame), first, "{what}: word 4");
-            assert_eq!(u32::from(h.last_frame), first - 1, "{what}: word 5");
+            assert_eq!(i64::from(h.first_frame), first, "{what}: word 4");
+            assert_eq!(i64::from(h.last_frame), first - 1, "{what}: word 5");
             assert_eq!(f.frame_count(), 0, "{what}");
             assert_eq!(f.first_frame(), first, "{what}");
             let frames = f.parameters().get("POINT", "FRAMES");

@@ -127,7 +127,7 @@ pub fn select(
             ));
         }
     }
-    let (f0, f1) = (i64::from(file.first_frame()), i64::from(file.last_frame()));
+    let (f0, f1) = (file.first_frame(), file.last_frame());
     let mut frames = Vec::new();
     let mut outside = 0;
     for e in file.events() {

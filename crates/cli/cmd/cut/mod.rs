@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 
 use super::info::WarningInfo;
 use crate::cli::{BoundaryArg, CutArgs, FrameRange, MethodArg};
-use crate::output::{diag, occupied, AtomicFile, CliError};
+use crate::output::{diag, occupied, save_c3d, AtomicFile, CliError};
 use crate::plot::Format;
 use crate::Progress;
 use motion_phases::{Boundary, Config};
@@ -261,13 +261,13 @@ fn cut_one(
         .map(|range| crop_window(&whole, range).map_err(fail))
         .transpose()?;
     let (file_first, file_frames) = (whole.first_frame(), whole.frame_count());
-    let start_s = whole.clock().time(i64::from(file_first));
+    let start_s = whole.clock().time(file_first);
     let file = match &window {
         Some((bytes, _)) => c3d::C3dFile::parse(bytes).map_err(|e| fail(e.to_string()))?,
         None => whole,
     };
     // Frames of the capture before the window (`crop` checked that it starts in the file).
-    let skipped = file.first_frame().saturating_sub(file_first) as usize;
+    let skipped = (file.first_frame() - file_first).max(0) as usize;
     let rate = file.point_info().rate;
     if !(rate.is_finite() && rate > 0.0) {
         return Err(fail(format!("the point rate {rate} Hz is not usable")));
@@ -279,7 +279,7 @@ fn cut_one(
         (None, Sampling::frames(rate).starting(skipped))
     };
     let sampling = sampling.timed_from(start_s);
-    let first = u64::from(file.first_frame());
+    let first = file.first_frame().unsigned_abs();
     let values = signal.as_ref().map(|s| s.0.as_slice());
     let found = match &args.at_events {
         Some(label) => {
@@ -379,12 +379,12 @@ fn cut_one(
 
 /// The frames `range` of `file` (open ends are the file's own), cropped as `crop` crops them:
 /// the bytes of a C3D file holding just those frames, numbered as in `file`, and the range.
-fn crop_window(file: &c3d::C3dFile<'_>, range: FrameRange) -> Result<(Vec<u8>, [u32; 2]), String> {
-    let first = range.first.unwrap_or(file.first_frame());
-    let last = range.last.unwrap_or(file.last_frame());
+fn crop_window(file: &c3d::C3dFile<'_>, range: FrameRange) -> Result<(Vec<u8>, [i64; 2]), String> {
+    let first = range.first.map_or(file.first_frame(), i64::from);
+    let last = range.last.map_or(file.last_frame(), i64::from);
     let mut editor = c3d::Editor::new(file);
     editor
-        .frames(first, last)
+        .crop(first..=last)
         .map_err(|e| format!("--frames {first}..{last}: {e}"))?;
     let bytes = editor
         .to_vec()
@@ -443,8 +443,8 @@ fn cuts_at_events(
     let bounds: Vec<usize> = used
         .frames
         .iter()
-        .filter_map(|&f| f.checked_sub(first))
-        .map(|f| sampling.sample_of(f as usize))
+        .filter_map(|&f| usize::try_from(i64::from(f) - first).ok())
+        .map(|f| sampling.sample_of(f))
         .collect();
     let stats = match values {
         Some(values) => {
@@ -528,7 +528,7 @@ fn write_phase_files(
 ) -> Result<Vec<Option<PathBuf>>, CliError> {
     let fail = |m: String| CliError::msg(format!("{}: {m}", path.display()));
     let stem = stem(path);
-    let first = u64::from(file.first_frame());
+    let first = file.first_frame().unsigned_abs();
     std::fs::create_dir_all(dir).map_err(|e| fail(format!("{}: {e}", dir.display())))?;
     let width = cuts.len().to_string().len().max(2);
     // The phases to write, each with its target; `--skip-flagged` leaves flagged ones out.
@@ -558,13 +558,9 @@ fn write_phase_files(
         let last_frame = first + sampling.frame_of(cut.end) as u64;
         let mut editor = c3d::Editor::new(file);
         editor
-            .frames(first_frame as u32, last_frame as u32)
+            .crop(first_frame as i64..=last_frame as i64)
             .map_err(|e| fail(e.to_string()))?;
-        let mut output = AtomicFile::create(target, args.force, &[path])?;
-        editor
-            .write_to_file(output.file()?)
-            .map_err(|e| fail(e.to_string()))?;
-        output.commit_unsynced()
+        save_c3d(&editor, target, args.force, &[path], false, &path.display())
     };
     cuts.par_iter()
         .zip(&targets)

@@ -36,11 +36,11 @@ pub(super) struct Report {
     pub(super) boundaries: Vec<BoundaryRow>,
     /// `--at-events`: the events cut at.
     pub(super) at_events: Option<EventsUsed>,
-    pub(super) first_frame: u32,
+    pub(super) first_frame: i64,
     pub(super) frame_count: usize,
     /// `--frames`: the first and last frame cut, numbered as in the file.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub(super) window: Option<[u32; 2]>,
+    pub(super) window: Option<[i64; 2]>,
     pub(super) phases: Vec<PhaseRow>,
     pub(super) comparison: Option<ComparisonReport>,
     pub(super) totals: Totals,
