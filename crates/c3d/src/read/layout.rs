@@ -1,7 +1,9 @@
 //! What parsing works out about a file's data, and what decoding needs: where the frames are
-//! and how big each is, what the points and analog channels are. The reader (`file`) fills
-//! these in; the frame decoder (`frames`) reads by them, so both import this module and
-//! neither imports the other for it.
+//! and how big each is, what the points and analog channels are. The types come first, then
+//! their derivation from the header and parameter section (data start, storage and scale,
+//! point and analog layout, frame range and count, labels, rotations), which the reader
+//! (`file`) calls in that order; the frame decoder (`frames`) reads by the types, so both import
+//! this module and neither imports the other for it.
 
 use crate::encoding::{Processor, Storage};
 use crate::error::{Malformed, ReadError, WarningCode, Warnings};
