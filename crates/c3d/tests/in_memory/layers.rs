@@ -29,7 +29,7 @@ const ORDER: &[&str] = &[
     "write/plan.rs",
     "write/atomic.rs",
     "write/mod.rs",
-    "write/edit.rs",
+    "write/edit/mod.rs",
 ];
 
 /// The files that only declare and re-export modules: the crate root and `read/mod.rs`.
