@@ -29,6 +29,9 @@ const ORDER: &[&str] = &[
     "write/plan.rs",
     "write/atomic.rs",
     "write/mod.rs",
+    "write/edit/vectored.rs",
+    "write/edit/header.rs",
+    "write/edit/changes.rs",
     "write/edit/mod.rs",
 ];
 
