@@ -29,6 +29,7 @@ const ORDER: &[&str] = &[
     "write/plan.rs",
     "write/atomic.rs",
     "write/mod.rs",
+    "write/edit/edits.rs",
     "write/edit/vectored.rs",
     "write/edit/header.rs",
     "write/edit/changes.rs",

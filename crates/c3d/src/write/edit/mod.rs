@@ -17,10 +17,12 @@ use crate::spec;
 use crate::write::atomic::{AtomicFile, SaveOptions};
 
 use changes::{rotation_block, zero_data_start, Changes, Out};
+use edits::Edits;
 use header::header_events;
 use vectored::write_all_vectored;
 
 mod changes;
+mod edits;
 mod header;
 mod vectored;
 
@@ -32,13 +34,7 @@ mod vectored;
 /// fails only when the output cannot be written.
 #[derive(Clone, Debug)]
 pub struct Editor<'f, 'a> {
-    file: &'f C3dFile<'a>,
-    range: Option<(u32, u32)>,
-    params: Vec<(String, String, Value)>,
-    point_names: Vec<(usize, String)>,
-    analog_names: Vec<(usize, String)>,
-    drop_points: Vec<usize>,
-    drop_analog: Vec<usize>,
+    edits: Edits<'f, 'a>,
 }
 
 /// A frame number of the file as the header's and TRIAL's unsigned fields hold it (a file's
@@ -62,13 +58,15 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// An edit that changes nothing yet.
     pub fn new(file: &'f C3dFile<'a>) -> Editor<'f, 'a> {
         Editor {
-            file,
-            range: None,
-            params: Vec::new(),
-            point_names: Vec::new(),
-            analog_names: Vec::new(),
-            drop_points: Vec::new(),
-            drop_analog: Vec::new(),
+            edits: Edits {
+                file,
+                range: None,
+                params: Vec::new(),
+                point_names: Vec::new(),
+                analog_names: Vec::new(),
+                drop_points: Vec::new(),
+                drop_analog: Vec::new(),
+            },
         }
     }
 
@@ -80,8 +78,8 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// the edit is then not made.
     pub fn crop(&mut self, frames: RangeInclusive<i64>) -> Result<&mut Self, WriteError> {
         let (first, last) = (*frames.start(), *frames.end());
-        let (f0, f1) = (self.file.first_frame(), self.file.last_frame());
-        if self.file.frame_count() == 0 || first > last || first < f0 || last > f1 {
+        let (f0, f1) = (self.edits.file.first_frame(), self.edits.file.last_frame());
+        if self.edits.file.frame_count() == 0 || first > last || first < f0 || last > f1 {
             return Err(WriteError::FramesOutOfRange {
                 first,
                 last,
@@ -99,7 +97,7 @@ impl<'f, 'a> Editor<'f, 'a> {
             });
         };
         let before = self.mark();
-        self.range = Some((first, last));
+        self.edits.range = Some((first, last));
         self.checked(before)
     }
 
@@ -115,7 +113,8 @@ impl<'f, 'a> Editor<'f, 'a> {
         value: Value,
     ) -> Result<&mut Self, WriteError> {
         let before = self.mark();
-        self.params
+        self.edits
+            .params
             .push((group.to_string(), name.to_string(), value));
         self.checked(before)
     }
@@ -128,7 +127,7 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// is then not made.
     pub fn rename_point(&mut self, index: usize, name: &str) -> Result<&mut Self, WriteError> {
         let before = self.mark();
-        self.point_names.push((index, name.to_string()));
+        self.edits.point_names.push((index, name.to_string()));
         self.checked(before)
     }
 
@@ -138,7 +137,7 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// As [`Editor::rename_point`], with [`WriteError::NoSuchChannel`].
     pub fn rename_analog(&mut self, index: usize, name: &str) -> Result<&mut Self, WriteError> {
         let before = self.mark();
-        self.analog_names.push((index, name.to_string()));
+        self.edits.analog_names.push((index, name.to_string()));
         self.checked(before)
     }
 
@@ -149,7 +148,7 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// not made.
     pub fn drop_points(&mut self, indices: &[usize]) -> Result<&mut Self, WriteError> {
         let before = self.mark();
-        self.drop_points.extend_from_slice(indices);
+        self.edits.drop_points.extend_from_slice(indices);
         self.checked(before)
     }
 
@@ -161,19 +160,19 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// then not made.
     pub fn drop_analog(&mut self, indices: &[usize]) -> Result<&mut Self, WriteError> {
         let before = self.mark();
-        self.drop_analog.extend_from_slice(indices);
+        self.edits.drop_analog.extend_from_slice(indices);
         self.checked(before)
     }
 
     /// How much of each kind of edit has been made, to undo the one being checked.
     fn mark(&self) -> Mark {
         Mark {
-            range: self.range,
-            params: self.params.len(),
-            point_names: self.point_names.len(),
-            analog_names: self.analog_names.len(),
-            drop_points: self.drop_points.len(),
-            drop_analog: self.drop_analog.len(),
+            range: self.edits.range,
+            params: self.edits.params.len(),
+            point_names: self.edits.point_names.len(),
+            analog_names: self.edits.analog_names.len(),
+            drop_points: self.edits.drop_points.len(),
+            drop_analog: self.edits.drop_analog.len(),
         }
     }
 
@@ -181,15 +180,15 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// the error writing would give) rather than at the write; a failed edit is undone, back to
     /// `before`.
     fn checked(&mut self, before: Mark) -> Result<&mut Self, WriteError> {
-        match EditPlan::new(self) {
+        match EditPlan::new(&self.edits) {
             Ok(_) => Ok(self),
             Err(e) => {
-                self.range = before.range;
-                self.params.truncate(before.params);
-                self.point_names.truncate(before.point_names);
-                self.analog_names.truncate(before.analog_names);
-                self.drop_points.truncate(before.drop_points);
-                self.drop_analog.truncate(before.drop_analog);
+                self.edits.range = before.range;
+                self.edits.params.truncate(before.params);
+                self.edits.point_names.truncate(before.point_names);
+                self.edits.analog_names.truncate(before.analog_names);
+                self.edits.drop_points.truncate(before.drop_points);
+                self.edits.drop_analog.truncate(before.drop_analog);
                 Err(e)
             }
         }
@@ -236,7 +235,7 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// # Errors
     /// As [`Editor::write_to`].
     pub fn to_vec(&self) -> Result<Vec<u8>, WriteError> {
-        let mut v = Vec::with_capacity(self.file.bytes().len());
+        let mut v = Vec::with_capacity(self.edits.file.bytes().len());
         self.write_to(&mut v)?;
         Ok(v)
     }
@@ -258,12 +257,12 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// # Errors
     /// As [`Editor::write_to`].
     pub fn write_to_file(&self, out: &mut std::fs::File) -> Result<(), WriteError> {
-        let plan = EditPlan::new(self)?;
+        let plan = EditPlan::new(&self.edits)?;
         if plan.sel.drops {
             // Frames rebuilt one by one: a write at least as long as the buffer bypasses it,
             // after what is gathered.
             let mut writer = std::io::BufWriter::with_capacity(64 * 1024, out);
-            plan.emit(self.file, &mut writer)?;
+            plan.emit(self.edits.file, &mut writer)?;
             writer.flush()?;
             return Ok(());
         }
@@ -271,10 +270,10 @@ impl<'f, 'a> Editor<'f, 'a> {
         // frames are borrowed, and the three go out in one vectored write (one system call
         // for a file of any size, where a write per part costs three).
         let mut head = Vec::new();
-        plan.emit_head(self.file, &mut head)?;
-        let frames = plan.frame_bytes(self.file);
+        plan.emit_head(self.edits.file, &mut head)?;
+        let frames = plan.frame_bytes(self.edits.file);
         let mut tail = Vec::new();
-        plan.emit_after_frames(self.file, plan.data_offset + frames.len(), &mut tail)?;
+        plan.emit_after_frames(self.edits.file, plan.data_offset + frames.len(), &mut tail)?;
         let mut parts = [
             std::io::IoSlice::new(&head),
             std::io::IoSlice::new(frames),
@@ -290,7 +289,7 @@ impl<'f, 'a> Editor<'f, 'a> {
     /// [`WriteError::Io`] when writing fails. The edits were checked when they were made, so
     /// the other errors are theirs, given at their calls.
     pub fn write_to<W: Write>(&self, writer: W) -> Result<(), WriteError> {
-        EditPlan::new(self)?.emit(self.file, writer)
+        EditPlan::new(&self.edits)?.emit(self.edits.file, writer)
     }
 }
 
@@ -321,18 +320,18 @@ struct Selection {
 
 impl Selection {
     /// Checks the dropped indices and works out what is kept.
-    fn new(editor: &Editor<'_, '_>) -> Result<Selection, WriteError> {
-        let file = editor.file;
+    fn new(edits: &Edits<'_, '_>) -> Result<Selection, WriteError> {
+        let file = edits.file;
         let n_points = file.point_info().count;
         let channels = file.analog_info().channels;
-        if let Some(i) = editor.drop_points.iter().find(|&&i| i >= n_points) {
+        if let Some(i) = edits.drop_points.iter().find(|&&i| i >= n_points) {
             return Err(WriteError::NoSuchPoint {
                 index: *i,
                 count: n_points,
                 action: "drop",
             });
         }
-        if let Some(i) = editor.drop_analog.iter().find(|&&i| i >= channels) {
+        if let Some(i) = edits.drop_analog.iter().find(|&&i| i >= channels) {
             return Err(WriteError::NoSuchChannel {
                 index: *i,
                 count: channels,
@@ -340,14 +339,14 @@ impl Selection {
             });
         }
         let keep_point: Vec<bool> = (0..n_points)
-            .map(|i| !editor.drop_points.contains(&i))
+            .map(|i| !edits.drop_points.contains(&i))
             .collect();
         let keep_analog: Vec<bool> = (0..channels)
-            .map(|i| !editor.drop_analog.contains(&i))
+            .map(|i| !edits.drop_analog.contains(&i))
             .collect();
         let new_points = keep_point.iter().filter(|&&k| k).count();
         let new_channels = keep_analog.iter().filter(|&&k| k).count();
-        let (first, last) = editor.range.unwrap_or((
+        let (first, last) = edits.range.unwrap_or((
             header_u32(file.first_frame()),
             header_u32(file.last_frame()),
         ));
@@ -403,10 +402,10 @@ struct EditPlan {
 
 impl EditPlan {
     /// Plans the edit: selection, parameter changes, the parameter region, then the header.
-    fn new(editor: &Editor<'_, '_>) -> Result<EditPlan, WriteError> {
-        let file = editor.file;
-        let sel = Selection::new(editor)?;
-        let changes = EditPlan::changes(editor, &sel)?;
+    fn new(edits: &Edits<'_, '_>) -> Result<EditPlan, WriteError> {
+        let file = edits.file;
+        let sel = Selection::new(edits)?;
+        let changes = EditPlan::changes(edits, &sel)?;
         let (region, data_offset, rebuilt) = EditPlan::region(file, changes, &sel)?;
         let mut plan = EditPlan {
             sel,
@@ -420,8 +419,8 @@ impl EditPlan {
     }
 
     /// The parameter records the edit changes, keyed by record index.
-    fn changes(editor: &Editor<'_, '_>, sel: &Selection) -> Result<Changes, WriteError> {
-        let file = editor.file;
+    fn changes(edits: &Edits<'_, '_>, sel: &Selection) -> Result<Changes, WriteError> {
+        let file = edits.file;
         let n_points = file.point_info().count;
         let channels = file.analog_info().channels;
         let mut changes = Changes::new(file);
@@ -430,14 +429,14 @@ impl EditPlan {
             changes.frame_count(file, sel.first, sel.last, sel.count)?;
             changes.events(file, sel.first, sel.last)?;
         }
-        if let Some((i, _)) = editor.point_names.iter().find(|(i, _)| *i >= n_points) {
+        if let Some((i, _)) = edits.point_names.iter().find(|(i, _)| *i >= n_points) {
             return Err(WriteError::NoSuchPoint {
                 index: *i,
                 count: n_points,
                 action: "rename",
             });
         }
-        if let Some((i, _)) = editor.analog_names.iter().find(|(i, _)| *i >= channels) {
+        if let Some((i, _)) = edits.analog_names.iter().find(|(i, _)| *i >= channels) {
             return Err(WriteError::NoSuchChannel {
                 index: *i,
                 count: channels,
@@ -445,16 +444,16 @@ impl EditPlan {
             });
         }
         let (keep_point, keep_analog) = (&sel.keep_point, &sel.keep_analog);
-        if sel.drops || !editor.point_names.is_empty() || !editor.analog_names.is_empty() {
+        if sel.drops || !edits.point_names.is_empty() || !edits.analog_names.is_empty() {
             changes.entries(
                 file,
                 "POINT",
                 "LABELS",
-                &editor.point_names,
+                &edits.point_names,
                 keep_point,
                 n_points,
             )?;
-            let names = &editor.analog_names;
+            let names = &edits.analog_names;
             changes.entries(file, "ANALOG", "LABELS", names, keep_analog, channels)?;
         }
         if sel.drops {
@@ -465,7 +464,7 @@ impl EditPlan {
                 changes.entries(file, "ANALOG", name, &[], keep_analog, channels)?;
             }
         }
-        for (g, n, v) in &editor.params {
+        for (g, n, v) in &edits.params {
             changes.set(file, g, n, v)?;
         }
         let data_offset = file.layout().data_offset;
@@ -719,7 +718,7 @@ mod tests {
     fn no_edit_plans_the_input() {
         let bytes = sample();
         let f = C3dFile::parse(&bytes).unwrap();
-        let plan = EditPlan::new(&Editor::new(&f)).unwrap();
+        let plan = EditPlan::new(&Editor::new(&f).edits).unwrap();
         assert_eq!(plan.header, bytes[..spec::HEADER_SIZE]);
         let (start, data) = (f.parameters().offset, f.layout().data_offset);
         assert_eq!(plan.region, bytes[start..data]);
@@ -735,7 +734,7 @@ mod tests {
         let f = C3dFile::parse(&bytes).unwrap();
         let mut e = Editor::new(&f);
         e.crop(11..=20).unwrap();
-        let plan = EditPlan::new(&e).unwrap();
+        let plan = EditPlan::new(&e.edits).unwrap();
         assert_eq!((plan.sel.first, plan.sel.last), (11, 20));
         assert_eq!((plan.sel.i0, plan.sel.count), (10, 10));
         assert!(plan.sel.range_changed && plan.sel.frames_changed());
@@ -753,7 +752,7 @@ mod tests {
         let f = C3dFile::parse(&bytes).unwrap();
         let mut e = Editor::new(&f);
         e.drop_points(&[0]).unwrap();
-        let plan = EditPlan::new(&e).unwrap();
+        let plan = EditPlan::new(&e.edits).unwrap();
         assert_eq!(plan.sel.keep_point, [false, true]);
         assert_eq!(plan.sel.new_points, 1);
         assert!(plan.sel.drops && !plan.sel.range_changed);
@@ -805,7 +804,7 @@ mod tests {
             data: vec![0.0; 1020],
         };
         e.set_parameter("VENDOR", "BIG", big).unwrap();
-        let plan = EditPlan::new(&e).unwrap();
+        let plan = EditPlan::new(&e.edits).unwrap();
         let old = f.layout().data_offset;
         assert!(plan.rebuilt && plan.data_offset > old);
         assert_eq!(plan.data_offset % spec::BLOCK_SIZE, 0);
@@ -881,7 +880,7 @@ mod tests {
         assert_eq!(codes, [crate::WarningCode::OrphanParameter]);
         assert_eq!((f.frame_count(), f.layout().data_offset), (4, 1536));
         assert_eq!(f.parameters().records.len(), 10);
-        let plan = EditPlan::new(&Editor::new(&f)).unwrap();
+        let plan = EditPlan::new(&Editor::new(&f).edits).unwrap();
         assert!(!plan.rebuilt);
         assert_eq!(plan.header, bytes[..512]);
         assert_eq!(plan.region, bytes[512..1536]);
@@ -894,7 +893,7 @@ mod tests {
         let f = C3dFile::parse(&bytes).unwrap();
         let mut e = Editor::new(&f);
         e.crop(2..=3).unwrap();
-        let plan = EditPlan::new(&e).unwrap();
+        let plan = EditPlan::new(&e.edits).unwrap();
         assert!(plan.rebuilt);
         assert_eq!(plan.data_offset, 1536);
         // Every byte of the section as it was (locks, padding, the orphan, the zero last
@@ -925,7 +924,7 @@ mod tests {
             data: vec![1, 2, 3],
         };
         e.set_parameter("vendor", "x", value).unwrap();
-        let plan = EditPlan::new(&e).unwrap();
+        let plan = EditPlan::new(&e.edits).unwrap();
         assert!(plan.rebuilt);
         assert_eq!(plan.data_offset, 1536);
         let params = region_parameters(&plan.region);
@@ -952,7 +951,7 @@ mod tests {
         let f = C3dFile::parse(&bytes).unwrap();
         let mut e = Editor::new(&f);
         e.set_parameter("New", "Y", Value::int16(-7)).unwrap();
-        let plan = EditPlan::new(&e).unwrap();
+        let plan = EditPlan::new(&e.edits).unwrap();
         let params = region_parameters(&plan.region);
         assert_eq!(
             params.group("NEW").map(|g| (g.id, g.locked)),
@@ -982,7 +981,7 @@ mod tests {
             other => panic!("{other:?}"),
         }
         // The refused rename was not kept: the editor still plans, and takes a name that fits.
-        assert!(EditPlan::new(&e).is_ok_and(|p| !p.rebuilt));
+        assert!(EditPlan::new(&e.edits).is_ok_and(|p| !p.rebuilt));
         e.rename_point(0, &long[..spec::MAX_STRING_ENTRY]).unwrap();
         let out = e.to_vec().unwrap();
         let back = C3dFile::parse(&out).unwrap();
