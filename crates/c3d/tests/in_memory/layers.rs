@@ -30,9 +30,11 @@ const ORDER: &[&str] = &[
     "write/atomic.rs",
     "write/mod.rs",
     "write/edit/edits.rs",
+    "write/edit/selection.rs",
     "write/edit/vectored.rs",
     "write/edit/header.rs",
     "write/edit/changes.rs",
+    "write/edit/plan.rs",
     "write/edit/mod.rs",
 ];
 

@@ -13,17 +13,17 @@ use std::path::Path;
 use crate::error::WriteError;
 use crate::model::Value;
 use crate::read::file::C3dFile;
-use crate::spec;
 use crate::write::atomic::{AtomicFile, SaveOptions};
 
-use changes::{rotation_block, zero_data_start, Changes, Out};
 use edits::Edits;
-use header::header_events;
+use plan::EditPlan;
 use vectored::write_all_vectored;
 
 mod changes;
 mod edits;
 mod header;
+mod plan;
+mod selection;
 mod vectored;
 
 /// An edit of a parsed file, written with [`Editor::write_to_path`], [`Editor::write_to`] or
@@ -35,12 +35,6 @@ mod vectored;
 #[derive(Clone, Debug)]
 pub struct Editor<'f, 'a> {
     edits: Edits<'f, 'a>,
-}
-
-/// A frame number of the file as the header's and TRIAL's unsigned fields hold it (a file's
-/// numbers are never negative; past `u32::MAX`, as a file of 2³² frames might go, it saturates).
-fn header_u32(frame: i64) -> u32 {
-    u32::try_from(frame.max(0)).unwrap_or(u32::MAX)
 }
 
 /// The lengths of an [`Editor`]'s edit lists (and its crop), from before an edit.
@@ -105,7 +99,7 @@ impl<'f, 'a> Editor<'f, 'a> {
     ///
     /// # Errors
     /// When the value cannot be written (a name or value the format cannot hold, or a section
-    /// past [`spec::MAX_PARAMETER_BLOCKS`] blocks); the edit is then not made.
+    /// past [`crate::spec::MAX_PARAMETER_BLOCKS`] blocks); the edit is then not made.
     pub fn set_parameter(
         &mut self,
         group: &str,
@@ -123,7 +117,7 @@ impl<'f, 'a> Editor<'f, 'a> {
     ///
     /// # Errors
     /// [`WriteError::NoSuchPoint`] when the file has no point `index`,
-    /// [`WriteError::EntryTooLong`] for a name over [`spec::MAX_STRING_ENTRY`] bytes; the edit
+    /// [`WriteError::EntryTooLong`] for a name over [`crate::spec::MAX_STRING_ENTRY`] bytes; the edit
     /// is then not made.
     pub fn rename_point(&mut self, index: usize, name: &str) -> Result<&mut Self, WriteError> {
         let before = self.mark();
@@ -293,412 +287,11 @@ impl<'f, 'a> Editor<'f, 'a> {
     }
 }
 
-/// Which points, channels and frames an edit keeps.
-#[derive(Clone, Debug)]
-struct Selection {
-    /// Per input point: whether it is kept.
-    keep_point: Vec<bool>,
-    /// Per input channel: whether it is kept.
-    keep_analog: Vec<bool>,
-    /// Points kept.
-    new_points: usize,
-    /// Channels kept.
-    new_channels: usize,
-    /// Whether any point or channel is dropped.
-    drops: bool,
-    /// The kept frame range, numbered as in the file.
-    first: u32,
-    /// The last kept frame.
-    last: u32,
-    /// The first kept frame's 0-based index.
-    i0: usize,
-    /// Frames kept.
-    count: usize,
-    /// Whether the frame count changes.
-    range_changed: bool,
-}
-
-impl Selection {
-    /// Checks the dropped indices and works out what is kept.
-    fn new(edits: &Edits<'_, '_>) -> Result<Selection, WriteError> {
-        let file = edits.file;
-        let n_points = file.point_info().count;
-        let channels = file.analog_info().channels;
-        if let Some(i) = edits.drop_points.iter().find(|&&i| i >= n_points) {
-            return Err(WriteError::NoSuchPoint {
-                index: *i,
-                count: n_points,
-                action: "drop",
-            });
-        }
-        if let Some(i) = edits.drop_analog.iter().find(|&&i| i >= channels) {
-            return Err(WriteError::NoSuchChannel {
-                index: *i,
-                count: channels,
-                action: "drop",
-            });
-        }
-        let keep_point: Vec<bool> = (0..n_points)
-            .map(|i| !edits.drop_points.contains(&i))
-            .collect();
-        let keep_analog: Vec<bool> = (0..channels)
-            .map(|i| !edits.drop_analog.contains(&i))
-            .collect();
-        let new_points = keep_point.iter().filter(|&&k| k).count();
-        let new_channels = keep_analog.iter().filter(|&&k| k).count();
-        let (first, last) = edits.range.unwrap_or((
-            header_u32(file.first_frame()),
-            header_u32(file.last_frame()),
-        ));
-        let (i0, count) = if file.frame_count() == 0 {
-            (0, 0)
-        } else {
-            (
-                (i64::from(first) - file.first_frame()) as usize,
-                (last - first) as usize + 1,
-            )
-        };
-        Ok(Selection {
-            drops: new_points != n_points || new_channels != channels,
-            keep_point,
-            keep_analog,
-            new_points,
-            new_channels,
-            first,
-            last,
-            i0,
-            count,
-            range_changed: count != file.frame_count(),
-        })
-    }
-
-    /// Whether the frame records change: a new range or dropped columns.
-    fn frames_changed(&self) -> bool {
-        self.range_changed || self.drops
-    }
-
-    /// The size of an output frame.
-    fn frame_size(&self, file: &C3dFile<'_>) -> usize {
-        let spf = file.analog_info().samples_per_frame;
-        (self.new_points * 4 + self.new_channels * spf) * file.storage().word_size()
-    }
-}
-
-/// What an edit writes, worked out from the editor and the file before any byte is written:
-/// the selection, the new header block, the parameter region and where the data now starts.
-#[derive(Clone, Debug)]
-struct EditPlan {
-    /// What is kept.
-    sel: Selection,
-    /// The 512-byte header.
-    header: Vec<u8>,
-    /// The parameter section, from its first block to the data section.
-    region: Vec<u8>,
-    /// Whether the parameter section was rebuilt rather than copied.
-    rebuilt: bool,
-    /// The output's data offset.
-    data_offset: usize,
-}
-
-impl EditPlan {
-    /// Plans the edit: selection, parameter changes, the parameter region, then the header.
-    fn new(edits: &Edits<'_, '_>) -> Result<EditPlan, WriteError> {
-        let file = edits.file;
-        let sel = Selection::new(edits)?;
-        let changes = EditPlan::changes(edits, &sel)?;
-        let (region, data_offset, rebuilt) = EditPlan::region(file, changes, &sel)?;
-        let mut plan = EditPlan {
-            sel,
-            header: Vec::new(),
-            region,
-            rebuilt,
-            data_offset,
-        };
-        plan.header = plan.header_block(file)?;
-        Ok(plan)
-    }
-
-    /// The parameter records the edit changes, keyed by record index.
-    fn changes(edits: &Edits<'_, '_>, sel: &Selection) -> Result<Changes, WriteError> {
-        let file = edits.file;
-        let n_points = file.point_info().count;
-        let channels = file.analog_info().channels;
-        let mut changes = Changes::new(file);
-        // A full-range crop changes nothing, even where the file's own counts disagree.
-        if sel.range_changed {
-            changes.frame_count(file, sel.first, sel.last, sel.count)?;
-            changes.events(file, sel.first, sel.last)?;
-        }
-        if let Some((i, _)) = edits.point_names.iter().find(|(i, _)| *i >= n_points) {
-            return Err(WriteError::NoSuchPoint {
-                index: *i,
-                count: n_points,
-                action: "rename",
-            });
-        }
-        if let Some((i, _)) = edits.analog_names.iter().find(|(i, _)| *i >= channels) {
-            return Err(WriteError::NoSuchChannel {
-                index: *i,
-                count: channels,
-                action: "rename",
-            });
-        }
-        let (keep_point, keep_analog) = (&sel.keep_point, &sel.keep_analog);
-        if sel.drops || !edits.point_names.is_empty() || !edits.analog_names.is_empty() {
-            changes.entries(
-                file,
-                "POINT",
-                "LABELS",
-                &edits.point_names,
-                keep_point,
-                n_points,
-            )?;
-            let names = &edits.analog_names;
-            changes.entries(file, "ANALOG", "LABELS", names, keep_analog, channels)?;
-        }
-        if sel.drops {
-            changes.count(file, "POINT", "USED", sel.new_points)?;
-            changes.entries(file, "POINT", "DESCRIPTIONS", &[], keep_point, n_points)?;
-            changes.count(file, "ANALOG", "USED", sel.new_channels)?;
-            for name in ["DESCRIPTIONS", "SCALE", "OFFSET", "UNITS"] {
-                changes.entries(file, "ANALOG", name, &[], keep_analog, channels)?;
-            }
-        }
-        for (g, n, v) in &edits.params {
-            changes.set(file, g, n, v)?;
-        }
-        let data_offset = file.layout().data_offset;
-        if sel.frames_changed() {
-            let size = sel.frame_size(file);
-            if let Some(block) = rotation_block(file, data_offset, true, sel.count, size) {
-                changes.rotation_start(file, block)?;
-            }
-            changes.rotation_frames(file, sel.count)?;
-        }
-        // A damaged record that reaches into the data section reads frame bytes as its own: when
-        // the frames change it must be written whole, from what was read.
-        if sel.frames_changed()
-            && file
-                .parameters()
-                .records
-                .iter()
-                .any(|r| r.span().fields_end > data_offset)
-        {
-            changes.touched = true;
-        }
-        Ok(changes)
-    }
-
-    /// The parameter region: verbatim when no record changed, rebuilt otherwise (growing by
-    /// whole blocks when it must). Returns it, the new data offset and whether it was rebuilt.
-    fn region(
-        file: &C3dFile<'_>,
-        mut changes: Changes,
-        sel: &Selection,
-    ) -> Result<(Vec<u8>, usize, bool), WriteError> {
-        let params = file.parameters();
-        let region_start = params.offset;
-        let old_data_offset = file.layout().data_offset;
-        if changes.is_empty() {
-            let region = file
-                .bytes()
-                .get(region_start..old_data_offset)
-                .unwrap_or(&[]);
-            return Ok((region.to_vec(), old_data_offset, false));
-        }
-        let recs = changes.output(file)?;
-        // Data start may move; encode its new value once the section's size is known.
-        let size: usize = recs.iter().map(|r| r.len()).sum::<usize>() + 4;
-        let old_len = old_data_offset.saturating_sub(region_start);
-        // The list must end inside the region: a zero next-record offset on the last record,
-        // or a zero byte after it. A last record that does not end the list itself needs
-        // that byte.
-        let self_terminated = recs.last().is_none_or(Out::ends_list);
-        let needed = if self_terminated { size } else { size + 1 };
-        let new_len = if needed <= old_len {
-            old_len
-        } else {
-            needed.next_multiple_of(spec::BLOCK_SIZE)
-        };
-        let data_offset = region_start + new_len;
-        // POINT:DATA_START follows the data; a zero one (a placeholder some writers leave,
-        // which the header overrules) is set too, now that the section is written anew, so
-        // that it and header word 9 agree as the specification asks.
-        if data_offset != old_data_offset || zero_data_start(file) {
-            changes.data_start(file, data_offset)?;
-        }
-        let size = sel.frame_size(file);
-        if let Some(block) =
-            rotation_block(file, data_offset, sel.frames_changed(), sel.count, size)
-        {
-            changes.rotation_start(file, block)?;
-        }
-        let recs = changes.output(file)?;
-        let blocks = new_len.div_ceil(spec::BLOCK_SIZE);
-        let mut prefix = params.prefix;
-        if new_len != old_len {
-            if blocks > spec::MAX_PARAMETER_BLOCKS {
-                return Err(WriteError::TooManyBlocks { blocks });
-            }
-            prefix[2] = blocks as u8;
-        }
-        let mut region = prefix.to_vec();
-        let n = recs.len();
-        for (k, r) in recs.into_iter().enumerate() {
-            region.extend(r.finish(k + 1 == n, file.processor()));
-        }
-        region.resize(new_len, 0);
-        Ok((region, data_offset, true))
-    }
-
-    /// The header block: the frame range, data start, counts and header events the edit moves.
-    fn header_block(&self, file: &C3dFile<'_>) -> Result<Vec<u8>, WriteError> {
-        let processor = file.processor();
-        let sel = &self.sel;
-        let mut header = file
-            .bytes()
-            .get(..spec::HEADER_SIZE)
-            .unwrap_or(&[])
-            .to_vec();
-        let put16 = |h: &mut Vec<u8>, at: usize, v: u16| {
-            h[at..at + 2].copy_from_slice(&processor.put_u16(v))
-        };
-        let hdr = file.header();
-        if sel.range_changed {
-            let first = u16::try_from(sel.first).unwrap_or(u16::MAX);
-            put16(&mut header, spec::header::FIRST_FRAME, first);
-            let capped = sel.last > 65535 || hdr.last_frame == u16::MAX && sel.count > 65535;
-            let last = if capped { u16::MAX } else { sel.last as u16 };
-            put16(&mut header, spec::header::LAST_FRAME, last);
-        }
-        // Header word 9 follows the data; where the input left it zero (DATA_START only in a
-        // parameter, which a rebuilt section or changed frames may no longer hold) an edited
-        // file gets it too.
-        let moved = self.data_offset != file.layout().data_offset;
-        if moved || ((self.rebuilt || sel.frames_changed()) && hdr.data_start == 0) {
-            let block = self.data_offset / spec::BLOCK_SIZE + 1;
-            let block = u16::try_from(block).unwrap_or(u16::MAX);
-            put16(&mut header, spec::header::DATA_START, block);
-        }
-        if sel.drops {
-            let words = sel.new_channels * file.analog_info().samples_per_frame;
-            put16(
-                &mut header,
-                spec::header::POINT_COUNT,
-                sel.new_points as u16,
-            );
-            put16(&mut header, spec::header::ANALOG_PER_FRAME, words as u16);
-        }
-        if sel.range_changed {
-            header_events(&mut header, file, sel.first, sel.last, processor)?;
-        }
-        Ok(header)
-    }
-
-    /// Writes the planned file: header, the bytes before the parameters, the parameter region,
-    /// the kept frames, then what follows them.
-    fn emit<W: Write>(&self, file: &C3dFile<'_>, mut writer: W) -> Result<(), WriteError> {
-        self.emit_head(file, &mut writer)?;
-        let written = self.emit_frames(file, &mut writer)?;
-        self.emit_after_frames(file, written, &mut writer)
-    }
-
-    /// What precedes the frames: the header, the bytes before the parameters, the parameter
-    /// region.
-    fn emit_head<W: Write>(&self, file: &C3dFile<'_>, writer: &mut W) -> Result<(), WriteError> {
-        let data = file.bytes();
-        writer.write_all(&self.header)?;
-        let region_start = file.parameters().offset;
-        writer.write_all(data.get(spec::HEADER_SIZE..region_start).unwrap_or(&[]))?;
-        writer.write_all(&self.region)?;
-        Ok(())
-    }
-
-    /// The kept frames' records in the input, whole.
-    fn frame_bytes<'a>(&self, file: &C3dFile<'a>) -> &'a [u8] {
-        let layout = file.layout();
-        let size = layout.frame_size;
-        let start = layout.data_offset + self.sel.i0 * size;
-        file.bytes()
-            .get(start..start + self.sel.count * size)
-            .unwrap_or(&[])
-    }
-
-    /// Frames: raw records, whole or with columns dropped. Returns the output offset after them.
-    fn emit_frames<W: Write>(
-        &self,
-        file: &C3dFile<'_>,
-        writer: &mut W,
-    ) -> Result<usize, WriteError> {
-        let sel = &self.sel;
-        let layout = file.layout();
-        let n_points = file.point_info().count;
-        let channels = file.analog_info().channels;
-        let spf = file.analog_info().samples_per_frame;
-        let fs = layout.frame_size;
-        let frames = self.frame_bytes(file);
-        if !sel.drops {
-            writer.write_all(frames)?;
-            return Ok(self.data_offset + frames.len());
-        }
-        let word = layout.storage.word_size();
-        let mut buf = Vec::with_capacity(fs);
-        let mut written = self.data_offset;
-        for frame in frames.chunks_exact(fs.max(1)) {
-            buf.clear();
-            for (j, chunk) in frame.chunks_exact(4 * word).take(n_points).enumerate() {
-                if sel.keep_point[j] {
-                    buf.extend_from_slice(chunk);
-                }
-            }
-            let analog = frame.get(n_points * 4 * word..).unwrap_or(&[]);
-            for (i, v) in analog.chunks_exact(word).take(channels * spf).enumerate() {
-                if sel.keep_analog[i % channels] {
-                    buf.extend_from_slice(v);
-                }
-            }
-            writer.write_all(&buf)?;
-            written += buf.len();
-        }
-        Ok(written)
-    }
-
-    /// What follows the frames (rotation data, vendor blocks, padding): verbatim when the
-    /// frames are, moved with them when the parameter section grew. Otherwise the kept
-    /// frames' rotation data follows on the next block.
-    fn emit_after_frames<W: Write>(
-        &self,
-        file: &C3dFile<'_>,
-        written: usize,
-        writer: &mut W,
-    ) -> Result<(), WriteError> {
-        let data = file.bytes();
-        if !self.sel.frames_changed() {
-            let layout = file.layout();
-            let end = layout.data_offset + file.frame_count() * layout.frame_size;
-            writer.write_all(data.get(end..).unwrap_or(&[]))?;
-            return Ok(());
-        }
-        let pad = written.next_multiple_of(spec::BLOCK_SIZE) - written;
-        writer.write_all(&vec![0u8; pad])?;
-        if let Some(r) = file.rotation() {
-            let size = r.frame_size();
-            let start = r.data_offset + self.sel.i0 * size;
-            let bytes = data
-                .get(start..start + self.sel.count * size)
-                .unwrap_or(&[]);
-            writer.write_all(bytes)?;
-            let pad = bytes.len().next_multiple_of(spec::BLOCK_SIZE) - bytes.len();
-            writer.write_all(&vec![0u8; pad])?;
-        }
-        Ok(())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::model::C3d;
+    use crate::spec;
     use crate::write::{to_vec, WriteOptions};
 
     /// 30 frames from 1 at 100 Hz, two points, Intel float.
