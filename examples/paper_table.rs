@@ -7,13 +7,8 @@ use motion_phases::{detect, signal, Config};
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let data = FileData::open("samples/rowing.c3d")?;
     let file: C3dFile<'_> = data.parse()?;
-    let track = |label: &str| -> Vec<signal::Point> {
-        let j = file.point_index(label).expect("marker exists");
-        file.trajectory(j)
-            .into_iter()
-            .map(|p| p.map(|c| c.map(f64::from)))
-            .collect()
-    };
+    // The f32 trajectories as the file holds them (None where a marker is invalid).
+    let track = |label: &str| file.trajectory(file.point_index(label).expect("marker exists"));
     let d = signal::distance(&track("LFIN"), &track("ERGO"))?;
     let seg = detect(&d, file.points().rate, &Config::paper())?;
     let first = u64::from(file.first_frame());

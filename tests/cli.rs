@@ -275,6 +275,61 @@ mod usage {
             );
         }
     }
+
+    /// A robust option with `--method paper` is refused by name before any file is read (the
+    /// paper's method has no options to hold it), and no phase file is written.
+    #[test]
+    fn robust_options_with_the_paper_method_exit_2_naming_the_flag() {
+        let f = sample();
+        let dir = TempDir::new("paper-options");
+        let out = dir.path("phases");
+        for (flag, value) in [
+            ("--lowpass", "6"),
+            ("--min-phase", "0.5"),
+            ("--hysteresis", "0.1"),
+            ("--max-gap", "0.5"),
+        ] {
+            let o = run(&[
+                "cut",
+                s(&f),
+                "-m",
+                "LFIN",
+                "-r",
+                "ERGO",
+                "--method",
+                "paper",
+                flag,
+                value,
+                "-o",
+                s(&out),
+            ]);
+            assert_exit(&o, 2);
+            let err = stderr(&o);
+            assert!(
+                err.contains(&format!(
+                    "{flag} tunes the robust method; the paper's method has no options"
+                )),
+                "{flag}:\n{err}"
+            );
+            assert!(o.stdout.is_empty(), "{flag}: stdout:\n{}", stdout(&o));
+            assert!(!out.exists(), "{flag}: phase files were written");
+        }
+        // The same flags with the robust method are accepted.
+        run_ok(&[
+            "cut",
+            s(&f),
+            "-m",
+            "LFIN",
+            "-r",
+            "ERGO",
+            "--lowpass",
+            "6",
+            "--max-gap",
+            "0.5",
+            "--no-files",
+            "--json",
+        ]);
+    }
 }
 
 /// `c3dcut info`: text and JSON summaries, and how unreadable files are reported.

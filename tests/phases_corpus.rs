@@ -334,12 +334,7 @@ fn sample_distance() -> (Vec<f64>, f64) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/rowing.c3d");
     let data = std::fs::read(path).expect("sample");
     let f = c3d::C3dFile::parse(&data).expect("parses");
-    let track = |label: &str| -> Vec<motion_phases::signal::Point> {
-        f.trajectory(f.point_index(label).expect("marker"))
-            .into_iter()
-            .map(|p| p.map(|c| c.map(f64::from)))
-            .collect()
-    };
+    let track = |label: &str| f.trajectory(f.point_index(label).expect("marker"));
     let d = motion_phases::signal::distance(&track("LFIN"), &track("ERGO")).expect("distance");
     (d, f.points().rate)
 }

@@ -57,14 +57,10 @@ impl WarningInfo {
         }
     }
 
-    /// A detector's warning about the signal: its serde `kind`, in kebab case, is the code.
+    /// A detector's warning about the signal: its code, in kebab case, is the code.
     pub fn of_phases(w: &motion_phases::Warning) -> WarningInfo {
-        let kind = serde_json::to_value(w)
-            .ok()
-            .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_owned))
-            .unwrap_or_default();
         WarningInfo {
-            code: kind.replace('_', "-"),
+            code: w.code().replace('_', "-"),
             message: w.to_string(),
             offset: None,
         }

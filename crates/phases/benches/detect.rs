@@ -1,7 +1,7 @@
 //! Detection on one hour of a 200 Hz signal (720 000 samples).
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use motion_phases::{detect, Config};
+use motion_phases::{detect, Config, RobustOptions};
 
 /// A rowing-like distance signal: strokes of about 2.3 s (the period drifts
 /// slowly), noise, a short gap every minute.
@@ -45,8 +45,10 @@ fn bench(c: &mut Criterion) {
             b.iter(|| detect(black_box(&d), 200.0, config))
         });
     }
-    let mut filtered = Config::robust();
-    filtered.robust.lowpass_hz = Some(6.0);
+    let filtered = Config::robust_with(RobustOptions {
+        lowpass_hz: Some(6.0),
+        ..RobustOptions::default()
+    });
     group.bench_with_input(
         BenchmarkId::from_parameter("robust_lowpass_6hz"),
         &filtered,

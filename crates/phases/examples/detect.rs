@@ -8,7 +8,7 @@
 use std::io::{self, BufRead, Write};
 use std::process::ExitCode;
 
-use motion_phases::{detect, Boundary, Comparison, Config, Method, Segmentation};
+use motion_phases::{detect, Boundary, Comparison, Config, Method, RobustOptions, Segmentation};
 
 /// The segmentation's fields, in order, plus the optional comparison.
 #[derive(serde::Serialize)]
@@ -37,6 +37,10 @@ fn parse_args() -> Result<Args, String> {
         config: Config::default(),
         compare: false,
     };
+    let mut paper = false;
+    let mut robust = RobustOptions::default();
+    // The first robust option given, refused with `--method paper`.
+    let mut tuned: Option<String> = None;
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
         let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value"));
@@ -45,13 +49,19 @@ fn parse_args() -> Result<Args, String> {
             v.parse::<f64>()
                 .map_err(|_| format!("{name}: not a number: {v}"))
         };
-        let r = &mut args.config.robust;
+        let r = &mut robust;
+        match flag.as_str() {
+            "--rate" | "--method" | "--boundary" | "--compare" | "-h" | "--help" => {}
+            _ => {
+                tuned.get_or_insert_with(|| flag.clone());
+            }
+        }
         match flag.as_str() {
             "--rate" => args.rate = number("--rate")?,
             "--method" => {
-                args.config.method = match value("--method")?.as_str() {
-                    "paper" => Method::Paper,
-                    "robust" => Method::Robust,
+                paper = match value("--method")?.as_str() {
+                    "paper" => true,
+                    "robust" => false,
                     other => {
                         return Err(format!("--method: expected paper or robust, got {other}"))
                     }
@@ -82,6 +92,15 @@ fn parse_args() -> Result<Args, String> {
             other => return Err(format!("unknown option {other}\n{USAGE}")),
         }
     }
+    args.config.method = match (paper, tuned) {
+        (false, _) => Method::Robust(robust),
+        (true, None) => Method::Paper,
+        (true, Some(flag)) => {
+            return Err(format!(
+                "{flag} tunes the robust method; the paper's method has no options"
+            ))
+        }
+    };
     Ok(args)
 }
 

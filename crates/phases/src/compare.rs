@@ -9,13 +9,12 @@
 //! above [`OUTLIER_FLOOR`] of the mean curve's range, so that a perfectly
 //! steady movement, whose distances are all tiny, has no outlier at all.
 
-use serde::Serialize;
-
 use crate::config::Boundary;
 use crate::error::Error;
 use crate::gaps::{fill_all, find_gaps};
 use crate::metrics::{build_phases, SampleInfo};
 use crate::result::Phase;
+use crate::stats::median;
 
 /// The usual number of points of a time-normalised cycle (0 to 100 %).
 pub const DEFAULT_POINTS: usize = 101;
@@ -36,7 +35,8 @@ pub const OUTLIER_RULE: &str = "rms_from_mean > median + 3 x 1.4826 x MAD of the
      rms_from_mean, and > 5% of the mean curve's range (needs at least 4 phases)";
 
 /// Phases on a common time base, and how each deviates from their mean.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Comparison {
     /// Points per normalised phase (from 0 % to 100 % inclusive).
     pub points: usize,
@@ -56,7 +56,8 @@ pub struct Comparison {
 }
 
 /// How one phase compares with the mean curve.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PhaseComparison {
     /// Phase number (1-based).
     pub phase: usize,
@@ -73,7 +74,8 @@ pub struct PhaseComparison {
 
 /// Mean, sample standard deviation and coefficient of variation of one
 /// per-phase statistic.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Spread {
     /// How many phases had a finite value.
     pub n: usize,
@@ -115,7 +117,8 @@ impl Spread {
 }
 
 /// How much the phases' durations and statistics vary.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PhaseSpread {
     /// Of [`Phase::duration_s`].
     pub duration_s: Spread,
@@ -189,20 +192,6 @@ pub fn outlier_threshold(rms: &[f64], mean_curve: &[f64]) -> Option<f64> {
         0.0
     };
     Some((med + OUTLIER_MADS * 1.4826 * mad).max(floor))
-}
-
-fn median(v: &mut [f64]) -> Option<f64> {
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    let hi = v.get(n / 2).copied()?;
-    Some(if n % 2 == 1 {
-        hi
-    } else {
-        (v.get(n / 2 - 1).copied()? + hi) / 2.0
-    })
 }
 
 /// Resamples `d[start..=end]` to `points` evenly spaced points by linear

@@ -1,25 +1,90 @@
 //! What the caller can choose: method, boundary kind and the robust options.
 
-use serde::Serialize;
+use std::fmt;
 
 use crate::error::Error;
 
-/// Which detector runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
-#[serde(rename_all = "snake_case")]
+/// Which detector runs, with its options: only the robust method has any, so
+/// robust options cannot be given to the paper's method.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Method {
     /// The paper's method, exactly: global midline, crossings, one extreme per
     /// run. Kept as the reference, so it has no tuning knobs.
     Paper,
     /// Gap-aware, spike-proof, hysteresis and a local threshold; the default
-    /// because real recordings break the paper's method.
-    #[default]
+    /// (with [`RobustOptions::default`]) because real recordings break the
+    /// paper's method.
+    Robust(RobustOptions),
+}
+
+impl Default for Method {
+    fn default() -> Self {
+        Method::Robust(RobustOptions::default())
+    }
+}
+
+impl Method {
+    /// Which method this is, without its options (what a
+    /// [`Segmentation`](crate::Segmentation) records).
+    pub fn kind(&self) -> MethodKind {
+        match self {
+            Method::Paper => MethodKind::Paper,
+            Method::Robust(_) => MethodKind::Robust,
+        }
+    }
+
+    /// The robust method's options; `None` for the paper's method.
+    pub fn robust_options(&self) -> Option<&RobustOptions> {
+        match self {
+            Method::Paper => None,
+            Method::Robust(options) => Some(options),
+        }
+    }
+
+    /// The robust method's options, to change them; `None` for the paper's
+    /// method.
+    pub fn robust_options_mut(&mut self) -> Option<&mut RobustOptions> {
+        match self {
+            Method::Paper => None,
+            Method::Robust(options) => Some(options),
+        }
+    }
+}
+
+/// Which detector ran: [`Method`] without its options. Serialises as
+/// `"paper"` or `"robust"`, as [`MethodKind::as_str`] spells it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum MethodKind {
+    /// [`Method::Paper`].
+    Paper,
+    /// [`Method::Robust`].
     Robust,
 }
 
+impl MethodKind {
+    /// `"paper"` or `"robust"`: the method's name, as the JSON gives it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MethodKind::Paper => "paper",
+            MethodKind::Robust => "robust",
+        }
+    }
+}
+
+impl fmt::Display for MethodKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// Which extreme marks a boundary between phases.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Boundary {
     /// Cut at minima (the paper: the catch is the hand nearest the post).
     #[default]
@@ -42,7 +107,8 @@ impl Boundary {
 
 /// Options of [`Method::Robust`]. Every duration is in seconds, so one
 /// setting works at any sample rate.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct RobustOptions {
     /// Interior gaps up to this long are linearly interpolated for detection
     /// (and flagged). Longer gaps hold the detector's state and flag the
@@ -136,14 +202,14 @@ impl Default for RobustOptions {
 }
 
 /// Everything [`detect`](crate::detect) needs besides the signal and its rate.
-#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Config {
-    /// Which detector runs (default robust).
+    /// Which detector runs, with its options (default robust, with the
+    /// default options).
     pub method: Method,
     /// Which extreme cuts the phases (default minima).
     pub boundary: Boundary,
-    /// Options of the robust method; ignored by the paper method.
-    pub robust: RobustOptions,
 }
 
 impl Config {
@@ -158,6 +224,25 @@ impl Config {
     /// The robust method with its defaults.
     pub fn robust() -> Self {
         Config::default()
+    }
+
+    /// The robust method with `options`.
+    pub fn robust_with(options: RobustOptions) -> Self {
+        Config {
+            method: Method::Robust(options),
+            ..Config::default()
+        }
+    }
+
+    /// The robust method's options; `None` for the paper's method.
+    pub fn robust_options(&self) -> Option<&RobustOptions> {
+        self.method.robust_options()
+    }
+
+    /// The robust method's options, to change them; `None` for the paper's
+    /// method.
+    pub fn robust_options_mut(&mut self) -> Option<&mut RobustOptions> {
+        self.method.robust_options_mut()
     }
 
     /// The same configuration cutting at `boundary`.
@@ -182,6 +267,9 @@ fn check(name: &'static str, value: f64, ok: bool, expected: &'static str) -> Re
 impl RobustOptions {
     /// Rejects values that would make the detector meaningless, before any
     /// work is done, with the option's name in the error.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the first option out of range.
     pub fn validate(&self, rate_hz: f64) -> Result<(), Error> {
         check("max_gap_s", self.max_gap_s, self.max_gap_s >= 0.0, ">= 0")?;
         check(

@@ -18,7 +18,8 @@
 //!
 //! The input is a plain `&[f64]` plus a sample rate, no file format: `NaN`
 //! (or any non-finite value) marks an invalid sample. [`signal`] builds such
-//! series from marker trajectories (`Option<[f64; 3]>` per sample).
+//! series from marker trajectories (`Option<[f32; 3]>` per sample, as the
+//! `c3d` crate returns them, or `Option<[f64; 3]>`).
 //! All indices are 0-based sample indices; add a file's first frame number
 //! when printing them.
 //!
@@ -31,11 +32,36 @@
 //!   `k` to minimum `k + 1` inclusive.
 //! - [`Method::Robust`] (the default) finds the same phases on a clean
 //!   signal and survives gaps, spikes, noise near the midline, rests, drift
-//!   and fading amplitude: see [`RobustOptions`].
+//!   and fading amplitude. Its [`RobustOptions`] ride in the variant, so the
+//!   paper's method cannot be given any:
+//!
+//! ```
+//! use motion_phases::{Config, RobustOptions};
+//!
+//! let config = Config::robust_with(RobustOptions {
+//!     lowpass_hz: Some(6.0),
+//!     ..RobustOptions::default()
+//! });
+//! assert_eq!(config.robust_options().map(|o| o.lowpass_hz), Some(Some(6.0)));
+//! assert!(Config::paper().robust_options().is_none());
+//! ```
 //!
 //! Phases carry the paper's statistics and more (duration in seconds, the
 //! opposite extreme, drive / recovery times, rate per minute); [`compare()`]
 //! time-normalises them and names the most and least typical.
+//!
+//! A [`Segmentation`] explains itself: each boundary's [`Reason`], each
+//! phase's [`PhaseFlag`]s and each [`Warning`] (with a stable tag,
+//! [`Warning::code`]). Those three enums are `#[non_exhaustive]`: a new
+//! reason, flag or warning is not a breaking change, so a `match` on them
+//! needs a `_` arm.
+//!
+//! # Cargo features
+//! - `serde` (off by default): `Serialize` on the configuration and on every
+//!   result type, in the JSON form a CLI prints (`snake_case` tags; a warning
+//!   is `{"kind": "few_boundaries", ...}`, its `kind` being
+//!   [`Warning::code`]; [`PeriodSource`] and [`MethodKind`] are plain
+//!   strings).
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 #![warn(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -49,19 +75,19 @@ mod paper;
 mod result;
 mod robust;
 mod runs;
-mod stats;
 
 pub mod compare;
 pub mod filter;
 pub mod period;
 pub mod signal;
+pub mod stats;
 
 pub use compare::{compare, Comparison, PhaseComparison};
-pub use config::{Boundary, Config, Method, RobustOptions};
+pub use config::{Boundary, Config, Method, MethodKind, RobustOptions};
 pub use error::Error;
 pub use result::{
-    BoundaryInfo, LocalThreshold, Located, Params, Phase, PhaseFlag, PhaseLocal, Reason,
-    RobustParams, Segmentation, Warning,
+    BoundaryInfo, LocalThreshold, Located, Params, PeriodSource, Phase, PhaseFlag, PhaseLocal,
+    Reason, RobustParams, Segmentation, Warning,
 };
 
 /// Segments `signal` (NaN = invalid sample) sampled at `rate_hz` into phases.
@@ -80,9 +106,9 @@ pub fn detect(signal: &[f64], rate_hz: f64, config: &Config) -> Result<Segmentat
     if signal.is_empty() {
         return Err(Error::Empty);
     }
-    match config.method {
+    match &config.method {
         Method::Paper => paper::detect(signal, rate_hz, config.boundary),
-        Method::Robust => robust::detect(signal, rate_hz, config.boundary, &config.robust),
+        Method::Robust(options) => robust::detect(signal, rate_hz, config.boundary, options),
     }
 }
 

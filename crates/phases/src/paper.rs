@@ -1,7 +1,7 @@
 //! The paper's method, exactly: global midline, crossings, one extreme per
 //! run bounded by crossings. It is the reference, so it has no options.
 
-use crate::config::{Boundary, Method};
+use crate::config::{Boundary, MethodKind};
 use crate::error::Error;
 use crate::metrics::{build_phases, SampleInfo};
 use crate::result::{BoundaryInfo, Params, Reason, Segmentation, Warning};
@@ -64,7 +64,7 @@ pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segm
     let idx: Vec<usize> = boundaries.iter().map(|b| b.index).collect();
     let phases = build_phases(&info, &idx, rate_hz, boundary, None, &mut warnings);
     Ok(Segmentation {
-        method: Method::Paper,
+        method: MethodKind::Paper,
         boundary,
         midline,
         threshold: None,
@@ -75,7 +75,7 @@ pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segm
         rejected,
         warnings,
         params: Params {
-            method: Method::Paper,
+            method: MethodKind::Paper,
             boundary,
             rate_hz,
             robust: None,

@@ -3,15 +3,14 @@
 
 use std::fmt;
 
-use serde::Serialize;
-
-use crate::config::{Boundary, Method, RobustOptions};
+use crate::config::{Boundary, MethodKind, RobustOptions};
 
 /// The outcome of [`detect`](crate::detect).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Segmentation {
     /// The method that ran.
-    pub method: Method,
+    pub method: MethodKind,
     /// Whether phases are cut at minima or maxima.
     pub boundary: Boundary,
     /// Paper: `(max + min) / 2` of the valid samples. Robust: the same formula
@@ -38,7 +37,8 @@ pub struct Segmentation {
 
 /// How the robust method's local threshold came out, so a user can see what
 /// was compared against.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct LocalThreshold {
     /// Robust low extreme (percentile `p`) of the whole signal.
     pub global_low: f64,
@@ -63,7 +63,8 @@ pub struct LocalThreshold {
 
 /// What the robust detector used for one phase, where it varies along the
 /// signal, so a user can see why a boundary is where it is.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PhaseLocal {
     /// The local midline in force at the phase's opposite extreme (the
     /// finish): the mean of the neighbouring cycles' extremes.
@@ -82,7 +83,8 @@ pub struct PhaseLocal {
 
 /// One phase: the inclusive sample range `start..=end` between two
 /// consecutive boundaries, with the paper's statistics and more.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Phase {
     /// Phase number, 1-based as in the paper's table.
     pub phase: usize,
@@ -122,13 +124,15 @@ pub struct Phase {
     /// What to double-check about this phase.
     pub flags: Vec<PhaseFlag>,
     /// Robust method only: the local threshold and period it used here.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub local: Option<PhaseLocal>,
 }
 
 /// Something unusual about one phase.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum PhaseFlag {
     /// The phase holds a gap longer than the interpolation limit, so a
     /// boundary may be hidden in it.
@@ -163,8 +167,23 @@ pub enum PhaseFlag {
     },
 }
 
+impl PhaseFlag {
+    /// The flag's stable tag in snake case, e.g. `"long_gap"`: the `kind` its
+    /// JSON carries (with the `serde` feature). A tag never changes once
+    /// published.
+    pub fn code(&self) -> &'static str {
+        match self {
+            PhaseFlag::LongGap { .. } => "long_gap",
+            PhaseFlag::InterpolatedGap { .. } => "interpolated_gap",
+            PhaseFlag::Long { .. } => "long",
+            PhaseFlag::Rest { .. } => "rest",
+        }
+    }
+}
+
 /// A boundary sample and why it was accepted or rejected.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct BoundaryInfo {
     /// The sample (0-based index).
     pub index: usize,
@@ -181,8 +200,10 @@ pub struct BoundaryInfo {
 }
 
 /// Why a candidate boundary was accepted or rejected.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum Reason {
     /// Accepted (paper): the extreme (first frame of a flat one) of a run
     /// beyond the midline with a crossing on both sides.
@@ -263,8 +284,9 @@ pub enum Reason {
 }
 
 /// How the robust method placed a boundary inside its excursion.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "by", rename_all = "snake_case")]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(tag = "by", rename_all = "snake_case"))]
 pub enum Located {
     /// The raw extreme (first frame of a flat one), as the paper does: the
     /// signal is clean near it (or no fit could be made).
@@ -307,8 +329,10 @@ pub enum Located {
 }
 
 /// Something in the input or the result a user should look at.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum Warning {
     /// Fewer than two boundaries were found, so there are no phases.
     FewBoundaries {
@@ -368,6 +392,24 @@ pub enum Warning {
 }
 
 impl Warning {
+    /// The warning's stable tag in snake case, e.g. `"few_boundaries"`: the
+    /// `kind` its JSON carries (with the `serde` feature), for a caller that
+    /// files warnings by kind. A tag never changes once published.
+    pub fn code(&self) -> &'static str {
+        match self {
+            Warning::FewBoundaries { .. } => "few_boundaries",
+            Warning::InvalidSamples { .. } => "invalid_samples",
+            Warning::GapsInterpolated { .. } => "gaps_interpolated",
+            Warning::LongGaps { .. } => "long_gaps",
+            Warning::SpikesRemoved { .. } => "spikes_removed",
+            Warning::NoPeriod => "no_period",
+            Warning::Rests { .. } => "rests",
+            Warning::LongPhases { .. } => "long_phases",
+            Warning::BoundariesNearGap { .. } => "boundaries_near_gap",
+            Warning::OnMidline { .. } => "on_midline",
+        }
+    }
+
     /// What both methods say about their accepted boundaries: those next to a gap, and too few
     /// to make a phase.
     pub(crate) fn about_boundaries(boundaries: &[BoundaryInfo]) -> Vec<Warning> {
@@ -465,10 +507,11 @@ impl fmt::Display for Warning {
 }
 
 /// Every parameter the detection used, so a run can be reproduced.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Params {
     /// The method that ran.
-    pub method: Method,
+    pub method: MethodKind,
     /// Minima or maxima.
     pub boundary: Boundary,
     /// Sample rate, in Hz.
@@ -478,7 +521,8 @@ pub struct Params {
 }
 
 /// The robust method's options as given plus the values derived from them.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct RobustParams {
     /// The options as given.
     pub options: RobustOptions,
@@ -486,8 +530,8 @@ pub struct RobustParams {
     /// autocorrelation lag close to the best), which sizes the seed
     /// threshold windows only; detection then follows the local period.
     pub period_s: Option<f64>,
-    /// Where the period came from: `"given"`, `"estimated"` or `"none"`.
-    pub period_source: &'static str,
+    /// Where the period came from.
+    pub period_source: PeriodSource,
     /// The smallest minimum phase duration applied anywhere, in seconds
     /// (it follows the local period unless `min_phase_s` was given; each
     /// phase's own is in [`Phase::local`]).
@@ -504,4 +548,102 @@ pub struct RobustParams {
     pub max_gap_frames: usize,
     /// The refine radius, in samples.
     pub refine_frames: usize,
+}
+
+/// Where the robust method's seed period came from. Serialises as
+/// `"given"`, `"estimated"` or `"none"`, as [`PeriodSource::as_str`] spells it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum PeriodSource {
+    /// Given in [`RobustOptions::period_s`].
+    Given,
+    /// Estimated by autocorrelation (the fundamental).
+    Estimated,
+    /// Neither: no period could be estimated, so the seed threshold is
+    /// global ([`Warning::NoPeriod`]).
+    None,
+}
+
+impl PeriodSource {
+    /// `"given"`, `"estimated"` or `"none"`, as the JSON gives it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PeriodSource::Given => "given",
+            PeriodSource::Estimated => "estimated",
+            PeriodSource::None => "none",
+        }
+    }
+}
+
+impl fmt::Display for PeriodSource {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+#[cfg(all(test, feature = "serde"))]
+mod tests {
+    use super::*;
+
+    /// The serde tag of a value's JSON (`kind`, or the string itself).
+    fn tag(v: &impl serde::Serialize) -> String {
+        let json = serde_json::to_value(v).unwrap();
+        match json.get("kind") {
+            Some(kind) => kind.as_str().unwrap().to_string(),
+            None => json.as_str().unwrap().to_string(),
+        }
+    }
+
+    #[test]
+    fn codes_are_the_json_tags() {
+        let warnings = [
+            Warning::FewBoundaries { found: 1 },
+            Warning::InvalidSamples { count: 2 },
+            Warning::GapsInterpolated {
+                gaps: 1,
+                samples: 3,
+            },
+            Warning::LongGaps {
+                gaps: 1,
+                longest: 30,
+            },
+            Warning::SpikesRemoved {
+                count: 1,
+                first: vec![7],
+            },
+            Warning::NoPeriod,
+            Warning::Rests { phases: vec![2] },
+            Warning::LongPhases { phases: vec![3] },
+            Warning::BoundariesNearGap { indices: vec![9] },
+            Warning::OnMidline { count: 4 },
+        ];
+        for w in &warnings {
+            assert_eq!(w.code(), tag(w), "{w:?}");
+        }
+        let flags = [
+            PhaseFlag::LongGap { frames: 40 },
+            PhaseFlag::InterpolatedGap { frames: 3 },
+            PhaseFlag::Long { median_frames: 100 },
+            PhaseFlag::Rest {
+                start: 5,
+                frames: 300,
+                seconds: 3.0,
+            },
+        ];
+        for f in &flags {
+            assert_eq!(f.code(), tag(f), "{f:?}");
+        }
+        for s in [
+            PeriodSource::Given,
+            PeriodSource::Estimated,
+            PeriodSource::None,
+        ] {
+            assert_eq!(s.as_str(), tag(&s));
+            assert_eq!(s.to_string(), s.as_str());
+        }
+        for m in [MethodKind::Paper, MethodKind::Robust] {
+            assert_eq!(m.as_str(), tag(&m));
+        }
+    }
 }

@@ -1,4 +1,6 @@
-//! Small NaN-aware statistics shared by the detectors.
+//! Small statistics shared by the detectors. One is public: [`median`], the
+//! crate's one median, for a caller that reports medians beside the
+//! crate's own (the text report's event percentages, say).
 
 /// The residual sum of squares of the least-squares fit of `c (t0 - t)^2`
 /// before `t0` and 0 from `t0` on (`c` at least 0) to `pts` (position,
@@ -57,9 +59,48 @@ pub(crate) fn min_max(values: &[f64]) -> Option<(f64, f64)> {
         })
 }
 
-/// Median of up to a handful of values (they are copied).
-pub(crate) fn small_median(values: &mut [f64]) -> Option<f64> {
-    percentile_in_place(values, 50.0)
+/// Up to this many values, [`median`] sorts them by insertion (faster than a
+/// selection on the 5-sample neighbourhoods of the spike test).
+const INSERTION_MAX: usize = 8;
+
+/// The median of `values`, `None` when there are none; with an even count,
+/// the middle two `a <= b` averaged as `a + (b - a) / 2`. The values should be
+/// finite (a NaN sorts by [`f64::total_cmp`], above every number); their
+/// order in the buffer is destroyed. It is the 50th percentile of the
+/// robust method's percentiles, value for value.
+///
+/// ```
+/// use motion_phases::stats::median;
+///
+/// assert_eq!(median(&mut [3.0, 1.0, 2.0]), Some(2.0));
+/// assert_eq!(median(&mut [4.0, 1.0, 2.0, 3.0]), Some(2.5));
+/// assert_eq!(median(&mut []), None);
+/// ```
+pub fn median(values: &mut [f64]) -> Option<f64> {
+    let m = values.len();
+    if m > INSERTION_MAX {
+        return percentile_in_place(values, 50.0);
+    }
+    for i in 1..m {
+        let mut j = i;
+        while j > 0
+            && values
+                .get(j - 1)
+                .zip(values.get(j))
+                .is_some_and(|(a, b)| a.total_cmp(b).is_gt())
+        {
+            values.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    match m {
+        0 => None,
+        _ if m % 2 == 1 => values.get(m / 2).copied(),
+        _ => {
+            let (a, b) = (values.get(m / 2 - 1)?, values.get(m / 2)?);
+            Some(a + (b - a) * 0.5)
+        }
+    }
 }
 
 #[cfg(test)]
@@ -74,6 +115,21 @@ mod tests {
         assert_eq!(percentile(v.iter().copied(), 50.0), Some(3.0));
         assert_eq!(percentile(v.iter().copied(), 12.5), Some(1.5));
         assert_eq!(percentile([f64::NAN].into_iter(), 50.0), None);
+    }
+
+    #[test]
+    fn the_median_is_the_50th_percentile() {
+        for v in [
+            vec![3.0, 1.0, 2.0],
+            vec![4.0, -1.0, 2.5, 0.0],
+            vec![5.0, 1.0, 4.0, 2.0, 3.0],
+            vec![0.1, 0.7, 0.3, 0.9, 0.2, 0.8, 0.4, 0.6],
+            vec![9.0, 0.1, 0.7, 0.3, 0.9, 0.2, 0.8, 0.4, 0.6, 1e-9],
+        ] {
+            let (mut a, mut b) = (v.clone(), v.clone());
+            assert_eq!(median(&mut a), percentile_in_place(&mut b, 50.0), "{v:?}");
+        }
+        assert_eq!(median(&mut []), None);
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! Properties that hold for any input.
 
-use motion_phases::{detect, Config, Error, Segmentation};
+use motion_phases::{detect, Config, Error, RobustOptions, Segmentation};
 use proptest::prelude::*;
 
 fn wave(period: usize, n: usize, amp: f64, offset: f64, noise: &[f64]) -> Vec<f64> {
@@ -147,8 +147,10 @@ fn degenerate_inputs_give_clear_errors() {
 
 #[test]
 fn invalid_options_are_named() {
-    let mut config = Config::robust();
-    config.robust.lowpass_hz = Some(80.0);
+    let config = Config::robust_with(RobustOptions {
+        lowpass_hz: Some(80.0),
+        ..RobustOptions::default()
+    });
     let err = detect(&[1.0, 2.0, 1.0], 100.0, &config).unwrap_err();
     assert!(
         matches!(
@@ -160,7 +162,9 @@ fn invalid_options_are_named() {
         ),
         "{err}"
     );
-    let mut config = Config::robust();
-    config.robust.hysteresis = 0.7;
+    let config = Config::robust_with(RobustOptions {
+        hysteresis: 0.7,
+        ..RobustOptions::default()
+    });
     assert!(detect(&[1.0, 2.0, 1.0], 100.0, &config).is_err());
 }

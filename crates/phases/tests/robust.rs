@@ -5,7 +5,7 @@
 mod common;
 
 use common::{assert_matches, max_error, rowing, Rng, HI, LO, RANGE, RATE};
-use motion_phases::{detect, Config, PhaseFlag, Warning};
+use motion_phases::{detect, Config, PeriodSource, PhaseFlag, RobustOptions, Warning};
 
 fn robust(d: &[f64]) -> motion_phases::Segmentation {
     detect(d, RATE, &Config::robust()).unwrap()
@@ -289,9 +289,11 @@ fn low_pass_option_refines_on_the_raw_signal() {
         .into_iter()
         .map(|v| v + 0.02 * RANGE * rng.normal())
         .collect();
-    let mut config = Config::robust();
-    config.robust.lowpass_hz = Some(4.0);
-    config.robust.refine_s = 0.0;
+    let config = Config::robust_with(RobustOptions {
+        lowpass_hz: Some(4.0),
+        refine_s: 0.0,
+        ..RobustOptions::default()
+    });
     let seg = detect(&d, RATE, &config).unwrap();
     assert_matches(
         &seg.boundary_indices(),
@@ -324,6 +326,6 @@ fn parameters_in_seconds_survive_a_rate_change() {
     let b = detect(&d60, 60.0, &Config::robust()).unwrap();
     assert_eq!(a.phases.len(), b.phases.len());
     let p = b.params.robust.unwrap();
-    assert_eq!(p.period_source, "estimated");
+    assert_eq!(p.period_source, PeriodSource::Estimated);
     assert!((p.period_s.unwrap() - 1.55).abs() < 0.1, "{:?}", p.period_s);
 }

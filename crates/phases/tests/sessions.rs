@@ -210,8 +210,13 @@ fn the_report_says_what_each_phase_used() {
     assert!((first.min_phase_s - 1.5).abs() < 0.02, "{first:?}");
     assert!((first.midline - (session::FINISH + session::CATCH) / 2.0).abs() < 1.0);
     assert!(first.band > 0.0);
-    let json = serde_json::to_value(&r.phases[0]).expect("json");
-    assert!(json["local"]["period_s"].is_number(), "{json}");
+    // The JSON form needs the `serde` feature (the dev-dependency on the crate itself turns it
+    // on here; a build from the published package without it has no JSON to check).
+    #[cfg(feature = "serde")]
+    {
+        let json = serde_json::to_value(&r.phases[0]).expect("json");
+        assert!(json["local"]["period_s"].is_number(), "{json}");
+    }
     let _ = Stroke::new(1.0);
 }
 

@@ -75,6 +75,7 @@ fn check(method: Method) {
         method,
         ..Config::default()
     };
+    let method = config.method.kind();
     let seg = detect(&d, 100.0, &config).unwrap();
     assert_eq!(
         seg.phases.len(),
@@ -132,7 +133,8 @@ fn paper_method_reproduces_table_1() {
 
 #[test]
 fn robust_method_reproduces_table_1() {
-    check(Method::Robust);
+    check(Method::default());
+    assert_eq!(Method::default().kind(), motion_phases::MethodKind::Robust);
 }
 
 #[test]

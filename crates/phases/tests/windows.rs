@@ -8,7 +8,7 @@
 #[path = "common/session.rs"]
 mod session;
 
-use motion_phases::{detect, Config, Segmentation};
+use motion_phases::{detect, Config, RobustOptions, Segmentation};
 use session::{Session, Stroke};
 
 /// Where windows start and end, as fractions of a stroke after a catch.
@@ -225,8 +225,10 @@ fn a_one_stroke_window_gives_its_phase_whatever_the_period_says() {
         let truth: Vec<usize> = w.catches.iter().map(|c| c.0).collect();
         assert_eq!(truth.len(), 2, "{}", w.what);
         for factor in [None, Some(1.0 / 3.0), Some(2.0), Some(5.0)] {
-            let mut config = Config::robust();
-            config.robust.period_s = factor.map(|f| f * 60.0 / spm);
+            let config = Config::robust_with(RobustOptions {
+                period_s: factor.map(|f| f * 60.0 / spm),
+                ..RobustOptions::default()
+            });
             let seg = detect(&w.d, RATE_HZ, &config).expect("robust");
             assert_eq!(
                 seg.boundary_indices(),

@@ -23,7 +23,7 @@ use crate::cli::{BoundaryArg, CutArgs, FrameRange, MethodArg};
 use crate::output::{diag, occupied, AtomicFile, CliError};
 use crate::plot::Format;
 use crate::Progress;
-use motion_phases::{Boundary, Config};
+use motion_phases::{Boundary, Config, Method, RobustOptions};
 
 use self::compare::ComparisonReport;
 use self::events::EventsUsed;
@@ -187,40 +187,38 @@ fn report_each(
 }
 
 fn config(args: &CutArgs) -> Result<Config, CliError> {
-    let mut c = match args.method {
-        MethodArg::Paper => Config::paper(),
-        MethodArg::Robust => Config::robust(),
-    };
-    c.boundary = match args.boundary {
-        BoundaryArg::Min => Boundary::Min,
-        BoundaryArg::Max => Boundary::Max,
-    };
     let robust_only = [
         ("--lowpass", args.lowpass.is_some()),
         ("--min-phase", args.min_phase.is_some()),
         ("--hysteresis", args.hysteresis.is_some()),
         ("--max-gap", args.max_gap.is_some()),
     ];
-    if args.method == MethodArg::Paper {
-        if let Some((flag, _)) = robust_only.iter().find(|(_, set)| *set) {
-            return Err(CliError::msg(format!(
-                "{flag} tunes the robust method; the paper's method has no options"
-            )));
+    let method = match args.method {
+        // The paper's method has no options to put them in: refuse them by name.
+        MethodArg::Paper => match robust_only.iter().find(|(_, set)| *set) {
+            Some((flag, _)) => {
+                return Err(CliError::msg(format!(
+                    "{flag} tunes the robust method; the paper's method has no options"
+                )))
+            }
+            None => Method::Paper,
+        },
+        MethodArg::Robust => {
+            let defaults = RobustOptions::default();
+            Method::Robust(RobustOptions {
+                lowpass_hz: args.lowpass.or(defaults.lowpass_hz),
+                min_phase_s: args.min_phase.or(defaults.min_phase_s),
+                hysteresis: args.hysteresis.unwrap_or(defaults.hysteresis),
+                max_gap_s: args.max_gap.unwrap_or(defaults.max_gap_s),
+                ..defaults
+            })
         }
-    }
-    if let Some(v) = args.lowpass {
-        c.robust.lowpass_hz = Some(v);
-    }
-    if let Some(v) = args.min_phase {
-        c.robust.min_phase_s = Some(v);
-    }
-    if let Some(v) = args.hysteresis {
-        c.robust.hysteresis = v;
-    }
-    if let Some(v) = args.max_gap {
-        c.robust.max_gap_s = v;
-    }
-    Ok(c)
+    };
+    let boundary = match args.boundary {
+        BoundaryArg::Min => Boundary::Min,
+        BoundaryArg::Max => Boundary::Max,
+    };
+    Ok(Config { method, boundary })
 }
 
 /// A phase's place and, with a signal, its statistics.
@@ -448,7 +446,12 @@ fn cuts_at_events(
         .collect();
     let stats = match values {
         Some(values) => {
-            let max_gap = (config.robust.max_gap_s * sampling.rate).round().max(0.0) as usize;
+            // The paper's method bridges no gap, but the events' phases flag long gaps
+            // as the robust method would, at its (default) limit.
+            let max_gap_s = config
+                .robust_options()
+                .map_or(RobustOptions::default().max_gap_s, |o| o.max_gap_s);
+            let max_gap = (max_gap_s * sampling.rate).round().max(0.0) as usize;
             motion_phases::compare::phases_between(
                 values,
                 sampling.rate,

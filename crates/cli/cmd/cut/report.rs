@@ -472,6 +472,8 @@ impl PhaseRow {
                     self.frames as f64 / (*median_frames).max(1) as f64
                 ),
                 PhaseFlag::Rest { seconds, .. } => format!("rest {seconds:.1} s"),
+                // A flag newer than this table: its tag, in words.
+                other => other.code().replace('_', " "),
             })
             .collect()
     }

@@ -81,7 +81,7 @@ pub(super) fn build_signal(
         trajectories(file, args, path)?
     };
     let units = marker_units(file, args.marker.as_deref());
-    let need = |v: Option<Vec<signal::Point>>, flag: &str| {
+    let need = |v: Option<Trajectory>, flag: &str| {
         v.ok_or_else(|| fail(path, format!("--signal {} needs {flag}", args.signal)))
     };
     let name = |s: &str| {
@@ -139,8 +139,8 @@ pub(super) fn fail(path: &Path, m: String) -> CliError {
     CliError::msg(format!("{}: {m}", path.display()))
 }
 
-/// A marker's positions in every frame, `None` where it is invalid.
-type Trajectory = Vec<signal::Point>;
+/// A marker's positions in every frame as the file holds them, `None` where it is invalid.
+type Trajectory = Vec<signal::Point<f32>>;
 
 /// The trajectories of the moving and the reference marker, where they are named, decoded in
 /// one pass over the frames.
@@ -152,10 +152,7 @@ fn trajectories(
     let moving = marker(file, args.marker.as_deref(), "moving", path)?;
     let reference = marker(file, args.reference.as_deref(), "reference", path)?;
     let wanted: Vec<usize> = moving.iter().chain(&reference).copied().collect();
-    let mut decoded = file
-        .trajectories(&wanted)
-        .into_iter()
-        .map(|t| t.into_iter().map(|p| p.map(|c| c.map(f64::from))).collect());
+    let mut decoded = file.trajectories(&wanted).into_iter();
     let moving = moving.and_then(|_| decoded.next());
     let reference = reference.and_then(|_| decoded.next());
     Ok((moving, reference))

@@ -14,21 +14,21 @@ use crate::result::Warning;
 pub(super) struct Bridged {
     /// What the detector looks at: cleaned, short gaps interpolated, maybe
     /// low-passed; NaN in the gaps too long to bridge.
-    pub y: Vec<f64>,
+    pub detection: Vec<f64>,
     /// Samples that were interpolated.
     pub interpolated: Vec<bool>,
     /// The longest gap interpolated, in samples.
     pub max_gap_frames: usize,
-    /// The gaps left in `y`.
+    /// The gaps left in `detection`.
     pub remaining: Vec<Gap>,
-    /// Whether `y` was low-passed.
+    /// Whether `detection` was low-passed.
     pub filtered: bool,
 }
 
 impl Bridged {
-    /// `y` with every remaining gap filled (for the period estimate).
+    /// `detection` with every remaining gap filled (for the period estimate).
     pub fn filled(&self) -> Vec<f64> {
-        fill_all(&self.y, &self.remaining)
+        fill_all(&self.detection, &self.remaining)
     }
 }
 
@@ -39,13 +39,14 @@ pub(super) fn bridge(
     options: &RobustOptions,
     warnings: &mut Vec<Warning>,
 ) -> Result<Bridged, Error> {
-    let n = c.x.len();
+    let n = c.signed.len();
     let max_gap_frames = (options.max_gap_s * rate_hz).round() as usize;
-    let mut y: Vec<f64> =
-        c.x.iter()
-            .zip(&c.valid)
-            .map(|(&v, &ok)| if ok { v } else { f64::NAN })
-            .collect();
+    let mut y: Vec<f64> = c
+        .signed
+        .iter()
+        .zip(&c.valid)
+        .map(|(&v, &ok)| if ok { v } else { f64::NAN })
+        .collect();
     let mut interpolated = vec![false; n];
     let (mut short, mut short_samples, mut long, mut longest) = (0, 0, 0, 0);
     for g in find_gaps(&c.valid) {
@@ -92,7 +93,7 @@ pub(super) fn bridge(
         false
     };
     Ok(Bridged {
-        y,
+        detection: y,
         interpolated,
         max_gap_frames,
         remaining,
@@ -108,10 +109,10 @@ mod tests {
         let valid: Vec<bool> = x.iter().map(|v| v.is_finite()).collect();
         Cleaned {
             finite: valid.iter().filter(|&&v| v).count(),
-            x,
+            signed: x,
             valid,
-            lo: 0.0,
-            hi: 1.0,
+            robust_low: 0.0,
+            robust_high: 1.0,
         }
     }
 
@@ -125,8 +126,8 @@ mod tests {
         };
         let mut w = Vec::new();
         let b = bridge(&c, 100.0, &options, &mut w).unwrap();
-        assert_eq!(b.y[1], 1.0);
-        assert!(b.y[3].is_nan() && b.y[7].is_nan());
+        assert_eq!(b.detection[1], 1.0);
+        assert!(b.detection[3].is_nan() && b.detection[7].is_nan());
         assert_eq!(
             b.interpolated,
             [false, true, false, false, false, false, false, false]

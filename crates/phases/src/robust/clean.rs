@@ -1,4 +1,4 @@
-//! Stage 1, clean and despike: work on `x = sign * d` (so boundaries are
+//! Stage 1, clean and despike: work on `sign * signal` (so boundaries are
 //! always minima), take the robust extremes, and mark as invalid every
 //! sample far from the median of its 5-sample neighbourhood, when such a
 //! sample is short against the signal's own period.
@@ -22,47 +22,49 @@ const SPIKE_PERIOD_FRACTION: f64 = 0.1;
 
 /// The signal after stage 1.
 pub(super) struct Cleaned {
-    /// `sign * d`, NaN where `d` is not finite (spikes keep their value here).
-    pub x: Vec<f64>,
+    /// The input turned so that boundaries are minima (`sign * signal`), NaN
+    /// where the input is not finite (spikes keep their value here).
+    pub signed: Vec<f64>,
     /// Finite and not a spike.
     pub valid: Vec<bool>,
     /// Number of finite input samples.
     pub finite: usize,
-    /// Robust low extreme (percentile `p`) of the valid samples.
-    pub lo: f64,
-    /// Robust high extreme (percentile `100 - p`) of the valid samples.
-    pub hi: f64,
+    /// Robust low extreme (percentile `p`) of the valid samples of `signed`.
+    pub robust_low: f64,
+    /// Robust high extreme (percentile `100 - p`) of the valid samples of
+    /// `signed`.
+    pub robust_high: f64,
 }
 
 /// Stage 1. Errors when nothing is valid or the signal is constant.
 pub(super) fn clean(
-    d: &[f64],
+    signal: &[f64],
     sign: f64,
     rate_hz: f64,
     options: &RobustOptions,
     warnings: &mut Vec<Warning>,
 ) -> Result<Cleaned, Error> {
-    let n = d.len();
-    let x: Vec<f64> = d
+    let n = signal.len();
+    let signed: Vec<f64> = signal
         .iter()
         .map(|v| if v.is_finite() { sign * v } else { f64::NAN })
         .collect();
-    let mut valid: Vec<bool> = x.iter().map(|v| v.is_finite()).collect();
+    let mut valid: Vec<bool> = signed.iter().map(|v| v.is_finite()).collect();
     let finite = valid.iter().filter(|&&v| v).count();
-    let (raw_lo, raw_hi) = stats::min_max(&x).ok_or(Error::NoValidSamples { len: n })?;
-    if raw_lo >= raw_hi {
+    let (raw_low, raw_high) = stats::min_max(&signed).ok_or(Error::NoValidSamples { len: n })?;
+    if raw_low >= raw_high {
         return Err(Error::Constant {
-            value: sign * raw_lo,
+            value: sign * raw_low,
         });
     }
     if finite < n {
         warnings.push(Warning::InvalidSamples { count: n - finite });
     }
-    let (mut lo, mut hi) =
-        robust_extremes(&x, &valid, options.percentile).unwrap_or((raw_lo, raw_hi));
+    let (mut robust_low, mut robust_high) =
+        robust_extremes(&signed, &valid, options.percentile).unwrap_or((raw_low, raw_high));
     if let Some(f) = options.spike_fraction {
-        let mut spikes = find_spikes(&x, &valid, f * (hi - lo));
-        if !spikes.is_empty() && !short_against_period(&x, &valid, rate_hz, options) {
+        let mut spikes = find_spikes(&signed, &valid, f * (robust_high - robust_low));
+        if !spikes.is_empty() && !short_against_period(&signed, &valid, rate_hz, options) {
             spikes.clear();
         }
         if !spikes.is_empty() {
@@ -75,7 +77,7 @@ pub(super) fn clean(
                 count: spikes.len(),
                 first: spikes.iter().copied().take(10).collect(),
             });
-            let kept: Vec<f64> = x
+            let kept: Vec<f64> = signed
                 .iter()
                 .zip(&valid)
                 .map(|(&v, &ok)| if ok { v } else { f64::NAN })
@@ -84,15 +86,16 @@ pub(super) fn clean(
             if a >= b {
                 return Err(Error::Constant { value: sign * a });
             }
-            (lo, hi) = robust_extremes(&x, &valid, options.percentile).unwrap_or((a, b));
+            (robust_low, robust_high) =
+                robust_extremes(&signed, &valid, options.percentile).unwrap_or((a, b));
         }
     }
     Ok(Cleaned {
-        x,
+        signed,
         valid,
         finite,
-        lo,
-        hi,
+        robust_low,
+        robust_high,
     })
 }
 
@@ -130,9 +133,9 @@ pub(super) fn find_spikes(x: &[f64], valid: &[bool], limit: f64) -> Vec<usize> {
         if !ok {
             continue;
         }
-        let lo = i.saturating_sub(2);
+        let from = i.saturating_sub(2);
         let mut m = 0;
-        for (&w, &wok) in x.iter().zip(valid).skip(lo).take(i + 3 - lo) {
+        for (&w, &wok) in x.iter().zip(valid).skip(from).take(i + 3 - from) {
             if wok {
                 if let Some(slot) = buf.get_mut(m) {
                     *slot = w;
@@ -143,34 +146,13 @@ pub(super) fn find_spikes(x: &[f64], valid: &[bool], limit: f64) -> Vec<usize> {
         if m < 3 {
             continue;
         }
-        if let Some(med) = buf.get_mut(..m).and_then(median_of_few) {
+        if let Some(med) = buf.get_mut(..m).and_then(stats::median) {
             if (v - med).abs() > limit {
                 out.push(i);
             }
         }
     }
     out
-}
-
-/// The median of a handful of values by insertion sort (the middle two
-/// averaged as `a + (b - a) / 2`, like [`stats::small_median`]).
-fn median_of_few(v: &mut [f64]) -> Option<f64> {
-    for i in 1..v.len() {
-        let mut j = i;
-        while j > 0 && v.get(j - 1) > v.get(j) {
-            v.swap(j - 1, j);
-            j -= 1;
-        }
-    }
-    let m = v.len();
-    match m {
-        0 => None,
-        _ if m % 2 == 1 => v.get(m / 2).copied(),
-        _ => {
-            let (a, b) = (v.get(m / 2 - 1)?, v.get(m / 2)?);
-            Some(a + (b - a) * 0.5)
-        }
-    }
 }
 
 #[cfg(test)]
@@ -186,7 +168,7 @@ mod tests {
         let c = clean(&d, 1.0, 100.0, &RobustOptions::default(), &mut w).unwrap();
         assert!(!c.valid[50] && !c.valid[60] && c.valid[51]);
         assert_eq!(c.finite, 199);
-        assert!(c.hi < 1.0 && c.lo > -1.0);
+        assert!(c.robust_high < 1.0 && c.robust_low > -1.0);
         assert!(w.contains(&Warning::InvalidSamples { count: 1 }));
         assert!(w
             .iter()
@@ -215,19 +197,6 @@ mod tests {
     }
 
     #[test]
-    fn the_few_median_matches_the_percentile_median() {
-        for v in [
-            vec![3.0, 1.0, 2.0],
-            vec![4.0, -1.0, 2.5, 0.0],
-            vec![5.0, 1.0, 4.0, 2.0, 3.0],
-        ] {
-            let (mut a, mut b) = (v.clone(), v.clone());
-            assert_eq!(median_of_few(&mut a), stats::small_median(&mut b), "{v:?}");
-        }
-        assert_eq!(median_of_few(&mut []), None);
-    }
-
-    #[test]
     fn maxima_are_minima_of_the_negated_signal() {
         let d = [1.0, 3.0, 2.0];
         let options = RobustOptions {
@@ -235,7 +204,7 @@ mod tests {
             ..RobustOptions::default()
         };
         let c = clean(&d, -1.0, 100.0, &options, &mut Vec::new()).unwrap();
-        assert_eq!(c.x, vec![-1.0, -3.0, -2.0]);
+        assert_eq!(c.signed, vec![-1.0, -3.0, -2.0]);
         assert!(matches!(
             clean(&[2.0; 4], 1.0, 100.0, &RobustOptions::default(), &mut Vec::new()),
             Err(Error::Constant { value }) if value == 2.0

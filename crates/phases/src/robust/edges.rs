@@ -20,7 +20,7 @@
 //! the band's full width (`2 * band`) on one of them. No frame count is
 //! involved.
 
-use super::runs::Excursion;
+use super::schmitt::Excursion;
 
 /// The least rise towards an open edge, as a fraction of the local range:
 /// the noise SDs alone would accept a flat edge of a noiseless signal, whose

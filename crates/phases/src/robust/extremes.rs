@@ -1,5 +1,6 @@
-//! Stage 5, extremes: one candidate per bounded run (its lowest sample),
-//! and the minimum phase duration that keeps candidates apart. The minimum
+//! Stage 7, extremes: the minimum phase duration that keeps candidates
+//! apart (and, for the threshold passes of stage 3, one quick candidate per
+//! bounded run: its lowest sample). The minimum
 //! follows the local period (the median of the neighbouring intervals), so
 //! a rate change cannot merge strokes and chatter cannot split them.
 
@@ -11,7 +12,7 @@ const NEIGHBOURS: usize = 4;
 
 /// The first lowest valid sample of each bounded run (a quick candidate for
 /// the threshold passes; the final boundaries are placed by refinement).
-pub(super) fn coarse(y: &[f64], runs: &[Run]) -> Vec<(usize, f64)> {
+pub(super) fn run_minima(y: &[f64], runs: &[Run]) -> Vec<(usize, f64)> {
     runs.iter()
         .filter(|r| r.bounded)
         .filter_map(|r| {
@@ -118,16 +119,18 @@ pub(super) fn keep_apart(values: &[(usize, f64)], min: &[usize]) -> (Vec<usize>,
 
 /// The candidates' sample indices after [`keep_apart`] with local minimum
 /// durations: the cycles a threshold pass is rebuilt from.
-pub(super) fn separated(
+pub(super) fn cycle_boundaries(
     y: &[f64],
     runs: &[Run],
     rate_hz: f64,
     options: &RobustOptions,
 ) -> Vec<usize> {
-    let c = coarse(y, runs);
-    let idx: Vec<usize> = c.iter().map(|v| v.0).collect();
-    let (kept, _) = keep_apart(&c, &min_frames(&idx, rate_hz, options));
-    kept.iter().filter_map(|&k| idx.get(k).copied()).collect()
+    let minima = run_minima(y, runs);
+    let indices: Vec<usize> = minima.iter().map(|&(index, _)| index).collect();
+    let (kept, _) = keep_apart(&minima, &min_frames(&indices, rate_hz, options));
+    kept.iter()
+        .filter_map(|&k| indices.get(k).copied())
+        .collect()
 }
 
 /// The first lowest valid sample of `x` in `start..=end`.
@@ -185,6 +188,6 @@ mod tests {
                 bounded: false,
             },
         ];
-        assert_eq!(coarse(&y, &runs), vec![(2, 0.0)]);
+        assert_eq!(run_minima(&y, &runs), vec![(2, 0.0)]);
     }
 }

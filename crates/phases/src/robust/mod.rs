@@ -1,7 +1,7 @@
 //! The robust method, as a pipeline of small stages. Nothing global governs
 //! detection: every guard against chatter follows the signal locally.
 //!
-//! 1. [`clean`]: work on `sign * d` so boundaries are minima; take the
+//! 1. [`clean`]: work on `sign * signal` so boundaries are minima; take the
 //!    robust extremes; spikes become invalid samples.
 //! 2. [`bridge`]: interpolate short gaps (optionally low-pass); long gaps
 //!    stay invalid and hold the state.
@@ -9,17 +9,21 @@
 //!    fundamental period, then rebuilt from the neighbouring cycles
 //!    ([`CYCLE_PASSES`] times): midline and band from the extremes and the
 //!    noise of each cycle and the cycle on each side.
-//! 4. [`runs`]: a Schmitt trigger on that threshold gives one run per
-//!    excursion, on each stretch of valid data; [`edges`] decides when the
-//!    extreme of a run open at the data's start or end (or at a long gap)
-//!    is a boundary.
-//! 5. [`extremes`]: one candidate per run, kept apart by a minimum phase
-//!    duration of half the local period (the median of the neighbouring
-//!    intervals).
+//! 4. [`rests`]: stretches where the signal stays still for `rest_min_s`
+//!    or more, found before any boundary is placed so that refinement
+//!    keeps boundaries out of them.
+//! 5. [`schmitt`]: a Schmitt trigger on that threshold gives one run per
+//!    excursion, on each stretch of valid data.
 //! 6. [`refine`]: the boundary inside each run: the raw extreme on a clean
-//!    signal, a two-sided parabola on a noisy one, the start of a rest.
-//! 7. [`checks`]: rests, phases much longer than their neighbours, and the
-//!    local threshold and period behind each phase.
+//!    signal, a two-sided parabola on a noisy one, the start of a rest;
+//!    then [`edges`] decides when the boundary of a run open at the data's
+//!    start or end (or at a long gap) stands.
+//! 7. [`extremes`]: the candidates kept apart by a minimum phase duration
+//!    of half the local period (the median of the neighbouring intervals).
+//! 8. [`checks`]: phases spanning a rest, phases much longer than their
+//!    neighbours, and the local threshold and period behind each phase.
+//!
+//! [`detect`] runs them in this order: stages 5 to 7 are [`place`].
 
 mod bridge;
 mod checks;
@@ -27,22 +31,23 @@ mod clean;
 mod edges;
 mod extremes;
 mod refine;
-mod runs;
+mod rests;
+mod schmitt;
 mod threshold;
 
-use crate::config::{Boundary, Method, RobustOptions};
+use crate::config::{Boundary, MethodKind, RobustOptions};
 use crate::error::Error;
 use crate::metrics::{build_phases, SampleInfo};
 use crate::period::estimate_period;
 use crate::result::{
-    BoundaryInfo, LocalThreshold, Params, Reason, RobustParams, Segmentation, Warning,
+    BoundaryInfo, LocalThreshold, Params, PeriodSource, Reason, RobustParams, Segmentation, Warning,
 };
 use crate::runs::near_gap;
 use crate::stats;
 
 use bridge::Bridged;
-use checks::Rest;
 use clean::Cleaned;
+use rests::Rest;
 use threshold::Thresholds;
 
 /// How many times the threshold is rebuilt from the cycles found with the
@@ -53,7 +58,7 @@ pub(crate) const CYCLE_PASSES: usize = 2;
 /// threshold windows it sizes.
 struct Seed {
     period_s: Option<f64>,
-    source: &'static str,
+    source: PeriodSource,
     window_frames: usize,
 }
 
@@ -65,9 +70,9 @@ struct Placed {
     min_frames: Vec<usize>,
 }
 
-/// Runs the robust method on `d` (NaN = invalid) at `rate_hz`.
+/// Runs the robust method on `signal` (NaN = invalid) at `rate_hz`.
 pub(crate) fn detect(
-    d: &[f64],
+    signal: &[f64],
     rate_hz: f64,
     boundary: Boundary,
     options: &RobustOptions,
@@ -75,20 +80,20 @@ pub(crate) fn detect(
     options.validate(rate_hz)?;
     let sign = boundary.sign();
     let mut warnings = Vec::new();
-    let cleaned = clean::clean(d, sign, rate_hz, options, &mut warnings)?;
+    let cleaned = clean::clean(signal, sign, rate_hz, options, &mut warnings)?;
     let bridged = bridge::bridge(&cleaned, rate_hz, options, &mut warnings)?;
     let seed = seed(&bridged, rate_hz, options, &mut warnings);
     let thresholds = local_threshold(&bridged, &cleaned, &seed, rate_hz, options);
-    let mut rests = checks::rests(&bridged.y, &thresholds, rate_hz, options);
-    checks::held(
+    let mut rests = rests::rests(&bridged.detection, &thresholds, rate_hz, options);
+    rests::narrow_to_held(
         &mut rests,
-        &cleaned.x,
+        &cleaned.signed,
         &cleaned.valid,
         &thresholds.range,
         rate_hz,
     );
     let placed = place(
-        d,
+        signal,
         &cleaned,
         &bridged,
         &thresholds,
@@ -99,7 +104,7 @@ pub(crate) fn detect(
     );
     warnings.extend(Warning::about_boundaries(&placed.boundaries));
     let info = SampleInfo {
-        d,
+        d: signal,
         valid: &cleaned.valid,
         interpolated: &bridged.interpolated,
         max_gap_frames: bridged.max_gap_frames,
@@ -130,18 +135,18 @@ pub(crate) fn detect(
         rate_hz,
     );
     Ok(Segmentation {
-        method: Method::Robust,
+        method: MethodKind::Robust,
         boundary,
-        midline: sign * (cleaned.lo + cleaned.hi) / 2.0,
+        midline: sign * (cleaned.robust_low + cleaned.robust_high) / 2.0,
         threshold: Some(summary(&cleaned, &thresholds, sign)),
-        samples: d.len(),
+        samples: signal.len(),
         valid_samples: cleaned.finite,
         phases,
         boundaries: placed.boundaries,
         rejected: placed.rejected,
         warnings,
         params: Params {
-            method: Method::Robust,
+            method: MethodKind::Robust,
             boundary,
             rate_hz,
             robust: Some(params),
@@ -157,12 +162,12 @@ fn seed(
     options: &RobustOptions,
     warnings: &mut Vec<Warning>,
 ) -> Seed {
-    let n = bridged.y.len();
+    let n = bridged.detection.len();
     let (period_s, source) = match options.period_s {
-        Some(p) => (Some(p), "given"),
+        Some(p) => (Some(p), PeriodSource::Given),
         None => match estimate_period(&bridged.filled(), rate_hz, options.max_period_s) {
-            Some(p) => (Some(p), "estimated"),
-            None => (None, "none"),
+            Some(p) => (Some(p), PeriodSource::Estimated),
+            None => (None, PeriodSource::None),
         },
     };
     if period_s.is_none() {
@@ -182,7 +187,8 @@ fn seed(
 }
 
 /// Stage 3 in full: the seed threshold, then [`CYCLE_PASSES`] rebuilds
-/// from the cycles between the separated candidates of the previous one.
+/// from the cycles between the candidates the previous one gives (kept
+/// apart as in stage 7).
 fn local_threshold(
     bridged: &Bridged,
     cleaned: &Cleaned,
@@ -191,21 +197,21 @@ fn local_threshold(
     options: &RobustOptions,
 ) -> Thresholds {
     let mut thresholds = threshold::seed(
-        &bridged.y,
+        &bridged.detection,
         seed.window_frames,
         options,
-        cleaned.lo,
-        cleaned.hi,
+        cleaned.robust_low,
+        cleaned.robust_high,
     );
     let (windows, rest_windows) = (thresholds.windows, thresholds.rest_windows);
     for _ in 0..CYCLE_PASSES {
-        let cuts = extremes::separated(
-            &bridged.y,
-            &runs::runs(&bridged.y, &thresholds),
+        let cuts = extremes::cycle_boundaries(
+            &bridged.detection,
+            &schmitt::runs(&bridged.detection, &thresholds),
             rate_hz,
             options,
         );
-        match threshold::from_cycles(&bridged.y, &cuts, options, &thresholds) {
+        match threshold::from_cycles(&bridged.detection, &cuts, options, &thresholds) {
             Some(next) => thresholds = next,
             None => break,
         }
@@ -215,11 +221,12 @@ fn local_threshold(
     thresholds
 }
 
-/// Stages 4 to 6 on the final threshold: runs, refined extremes, and the
-/// local minimum phase duration between them.
+/// Stages 5 to 7 on the final threshold: runs, the boundary refined inside
+/// each (and the edge rule on open ones), and the candidates kept apart by
+/// the local minimum phase duration.
 #[allow(clippy::too_many_arguments)]
 fn place(
-    d: &[f64],
+    signal: &[f64],
     cleaned: &Cleaned,
     bridged: &Bridged,
     thresholds: &Thresholds,
@@ -231,14 +238,14 @@ fn place(
     let locator = refine::Locator::new(cleaned, bridged, thresholds, rests, rate_hz, options);
     let info = |index: usize, reason: Reason| BoundaryInfo {
         index,
-        value: d.get(index).copied().unwrap_or(f64::NAN),
+        value: signal.get(index).copied().unwrap_or(f64::NAN),
         threshold: sign * thresholds.mid.get(index).copied().unwrap_or(f64::NAN),
         near_gap: near_gap(&cleaned.valid, index),
         reason,
     };
     let mut candidates = Vec::new();
     let mut rejected = Vec::new();
-    for excursion in runs::schmitt(&bridged.y, thresholds) {
+    for excursion in schmitt::excursions(&bridged.detection, thresholds) {
         let run = excursion.run;
         let (run_start, run_end) = (run.start, run.end);
         let Some((i, located)) = locator.locate(run) else {
@@ -258,7 +265,7 @@ fn place(
         }
         match open_run(
             cleaned,
-            &bridged.y,
+            &bridged.detection,
             thresholds,
             options.noise_band,
             &excursion,
@@ -274,7 +281,7 @@ fn place(
                     needed,
                 },
             )),
-            edges::Edge::Unclear if gap_side(&excursion, &bridged.y) => {
+            edges::Edge::Unclear if gap_side(&excursion, &bridged.detection) => {
                 rejected.push(info(i, Reason::HiddenInGap { run_start, run_end }))
             }
             edges::Edge::Unclear => rejected.push(info(i, Reason::EdgeRun { run_start, run_end })),
@@ -320,11 +327,12 @@ fn open_run(
     y: &[f64],
     thresholds: &Thresholds,
     noise_band: f64,
-    e: &runs::Excursion,
+    e: &schmitt::Excursion,
     located: usize,
 ) -> edges::Edge {
     let run = e.run;
-    let Some(raw) = extremes::raw_extreme(&cleaned.x, &cleaned.valid, run.start, run.end) else {
+    let Some(raw) = extremes::raw_extreme(&cleaned.signed, &cleaned.valid, run.start, run.end)
+    else {
         return edges::Edge::Unclear;
     };
     let at_edge =
@@ -342,12 +350,12 @@ fn open_run(
         edge: (2.0 * noise_band * sigma).max(edges::EDGE_MIN_RISE * range),
         excursion: 2.0 * band,
     };
-    edges::judge(&cleaned.x, &cleaned.valid, e, raw, need)
+    edges::judge(&cleaned.signed, &cleaned.valid, e, raw, need)
 }
 
 /// True when an open side of `e` is a gap too long to bridge (valid data
 /// lies beyond it), not the start or end of the valid data.
-fn gap_side(e: &runs::Excursion, y: &[f64]) -> bool {
+fn gap_side(e: &schmitt::Excursion, y: &[f64]) -> bool {
     let any = |part: Option<&[f64]>| part.is_some_and(|p| p.iter().any(|v| v.is_finite()));
     (e.open_start && any(y.get(..e.stretch_start)))
         || (e.open_end && any(y.get(e.stretch_end + 1..)))
@@ -355,13 +363,17 @@ fn gap_side(e: &runs::Excursion, y: &[f64]) -> bool {
 
 /// The summary of the threshold actually used, in the signal's own sign.
 fn summary(cleaned: &Cleaned, thresholds: &Thresholds, sign: f64) -> LocalThreshold {
-    let (lo, hi) = stats::min_max(&thresholds.mid).unwrap_or((f64::NAN, f64::NAN));
-    let (midline_min, midline_max) = if sign > 0.0 { (lo, hi) } else { (-hi, -lo) };
+    let (mid_low, mid_high) = stats::min_max(&thresholds.mid).unwrap_or((f64::NAN, f64::NAN));
+    let (midline_min, midline_max) = if sign > 0.0 {
+        (mid_low, mid_high)
+    } else {
+        (-mid_high, -mid_low)
+    };
     let (band_min, band_max) = stats::min_max(&thresholds.band).unwrap_or((f64::NAN, f64::NAN));
     let (global_low, global_high) = if sign > 0.0 {
-        (cleaned.lo, cleaned.hi)
+        (cleaned.robust_low, cleaned.robust_high)
     } else {
-        (-cleaned.hi, -cleaned.lo)
+        (-cleaned.robust_high, -cleaned.robust_low)
     };
     LocalThreshold {
         global_low,

@@ -7,9 +7,9 @@
 //! fit's vertex. A run that holds a rest is cut where the rest begins.
 
 use super::bridge::Bridged;
-use super::checks::Rest;
 use super::clean::Cleaned;
 use super::extremes::raw_extreme;
+use super::rests::Rest;
 use super::threshold::{noise_sd, Thresholds};
 use crate::result::Located;
 use crate::runs::Run;
@@ -40,15 +40,15 @@ const MAX_FIT_S: f64 = 2.0;
 
 /// What refinement reads.
 pub(super) struct Locator<'a> {
-    /// `sign * d` (NaN = invalid), the raw samples.
-    x: &'a [f64],
+    /// The raw samples turned so boundaries are minima (NaN = invalid).
+    signed: &'a [f64],
     /// Samples that are neither invalid nor spikes.
     valid: &'a [bool],
     /// The detection signal.
-    y: &'a [f64],
+    detection: &'a [f64],
     /// The local range.
     range: &'a [f64],
-    /// Whether `y` is low-passed.
+    /// Whether `detection` is low-passed.
     filtered: bool,
     /// Search radius on the raw signal around a filtered extreme.
     refine: usize,
@@ -58,7 +58,7 @@ pub(super) struct Locator<'a> {
     max_fit: usize,
     /// The rests, sorted.
     rests: &'a [Rest],
-    /// Prefix sums of the finite samples of `y` and their count, for
+    /// Prefix sums of the finite samples of `detection` and their count, for
     /// moving averages in O(1).
     prefix: Vec<(f64, usize)>,
 }
@@ -74,55 +74,60 @@ impl<'a> Locator<'a> {
         options: &crate::config::RobustOptions,
     ) -> Self {
         Locator {
-            x: &cleaned.x,
+            signed: &cleaned.signed,
             valid: &cleaned.valid,
-            y: &bridged.y,
+            detection: &bridged.detection,
             range: &thresholds.range,
             filtered: bridged.filtered,
             refine: (options.refine_s * rate_hz).round() as usize,
             fit_level: options.fit_level,
             max_fit: (MAX_FIT_S * rate_hz).round().max(8.0) as usize,
             rests,
-            prefix: prefix_sums(&bridged.y),
+            prefix: prefix_sums(&bridged.detection),
         }
     }
 
     /// Where inside `run` the boundary goes; `None` when the run holds no
     /// valid sample (it lies in a gap).
     pub fn locate(&self, run: Run) -> Option<(usize, Located)> {
-        let raw = raw_extreme(self.x, self.valid, run.start, run.end)?;
+        let raw = raw_extreme(self.signed, self.valid, run.start, run.end)?;
         if let Some(found) = self.at_rest(run, raw) {
             return Some(found);
         }
         let smooth = ((run.end - run.start + 1) / 16).clamp(1, self.max_fit / 8);
-        let (coarse, coarse_value) = self
-            .coarse(run, smooth)
-            .unwrap_or((raw, self.x.get(raw).copied().unwrap_or(f64::NAN)));
-        let range = self.range.get(coarse).copied().unwrap_or(0.0);
-        let level = coarse_value + self.fit_level * range;
-        let (mut lo, mut hi) = (coarse, coarse);
-        let (min_lo, max_hi) = (
-            coarse.saturating_sub(self.max_fit),
-            (coarse + self.max_fit).min(self.x.len() - 1),
+        let (smoothed_min, smoothed_min_value) = self
+            .smoothed_minimum(run, smooth)
+            .unwrap_or((raw, self.signed.get(raw).copied().unwrap_or(f64::NAN)));
+        let range = self.range.get(smoothed_min).copied().unwrap_or(0.0);
+        let level = smoothed_min_value + self.fit_level * range;
+        let (mut fit_start, mut fit_end) = (smoothed_min, smoothed_min);
+        let (reach_start, reach_end) = (
+            smoothed_min.saturating_sub(self.max_fit),
+            (smoothed_min + self.max_fit).min(self.signed.len() - 1),
         );
-        while lo > min_lo && self.within(lo - 1, level, smooth) {
-            lo -= 1;
+        while fit_start > reach_start && self.within(fit_start - 1, level, smooth) {
+            fit_start -= 1;
         }
-        while hi < max_hi && self.within(hi + 1, level, smooth) {
-            hi += 1;
+        while fit_end < reach_end && self.within(fit_end + 1, level, smooth) {
+            fit_end += 1;
         }
-        let fit = fit_two_sided(self.x, self.valid, lo, hi);
-        let sigma = fit.and_then(|_| self.noise(lo, hi));
+        let fit = fit_two_sided(self.signed, self.valid, fit_start, fit_end);
+        let sigma = fit.and_then(|_| self.noise(fit_start, fit_end));
         let noise = sigma.map(|s| s / range).filter(|s| s.is_finite());
         let pulled = fit.is_some_and(|f| (f.vertex - raw as f64).abs() > MAX_RAW_OFFSET);
         let noisy = noise.is_some_and(|s| s > CLEAN_NOISE || (s > NOISE_FLOOR && pulled));
         match (fit.map(|f| f.vertex), noisy) {
             (Some(vertex), true) => {
-                let index = nearest_valid(self.valid, vertex, lo.max(run.start), hi.min(run.end))
-                    .unwrap_or(raw);
+                let index = nearest_valid(
+                    self.valid,
+                    vertex,
+                    fit_start.max(run.start),
+                    fit_end.min(run.end),
+                )
+                .unwrap_or(raw);
                 let located = if self.filtered {
                     Located::Refined {
-                        filtered: coarse,
+                        filtered: smoothed_min,
                         vertex: Some(vertex),
                     }
                 } else {
@@ -135,13 +140,13 @@ impl<'a> Locator<'a> {
                 Some((index, located))
             }
             _ if self.filtered => {
-                let from = coarse.saturating_sub(self.refine).max(run.start);
-                let to = (coarse + self.refine).min(run.end);
-                let index = raw_extreme(self.x, self.valid, from, to).unwrap_or(coarse);
+                let from = smoothed_min.saturating_sub(self.refine).max(run.start);
+                let to = (smoothed_min + self.refine).min(run.end);
+                let index = raw_extreme(self.signed, self.valid, from, to).unwrap_or(smoothed_min);
                 Some((
                     index,
                     Located::Refined {
-                        filtered: coarse,
+                        filtered: smoothed_min,
                         vertex: None,
                     },
                 ))
@@ -159,7 +164,7 @@ impl<'a> Locator<'a> {
             .rests
             .iter()
             .find(|r| r.start >= run.start && r.end <= run.end)?;
-        let part = self.x.get(rest.start..=rest.end)?;
+        let part = self.signed.get(rest.start..=rest.end)?;
         let range = self.range.get(rest.start).copied().unwrap_or(0.0);
         let clean = noise_sd(part, &mut Vec::new()).is_some_and(|s| s <= CLEAN_NOISE * range);
         let first_still = (rest.start..=rest.end)
@@ -169,17 +174,20 @@ impl<'a> Locator<'a> {
             raw
         } else {
             let mut still: Vec<f64> = part.iter().copied().filter(|v| v.is_finite()).collect();
-            let level = crate::stats::small_median(&mut still).unwrap_or(f64::NAN);
+            let level = crate::stats::median(&mut still).unwrap_or(f64::NAN);
             let top = level + ARRIVAL_LEVEL * range;
-            let mut lo = rest.start;
-            while lo > run.start.max(rest.start.saturating_sub(self.max_fit))
-                && self.x.get(lo - 1).is_none_or(|v| v.is_nan() || *v <= top)
+            let mut approach_start = rest.start;
+            while approach_start > run.start.max(rest.start.saturating_sub(self.max_fit))
+                && self
+                    .signed
+                    .get(approach_start - 1)
+                    .is_none_or(|v| v.is_nan() || *v <= top)
             {
-                lo -= 1;
+                approach_start -= 1;
             }
-            let hi = (rest.start + self.max_fit / 4).min(rest.end);
-            fit_arrival(self.x, self.valid, lo, hi, level)
-                .and_then(|t| nearest_valid(self.valid, t, lo, hi))
+            let approach_end = (rest.start + self.max_fit / 4).min(rest.end);
+            fit_arrival(self.signed, self.valid, approach_start, approach_end, level)
+                .and_then(|t| nearest_valid(self.valid, t, approach_start, approach_end))
                 .unwrap_or(first_still)
         };
         let rest_frames = rest.last + 1 - rest.first;
@@ -187,7 +195,7 @@ impl<'a> Locator<'a> {
     }
 
     /// The lowest smoothed value of `run` at a valid sample.
-    fn coarse(&self, run: Run, smooth: usize) -> Option<(usize, f64)> {
+    fn smoothed_minimum(&self, run: Run, smooth: usize) -> Option<(usize, f64)> {
         let mut best: Option<(usize, f64)> = None;
         for i in run.start..=run.end {
             if self.valid.get(i) != Some(&true) {
@@ -204,10 +212,10 @@ impl<'a> Locator<'a> {
     /// The detection signal at `i`, or its moving average over `i ± smooth`.
     fn smoothed(&self, i: usize, smooth: usize) -> f64 {
         if self.filtered {
-            return self.y.get(i).copied().unwrap_or(f64::NAN);
+            return self.detection.get(i).copied().unwrap_or(f64::NAN);
         }
         let lo = i.saturating_sub(smooth);
-        let hi = (i + smooth + 1).min(self.y.len());
+        let hi = (i + smooth + 1).min(self.detection.len());
         match (self.prefix.get(lo), self.prefix.get(hi)) {
             (Some(&(a, m)), Some(&(b, k))) if k > m => (b - a) / (k - m) as f64,
             _ => f64::NAN,
@@ -226,7 +234,7 @@ impl<'a> Locator<'a> {
     /// noise; a smooth extreme has almost none).
     fn noise(&self, lo: usize, hi: usize) -> Option<f64> {
         let part: Vec<f64> = (lo..=hi)
-            .map(|i| match (self.x.get(i), self.valid.get(i)) {
+            .map(|i| match (self.signed.get(i), self.valid.get(i)) {
                 (Some(&v), Some(true)) => v,
                 _ => f64::NAN,
             })
@@ -239,7 +247,7 @@ impl<'a> Locator<'a> {
             })
             .filter(|v| v.is_finite())
             .collect();
-        crate::stats::small_median(&mut d3).map(|m| m / (0.6745 * 20f64.sqrt()))
+        crate::stats::median(&mut d3).map(|m| m / (0.6745 * 20f64.sqrt()))
     }
 }
 

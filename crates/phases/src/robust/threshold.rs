@@ -40,7 +40,7 @@ pub(super) fn noise_sd(y: &[f64], buf: &mut Vec<f64>) -> Option<f64> {
     );
     // For white noise, second differences have SD sqrt(6) * sigma, and the
     // median absolute value of a normal is 0.6745 SD.
-    stats::small_median(buf).map(|m| m / (0.6745 * 6f64.sqrt()))
+    stats::median(buf).map(|m| m / (0.6745 * 6f64.sqrt()))
 }
 
 /// The half-band: `hysteresis` of the range, and at least `noise_band`
@@ -230,6 +230,21 @@ pub(super) fn from_cycles(
         rest_windows: 0,
         cycles,
     })
+}
+
+#[cfg(test)]
+impl Thresholds {
+    /// A flat threshold: midline 0, `range` everywhere, the band 5 % of it.
+    pub(super) fn flat(n: usize, range: f64) -> Thresholds {
+        Thresholds {
+            mid: vec![0.0; n],
+            range: vec![range; n],
+            band: vec![0.05 * range; n],
+            windows: 1,
+            rest_windows: 0,
+            cycles: 0,
+        }
+    }
 }
 
 #[cfg(test)]

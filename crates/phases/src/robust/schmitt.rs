@@ -1,4 +1,4 @@
-//! Stage 4, runs: the excursions below `mid - band` that come back above
+//! Stage 5, runs: the excursions below `mid - band` that come back above
 //! `mid + band` (a Schmitt trigger on the local threshold). Samples inside
 //! the band keep the state, so noise near the midline cannot start a new
 //! run. The trigger runs on each stretch of valid data separately (the
@@ -45,9 +45,9 @@ pub(super) fn stretches(y: &[f64]) -> Vec<(usize, usize)> {
     out
 }
 
-/// Stage 4 on every stretch of valid data. A run without a crossing on one
+/// Stage 5 on every stretch of valid data. A run without a crossing on one
 /// side is not `bounded`, and says which side is open.
-pub(super) fn schmitt(y: &[f64], th: &Thresholds) -> Vec<Excursion> {
+pub(super) fn excursions(y: &[f64], th: &Thresholds) -> Vec<Excursion> {
     let mut out = Vec::new();
     for (from, to) in stretches(y) {
         let side = |i: usize| {
@@ -85,7 +85,7 @@ pub(super) fn schmitt(y: &[f64], th: &Thresholds) -> Vec<Excursion> {
 
 /// The runs alone, for the threshold passes.
 pub(super) fn runs(y: &[f64], th: &Thresholds) -> Vec<Run> {
-    schmitt(y, th).into_iter().map(|e| e.run).collect()
+    excursions(y, th).into_iter().map(|e| e.run).collect()
 }
 
 #[cfg(test)]
@@ -120,7 +120,7 @@ mod tests {
             rest_windows: 0,
             cycles: 0,
         };
-        let e = schmitt(&y, &th);
+        let e = excursions(&y, &th);
         let got: Vec<_> = e
             .iter()
             .map(|e| (e.run.start, e.run.end, e.open_start, e.open_end))
