@@ -157,7 +157,7 @@ pub fn phases_between(
     let valid: Vec<bool> = d.iter().map(|v| v.is_finite()).collect();
     let interpolated = vec![false; d.len()];
     let info = SampleInfo {
-        d,
+        signal: d,
         valid: &valid,
         interpolated: &interpolated,
         max_gap_frames,

@@ -6,7 +6,7 @@ use crate::result::{Phase, PhaseFlag, Warning};
 /// What the phase builder needs to know about each sample.
 pub(crate) struct SampleInfo<'a> {
     /// The signal as given (statistics are taken on it).
-    pub d: &'a [f64],
+    pub signal: &'a [f64],
     /// Samples the statistics may use.
     pub valid: &'a [bool],
     /// Samples that were interpolated for detection.
@@ -62,7 +62,7 @@ fn phase(
     rate_hz: f64,
     boundary: Boundary,
 ) -> Option<Phase> {
-    let d = info.d.get(start..=end)?;
+    let samples = info.signal.get(start..=end)?;
     let valid = info.valid.get(start..=end)?;
     let interp = info.interpolated.get(start..=end)?;
     let mut max = f64::NEG_INFINITY;
@@ -72,7 +72,7 @@ fn phase(
     let mut n_valid = 0usize;
     let mut longest = 0usize;
     let mut run = 0usize;
-    for (k, (&v, &ok)) in d.iter().zip(valid).enumerate() {
+    for (k, (&v, &ok)) in samples.iter().zip(valid).enumerate() {
         if ok && v.is_finite() {
             n_valid += 1;
             sum += v;

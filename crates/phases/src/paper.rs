@@ -8,16 +8,20 @@ use crate::result::{BoundaryInfo, Params, Reason, Segmentation, Warning};
 use crate::runs::{first_extreme, near_gap, runs_beyond, Run};
 use crate::stats;
 
-/// Runs the paper's method on `d` (NaN = invalid) at `rate_hz`.
-pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segmentation, Error> {
-    let n = d.len();
-    let valid: Vec<bool> = d.iter().map(|v| v.is_finite()).collect();
+/// Runs the paper's method on `signal` (NaN = invalid) at `rate_hz`.
+pub(crate) fn detect(
+    signal: &[f64],
+    rate_hz: f64,
+    boundary: Boundary,
+) -> Result<Segmentation, Error> {
+    let n = signal.len();
+    let valid: Vec<bool> = signal.iter().map(|v| v.is_finite()).collect();
     let n_valid = valid.iter().filter(|&&v| v).count();
-    let (lo, hi) = stats::min_max(d).ok_or(Error::NoValidSamples { len: n })?;
-    if lo >= hi {
-        return Err(Error::Constant { value: lo });
+    let (min, max) = stats::min_max(signal).ok_or(Error::NoValidSamples { len: n })?;
+    if min >= max {
+        return Err(Error::Constant { value: min });
     }
-    let midline = (hi + lo) / 2.0;
+    let midline = (max + min) / 2.0;
     // "beyond" = below the midline for minima, above it for maxima.
     let beyond = |v: f64| match boundary {
         Boundary::Min => v < midline,
@@ -30,7 +34,7 @@ pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segm
 
     let mut on_midline = 0usize;
     // An invalid sample, or one on the midline, keeps the previous state.
-    let sides = d.iter().map(|&v| {
+    let sides = signal.iter().map(|&v| {
         if !v.is_finite() {
             None
         } else if beyond(v) {
@@ -44,7 +48,7 @@ pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segm
     });
     let runs = runs_beyond(n, sides);
 
-    let (boundaries, rejected) = run_extremes(d, &valid, runs, midline, boundary);
+    let (boundaries, rejected) = run_extremes(signal, &valid, runs, midline, boundary);
 
     let mut warnings = Vec::new();
     if n_valid < n {
@@ -56,7 +60,7 @@ pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segm
     warnings.extend(Warning::about_boundaries(&boundaries));
     let no_interp = vec![false; n];
     let info = SampleInfo {
-        d,
+        signal,
         valid: &valid,
         interpolated: &no_interp,
         max_gap_frames: 0,
@@ -86,7 +90,7 @@ pub(crate) fn detect(d: &[f64], rate_hz: f64, boundary: Boundary) -> Result<Segm
 /// Each run's extreme: a boundary where the run is bounded by crossings on both sides, a
 /// rejected candidate where it touches an end of the signal.
 fn run_extremes(
-    d: &[f64],
+    signal: &[f64],
     valid: &[bool],
     runs: Vec<Run>,
     midline: f64,
@@ -96,7 +100,7 @@ fn run_extremes(
     let mut boundaries = Vec::new();
     let mut rejected = Vec::new();
     for run in runs {
-        let Some(index) = first_extreme(d, valid, run.start, run.end, sign) else {
+        let Some(index) = first_extreme(signal, valid, run.start, run.end, sign) else {
             continue;
         };
         let (run_start, run_end) = (run.start, run.end);
@@ -107,7 +111,7 @@ fn run_extremes(
         };
         list.push(BoundaryInfo {
             index,
-            value: d.get(index).copied().unwrap_or(f64::NAN),
+            value: signal.get(index).copied().unwrap_or(f64::NAN),
             threshold: midline,
             near_gap: near_gap(valid, index),
             reason,

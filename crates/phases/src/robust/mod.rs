@@ -104,7 +104,7 @@ pub(crate) fn detect(
     );
     warnings.extend(Warning::about_boundaries(&placed.boundaries));
     let info = SampleInfo {
-        d: signal,
+        signal,
         valid: &cleaned.valid,
         interpolated: &bridged.interpolated,
         max_gap_frames: bridged.max_gap_frames,
