@@ -3,7 +3,6 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use motion_phases::signal::{Axis, Plane};
 
 const AFTER_HELP: &str = "\
 Examples:
@@ -369,80 +368,12 @@ fn parse_range(s: &str) -> Result<FrameRange, String> {
     Ok(r)
 }
 
-/// `--signal`: what to segment, parsed once by clap.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum SignalSpec {
-    /// The 3-D distance between the marker and the reference.
-    Distance,
-    /// The distance between the marker and the reference in one plane.
-    Planar(Plane),
-    /// One coordinate of the marker, or of marker − reference.
-    Coordinate(Axis),
-    /// The marker's speed.
-    Speed,
-    /// An analog channel (its label as given), averaged per frame.
-    Analog(String),
-}
+pub use c3d_cut::SignalSpec;
 
-impl std::fmt::Display for SignalSpec {
-    /// The spelling `--signal` accepts, lower case (an analog label as given).
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Distance => f.write_str("distance"),
-            Self::Planar(plane) => write!(f, "planar:{}", plane_name(*plane)),
-            Self::Coordinate(axis) => f.write_str(axis_name(*axis)),
-            Self::Speed => f.write_str("speed"),
-            Self::Analog(channel) => write!(f, "analog:{channel}"),
-        }
-    }
-}
-
-/// `xy`, `xz` or `yz`.
-pub fn plane_name(plane: Plane) -> &'static str {
-    match plane {
-        Plane::Xy => "xy",
-        Plane::Xz => "xz",
-        Plane::Yz => "yz",
-    }
-}
-
-/// `x`, `y` or `z`.
-pub fn axis_name(axis: Axis) -> &'static str {
-    match axis {
-        Axis::X => "x",
-        Axis::Y => "y",
-        Axis::Z => "z",
-    }
-}
-
-/// Parses `--signal`: the names in any case; an analog channel's label keeps its case.
+/// Parses `--signal` as [`SignalSpec`]'s `FromStr` does: the names in any case; an analog
+/// channel's label keeps its case.
 fn parse_signal(s: &str) -> Result<SignalSpec, String> {
-    const PREFIX: &str = "analog:";
-    if let Some(prefix) = s.get(..PREFIX.len()) {
-        if prefix.eq_ignore_ascii_case(PREFIX) {
-            let channel = &s[PREFIX.len()..];
-            if channel.is_empty() {
-                return Err("analog: needs a channel label, e.g. analog:Fx1".into());
-            }
-            return Ok(SignalSpec::Analog(channel.to_string()));
-        }
-    }
-    let lower = s.to_ascii_lowercase();
-    Ok(match lower.as_str() {
-        "distance" => SignalSpec::Distance,
-        "planar:xy" => SignalSpec::Planar(Plane::Xy),
-        "planar:xz" => SignalSpec::Planar(Plane::Xz),
-        "planar:yz" => SignalSpec::Planar(Plane::Yz),
-        "x" => SignalSpec::Coordinate(Axis::X),
-        "y" => SignalSpec::Coordinate(Axis::Y),
-        "z" => SignalSpec::Coordinate(Axis::Z),
-        "speed" => SignalSpec::Speed,
-        _ => {
-            return Err(format!(
-                "unknown signal {s:?} (distance, planar:xy|xz|yz, x|y|z, speed, analog:CHANNEL)"
-            ))
-        }
-    })
+    s.parse()
 }
 
 /// `--processor`.
@@ -517,44 +448,6 @@ mod tests {
         );
         assert!(parse_range("20..10").is_err());
         assert!(parse_range("ten").is_err());
-    }
-
-    #[test]
-    fn signals_parse_once_in_any_case() {
-        assert_eq!(parse_signal("distance"), Ok(SignalSpec::Distance));
-        assert_eq!(parse_signal("Distance"), Ok(SignalSpec::Distance));
-        assert_eq!(parse_signal("PLANAR:XZ"), Ok(SignalSpec::Planar(Plane::Xz)));
-        assert_eq!(parse_signal("y"), Ok(SignalSpec::Coordinate(Axis::Y)));
-        assert_eq!(parse_signal("Z"), Ok(SignalSpec::Coordinate(Axis::Z)));
-        assert_eq!(parse_signal("speed"), Ok(SignalSpec::Speed));
-        // The prefix in any case; the label as given, even with a colon or non-ASCII.
-        assert_eq!(
-            parse_signal("Analog:Force.Fz1"),
-            Ok(SignalSpec::Analog("Force.Fz1".into()))
-        );
-        assert_eq!(
-            parse_signal("analog:a:b"),
-            Ok(SignalSpec::Analog("a:b".into()))
-        );
-        assert_eq!(parse_signal("analog:é"), Ok(SignalSpec::Analog("é".into())));
-        for bad in [
-            "",
-            "analog:",
-            "planar",
-            "planar:xx",
-            "w",
-            "speedy",
-            "é",
-            "anal",
-        ] {
-            assert!(parse_signal(bad).is_err(), "{bad:?}");
-        }
-        for spec in ["distance", "planar:yz", "x", "speed", "analog:EMG 1"] {
-            assert_eq!(
-                parse_signal(spec).map(|s| s.to_string()).as_deref(),
-                Ok(spec)
-            );
-        }
     }
 
     #[test]

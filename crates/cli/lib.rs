@@ -14,9 +14,10 @@
 
 pub mod cli;
 pub mod cmd;
-pub mod numbers;
 mod output;
-mod plot;
+
+/// How reports write numbers: the cut library's formatter, which its plot uses too.
+pub use c3d_cut::numbers;
 
 use std::io::Write;
 

@@ -173,20 +173,6 @@ impl AtomicFile {
         }
     }
 
-    /// The file itself, for writers that make a few large writes of their own (what was
-    /// written through [`AtomicFile::writer`] is flushed first).
-    pub fn file(&mut self) -> Result<&mut std::fs::File, CliError> {
-        let target = &self.target;
-        let ctx = |e: io::Error| CliError::msg(format!("{}: {e}", target.display()));
-        match &mut self.file {
-            Some(f) => {
-                f.flush().map_err(ctx)?;
-                Ok(f.get_mut())
-            }
-            None => Err(ctx(io::Error::other("already committed"))),
-        }
-    }
-
     /// Forces the file to disk, then renames it into place: for a command's one output.
     pub fn commit(self) -> Result<(), CliError> {
         self.finish(true)

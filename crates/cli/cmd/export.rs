@@ -109,13 +109,8 @@ pub fn select_markers(
     names
         .iter()
         .map(|n| {
-            super::find_marker(file, n, path)?.ok_or_else(|| {
-                CliError::msg(format!(
-                    "{}: {}",
-                    path.display(),
-                    super::unknown_name("marker", n, &file.points().labels, path)
-                ))
-            })
+            c3d_cut::lookup::marker(file, n, c3d_cut::lookup::NameKind::Marker)
+                .map_err(|e| super::cut_error(e, path))
         })
         .collect()
 }
@@ -132,15 +127,7 @@ fn select_channels(
     }
     names
         .iter()
-        .map(|n| {
-            file.analog_index(n).ok_or_else(|| {
-                CliError::msg(format!(
-                    "{}: {}",
-                    path.display(),
-                    super::unknown_name("analog channel", n, &file.analog().labels, path)
-                ))
-            })
-        })
+        .map(|n| c3d_cut::lookup::channel(file, n).map_err(|e| super::cut_error(e, path)))
         .collect()
 }
 

@@ -56,19 +56,6 @@ impl WarningInfo {
             offset: w.offset,
         }
     }
-
-    /// A detector's warning about the signal: its serde `kind`, in kebab case, is the code.
-    pub fn of_phases(w: &motion_phases::Warning) -> WarningInfo {
-        let kind = serde_json::to_value(w)
-            .ok()
-            .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_owned))
-            .unwrap_or_default();
-        WarningInfo {
-            code: kind.replace('_', "-"),
-            message: w.to_string(),
-            offset: None,
-        }
-    }
 }
 
 impl Info {

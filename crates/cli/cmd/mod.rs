@@ -53,180 +53,46 @@ pub(crate) fn write_output(
     sink.finish()
 }
 
-/// The marker `name` names, as [`c3d::C3dFile::point_index`] finds it, except that a bare name
-/// (no `Subject:` prefix) matching the labels of two or more subjects, and no label exactly,
-/// is an error listing them: taking the first would silently pick one subject's marker.
-/// `Ok(None)` when no label matches.
-pub(crate) fn find_marker(
-    file: &c3d::C3dFile<'_>,
-    name: &str,
-    path: &std::path::Path,
-) -> Result<Option<usize>, CliError> {
-    let labels = &file.points().labels;
-    if !name.contains(':') && !labels.iter().any(|l| l.eq_ignore_ascii_case(name)) {
-        let matching: Vec<&str> = labels
-            .iter()
-            .filter(|l| {
-                l.rsplit_once(':')
-                    .is_some_and(|(_, bare)| bare.eq_ignore_ascii_case(name))
-            })
-            .map(String::as_str)
-            .collect();
-        if matching.len() > 1 {
-            return Err(CliError::msg(format!(
-                "{}: marker {name:?} is ambiguous: it matches {}; give the subject, e.g. {:?}",
-                path.display(),
-                matching.join(", "),
-                matching.first().copied().unwrap_or_default()
-            )));
-        }
-    }
-    Ok(file.point_index(name))
-}
-
-/// The message for a name that matches no label: `no {kind} "NAME"`, the closest labels (at
-/// most five: those the name begins, or that begin it, then those within a few edits, ignoring
-/// case and a `Subject:` prefix), how many there are, and how to list them all. A file's 311
-/// labels would bury the one line that matters.
-pub(crate) fn unknown_name(
-    kind: &str,
-    name: &str,
-    labels: &[String],
-    path: &std::path::Path,
-) -> String {
-    let (plural, listed) = if kind.ends_with("channel") {
-        ("analog channels", "analog")
+/// The message for a name that matches no label ([`c3d_cut::lookup::UnknownName`]), with how
+/// to list the labels: `` `c3dcut info FILE` lists the point labels``.
+pub(crate) fn unknown_name(u: &c3d_cut::lookup::UnknownName, path: &std::path::Path) -> String {
+    let listed = if u.kind.is_analog() {
+        "analog"
     } else {
-        ("markers", "point")
+        "point"
     };
-    let count = labels.len();
-    let list = format!("`c3dcut info {}` lists the {listed} labels", path.display());
-    if count == 0 {
-        return format!("no {kind} {name:?}: the file has no {plural}");
-    }
-    let close = closest(name, labels);
-    let close = if close.is_empty() {
-        "none is close".to_string()
-    } else {
-        format!("closest: {}", close.join(", "))
-    };
-    format!("no {kind} {name:?}; {close} (of {count} {plural}; {list})")
+    let hint = format!("`c3dcut info {}` lists the {listed} labels", path.display());
+    u.message(Some(&hint))
 }
 
-/// Up to five labels close to `name`, the closest first: a prefix either way (distance 0),
-/// else an edit distance of at most a third of the name's length (at least 1), on the
-/// lowercased label and on its bare part after a `Subject:` prefix.
-fn closest<'l>(name: &str, labels: &'l [String]) -> Vec<&'l str> {
-    let wanted = name.trim().to_lowercase();
-    let wanted = wanted
-        .rsplit_once(':')
-        .map_or(wanted.as_str(), |(_, b)| b)
-        .to_string();
-    if wanted.is_empty() {
-        return Vec::new();
-    }
-    let limit = (wanted.chars().count() / 3).max(1);
-    let mut scored: Vec<(usize, usize, &str)> = labels
-        .iter()
-        .enumerate()
-        .filter_map(|(i, label)| {
-            let lower = label.trim().to_lowercase();
-            let bare = lower.rsplit_once(':').map_or(lower.as_str(), |(_, b)| b);
-            let d = [lower.as_str(), bare]
-                .into_iter()
-                .filter(|l| !l.is_empty())
-                .map(|l| {
-                    if l.starts_with(&wanted) || wanted.starts_with(l) {
-                        0
-                    } else {
-                        edit_distance(&wanted, l)
-                    }
-                })
-                .min()?;
-            (d <= limit).then_some((d, i, label.as_str()))
-        })
-        .collect();
-    scored.sort_unstable();
-    scored.into_iter().take(5).map(|(_, _, l)| l).collect()
-}
-
-/// The Levenshtein distance between two strings, by characters.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let above = row[j + 1];
-            row[j + 1] = (above + 1)
-                .min(row[j] + 1)
-                .min(diagonal + usize::from(ca != cb));
-            diagonal = above;
+/// A cut's error as the CLI reports it: prefixed with the input's path, unless it names its
+/// output; an unknown name says how to list the labels.
+pub(crate) fn cut_error(e: c3d_cut::CutError, path: &std::path::Path) -> CliError {
+    match &e {
+        c3d_cut::CutError::UnknownName(u) => {
+            CliError::msg(format!("{}: {}", path.display(), unknown_name(u, path)))
         }
+        e if e.names_output() => CliError::msg(e.to_string()),
+        e => CliError::msg(format!("{}: {e}", path.display())),
     }
-    row[b.len()]
 }
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
-    fn labels(v: &[&str]) -> Vec<String> {
-        v.iter().map(|s| s.to_string()).collect()
-    }
+    use c3d_cut::lookup::{NameKind, UnknownName};
 
     #[test]
-    fn edit_distance_counts_insertions_deletions_and_substitutions() {
-        assert_eq!(edit_distance("", ""), 0);
-        assert_eq!(edit_distance("lfin", "lfin"), 0);
-        assert_eq!(edit_distance("lfin", "rfin"), 1);
-        assert_eq!(edit_distance("lfin", "lfinx"), 1);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
-        assert_eq!(edit_distance("fz1", ""), 3);
-    }
-
-    #[test]
-    fn closest_names_come_first_and_stop_at_five() {
-        let l = labels(&[
-            "LFIN",
-            "RFIN",
-            "ERGO",
-            "SEAT",
-            "Anna:LHEE",
-            "Fz1",
-            "Fz2",
-            "Fz3",
-            "Fz4",
-            "Fz5",
-            "Fz6",
-        ]);
-        assert_eq!(
-            closest("LFNI", &l),
-            Vec::<&str>::new(),
-            "two edits of four letters is too far"
-        );
-        assert_eq!(closest("LFIM", &l), vec!["LFIN"]);
-        assert_eq!(closest("lhee", &l), vec!["Anna:LHEE"]);
-        assert_eq!(closest("Force.Fz1", &l), Vec::<&str>::new());
-        assert_eq!(closest("Fz", &l), vec!["Fz1", "Fz2", "Fz3", "Fz4", "Fz5"]);
-        assert_eq!(closest("Fz7", &l), vec!["Fz1", "Fz2", "Fz3", "Fz4", "Fz5"]);
-    }
-
-    #[test]
-    fn the_message_is_one_line_with_the_count_and_the_way_to_list_them() {
+    fn an_unknown_name_says_how_to_list_the_labels() {
         let path = std::path::Path::new("walk.c3d");
-        let l: Vec<String> = (0..311).map(|i| format!("Force.Fx{i}")).collect();
-        let m = unknown_name("analog channel", "Force.Fz1", &l, path);
+        let l: Vec<String> = ["LFIN", "RFIN"].map(String::from).to_vec();
         assert_eq!(
-            m,
-            "no analog channel \"Force.Fz1\"; closest: Force.Fx1, Force.Fx0, Force.Fx2, \
-             Force.Fx3, Force.Fx4 (of 311 analog channels; `c3dcut info walk.c3d` lists the \
-             analog labels)"
+            super::unknown_name(&UnknownName::new(NameKind::Marker, "LFIM", &l), path),
+            "no marker \"LFIM\"; closest: LFIN (of 2 markers; `c3dcut info walk.c3d` lists \
+             the point labels)"
         );
         assert_eq!(
-            unknown_name("marker", "X", &[], path),
-            "no marker \"X\": the file has no markers"
+            super::unknown_name(&UnknownName::new(NameKind::AnalogChannel, "Fz", &[]), path),
+            "no analog channel \"Fz\": the file has no analog channels"
         );
     }
 }

@@ -1,7 +1,9 @@
-//! `--at-events`: the file's own events (header and EVENT group) as phase boundaries.
+//! Event selection (`--at-events`): the file's own events (header and EVENT group) as phase
+//! boundaries, chosen by label and context; and the events inside each phase.
 
 use serde::Serialize;
 
+use crate::error::CutError;
 use crate::numbers;
 
 /// The events a cut used, as reported.
@@ -51,7 +53,7 @@ struct Asked {
 /// Resolves `label` (and `context`): a label the file has is taken as it is; otherwise, when it
 /// reads as `<context> <label>` for an event of the file (as `info` prints them), it means that
 /// label in that context. `--context` then must agree with the one in the label.
-fn resolve(file: &c3d::C3dFile<'_>, label: &str, context: Option<&str>) -> Result<Asked, String> {
+fn resolve(file: &c3d::C3dFile<'_>, label: &str, context: Option<&str>) -> Result<Asked, CutError> {
     let exact = Asked {
         label: label.to_string(),
         context: context.map(str::to_string),
@@ -67,10 +69,11 @@ fn resolve(file: &c3d::C3dFile<'_>, label: &str, context: Option<&str>) -> Resul
         return Ok(exact);
     };
     if let Some(c) = context.filter(|c| !same(c, &e.context)) {
-        return Err(format!(
-            "--at-events {label:?} names the context {:?}, but --context is {c:?}",
-            e.context.trim()
-        ));
+        return Err(CutError::ContextMismatch {
+            label: label.to_string(),
+            named: e.context.trim().to_string(),
+            given: c.to_string(),
+        });
     }
     Ok(Asked {
         label: e.label.trim().to_string(),
@@ -97,34 +100,24 @@ fn contexts<'a>(file: &'a c3d::C3dFile<'_>, label: &str) -> Vec<(&'a str, usize)
 /// context `Left` (see [`resolve`]). An error, naming the contexts with their counts, when the
 /// label's events have more than one context and none was chosen: mixing the sides would cut
 /// steps, not cycles.
+///
+/// # Errors
+/// [`CutError::SeveralContexts`] as above; [`CutError::ContextMismatch`] when the label names
+/// a context and `context` another.
 pub fn select(
     file: &c3d::C3dFile<'_>,
     label: &str,
     context: Option<&str>,
-) -> Result<EventsUsed, String> {
+) -> Result<EventsUsed, CutError> {
     let asked = resolve(file, label, context)?;
     let (label, context) = (asked.label.as_str(), asked.context.as_deref());
     if context.is_none() {
         let found = contexts(file, label);
         if found.len() > 1 {
-            let list: Vec<String> = found
-                .iter()
-                .map(|(c, n)| {
-                    let name = if c.is_empty() { "(none)" } else { c };
-                    format!("{name} ×{n}")
-                })
-                .collect();
-            let example = found
-                .iter()
-                .find(|(c, _)| !c.is_empty())
-                .map_or_else(String::new, |(c, _)| {
-                    format!(": --context {c}, or --at-events \"{c} {label}\"")
-                });
-            return Err(format!(
-                "the {label:?} events have {} contexts: {}; choose one{example}",
-                found.len(),
-                list.join(", ")
-            ));
+            return Err(CutError::SeveralContexts {
+                label: label.to_string(),
+                contexts: found.iter().map(|(c, n)| (c.to_string(), *n)).collect(),
+            });
         }
     }
     let (f0, f1) = (i64::from(file.first_frame()), i64::from(file.last_frame()));

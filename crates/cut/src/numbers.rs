@@ -1,4 +1,5 @@
-//! How the CLI writes numbers and counts for people: every measured value with at least
+//! How reports write numbers and counts for people (the text report of `c3dcut cut`, the
+//! plot): every measured value with at least
 //! [`MIN_SIGNIFICANT`] significant digits whatever its unit, a mean with the decimals its spread
 //! needs, and counts with the right noun (`1 phase`, `2 phases`).
 //!
@@ -108,6 +109,16 @@ pub fn noun<'a>(n: usize, singular: &'a str, plural: &'a str) -> &'a str {
     }
 }
 
+/// The median of sorted values; `None` for none.
+pub fn median_of_sorted(v: &[f64]) -> Option<f64> {
+    let n = v.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => v.get(n / 2).copied(),
+        _ => Some((v.get(n / 2 - 1)? + v.get(n / 2)?) / 2.0),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -153,6 +164,13 @@ mod tests {
         assert_eq!(mean_sd(2.5, 0.0), ("2.500".into(), "0".into()));
         assert_eq!(mean_sd(1.1, 2.4e-16), ("1.100".into(), "0".into()));
         assert_eq!(mean_sd(1521.13, 16.53), ("1521".into(), "16.53".into()));
+    }
+
+    #[test]
+    fn the_median_of_an_even_count_is_the_mean_of_the_middle_two() {
+        assert_eq!(median_of_sorted(&[]), None);
+        assert_eq!(median_of_sorted(&[1.0, 5.0, 6.0]), Some(5.0));
+        assert_eq!(median_of_sorted(&[1.0, 2.0, 6.0, 7.0]), Some(4.0));
     }
 
     #[test]

@@ -1,142 +1,260 @@
-//! Building the signal `--signal` names: from marker trajectories or an analog channel.
+//! The signal a cut segments: what `--signal` names ([`SignalSpec`]), built from marker
+//! trajectories or an analog channel ([`Signal`]).
 
-use std::path::Path;
+use std::fmt;
+use std::str::FromStr;
 
-use crate::cli::{axis_name, plane_name, CutArgs, SignalSpec};
-use crate::output::CliError;
-use motion_phases::signal;
+use motion_phases::signal::{self, Axis, Plane};
 
-/// A signal's values, its description and its units.
-pub(super) type Signal = (Vec<f64>, String, String);
+use crate::error::CutError;
+use crate::lookup::{self, NameKind};
 
-/// How a signal's samples sit in the file's frames: a marker signal has one sample per frame,
-/// an analog channel its own rate (ANALOG:RATE, `per_frame` samples in each frame).
+/// What to segment, with the syntax of `c3dcut cut --signal`: `distance`, `planar:xy|xz|yz`,
+/// `x|y|z`, `speed`, `analog:CHANNEL` ([`FromStr`] takes the names in any case and keeps an
+/// analog label's; [`Display`](fmt::Display) writes them back).
+///
+/// ```
+/// use c3d_cut::SignalSpec;
+/// let s: SignalSpec = "Planar:XZ".parse()?;
+/// assert_eq!(s.to_string(), "planar:xz");
+/// assert_eq!("analog:Force.Fz1".parse::<SignalSpec>()?, SignalSpec::Analog("Force.Fz1".into()));
+/// # Ok::<(), String>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub enum SignalSpec {
+    /// The 3-D distance between the marker and the reference (the default).
+    #[default]
+    Distance,
+    /// The distance between the marker and the reference in one plane.
+    Planar(Plane),
+    /// One coordinate of the marker, or of marker − reference when there is a reference.
+    Coordinate(Axis),
+    /// The marker's speed.
+    Speed,
+    /// An analog channel (its label as given), every sample at the channel's own rate.
+    Analog(String),
+}
+
+impl fmt::Display for SignalSpec {
+    /// The spelling `--signal` accepts, lower case (an analog label as given).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Distance => f.write_str("distance"),
+            Self::Planar(plane) => write!(f, "planar:{}", plane_name(*plane)),
+            Self::Coordinate(axis) => f.write_str(axis_name(*axis)),
+            Self::Speed => f.write_str("speed"),
+            Self::Analog(channel) => write!(f, "analog:{channel}"),
+        }
+    }
+}
+
+impl FromStr for SignalSpec {
+    type Err = String;
+
+    /// The names in any case; an analog channel's label keeps its case. The error says what
+    /// is accepted.
+    fn from_str(s: &str) -> Result<SignalSpec, String> {
+        const PREFIX: &str = "analog:";
+        if let Some(prefix) = s.get(..PREFIX.len()) {
+            if prefix.eq_ignore_ascii_case(PREFIX) {
+                let channel = s.get(PREFIX.len()..).unwrap_or_default();
+                if channel.is_empty() {
+                    return Err("analog: needs a channel label, e.g. analog:Fx1".into());
+                }
+                return Ok(SignalSpec::Analog(channel.to_string()));
+            }
+        }
+        let lower = s.to_ascii_lowercase();
+        Ok(match lower.as_str() {
+            "distance" => SignalSpec::Distance,
+            "planar:xy" => SignalSpec::Planar(Plane::Xy),
+            "planar:xz" => SignalSpec::Planar(Plane::Xz),
+            "planar:yz" => SignalSpec::Planar(Plane::Yz),
+            "x" => SignalSpec::Coordinate(Axis::X),
+            "y" => SignalSpec::Coordinate(Axis::Y),
+            "z" => SignalSpec::Coordinate(Axis::Z),
+            "speed" => SignalSpec::Speed,
+            _ => {
+                return Err(format!(
+                    "unknown signal {s:?} (distance, planar:xy|xz|yz, x|y|z, speed, analog:CHANNEL)"
+                ))
+            }
+        })
+    }
+}
+
+/// `xy`, `xz` or `yz`.
+pub fn plane_name(plane: Plane) -> &'static str {
+    match plane {
+        Plane::Xy => "xy",
+        Plane::Xz => "xz",
+        Plane::Yz => "yz",
+    }
+}
+
+/// `x`, `y` or `z`.
+pub fn axis_name(axis: Axis) -> &'static str {
+    match axis {
+        Axis::X => "x",
+        Axis::Y => "y",
+        Axis::Z => "z",
+    }
+}
+
+/// A signal built from a file: its samples (`NaN` where invalid), what it is of, its units and
+/// its rate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Signal {
+    /// One value per sample: per frame for a marker signal, per analog sample for a channel.
+    pub values: Vec<f64>,
+    /// What it is of: `3-D distance LFIN–ERGO`, `x of LKneeAngles`, `analog Fz1`.
+    pub what: String,
+    /// Its units (`mm`, `mm/s`, `deg`, `N`); empty when the file gives none.
+    pub units: String,
+    /// Samples per second: the frame rate, or an analog channel's own rate.
+    pub rate: f64,
+    /// Samples in each frame: 1 for a marker signal, ANALOG samples per frame for a channel
+    /// (sample `k` lies in frame `k / samples_per_frame`, 0-based).
+    pub samples_per_frame: usize,
+}
+
+impl Signal {
+    /// The signal `spec` of the marker named `marker` (relative to `reference`, where the
+    /// signal takes one), or of an analog channel, from every frame of `file`. Names are found
+    /// as [`lookup::find_marker`] and [`lookup::channel`] find them.
+    ///
+    /// # Errors
+    /// [`CutError::NeedsMarker`] when the signal needs a name that is not given; the lookup's
+    /// errors; [`CutError::NoAnalogSamples`]; [`CutError::Phases`] when the trajectories'
+    /// lengths disagree.
+    pub fn from_file(
+        file: &c3d::C3dFile<'_>,
+        spec: &SignalSpec,
+        marker: Option<&str>,
+        reference: Option<&str>,
+    ) -> Result<Signal, CutError> {
+        let rate = file.points().rate;
+        if let SignalSpec::Analog(channel) = spec {
+            return analog_signal(file, channel);
+        }
+        let (m, r) = trajectories(file, marker, reference)?;
+        let units = marker_units(file, marker);
+        let need = |v: Option<Vec<signal::Point>>, what: &'static str| {
+            v.ok_or_else(|| CutError::NeedsMarker {
+                signal: spec.clone(),
+                what,
+            })
+        };
+        let name =
+            |s: &str| marker.unwrap_or_default().to_string() + s + reference.unwrap_or_default();
+        let (values, what, units) = match spec {
+            SignalSpec::Distance => {
+                let (m, r) = (need(m, "--marker")?, need(r, "--reference")?);
+                (
+                    signal::distance(&m, &r)?,
+                    format!("3-D distance {}", name("–")),
+                    units,
+                )
+            }
+            SignalSpec::Planar(plane) => {
+                let (m, r) = (need(m, "--marker")?, need(r, "--reference")?);
+                (
+                    signal::planar_distance(&m, &r, *plane)?,
+                    format!("{} distance {}", plane_name(*plane), name("–")),
+                    units,
+                )
+            }
+            SignalSpec::Coordinate(axis) => {
+                let m = need(m, "--marker")?;
+                let axis_name = axis_name(*axis);
+                match r {
+                    Some(r) => (
+                        signal::coordinate_difference(&m, &r, *axis)?,
+                        format!("{axis_name} of {}", name(" − ")),
+                        units,
+                    ),
+                    None => (
+                        signal::coordinate(&m, *axis),
+                        format!("{axis_name} of {}", name("")),
+                        units,
+                    ),
+                }
+            }
+            SignalSpec::Speed => {
+                let m = need(m, "--marker")?;
+                (
+                    signal::speed(&m, rate)?,
+                    format!("speed of {}", name("")),
+                    format!("{units}/s"),
+                )
+            }
+            SignalSpec::Analog(channel) => return analog_signal(file, channel),
+        };
+        Ok(Signal {
+            values,
+            what,
+            units,
+            rate,
+            samples_per_frame: 1,
+        })
+    }
+}
+
+/// How a signal's samples sit in the file's frames, and where they lie in the capture.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Sampling {
+pub(crate) struct Sampling {
     /// Samples per second.
-    pub(super) rate: f64,
+    pub(crate) rate: f64,
     /// Samples per frame, at least 1: sample `k` lies in frame `k / per_frame` (0-based).
-    pub(super) per_frame: usize,
-    /// Samples of the capture before the signal's first (`cut --frames` starting after the
+    pub(crate) per_frame: usize,
+    /// Samples of the capture before the signal's first (`--frames` starting after the
     /// file's first frame), so that times are from the start of the capture.
-    pub(super) origin: usize,
+    pub(crate) origin: usize,
     /// Seconds from the start of the capture to the file's first frame: 0 for a file numbered
     /// from 0 or 1; (first − 1) / rate for a trimmed one (`c3d::Clock`, as export and events).
-    pub(super) start_s: f64,
+    pub(crate) start_s: f64,
 }
 
 impl Sampling {
     /// One sample per frame, at the frame rate.
-    pub(super) fn frames(rate: f64) -> Sampling {
+    pub(crate) fn frames(rate: f64) -> Sampling {
+        Sampling::of(rate, 1)
+    }
+
+    /// `per_frame` samples per frame, at `rate` samples per second.
+    pub(crate) fn of(rate: f64, per_frame: usize) -> Sampling {
         Sampling {
             rate,
-            per_frame: 1,
+            per_frame: per_frame.max(1),
             origin: 0,
             start_s: 0.0,
         }
     }
 
     /// The 0-based frame holding sample `k`.
-    pub(super) fn frame_of(self, k: usize) -> usize {
+    pub(crate) fn frame_of(self, k: usize) -> usize {
         k / self.per_frame
     }
 
     /// The first sample of the 0-based frame `f`.
-    pub(super) fn sample_of(self, f: usize) -> usize {
+    pub(crate) fn sample_of(self, f: usize) -> usize {
         f * self.per_frame
     }
 
     /// The time of sample `k` from the start of the capture, in seconds.
-    pub(super) fn time_of(self, k: usize) -> f64 {
+    pub(crate) fn time_of(self, k: usize) -> f64 {
         self.start_s + (self.origin + k) as f64 / self.rate
     }
 
-    /// The same samples, timed from the start of the capture of a file whose first frame
-    /// lies `start_s` seconds into it.
-    pub(super) fn timed_from(self, start_s: f64) -> Sampling {
-        Sampling { start_s, ..self }
-    }
-
-    /// The same samples in a window of the capture that starts `frames` frames in.
-    pub(super) fn starting(self, frames: usize) -> Sampling {
+    /// The same samples in a window of a capture whose first frame lies `start_s` seconds
+    /// into it, the window starting `frames` frames after that first frame.
+    pub(crate) fn placed(self, start_s: f64, frames: usize) -> Sampling {
         Sampling {
+            start_s,
             origin: frames * self.per_frame,
             ..self
         }
     }
-}
-
-/// The signal named by `--signal`, with a description and its units, and how its samples
-/// sit in the frames.
-pub(super) fn build_signal(
-    args: &CutArgs,
-    file: &c3d::C3dFile<'_>,
-    path: &Path,
-) -> Result<(Signal, Sampling), CliError> {
-    let frames = Sampling::frames(file.points().rate);
-    // An analog signal needs no marker: decode none (a pass over every frame saved).
-    let (m, r) = if matches!(args.signal, SignalSpec::Analog(_)) {
-        (None, None)
-    } else {
-        trajectories(file, args, path)?
-    };
-    let units = marker_units(file, args.marker.as_deref());
-    let need = |v: Option<Vec<signal::Point>>, flag: &str| {
-        v.ok_or_else(|| fail(path, format!("--signal {} needs {flag}", args.signal)))
-    };
-    let name = |s: &str| {
-        args.marker.clone().unwrap_or_default() + s + &args.reference.clone().unwrap_or_default()
-    };
-    let ph = |e: motion_phases::Error| fail(path, e.to_string());
-    let signal = match &args.signal {
-        SignalSpec::Distance => {
-            let (m, r) = (need(m, "--marker")?, need(r, "--reference")?);
-            (
-                signal::distance(&m, &r).map_err(ph)?,
-                format!("3-D distance {}", name("–")),
-                units,
-            )
-        }
-        SignalSpec::Planar(plane) => {
-            let (m, r) = (need(m, "--marker")?, need(r, "--reference")?);
-            (
-                signal::planar_distance(&m, &r, *plane).map_err(ph)?,
-                format!("{} distance {}", plane_name(*plane), name("–")),
-                units,
-            )
-        }
-        SignalSpec::Coordinate(axis) => {
-            let m = need(m, "--marker")?;
-            let axis_name = axis_name(*axis);
-            match r {
-                Some(r) => (
-                    signal::coordinate_difference(&m, &r, *axis).map_err(ph)?,
-                    format!("{axis_name} of {}", name(" − ")),
-                    units,
-                ),
-                None => (
-                    signal::coordinate(&m, *axis),
-                    format!("{axis_name} of {}", name("")),
-                    units,
-                ),
-            }
-        }
-        SignalSpec::Speed => {
-            let m = need(m, "--marker")?;
-            (
-                signal::speed(&m, file.points().rate).map_err(ph)?,
-                format!("speed of {}", name("")),
-                format!("{units}/s"),
-            )
-        }
-        SignalSpec::Analog(channel) => return analog_signal(file, channel, path),
-    };
-    Ok((signal, frames))
-}
-
-/// An error about the file at `path`.
-pub(super) fn fail(path: &Path, m: String) -> CliError {
-    CliError::msg(format!("{}: {m}", path.display()))
 }
 
 /// A marker's positions in every frame, `None` where it is invalid.
@@ -146,11 +264,12 @@ type Trajectory = Vec<signal::Point>;
 /// one pass over the frames.
 fn trajectories(
     file: &c3d::C3dFile<'_>,
-    args: &CutArgs,
-    path: &Path,
-) -> Result<(Option<Trajectory>, Option<Trajectory>), CliError> {
-    let moving = marker(file, args.marker.as_deref(), "moving", path)?;
-    let reference = marker(file, args.reference.as_deref(), "reference", path)?;
+    marker: Option<&str>,
+    reference: Option<&str>,
+) -> Result<(Option<Trajectory>, Option<Trajectory>), CutError> {
+    let find = |name: Option<&str>, kind| name.map(|n| lookup::marker(file, n, kind)).transpose();
+    let moving = find(marker, NameKind::MovingMarker)?;
+    let reference = find(reference, NameKind::ReferenceMarker)?;
     let wanted: Vec<usize> = moving.iter().chain(&reference).copied().collect();
     let mut decoded = file
         .trajectories(&wanted)
@@ -161,67 +280,25 @@ fn trajectories(
     Ok((moving, reference))
 }
 
-/// The index of the marker `name` (`what`: moving or reference), if one is named.
-fn marker(
-    file: &c3d::C3dFile<'_>,
-    name: Option<&str>,
-    what: &str,
-    path: &Path,
-) -> Result<Option<usize>, CliError> {
-    let Some(name) = name else { return Ok(None) };
-    let index = super::super::find_marker(file, name, path)?.ok_or_else(|| {
-        fail(
-            path,
-            super::super::unknown_name(
-                &format!("{what} marker"),
-                name,
-                &file.points().labels,
-                path,
-            ),
-        )
-    })?;
-    Ok(Some(index))
-}
-
 /// The analog channel `channel`, every sample at the channel's own rate (NaN where a sample is
-/// missing), and how its samples sit in the frames.
-fn analog_signal(
-    file: &c3d::C3dFile<'_>,
-    channel: &str,
-    path: &Path,
-) -> Result<(Signal, Sampling), CliError> {
-    let c = file.analog_index(channel).ok_or_else(|| {
-        fail(
-            path,
-            super::super::unknown_name("analog channel", channel, &file.analog().labels, path),
-        )
-    })?;
+/// missing).
+fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str) -> Result<Signal, CutError> {
+    let c = lookup::channel(file, channel)?;
     let per_frame = file.analog().samples_per_frame;
     if per_frame == 0 {
-        return Err(fail(
-            path,
-            format!("analog channel {channel:?} has no samples in the frames"),
-        ));
+        return Err(CutError::NoAnalogSamples {
+            channel: channel.to_string(),
+        });
     }
     // Sample k lies in frame k / per_frame, so the sample rate is the frame rate times the
     // samples per frame (which ANALOG:RATE is, or the reader warned).
-    let sampling = Sampling {
+    Ok(Signal {
+        values: file.analog_channel(c),
+        what: format!("analog {channel}"),
+        units: file.analog().units.get(c).cloned().unwrap_or_default(),
         rate: file.points().rate * per_frame as f64,
-        per_frame,
-        origin: 0,
-        start_s: 0.0,
-    };
-    let values = file.analog_channel(c);
-    let units = file.analog().units.get(c).cloned().unwrap_or_default();
-    Ok(((values, format!("analog {channel}"), units), sampling))
-}
-
-/// Whether the report has a signal: always when detecting; with `--at-events`, when a marker
-/// or an analog channel is named.
-pub(super) fn wants_signal(args: &CutArgs) -> bool {
-    args.at_events.is_none()
-        || args.marker.is_some()
-        || matches!(args.signal, SignalSpec::Analog(_))
+        samples_per_frame: per_frame,
+    })
 }
 
 /// The units of a marker's coordinates: POINT:UNITS, except for the modelled outputs a lab's
@@ -255,4 +332,42 @@ fn marker_units(file: &c3d::C3dFile<'_>, marker: Option<&str>) -> String {
         }
     }
     base
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn signals_parse_in_any_case_and_print_back() {
+        let parse = |s: &str| s.parse::<SignalSpec>();
+        assert_eq!(parse("distance"), Ok(SignalSpec::Distance));
+        assert_eq!(parse("Distance"), Ok(SignalSpec::Distance));
+        assert_eq!(parse("PLANAR:XZ"), Ok(SignalSpec::Planar(Plane::Xz)));
+        assert_eq!(parse("y"), Ok(SignalSpec::Coordinate(Axis::Y)));
+        assert_eq!(parse("Z"), Ok(SignalSpec::Coordinate(Axis::Z)));
+        assert_eq!(parse("speed"), Ok(SignalSpec::Speed));
+        // The prefix in any case; the label as given, even with a colon or non-ASCII.
+        assert_eq!(
+            parse("Analog:Force.Fz1"),
+            Ok(SignalSpec::Analog("Force.Fz1".into()))
+        );
+        assert_eq!(parse("analog:a:b"), Ok(SignalSpec::Analog("a:b".into())));
+        assert_eq!(parse("analog:é"), Ok(SignalSpec::Analog("é".into())));
+        for bad in [
+            "",
+            "analog:",
+            "planar",
+            "planar:xx",
+            "w",
+            "speedy",
+            "é",
+            "anal",
+        ] {
+            assert!(parse(bad).is_err(), "{bad:?}");
+        }
+        for spec in ["distance", "planar:yz", "x", "speed", "analog:EMG 1"] {
+            assert_eq!(parse(spec).map(|s| s.to_string()).as_deref(), Ok(spec));
+        }
+    }
 }

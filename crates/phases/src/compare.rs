@@ -31,28 +31,73 @@ pub const OUTLIER_MADS: f64 = 3.0;
 /// curve's range (max − min).
 pub const OUTLIER_FLOOR: f64 = 0.05;
 
-/// The outlier rule in words, for reports.
+/// The factor that scales a MAD to estimate an SD (for normal data).
+pub const MAD_TO_SD: f64 = 1.4826;
+
+/// The outlier rule in words, for reports (the `outlier_rule` of a [`Comparison`]).
 pub const OUTLIER_RULE: &str = "rms_from_mean > median + 3 x 1.4826 x MAD of the phases' \
      rms_from_mean, and > 5% of the mean curve's range (needs at least 4 phases)";
 
-/// Phases on a common time base, and how each deviates from their mean.
+/// Phases on a common time base, and how each deviates from their mean: the
+/// one comparison schema of the workspace (the `comparison` of `c3dcut cut
+/// --json` is this type serialised, field for field).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Comparison {
     /// Points per normalised phase (from 0 % to 100 % inclusive).
     pub points: usize,
-    /// Mean curve over the phases, `points` long.
+    /// Mean curve over the phases, `points` long (empty without a signal,
+    /// see [`Comparison::of_durations`]).
     pub mean: Vec<f64>,
-    /// Sample standard deviation curve (0 with a single phase).
+    /// Sample standard deviation curve (0 with a single phase; empty without
+    /// a signal).
     pub sd: Vec<f64>,
-    /// One entry per compared phase.
+    /// One entry per compared phase, by phase number.
     pub phases: Vec<PhaseComparison>,
+    /// The outliers' phase numbers, in order.
+    pub outliers: Vec<usize>,
+    /// The distance above which a phase is an outlier (see the module docs);
+    /// `None` with too few phases to tell.
+    pub outlier_threshold: Option<f64>,
+    /// The outlier rule in words: [`OUTLIER_RULE`].
+    pub outlier_rule: &'static str,
     /// Phase number (1-based) with the smallest RMS deviation from the mean.
     pub most_typical: Option<usize>,
     /// Phase number (1-based) with the largest RMS deviation from the mean.
     pub least_typical: Option<usize>,
-    /// The distance above which a phase is an outlier (see the module docs);
-    /// `None` with too few phases to tell.
-    pub outlier_threshold: Option<f64>,
+    /// Mean, SD and CV of the durations and of max / min / mean across the
+    /// phases.
+    pub spread: PhaseSpread,
+}
+
+impl Comparison {
+    /// A comparison of phases with no signal to compare (phases cut at a
+    /// file's events, say): only the spread of their `durations` (seconds),
+    /// no curves, no outliers.
+    pub fn of_durations(points: usize, durations: &[f64]) -> Comparison {
+        let none = Spread::of([]);
+        Comparison {
+            points,
+            mean: Vec::new(),
+            sd: Vec::new(),
+            phases: Vec::new(),
+            outliers: Vec::new(),
+            outlier_threshold: None,
+            outlier_rule: OUTLIER_RULE,
+            most_typical: None,
+            least_typical: None,
+            spread: PhaseSpread {
+                duration_s: Spread::of(durations.iter().copied()),
+                max: none,
+                min: none,
+                mean: none,
+            },
+        }
+    }
+
+    /// The entry of phase number `phase`, if it was compared.
+    pub fn phase(&self, phase: usize) -> Option<&PhaseComparison> {
+        self.phases.iter().find(|p| p.phase == phase)
+    }
 }
 
 /// How one phase compares with the mean curve.
@@ -61,13 +106,15 @@ pub struct PhaseComparison {
     /// Phase number (1-based).
     pub phase: usize,
     /// RMS difference from the mean curve, in signal units.
-    pub rms: f64,
+    pub rms_from_mean: f64,
     /// Pearson correlation with the mean curve; `None` when either curve is
     /// flat.
     pub correlation: Option<f64>,
-    /// The normalised curve itself.
+    /// The normalised curve itself (not serialised: reports keep the mean
+    /// and SD curves).
+    #[serde(skip)]
     pub curve: Vec<f64>,
-    /// Whether `rms` is beyond the outlier rule (see the module docs).
+    /// Whether `rms_from_mean` is beyond the outlier rule (see the module docs).
     pub outlier: bool,
 }
 
@@ -188,7 +235,7 @@ pub fn outlier_threshold(rms: &[f64], mean_curve: &[f64]) -> Option<f64> {
     } else {
         0.0
     };
-    Some((med + OUTLIER_MADS * 1.4826 * mad).max(floor))
+    Some((med + OUTLIER_MADS * MAD_TO_SD * mad).max(floor))
 }
 
 fn median(v: &mut [f64]) -> Option<f64> {
@@ -231,7 +278,8 @@ pub fn normalize(d: &[f64], start: usize, end: usize, points: usize) -> Option<V
 }
 
 /// Normalises every phase of `d` to `points` points and compares each with
-/// the mean curve.
+/// the mean curve; the spread is that of the `phases`' statistics
+/// ([`spread`]).
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] when `points < 2`, [`Error::PhaseOutOfBounds`]
@@ -286,7 +334,7 @@ pub fn compare(d: &[f64], phases: &[Phase], points: usize) -> Result<Comparison,
                 .sqrt();
             PhaseComparison {
                 phase,
-                rms,
+                rms_from_mean: rms,
                 correlation: pearson(&curve, &mean),
                 curve,
                 outlier: false,
@@ -294,29 +342,37 @@ pub fn compare(d: &[f64], phases: &[Phase], points: usize) -> Result<Comparison,
         })
         .collect();
     compared.sort_by_key(|c| c.phase);
-    let rms: Vec<f64> = compared.iter().map(|c| c.rms).collect();
+    let rms: Vec<f64> = compared.iter().map(|c| c.rms_from_mean).collect();
     let outlier_threshold = outlier_threshold(&rms, &mean);
     if let Some(t) = outlier_threshold {
         for c in &mut compared {
-            c.outlier = c.rms > t;
+            c.outlier = c.rms_from_mean > t;
         }
     }
     let most_typical = compared
         .iter()
-        .min_by(|a, b| a.rms.total_cmp(&b.rms))
+        .min_by(|a, b| a.rms_from_mean.total_cmp(&b.rms_from_mean))
         .map(|c| c.phase);
     let least_typical = compared
         .iter()
-        .max_by(|a, b| a.rms.total_cmp(&b.rms))
+        .max_by(|a, b| a.rms_from_mean.total_cmp(&b.rms_from_mean))
         .map(|c| c.phase);
+    let outliers = compared
+        .iter()
+        .filter(|c| c.outlier)
+        .map(|c| c.phase)
+        .collect();
     Ok(Comparison {
         points,
         mean,
         sd,
         phases: compared,
+        outliers,
+        outlier_threshold,
+        outlier_rule: OUTLIER_RULE,
         most_typical,
         least_typical,
-        outlier_threshold,
+        spread: spread(phases),
     })
 }
 

@@ -28,7 +28,9 @@ fn the_odd_stroke_is_least_typical() {
     }
     let worst = cmp.phases.iter().find(|c| c.phase == odd.phase).unwrap();
     let others = cmp.phases.iter().filter(|c| c.phase != odd.phase);
-    assert!(others.into_iter().all(|c| c.rms < worst.rms / 3.0));
+    assert!(others
+        .into_iter()
+        .all(|c| c.rms_from_mean < worst.rms_from_mean / 3.0));
     assert!(compare(&d[..10], &seg.phases, 101).is_err());
 }
 

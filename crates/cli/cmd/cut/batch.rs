@@ -9,8 +9,8 @@ use rayon::prelude::*;
 
 use crate::cli::{CutArgs, PlotFormatArg};
 use crate::output::CliError;
-use crate::plot::Format;
 use crate::Progress;
+use c3d_cut::plot::Format;
 
 /// The files to cut: each FILE as given, and each folder's `.c3d` files (any letter case),
 /// searched recursively in name order, leaving out hidden entries and the `<stem>_phases`
@@ -85,11 +85,9 @@ pub struct Plan {
 }
 
 impl Plan {
-    pub fn new(args: &CutArgs, files: &[PathBuf]) -> Result<Plan, CliError> {
-        if args.at_events.is_some()
-            && !super::wants_signal(args)
-            && (args.plot.is_some() || args.curves.is_some())
-        {
+    /// The plan for `files`; `signal` says whether the cut has a signal to draw.
+    pub fn new(args: &CutArgs, files: &[PathBuf], signal: bool) -> Result<Plan, CliError> {
+        if !signal && (args.plot.is_some() || args.curves.is_some()) {
             return Err(CliError::msg(
                 "--plot and --curves draw a signal: with --at-events, also give --marker (or an analog --signal)",
             ));

@@ -1,120 +1,31 @@
-//! The report of a cut: what was segmented, and the text table, JSON and CSV it is written as.
+//! How a cut's report is written: the text table, JSON and CSV (the report itself is
+//! `c3d_cut::CutReport`).
 
 use std::io::Write;
 
-use serde::Serialize;
+use c3d_cut::events::{EventsUsed, PhaseEvent};
+use c3d_cut::motion_phases::compare::{Comparison, Spread};
+use c3d_cut::{numbers, CutReport, PhaseRow};
 
-use crate::cmd::info::WarningInfo;
 use crate::output::CliError;
-use motion_phases::Boundary;
-
-use super::compare::{self, ComparisonReport};
-use super::events::{EventsUsed, PhaseEvent};
-use crate::numbers;
-
-/// What was segmented, ready to report.
-#[derive(Debug, Serialize)]
-pub(super) struct Report {
-    pub(super) file: String,
-    /// What the statistics are of; `None` for `--at-events` without a signal.
-    pub(super) signal: Option<String>,
-    pub(super) units: String,
-    pub(super) rate_hz: f64,
-    /// `paper`, `robust`, or `events` for `--at-events`.
-    pub(super) method: &'static str,
-    pub(super) boundary: Boundary,
-    /// The detector's midline; `None` for `--at-events`.
-    pub(super) midline: Option<f64>,
-    /// The signal's samples per second: the frame rate, or an analog channel's own rate.
-    pub(super) sample_rate_hz: f64,
-    /// The signal's samples in each frame (1 for a marker signal).
-    pub(super) samples_per_frame: usize,
-    /// When the samples are finer than the frames, the sentence that says so.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub(super) sampling: Option<String>,
-    /// Every boundary found, whatever the count (one gives no phase).
-    pub(super) boundaries: Vec<BoundaryRow>,
-    /// `--at-events`: the events cut at.
-    pub(super) at_events: Option<EventsUsed>,
-    pub(super) first_frame: u32,
-    pub(super) frame_count: usize,
-    /// `--frames`: the first and last frame cut, numbered as in the file.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub(super) window: Option<[u32; 2]>,
-    pub(super) phases: Vec<PhaseRow>,
-    pub(super) comparison: Option<ComparisonReport>,
-    pub(super) totals: Totals,
-    /// As `info --json` gives them: `{code, message, offset}`.
-    pub(super) warnings: Vec<WarningInfo>,
-    pub(super) params: Option<motion_phases::Params>,
-    pub(super) out_dir: Option<String>,
-}
-
-/// A boundary: the frame holding it, numbered as in the file, and its time from the start of
-/// the capture at the signal's own resolution (the sample's time).
-#[derive(Debug, Serialize)]
-pub(super) struct BoundaryRow {
-    pub(super) frame: u64,
-    pub(super) time_s: f64,
-}
-
-/// One phase, frames numbered as in the original file. The statistics of the signal are
-/// `None` for `--at-events` without a signal.
-#[derive(Debug, Serialize)]
-pub(super) struct PhaseRow {
-    pub(super) phase: usize,
-    pub(super) start_frame: u64,
-    pub(super) end_frame: u64,
-    /// The start boundary's time from the start of the capture (the sample's time).
-    pub(super) start_time_s: f64,
-    /// The end boundary's time from the start of the capture.
-    pub(super) end_time_s: f64,
-    pub(super) frames: usize,
-    pub(super) max: Option<f64>,
-    pub(super) min: Option<f64>,
-    pub(super) mean: Option<f64>,
-    pub(super) range: Option<f64>,
-    pub(super) duration_s: f64,
-    /// The opposite extreme: in rowing, the finish between two catches.
-    pub(super) finish_frame: Option<u64>,
-    pub(super) drive_s: Option<f64>,
-    pub(super) recovery_s: Option<f64>,
-    pub(super) drive_recovery_ratio: Option<f64>,
-    pub(super) rate_per_min: Option<f64>,
-    pub(super) valid_frames: Option<usize>,
-    pub(super) flags: Vec<motion_phases::PhaseFlag>,
-    /// RMS distance of the normalised phase from the mean curve (see `comparison`).
-    pub(super) rms_from_mean: Option<f64>,
-    /// Beyond the comparison's outlier rule.
-    pub(super) outlier: bool,
-    /// Robust: the local threshold and period the detector used here.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub(super) local: Option<motion_phases::PhaseLocal>,
-    pub(super) file: Option<String>,
-    /// The file's events in the phase's frames (both ends), in time order.
-    pub(super) events: Vec<PhaseEvent>,
-}
 
 /// The JSON report: one object for a single input, otherwise an array in input order.
 pub(super) fn write_json(
     out: &mut dyn Write,
-    reports: &[Report],
+    reports: &[CutReport],
     single: bool,
 ) -> Result<(), CliError> {
-    if single {
-        if let Some(r) = reports.first() {
-            serde_json::to_writer_pretty(&mut *out, r)?;
-            writeln!(out)?;
-        }
-    } else {
-        serde_json::to_writer_pretty(&mut *out, reports)?;
-        writeln!(out)?;
+    match (single, reports.first()) {
+        (true, Some(r)) => serde_json::to_writer_pretty(&mut *out, r)?,
+        (true, None) => return Ok(()),
+        (false, _) => serde_json::to_writer_pretty(&mut *out, reports)?,
     }
+    writeln!(out)?;
     Ok(())
 }
 
 /// The text report: a header line, the phase table, the comparison and the warnings.
-pub(super) fn write_text(out: &mut dyn Write, report: &Report) -> Result<(), CliError> {
+pub(super) fn write_text(out: &mut dyn Write, report: &CutReport) -> Result<(), CliError> {
     write_heading(out, report)?;
     if let Some(note) = &report.sampling {
         writeln!(out, "  {note}")?;
@@ -132,7 +43,7 @@ pub(super) fn write_text(out: &mut dyn Write, report: &Report) -> Result<(), Cli
     write_phase_table(out, &report.phases, report.at_events.as_ref())?;
     write_event_summary(out, &report.phases, report.at_events.as_ref())?;
     if let Some(comparison) = &report.comparison {
-        compare::write_text_summary(out, comparison, &report.units)?;
+        write_comparison(out, comparison, &report.units)?;
     }
     for warning in &report.warnings {
         writeln!(out, "  warning: {}", warning.message)?;
@@ -141,18 +52,18 @@ pub(super) fn write_text(out: &mut dyn Write, report: &Report) -> Result<(), Cli
 }
 
 /// The report's first line: the file, how many phases, and what they were cut at or by.
-fn write_heading(out: &mut dyn Write, report: &Report) -> Result<(), CliError> {
+fn write_heading(out: &mut dyn Write, report: &CutReport) -> Result<(), CliError> {
     let units = if report.units.is_empty() {
         "no units"
     } else {
         &report.units
     };
+    let phases = numbers::count(report.phases.len(), "phase", "phases");
     match (&report.at_events, &report.signal) {
         (Some(events), signal) => writeln!(
             out,
-            "{}: {} between {} events{}",
+            "{}: {phases} between {} events{}",
             report.file,
-            numbers::count(report.phases.len(), "phase", "phases"),
             events.describe(),
             signal.as_ref().map_or_else(String::new, |s| format!(
                 ", statistics of the {s} ({units})"
@@ -160,9 +71,8 @@ fn write_heading(out: &mut dyn Write, report: &Report) -> Result<(), CliError> {
         )?,
         (None, signal) => writeln!(
             out,
-            "{}: {} of the {} ({units}), {} method, midline {}",
+            "{}: {phases} of the {} ({units}), {} method, midline {}",
             report.file,
-            numbers::count(report.phases.len(), "phase", "phases"),
             signal.as_deref().unwrap_or("signal"),
             report.method,
             numbers::fmt(report.midline.unwrap_or(f64::NAN))
@@ -171,10 +81,18 @@ fn write_heading(out: &mut dyn Write, report: &Report) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The phase table: a column header, then one line per phase. Where the
-/// detector reports a local threshold (robust), its midline, band and period
-/// come next; then the median percent of each event (other than those cut at)
-/// in the phase, then the file, then the phase's flags in words.
+/// A number right-aligned in `width`, `-` for none.
+fn num(v: Option<f64>, width: usize) -> String {
+    match v {
+        Some(v) => format!("{:>width$}", numbers::fmt(v)),
+        None => format!("{:>width$}", "-"),
+    }
+}
+
+/// The phase table: a column header, then one line per phase. Where the detector reports a
+/// local threshold (robust), its midline, band and period come next; then the median percent
+/// of each event (other than those cut at) in the phase, then the file, then the phase's flags
+/// in words.
 fn write_phase_table(
     out: &mut dyn Write,
     phases: &[PhaseRow],
@@ -194,35 +112,18 @@ fn write_phase_table(
     writeln!(
         out,
         "{:>5} {:>6} {:>10} {:>10} {:>10} {:>7} {:>7} {:>8} {:>7} {:>9} {:>7}{local_head}{marks_head}  file",
-        "phase",
-        "frames",
-        "max",
-        "min",
-        "mean",
-        "start",
-        "end",
-        "time_s",
-        "per_min",
-        "rms_mean",
-        "outlier"
+        "phase", "frames", "max", "min", "mean", "start", "end", "time_s", "per_min", "rms_mean", "outlier"
     )?;
-    let num = |v: Option<f64>, width: usize| match v {
-        Some(v) => format!("{:>width$}", numbers::fmt(v)),
-        None => format!("{:>width$}", "-"),
-    };
     let finite = |v: f64| Some(v).filter(|v| v.is_finite());
     for phase in phases {
-        let local = match (with_local, &phase.local) {
+        let local = match (with_local, phase.local.as_ref()) {
             (false, _) => String::new(),
-            (true, l) => {
-                let l = l.as_ref();
-                format!(
-                    " {} {} {}",
-                    num(l.and_then(|l| finite(l.midline)), 10),
-                    num(l.and_then(|l| finite(l.band)), 7),
-                    num(l.and_then(|l| finite(l.period_s)), 8),
-                )
-            }
+            (true, l) => format!(
+                " {} {} {}",
+                num(l.and_then(|l| finite(l.midline)), 10),
+                num(l.and_then(|l| finite(l.band)), 7),
+                num(l.and_then(|l| finite(l.period_s)), 8),
+            ),
         };
         let marks: String = marks
             .iter()
@@ -275,7 +176,7 @@ fn write_event_summary(
                 .filter_map(|p| p.median_percent(&name))
                 .collect();
             percents.sort_by(f64::total_cmp);
-            let median = median_of_sorted(&percents)?;
+            let median = numbers::median_of_sorted(&percents)?;
             let (lo, hi) = (percents.first()?, percents.last()?);
             Some(format!(
                 "{name} at {median:.1}% ({lo:.1}–{hi:.1}%, {} of {})",
@@ -288,16 +189,6 @@ fn write_event_summary(
         writeln!(out, "  events: {}", items.join(", "))?;
     }
     Ok(())
-}
-
-/// The median of sorted values; `None` for none.
-fn median_of_sorted(v: &[f64]) -> Option<f64> {
-    let n = v.len();
-    match n {
-        0 => None,
-        _ if n % 2 == 1 => v.get(n / 2).copied(),
-        _ => Some((v.get(n / 2 - 1)? + v.get(n / 2)?) / 2.0),
-    }
 }
 
 /// The event columns of the text table: each event name (`Left Foot Off`) found in a phase,
@@ -314,11 +205,8 @@ fn event_columns(phases: &[PhaseRow], cut_at: Option<&EventsUsed>) -> Vec<(Strin
     };
     let mut names: Vec<(String, usize)> = Vec::new();
     for e in phases.iter().flat_map(|p| &p.events) {
-        if is_cut_at(e) {
-            continue;
-        }
         let name = e.name();
-        if !names.iter().any(|(n, _)| *n == name) {
+        if !is_cut_at(e) && !names.iter().any(|(n, _)| *n == name) {
             let width = (name.chars().count() + 2).max(7);
             names.push((name, width));
         }
@@ -326,285 +214,151 @@ fn event_columns(phases: &[PhaseRow], cut_at: Option<&EventsUsed>) -> Vec<(Strin
     names
 }
 
-/// A field of a phase's local threshold as a CSV cell: empty without one
-/// (the paper method) or where it is not finite.
-fn local(phase: &PhaseRow, field: fn(&motion_phases::PhaseLocal) -> f64) -> String {
-    phase
-        .local
-        .as_ref()
-        .map(field)
-        .filter(|v| v.is_finite())
-        .map_or_else(String::new, |v| v.to_string())
+/// The summary lines under the table: the spread of the durations and statistics, then the
+/// comparison of the curves and its outliers.
+fn write_comparison(
+    out: &mut dyn Write,
+    comparison: &Comparison,
+    units: &str,
+) -> Result<(), CliError> {
+    let unit = if units.is_empty() {
+        String::new()
+    } else {
+        format!(" {units}")
+    };
+    // The mean with the decimals its SD needs (see `numbers::mean_sd`); the CV, a percent of
+    // the mean, to 0.1 percentage point.
+    let spread = |s: &Spread, unit: &str| -> String {
+        if s.n == 0 {
+            return "-".into();
+        }
+        let cv =
+            s.cv.map_or_else(String::new, |cv| format!(" (CV {:.1}%)", 100.0 * cv));
+        let (mean, sd) = numbers::mean_sd(s.mean, s.sd);
+        format!("{mean} ± {sd}{unit}{cv}")
+    };
+    let s = &comparison.spread;
+    write!(out, "  spread: duration {}", spread(&s.duration_s, " s"))?;
+    if s.max.n > 0 {
+        let (max, min, mean) = (
+            spread(&s.max, &unit),
+            spread(&s.min, &unit),
+            spread(&s.mean, &unit),
+        );
+        write!(out, ", max {max}, min {min}, mean {mean}")?;
+    }
+    writeln!(out)?;
+    if comparison.mean.is_empty() {
+        return Ok(());
+    }
+    let outliers: Vec<String> = comparison
+        .outliers
+        .iter()
+        .map(|p| format!("phase {p}"))
+        .collect();
+    let outliers = if outliers.is_empty() {
+        "none".to_string()
+    } else {
+        outliers.join(", ")
+    };
+    let threshold = comparison.outlier_threshold.map_or_else(
+        || "too few phases to tell".to_string(),
+        |t| format!("rms_mean above {}{unit}", numbers::fmt(t)),
+    );
+    writeln!(
+        out,
+        "  comparison: {} at {} points; outliers: {outliers} ({threshold}; {})",
+        numbers::count(comparison.phases.len(), "phase", "phases"),
+        comparison.points,
+        c3d_cut::compare::outlier_rule_words()
+    )?;
+    Ok(())
 }
 
-/// The CSV report: one row per phase of every file; the local threshold's
-/// columns come last.
-pub(super) fn write_csv(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
+/// A CSV column: its header, and its cell for a phase of a report.
+type Column = (&'static str, fn(&CutReport, &PhaseRow) -> String);
+
+/// The columns of `--csv`, in order (`--summary` takes [`SUMMARY`] of them). Numbers keep
+/// every digit; an empty cell is no value.
+const COLUMNS: &[Column] = &[
+    ("file", |r, _| r.file.clone()),
+    ("phase", |_, p| p.phase.to_string()),
+    ("frames", |_, p| p.frames.to_string()),
+    ("max", |_, p| cell(p.max)),
+    ("min", |_, p| cell(p.min)),
+    ("mean", |_, p| cell(p.mean)),
+    ("start_frame", |_, p| p.start_frame.to_string()),
+    ("end_frame", |_, p| p.end_frame.to_string()),
+    ("start_time_s", |_, p| p.start_time_s.to_string()),
+    ("end_time_s", |_, p| p.end_time_s.to_string()),
+    ("duration_s", |_, p| p.duration_s.to_string()),
+    ("finish_frame", |_, p| cell(p.finish_frame)),
+    ("drive_s", |_, p| cell(p.drive_s)),
+    ("recovery_s", |_, p| cell(p.recovery_s)),
+    ("drive_recovery_ratio", |_, p| cell(p.drive_recovery_ratio)),
+    ("rate_per_min", |_, p| cell(p.rate_per_min)),
+    ("valid_frames", |_, p| cell(p.valid_frames)),
+    ("flags", |_, p| p.flags_cell()),
+    ("phase_file", |_, p| p.file.clone().unwrap_or_default()),
+    ("rms_from_mean", |_, p| cell(p.rms_from_mean)),
+    ("outlier", |_, p| p.outlier.to_string()),
+    // The local threshold (robust): empty without one or where it is not finite.
+    ("local_midline", |_, p| local(p, |l| l.midline)),
+    ("local_band", |_, p| local(p, |l| l.band)),
+    ("local_period_s", |_, p| local(p, |l| l.period_s)),
+    ("local_min_phase_s", |_, p| local(p, |l| l.min_phase_s)),
+    ("events", |_, p| p.events_cell()),
+];
+
+/// The columns of `--summary`, in order.
+pub(super) const SUMMARY: &[&str] = &[
+    "file",
+    "phase",
+    "start_frame",
+    "end_frame",
+    "frames",
+    "duration_s",
+    "max",
+    "min",
+    "mean",
+    "rate_per_min",
+    "rms_from_mean",
+    "outlier",
+    "flags",
+    "events",
+];
+
+/// A value as a CSV cell: empty when there is none.
+fn cell<T: ToString>(v: Option<T>) -> String {
+    v.map_or_else(String::new, |v| v.to_string())
+}
+
+/// A field of a phase's local threshold as a CSV cell.
+fn local(phase: &PhaseRow, field: fn(&c3d_cut::motion_phases::PhaseLocal) -> f64) -> String {
+    cell(phase.local.as_ref().map(field).filter(|v| v.is_finite()))
+}
+
+/// The CSV report: one row per phase of every file, with the columns named `names` (every
+/// column of `--csv` for `None`), in that order.
+pub(super) fn write_csv(
+    out: &mut dyn Write,
+    reports: &[CutReport],
+    names: Option<&[&str]>,
+) -> Result<(), CliError> {
+    let columns: Vec<&Column> = match names {
+        None => COLUMNS.iter().collect(),
+        Some(names) => names
+            .iter()
+            .filter_map(|n| COLUMNS.iter().find(|(name, _)| name == n))
+            .collect(),
+    };
     let mut writer = csv::Writer::from_writer(out);
-    writer.write_record([
-        "file",
-        "phase",
-        "frames",
-        "max",
-        "min",
-        "mean",
-        "start_frame",
-        "end_frame",
-        "start_time_s",
-        "end_time_s",
-        "duration_s",
-        "finish_frame",
-        "drive_s",
-        "recovery_s",
-        "drive_recovery_ratio",
-        "rate_per_min",
-        "valid_frames",
-        "flags",
-        "phase_file",
-        "rms_from_mean",
-        "outlier",
-        "local_midline",
-        "local_band",
-        "local_period_s",
-        "local_min_phase_s",
-        "events",
-    ])?;
+    writer.write_record(columns.iter().map(|(name, _)| name))?;
     for report in reports {
         for phase in &report.phases {
-            writer.write_record([
-                report.file.clone(),
-                phase.phase.to_string(),
-                phase.frames.to_string(),
-                num(phase.max),
-                num(phase.min),
-                num(phase.mean),
-                phase.start_frame.to_string(),
-                phase.end_frame.to_string(),
-                phase.start_time_s.to_string(),
-                phase.end_time_s.to_string(),
-                phase.duration_s.to_string(),
-                phase
-                    .finish_frame
-                    .map_or_else(String::new, |v| v.to_string()),
-                num(phase.drive_s),
-                num(phase.recovery_s),
-                num(phase.drive_recovery_ratio),
-                num(phase.rate_per_min),
-                phase
-                    .valid_frames
-                    .map_or_else(String::new, |v| v.to_string()),
-                phase.flags_cell(),
-                phase.file.clone().unwrap_or_default(),
-                num(phase.rms_from_mean),
-                phase.outlier.to_string(),
-                local(phase, |l| l.midline),
-                local(phase, |l| l.band),
-                local(phase, |l| l.period_s),
-                local(phase, |l| l.min_phase_s),
-                phase.events_cell(),
-            ])?;
+            writer.write_record(columns.iter().map(|(_, cell)| cell(report, phase)))?;
         }
     }
     writer.flush()?;
     Ok(())
-}
-
-/// A file's totals, for the JSON report and batch summaries.
-#[derive(Debug, Serialize)]
-pub struct Totals {
-    pub phases: usize,
-    /// Frames from the first phase's start to the last phase's end, inclusive.
-    pub frames: u64,
-    /// The sum of the phase durations.
-    pub duration_s: f64,
-    pub mean_duration_s: Option<f64>,
-    /// Phases per minute over the whole span.
-    pub rate_per_min: Option<f64>,
-    pub flagged: usize,
-    pub outliers: usize,
-}
-
-impl Totals {
-    pub fn of(phases: &[PhaseRow]) -> Totals {
-        let duration_s: f64 = phases.iter().map(|p| p.duration_s).sum();
-        let n = phases.len();
-        let frames = match (phases.first(), phases.last()) {
-            (Some(a), Some(b)) => b.end_frame - a.start_frame + 1,
-            _ => 0,
-        };
-        Totals {
-            phases: n,
-            frames,
-            duration_s,
-            mean_duration_s: (n > 0).then(|| duration_s / n as f64),
-            rate_per_min: (duration_s > 0.0).then(|| 60.0 * n as f64 / duration_s),
-            flagged: phases.iter().filter(|p| !p.flags.is_empty()).count(),
-            outliers: phases.iter().filter(|p| p.outlier).count(),
-        }
-    }
-}
-
-impl PhaseRow {
-    /// The flags as a CSV cell: each flag in words (see [`PhaseRow::flag_words`]), separated
-    /// by `; `.
-    pub(super) fn flags_cell(&self) -> String {
-        self.flag_words().join("; ")
-    }
-
-    /// Each flag in words: `gap 12 frames bridged`, `gap 40 frames not bridged`, `long ×1.8`
-    /// (its frames over the median of its neighbours'), `rest 5.0 s`.
-    pub(super) fn flag_words(&self) -> Vec<String> {
-        use motion_phases::PhaseFlag;
-        self.flags
-            .iter()
-            .map(|f| match f {
-                PhaseFlag::InterpolatedGap { frames } => {
-                    format!("gap {} bridged", numbers::count(*frames, "frame", "frames"))
-                }
-                PhaseFlag::LongGap { frames } => {
-                    format!(
-                        "gap {} not bridged",
-                        numbers::count(*frames, "frame", "frames")
-                    )
-                }
-                PhaseFlag::Long { median_frames } => format!(
-                    "long ×{:.1}",
-                    self.frames as f64 / (*median_frames).max(1) as f64
-                ),
-                PhaseFlag::Rest { seconds, .. } => format!("rest {seconds:.1} s"),
-            })
-            .collect()
-    }
-
-    /// The events as a CSV cell: `<name> at <frame> (<percent>%)` for each, in time order,
-    /// separated by `; ` (`Left Foot Off at 190 (61.2%)`); empty when there is none.
-    pub(super) fn events_cell(&self) -> String {
-        let events: Vec<String> = self
-            .events
-            .iter()
-            .map(|e| format!("{} at {} ({:.1}%)", e.name(), e.frame, e.percent))
-            .collect();
-        events.join("; ")
-    }
-
-    /// The median percent of the events named `name` (`Left Foot Off`) that this phase holds;
-    /// an event on the phase's last frame belongs to the next phase (where it is at 0 %).
-    /// `None` when there is none.
-    fn median_percent(&self, name: &str) -> Option<f64> {
-        let mut percents: Vec<f64> = self
-            .events
-            .iter()
-            .filter(|e| e.frame < self.end_frame && e.name() == name)
-            .map(|e| e.percent)
-            .collect();
-        percents.sort_by(f64::total_cmp);
-        median_of_sorted(&percents)
-    }
-}
-
-/// A number as a CSV cell: empty when there is none.
-pub(super) fn num(v: Option<f64>) -> String {
-    v.map_or_else(String::new, |v| v.to_string())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use motion_phases::PhaseFlag;
-
-    /// A phase of 181 frames (105..=285) with `flags` and the given events.
-    fn row(flags: Vec<PhaseFlag>, events: Vec<PhaseEvent>) -> PhaseRow {
-        PhaseRow {
-            phase: 1,
-            start_frame: 105,
-            end_frame: 285,
-            start_time_s: 1.04,
-            end_time_s: 2.84,
-            frames: 181,
-            max: None,
-            min: None,
-            mean: None,
-            range: None,
-            duration_s: 1.8,
-            finish_frame: None,
-            drive_s: None,
-            recovery_s: None,
-            drive_recovery_ratio: None,
-            rate_per_min: None,
-            valid_frames: None,
-            flags,
-            rms_from_mean: None,
-            outlier: false,
-            local: None,
-            file: None,
-            events,
-        }
-    }
-
-    fn event(label: &str, context: &str, frame: u64) -> PhaseEvent {
-        PhaseEvent {
-            label: label.into(),
-            context: context.into(),
-            frame,
-            time_s: (frame - 1) as f64 / 100.0,
-            percent: 100.0 * (frame - 105) as f64 / 180.0,
-        }
-    }
-
-    #[test]
-    fn every_flag_kind_is_said_in_words() {
-        let r = row(
-            vec![
-                PhaseFlag::InterpolatedGap { frames: 12 },
-                PhaseFlag::InterpolatedGap { frames: 1 },
-                PhaseFlag::LongGap { frames: 40 },
-                PhaseFlag::Long { median_frames: 100 },
-                PhaseFlag::Rest {
-                    start: 120,
-                    frames: 500,
-                    seconds: 5.0,
-                },
-            ],
-            Vec::new(),
-        );
-        assert_eq!(
-            r.flag_words(),
-            [
-                "gap 12 frames bridged",
-                "gap 1 frame bridged",
-                "gap 40 frames not bridged",
-                "long ×1.8",
-                "rest 5.0 s"
-            ]
-        );
-        assert_eq!(
-            r.flags_cell(),
-            "gap 12 frames bridged; gap 1 frame bridged; gap 40 frames not bridged; long ×1.8; rest 5.0 s"
-        );
-        assert_eq!(row(Vec::new(), Vec::new()).flags_cell(), "");
-    }
-
-    #[test]
-    fn the_events_cell_and_the_median_percent() {
-        let r = row(
-            Vec::new(),
-            vec![
-                event("Foot Strike", "Left", 105),
-                event("Foot Off", "Left", 150),
-                event("Foot Off", "Left", 213),
-                event("Foot Off", "Left", 240),
-                event("Foot Strike", "Left", 285),
-            ],
-        );
-        assert_eq!(
-            r.events_cell(),
-            "Left Foot Strike at 105 (0.0%); Left Foot Off at 150 (25.0%); \
-             Left Foot Off at 213 (60.0%); Left Foot Off at 240 (75.0%); \
-             Left Foot Strike at 285 (100.0%)"
-        );
-        assert_eq!(r.median_percent("Left Foot Off"), Some(60.0));
-        // The event on the last frame belongs to the next phase.
-        assert_eq!(r.median_percent("Left Foot Strike"), Some(0.0));
-        assert_eq!(r.median_percent("Right Foot Off"), None);
-    }
 }

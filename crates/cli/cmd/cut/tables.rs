@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 use crate::cli::CutArgs;
 use crate::output::{AtomicFile, CliError};
 
-use super::report::{num, Report};
+use c3d_cut::CutReport;
+
+use super::report;
 
 /// The CSV files of a whole run (`--summary`, `--curves`), opened before any work so that an
 /// existing one is refused before anything is cut.
@@ -30,9 +32,9 @@ impl Tables {
     }
 
     /// Writes and commits the tables of `reports`.
-    pub(super) fn write(self, reports: &[Report]) -> Result<(), CliError> {
+    pub(super) fn write(self, reports: &[CutReport]) -> Result<(), CliError> {
         if let Some(mut file) = self.summary {
-            write_summary(file.writer(), reports)?;
+            report::write_csv(file.writer(), reports, Some(report::SUMMARY))?;
             file.commit_unsynced()?;
         }
         if let Some(mut file) = self.curves {
@@ -43,51 +45,8 @@ impl Tables {
     }
 }
 
-/// `--summary`: one row per phase of every file.
-fn write_summary(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
-    let mut writer = csv::Writer::from_writer(out);
-    writer.write_record([
-        "file",
-        "phase",
-        "start_frame",
-        "end_frame",
-        "frames",
-        "duration_s",
-        "max",
-        "min",
-        "mean",
-        "rate_per_min",
-        "rms_from_mean",
-        "outlier",
-        "flags",
-        "events",
-    ])?;
-    for report in reports {
-        for phase in &report.phases {
-            writer.write_record([
-                report.file.clone(),
-                phase.phase.to_string(),
-                phase.start_frame.to_string(),
-                phase.end_frame.to_string(),
-                phase.frames.to_string(),
-                phase.duration_s.to_string(),
-                num(phase.max),
-                num(phase.min),
-                num(phase.mean),
-                num(phase.rate_per_min),
-                num(phase.rms_from_mean),
-                phase.outlier.to_string(),
-                phase.flags_cell(),
-                phase.events_cell(),
-            ])?;
-        }
-    }
-    writer.flush()?;
-    Ok(())
-}
-
 /// `--curves`: one row per phase and percent of every file, with the mean and SD curves.
-fn write_curves(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError> {
+fn write_curves(out: &mut dyn Write, reports: &[CutReport]) -> Result<(), CliError> {
     let mut writer = csv::Writer::from_writer(out);
     writer.write_record(["file", "phase", "percent", "value", "mean", "sd", "outlier"])?;
     for report in reports {
@@ -95,12 +54,11 @@ fn write_curves(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError>
             continue;
         };
         let last = comparison.points.saturating_sub(1).max(1) as f64;
-        for (phase, curve) in &comparison.curves {
-            let outlier = comparison.phase(*phase).is_some_and(|p| p.outlier);
-            for (k, v) in curve.iter().enumerate() {
+        for compared in &comparison.phases {
+            for (k, v) in compared.curve.iter().enumerate() {
                 writer.write_record([
                     report.file.clone(),
-                    phase.to_string(),
+                    compared.phase.to_string(),
                     (100.0 * k as f64 / last).to_string(),
                     v.to_string(),
                     comparison
@@ -111,7 +69,7 @@ fn write_curves(out: &mut dyn Write, reports: &[Report]) -> Result<(), CliError>
                         .sd
                         .get(k)
                         .map_or_else(String::new, |m| m.to_string()),
-                    outlier.to_string(),
+                    compared.outlier.to_string(),
                 ])?;
             }
         }

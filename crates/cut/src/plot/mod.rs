@@ -63,7 +63,7 @@ const PNG_SCALE: f32 = 2.0;
 const FONT_FAMILY: &str = "DejaVu Sans";
 
 /// The file format of a plot, chosen by the target's extension (or `--plot-format` for a
-/// folder).
+/// folder of plots).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
     /// SVG text.
@@ -105,38 +105,38 @@ impl Format {
 
 /// One phase as the plot needs it (0-based sample indices).
 #[derive(Debug)]
-pub struct PlotPhase {
-    pub phase: usize,
-    pub start: usize,
-    pub end: usize,
+pub(crate) struct PlotPhase {
+    pub(crate) phase: usize,
+    pub(crate) start: usize,
+    pub(crate) end: usize,
     /// The signal's maximum over the phase, when there are statistics.
-    pub max: Option<f64>,
-    pub flagged: bool,
-    pub outlier: bool,
+    pub(crate) max: Option<f64>,
+    pub(crate) flagged: bool,
+    pub(crate) outlier: bool,
     /// Robust: the local midline and hysteresis half-band the detector used for this phase.
-    pub local: Option<(f64, f64)>,
+    pub(crate) local: Option<(f64, f64)>,
 }
 
 /// Everything drawn.
 #[derive(Debug)]
-pub struct PlotInput<'a> {
-    pub title: &'a str,
-    pub units: &'a str,
+pub(crate) struct PlotInput<'a> {
+    pub(crate) title: &'a str,
+    pub(crate) units: &'a str,
     /// The signal, one value per sample; NaN is a gap.
-    pub values: &'a [f64],
+    pub(crate) values: &'a [f64],
     /// The signal's sample rate: sample `i` is at `i / rate` seconds from the first frame.
-    pub rate: f64,
+    pub(crate) rate: f64,
     /// The detector's midline, if there is one.
-    pub midline: Option<f64>,
+    pub(crate) midline: Option<f64>,
     /// The robust method's local threshold at each boundary (sample, value).
-    pub thresholds: Vec<(usize, f64)>,
+    pub(crate) thresholds: Vec<(usize, f64)>,
     /// The boundary samples, in order.
-    pub boundaries: Vec<usize>,
-    pub phases: Vec<PlotPhase>,
+    pub(crate) boundaries: Vec<usize>,
+    pub(crate) phases: Vec<PlotPhase>,
     /// The normalised curves by phase number, and their mean and SD.
-    pub curves: &'a [(usize, Vec<f64>)],
-    pub mean: &'a [f64],
-    pub sd: &'a [f64],
+    pub(crate) curves: &'a [motion_phases::PhaseComparison],
+    pub(crate) mean: &'a [f64],
+    pub(crate) sd: &'a [f64],
 }
 
 type DrawResult<T> = Result<T, Box<dyn std::error::Error>>;
@@ -163,7 +163,7 @@ enum Mark {
 type Legend = Vec<(Mark, String)>;
 
 /// The plot in `format`: SVG text or PNG bytes.
-pub fn render(input: &PlotInput<'_>, format: Format) -> Result<Vec<u8>, String> {
+pub(crate) fn render(input: &PlotInput<'_>, format: Format) -> Result<Vec<u8>, String> {
     let svg = svg(input)?;
     match format {
         Format::Svg => Ok(svg.into_bytes()),
@@ -171,8 +171,65 @@ pub fn render(input: &PlotInput<'_>, format: Format) -> Result<Vec<u8>, String> 
     }
 }
 
+/// Why a report could not be drawn.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlotError {
+    /// The cut had no signal (at events, with no marker): there is nothing to draw.
+    #[error("--plot needs a signal: give --marker")]
+    NoSignal,
+    /// The drawing or the rasterising failed.
+    #[error("plot: {0}")]
+    Draw(String),
+}
+
+impl crate::CutReport {
+    /// The plot of the cut in `format` (SVG text or PNG bytes), titled with the report's
+    /// `file` name and its signal: the signal with its boundaries and thresholds, the session
+    /// (each phase's duration and maximum) and the normalised phases with their mean ± SD.
+    ///
+    /// # Errors
+    /// [`PlotError::NoSignal`] for a cut without a signal; [`PlotError::Draw`].
+    pub fn plot(&self, format: Format) -> Result<Vec<u8>, PlotError> {
+        let signal = self.samples.as_ref().ok_or(PlotError::NoSignal)?;
+        let path = Path::new(&self.file);
+        let name = path
+            .file_name()
+            .map_or_else(|| self.file.clone(), |n| n.to_string_lossy().into_owned());
+        let comparison = self.comparison.as_ref();
+        let mut boundaries: Vec<usize> = self.phases.iter().map(|p| p.start_sample).collect();
+        boundaries.extend(self.phases.last().map(|p| p.end_sample));
+        let input = PlotInput {
+            title: &format!("{name}: {}", signal.what),
+            units: &signal.units,
+            values: &signal.values,
+            rate: signal.rate,
+            midline: self.midline,
+            thresholds: self.thresholds.clone(),
+            boundaries,
+            phases: self
+                .phases
+                .iter()
+                .map(|row| PlotPhase {
+                    phase: row.phase,
+                    start: row.start_sample,
+                    end: row.end_sample,
+                    max: row.max,
+                    flagged: !row.flags.is_empty(),
+                    outlier: row.outlier,
+                    local: row.local.as_ref().map(|l| (l.midline, l.band)),
+                })
+                .collect(),
+            curves: comparison.map(|c| c.phases.as_slice()).unwrap_or_default(),
+            mean: comparison.map(|c| c.mean.as_slice()).unwrap_or_default(),
+            sd: comparison.map(|c| c.sd.as_slice()).unwrap_or_default(),
+        };
+        render(&input, format).map_err(PlotError::Draw)
+    }
+}
+
 /// The SVG document.
-pub fn svg(input: &PlotInput<'_>) -> Result<String, String> {
+pub(crate) fn svg(input: &PlotInput<'_>) -> Result<String, String> {
     let mut buf = String::new();
     draw(&mut buf, input).map_err(|e| e.to_string())?;
     Ok(buf)

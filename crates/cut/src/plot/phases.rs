@@ -28,7 +28,7 @@ pub(super) fn panel(area: &Area<'_>, input: &PlotInput<'_>) -> DrawResult<Legend
         input
             .curves
             .iter()
-            .flat_map(|(_, c)| c.iter().copied())
+            .flat_map(|c| c.curve.iter().copied())
             .chain(band()),
     );
     let (lo, hi) = span(lo, hi);
@@ -106,11 +106,14 @@ fn draw_curves(
             .map(|(k, &v)| (percent(k, n), v))
             .collect()
     };
-    for (phase, curve) in input.curves {
-        if outliers.contains(phase) {
+    for c in input.curves {
+        if outliers.contains(&c.phase) {
             continue;
         }
-        chart.draw_series(LineSeries::new(curve_points(curve), PHASE.stroke_width(1)))?;
+        chart.draw_series(LineSeries::new(
+            curve_points(&c.curve),
+            PHASE.stroke_width(1),
+        ))?;
     }
     if input.curves.len() > outliers.len() {
         entries.push((Mark::Line(PHASE.to_rgba(), 1), "phase".to_string()));
@@ -122,7 +125,8 @@ fn draw_curves(
         ))?;
         entries.push((Mark::Line(MEAN.to_rgba(), 2), "mean".to_string()));
     }
-    for (phase, curve) in input.curves {
+    for c in input.curves {
+        let (phase, curve) = (&c.phase, &c.curve);
         if !outliers.contains(phase) {
             continue;
         }

@@ -1,0 +1,414 @@
+//! The cut of one file: its options ([`CutOptions`]) and the run ([`cut`]).
+
+use motion_phases::{Config, Method, Segmentation};
+
+use crate::compare;
+use crate::error::CutError;
+use crate::events::{self, EventsUsed};
+use crate::report::{BoundaryRow, CutReport, CutWarning, PhaseRow, Totals};
+use crate::signal::{Sampling, Signal, SignalSpec};
+
+/// What to cut and how: the `c3dcut cut` options that are about the job rather than the
+/// command line.
+///
+/// ```
+/// use c3d_cut::CutOptions;
+/// let options = CutOptions::between("LFIN", "ERGO");
+/// assert!(options.wants_signal());
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct CutOptions {
+    /// What to segment (`--signal`; default the 3-D distance).
+    pub signal: SignalSpec,
+    /// The moving marker (`--marker`).
+    pub marker: Option<String>,
+    /// The reference marker (`--reference`).
+    pub reference: Option<String>,
+    /// Cut at the file's own events with this label instead of detecting (`--at-events`):
+    /// phase k runs from event k to event k+1. A marker then is optional; with one, the
+    /// phases get the signal's statistics.
+    pub at_events: Option<String>,
+    /// With `at_events`: only events of this context (`--context Left`).
+    pub context: Option<String>,
+    /// Cut only these frames (`--frames A..B`), exactly as the file cropped to them would be
+    /// cut, with times still from the start of the capture.
+    pub frames: Option<FrameWindow>,
+    /// The detector: method, boundary and the robust method's options.
+    pub config: Config,
+}
+
+/// An inclusive range of frames, numbered as in the file; an open end is the file's own.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct FrameWindow {
+    /// The first frame; `None` is the file's first.
+    pub first: Option<u32>,
+    /// The last frame; `None` is the file's last.
+    pub last: Option<u32>,
+}
+
+impl CutOptions {
+    /// The default cut (robust method, minima) of the distance from `marker` to `reference`.
+    pub fn between(marker: &str, reference: &str) -> CutOptions {
+        CutOptions {
+            marker: Some(marker.to_string()),
+            reference: Some(reference.to_string()),
+            ..CutOptions::default()
+        }
+    }
+
+    /// Whether the cut has a signal: always when detecting; at events, when a marker or an
+    /// analog channel is named.
+    pub fn wants_signal(&self) -> bool {
+        self.at_events.is_none()
+            || self.marker.is_some()
+            || matches!(self.signal, SignalSpec::Analog(_))
+    }
+}
+
+/// Cuts `file` into phases as `options` say, writing nothing: the signal, the boundaries
+/// (detected, or the file's events), every phase with its frames numbered as in the file, its
+/// times, statistics, flags and the events inside it, the comparison of the phases and the
+/// totals. No phase is not an error: the report says why in its warnings. Write the phase
+/// files with [`CutReport::write_phases`].
+///
+/// # Errors
+/// A [`CutError`] when the options do not fit the file (a marker it lacks, a window outside
+/// its frames, events in several contexts and none chosen) or the detector refuses the signal.
+pub fn cut(file: &c3d::C3dFile<'_>, options: &CutOptions) -> Result<CutReport, CutError> {
+    let start_s = file.clock().time(i64::from(file.first_frame()));
+    match options.frames {
+        Some(range) => {
+            let (bytes, window) = crop_window(file, range)?;
+            let cropped = c3d::C3dFile::parse(&bytes)?;
+            // Frames of the capture before the window (the crop checked it starts in the file).
+            let skipped = cropped.first_frame().saturating_sub(file.first_frame()) as usize;
+            let place = Place {
+                start_s,
+                skipped,
+                first_frame: file.first_frame(),
+                frame_count: file.frame_count(),
+                window: Some(window),
+            };
+            cut_placed(&cropped, options, place)
+        }
+        None => {
+            let place = Place {
+                start_s,
+                skipped: 0,
+                first_frame: file.first_frame(),
+                frame_count: file.frame_count(),
+                window: None,
+            };
+            cut_placed(file, options, place)
+        }
+    }
+}
+
+/// Where the file cut lies in the capture: a window's place, or the whole file's.
+struct Place {
+    /// Seconds from the start of the capture to the whole file's first frame.
+    start_s: f64,
+    /// Frames of the whole file before the window.
+    skipped: usize,
+    /// The whole file's first frame and frame count.
+    first_frame: u32,
+    frame_count: usize,
+    window: Option<[u32; 2]>,
+}
+
+/// The frames `range` of `file` (open ends are the file's own), cropped as `crop` crops them:
+/// the bytes of a C3D file holding just those frames, numbered as in `file`, and the range.
+pub(crate) fn crop_window(
+    file: &c3d::C3dFile<'_>,
+    range: FrameWindow,
+) -> Result<(Vec<u8>, [u32; 2]), CutError> {
+    let first = range.first.unwrap_or(file.first_frame());
+    let last = range.last.unwrap_or(file.last_frame());
+    let window = |source| CutError::Window {
+        first,
+        last,
+        source,
+    };
+    let mut editor = c3d::Editor::new(file);
+    editor.frames(first, last).map_err(window)?;
+    let bytes = editor.to_vec().map_err(window)?;
+    Ok((bytes, [first, last]))
+}
+
+/// A phase's place (samples of the signal; frames without a signal) and, with a signal, its
+/// statistics.
+struct Cut {
+    phase: usize,
+    start: usize,
+    end: usize,
+    stats: Option<motion_phases::Phase>,
+}
+
+/// The phases found in one file, how, and what to warn about.
+struct Found {
+    cuts: Vec<Cut>,
+    /// Every boundary, as a sample of the signal, sorted: the detector's accepted ones, or the
+    /// events' frames; there may be one and no phase.
+    bounds: Vec<usize>,
+    /// The detector's result; `None` at events.
+    segmentation: Option<Segmentation>,
+    /// At events: the events cut at.
+    at_events: Option<EventsUsed>,
+    warnings: Vec<CutWarning>,
+}
+
+/// Cuts `file`, which lies in the capture as `place` says.
+fn cut_placed(
+    file: &c3d::C3dFile<'_>,
+    options: &CutOptions,
+    place: Place,
+) -> Result<CutReport, CutError> {
+    let rate = file.points().rate;
+    if !(rate.is_finite() && rate > 0.0) {
+        return Err(CutError::Rate { rate });
+    }
+    let signal = if options.wants_signal() {
+        Some(Signal::from_file(
+            file,
+            &options.signal,
+            options.marker.as_deref(),
+            options.reference.as_deref(),
+        )?)
+    } else {
+        None
+    };
+    let sampling = signal
+        .as_ref()
+        .map_or(Sampling::frames(rate), |s| {
+            Sampling::of(s.rate, s.samples_per_frame)
+        })
+        .placed(place.start_s, place.skipped);
+    let first = u64::from(file.first_frame());
+    let values = signal.as_ref().map(|s| s.values.as_slice());
+    let config = &options.config;
+    let found = match &options.at_events {
+        Some(label) => cuts_at_events(options, file, label, values, sampling)?,
+        None => cuts_detected(config, values.unwrap_or_default(), sampling)?,
+    };
+    let Found {
+        cuts,
+        bounds,
+        segmentation,
+        at_events,
+        warnings,
+    } = found;
+    let boundaries = bounds
+        .iter()
+        .map(|&k| BoundaryRow {
+            frame: first + sampling.frame_of(k) as u64,
+            time_s: sampling.time_of(k),
+        })
+        .collect();
+    let stats: Vec<motion_phases::Phase> = cuts.iter().filter_map(|c| c.stats.clone()).collect();
+    let durations: Vec<f64> = cuts
+        .iter()
+        .map(|c| (c.end - c.start) as f64 / sampling.rate)
+        .collect();
+    let comparison = (!cuts.is_empty())
+        .then(|| compare::build(values, &stats, &durations))
+        .transpose()?;
+    let timeline = events::timeline(file);
+    let phases: Vec<PhaseRow> = cuts
+        .iter()
+        .map(|cut| {
+            let mut row = phase_row(cut, comparison.as_ref(), sampling, first);
+            row.events = events::within(&timeline, row.start_frame, row.end_frame);
+            row
+        })
+        .collect();
+    let totals = Totals::of(&phases);
+    let note = signal.as_ref().and_then(|s| {
+        (sampling.per_frame > 1).then(|| {
+            format!(
+                "{} at {} Hz, frames at {} Hz: boundaries at the sample, phase files in whole frames",
+                s.what, sampling.rate, rate
+            )
+        })
+    });
+    let method = match &segmentation {
+        None => "events",
+        Some(s) if matches!(s.method, Method::Paper) => "paper",
+        Some(_) => "robust",
+    };
+    let thresholds = segmentation
+        .as_ref()
+        .map(|s| {
+            s.boundaries
+                .iter()
+                .map(|b| (b.index, b.threshold))
+                .collect()
+        })
+        .unwrap_or_default();
+    Ok(CutReport {
+        file: String::new(),
+        signal: signal.as_ref().map(|s| s.what.clone()),
+        units: signal.as_ref().map(|s| s.units.clone()).unwrap_or_default(),
+        rate_hz: rate,
+        method,
+        boundary: config.boundary,
+        midline: segmentation.as_ref().map(|s| s.midline),
+        sample_rate_hz: sampling.rate,
+        samples_per_frame: sampling.per_frame,
+        sampling: note,
+        boundaries,
+        at_events,
+        first_frame: place.first_frame,
+        frame_count: place.frame_count,
+        window: place.window,
+        phases,
+        comparison,
+        totals,
+        warnings,
+        params: segmentation.map(|s| s.params),
+        out_dir: None,
+        samples: signal,
+        thresholds,
+    })
+}
+
+/// At events: phase k runs from event k to event k+1, with the signal's statistics when there
+/// is a signal.
+fn cuts_at_events(
+    options: &CutOptions,
+    file: &c3d::C3dFile<'_>,
+    label: &str,
+    values: Option<&[f64]>,
+    sampling: Sampling,
+) -> Result<Found, CutError> {
+    let first = file.first_frame();
+    let used = events::select(file, label, options.context.as_deref())?;
+    let warnings = used
+        .problem
+        .clone()
+        .map(|message| CutWarning {
+            code: "too-few-events".into(),
+            message,
+            offset: None,
+        })
+        .into_iter()
+        .collect();
+    // Each event at the first sample of its frame (`select` keeps only the file's frames).
+    let bounds: Vec<usize> = used
+        .frames
+        .iter()
+        .filter_map(|&f| f.checked_sub(first))
+        .map(|f| sampling.sample_of(f as usize))
+        .collect();
+    let stats = match values {
+        Some(values) => {
+            let config = &options.config;
+            let max_gap = (config.robust.max_gap_s * sampling.rate).round().max(0.0) as usize;
+            motion_phases::compare::phases_between(
+                values,
+                sampling.rate,
+                &bounds,
+                config.boundary,
+                max_gap,
+            )
+        }
+        None => Vec::new(),
+    };
+    let cuts: Vec<Cut> = bounds
+        .windows(2)
+        .zip(1..)
+        .filter_map(|(w, phase)| match w {
+            [start, end] => Some(Cut {
+                phase,
+                start: *start,
+                end: *end,
+                stats: stats.iter().find(|p| p.phase == phase).cloned(),
+            }),
+            _ => None,
+        })
+        .collect();
+    Ok(Found {
+        cuts,
+        bounds,
+        segmentation: None,
+        at_events: Some(used),
+        warnings,
+    })
+}
+
+/// The detector's phases in the signal.
+fn cuts_detected(config: &Config, values: &[f64], sampling: Sampling) -> Result<Found, CutError> {
+    let segmentation = motion_phases::detect(values, sampling.rate, config)?;
+    let warnings = segmentation.warnings.iter().map(warning).collect();
+    let cuts = segmentation
+        .phases
+        .iter()
+        .map(|p| Cut {
+            phase: p.phase,
+            start: p.start,
+            end: p.end,
+            stats: Some(p.clone()),
+        })
+        .collect();
+    let bounds = segmentation.boundaries.iter().map(|b| b.index).collect();
+    Ok(Found {
+        cuts,
+        bounds,
+        segmentation: Some(segmentation),
+        at_events: None,
+        warnings,
+    })
+}
+
+/// A detector's warning: its serde `kind`, in kebab case, is the code.
+fn warning(w: &motion_phases::Warning) -> CutWarning {
+    let kind = serde_json::to_value(w)
+        .ok()
+        .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_owned))
+        .unwrap_or_default();
+    CutWarning {
+        code: kind.replace('_', "-"),
+        message: w.to_string(),
+        offset: None,
+    }
+}
+
+/// The report's row of one phase: its frames, statistics and comparison (the events and its
+/// file come later).
+fn phase_row(
+    cut: &Cut,
+    comparison: Option<&motion_phases::Comparison>,
+    sampling: Sampling,
+    first: u64,
+) -> PhaseRow {
+    let stats = cut.stats.as_ref();
+    let compared = comparison.and_then(|c| c.phase(cut.phase));
+    let duration_s = (cut.end - cut.start) as f64 / sampling.rate;
+    let (start, end) = (sampling.frame_of(cut.start), sampling.frame_of(cut.end));
+    PhaseRow {
+        phase: cut.phase,
+        start_frame: first + start as u64,
+        end_frame: first + end as u64,
+        start_time_s: sampling.time_of(cut.start),
+        end_time_s: sampling.time_of(cut.end),
+        frames: end - start + 1,
+        max: stats.map(|s| s.max),
+        min: stats.map(|s| s.min),
+        mean: stats.map(|s| s.mean),
+        range: stats.map(|s| s.range),
+        duration_s,
+        finish_frame: stats.map(|s| first + sampling.frame_of(s.opposite) as u64),
+        drive_s: stats.map(|s| s.drive_s),
+        recovery_s: stats.map(|s| s.recovery_s),
+        drive_recovery_ratio: stats.and_then(|s| s.drive_recovery_ratio),
+        rate_per_min: (duration_s > 0.0).then(|| 60.0 / duration_s),
+        valid_frames: stats.map(|s| s.valid_frames),
+        flags: stats.map(|s| s.flags.clone()).unwrap_or_default(),
+        local: stats.and_then(|s| s.local.clone()),
+        rms_from_mean: compared.map(|c| c.rms_from_mean),
+        outlier: compared.is_some_and(|c| c.outlier),
+        file: None,
+        events: Vec::new(),
+        start_sample: cut.start,
+        end_sample: cut.end,
+    }
+}

@@ -1,0 +1,354 @@
+//! The report of a cut ([`CutReport`]): what was segmented, every boundary and phase numbered
+//! as in the file, the comparison and the totals; serialised, it is `c3dcut cut --json`.
+
+use serde::Serialize;
+
+use motion_phases::{Boundary, Comparison, PhaseFlag};
+
+use crate::events::{EventsUsed, PhaseEvent};
+use crate::numbers;
+use crate::signal::Signal;
+
+/// What a cut found in one file. Serialised with serde it is exactly the object `c3dcut cut
+/// --json` prints for the file (see the crate docs for the schema); the signal itself and the
+/// phases' sample indices are kept for the plot and for callers, but not serialised.
+#[derive(Debug, Clone, Serialize)]
+pub struct CutReport {
+    /// The input's name as the caller gives it (the CLI: its path); [`cut`](crate::cut)
+    /// leaves it empty.
+    pub file: String,
+    /// What the statistics are of (`3-D distance LFIN–ERGO`); `None` for a cut at events
+    /// without a signal.
+    pub signal: Option<String>,
+    /// The signal's units; empty without a signal or when the file gives none.
+    pub units: String,
+    /// The file's frame rate (POINT:RATE).
+    pub rate_hz: f64,
+    /// `paper`, `robust`, or `events` for a cut at events.
+    pub method: &'static str,
+    /// Whether phases run between minima or maxima.
+    pub boundary: Boundary,
+    /// The detector's midline; `None` for a cut at events.
+    pub midline: Option<f64>,
+    /// The signal's samples per second: the frame rate, or an analog channel's own rate.
+    pub sample_rate_hz: f64,
+    /// The signal's samples in each frame (1 for a marker signal).
+    pub samples_per_frame: usize,
+    /// When the samples are finer than the frames, the sentence that says so.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sampling: Option<String>,
+    /// Every boundary found, whatever the count (one gives no phase).
+    pub boundaries: Vec<BoundaryRow>,
+    /// A cut at events: the events cut at.
+    pub at_events: Option<EventsUsed>,
+    /// The file's first frame number.
+    pub first_frame: u32,
+    /// The file's frame count.
+    pub frame_count: usize,
+    /// A cut of a window: its first and last frame, numbered as in the file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub window: Option<[u32; 2]>,
+    /// The phases, in order.
+    pub phases: Vec<PhaseRow>,
+    /// The phases compared with each other; `None` without a phase.
+    pub comparison: Option<Comparison>,
+    /// The totals over the phases.
+    pub totals: Totals,
+    /// What to warn about: `{code, message, offset}`, as `c3dcut info --json` gives a file's.
+    pub warnings: Vec<CutWarning>,
+    /// The detector's parameters; `None` for a cut at events.
+    pub params: Option<motion_phases::Params>,
+    /// Where the phase files were written ([`CutReport::write_phases`]); `None` when none
+    /// were.
+    pub out_dir: Option<String>,
+    /// The signal itself, when there is one (not serialised).
+    #[serde(skip)]
+    pub samples: Option<Signal>,
+    /// The robust detector's local threshold at each boundary: (sample, value) (not
+    /// serialised).
+    #[serde(skip)]
+    pub thresholds: Vec<(usize, f64)>,
+}
+
+/// A boundary: the frame holding it, numbered as in the file, and its time from the start of
+/// the capture at the signal's own resolution (the sample's time).
+#[derive(Debug, Clone, Serialize)]
+pub struct BoundaryRow {
+    /// The frame holding the boundary, numbered as in the file.
+    pub frame: u64,
+    /// Seconds from the start of the capture.
+    pub time_s: f64,
+}
+
+/// One phase, frames numbered as in the original file. The statistics of the signal are
+/// `None` for a cut at events without a signal.
+#[derive(Debug, Clone, Serialize)]
+pub struct PhaseRow {
+    /// The phase number, from 1.
+    pub phase: usize,
+    /// Its first frame (its start boundary's), numbered as in the file.
+    pub start_frame: u64,
+    /// Its last frame (its end boundary's, the next phase's first).
+    pub end_frame: u64,
+    /// The start boundary's time from the start of the capture (the sample's time).
+    pub start_time_s: f64,
+    /// The end boundary's time from the start of the capture.
+    pub end_time_s: f64,
+    /// Its frames, both ends included.
+    pub frames: usize,
+    /// The signal's maximum over the phase.
+    pub max: Option<f64>,
+    /// The signal's minimum.
+    pub min: Option<f64>,
+    /// The signal's mean.
+    pub mean: Option<f64>,
+    /// `max − min`.
+    pub range: Option<f64>,
+    /// From the start boundary to the end boundary, in seconds.
+    pub duration_s: f64,
+    /// The opposite extreme: in rowing, the finish between two catches.
+    pub finish_frame: Option<u64>,
+    /// From the start to the opposite extreme, in seconds.
+    pub drive_s: Option<f64>,
+    /// From the opposite extreme to the end, in seconds.
+    pub recovery_s: Option<f64>,
+    /// `drive_s / recovery_s`.
+    pub drive_recovery_ratio: Option<f64>,
+    /// `60 / duration_s`.
+    pub rate_per_min: Option<f64>,
+    /// The samples with a valid value.
+    pub valid_frames: Option<usize>,
+    /// What is unusual about the phase (gaps, a rest, its length).
+    pub flags: Vec<PhaseFlag>,
+    /// RMS distance of the normalised phase from the mean curve (see `comparison`).
+    pub rms_from_mean: Option<f64>,
+    /// Beyond the comparison's outlier rule.
+    pub outlier: bool,
+    /// Robust: the local threshold and period the detector used here.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub local: Option<motion_phases::PhaseLocal>,
+    /// Its phase file, once written ([`CutReport::write_phases`]).
+    pub file: Option<String>,
+    /// The file's events in the phase's frames (both ends), in time order.
+    pub events: Vec<PhaseEvent>,
+    /// The signal's sample of the start boundary, 0-based (a frame index for a marker
+    /// signal or without a signal; not serialised).
+    #[serde(skip)]
+    pub start_sample: usize,
+    /// The signal's sample of the end boundary (not serialised).
+    #[serde(skip)]
+    pub end_sample: usize,
+}
+
+/// A warning about the signal or the events: the same fields as a file's warning in `c3dcut
+/// info --json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CutWarning {
+    /// A stable tag in kebab case (`too-few-events`, a detector warning's code).
+    pub code: String,
+    /// The warning in words.
+    pub message: String,
+    /// The byte offset it is about, if any (always `None` here: these are about the signal).
+    pub offset: Option<u64>,
+}
+
+/// A file's totals.
+#[derive(Debug, Clone, Serialize)]
+pub struct Totals {
+    /// How many phases.
+    pub phases: usize,
+    /// Frames from the first phase's start to the last phase's end, inclusive.
+    pub frames: u64,
+    /// The sum of the phase durations.
+    pub duration_s: f64,
+    /// Their mean.
+    pub mean_duration_s: Option<f64>,
+    /// Phases per minute over the whole span.
+    pub rate_per_min: Option<f64>,
+    /// Phases with a flag.
+    pub flagged: usize,
+    /// Outliers of the comparison.
+    pub outliers: usize,
+}
+
+impl Totals {
+    /// The totals of `phases`.
+    pub fn of(phases: &[PhaseRow]) -> Totals {
+        let duration_s: f64 = phases.iter().map(|p| p.duration_s).sum();
+        let n = phases.len();
+        let frames = match (phases.first(), phases.last()) {
+            (Some(a), Some(b)) => b.end_frame - a.start_frame + 1,
+            _ => 0,
+        };
+        Totals {
+            phases: n,
+            frames,
+            duration_s,
+            mean_duration_s: (n > 0).then(|| duration_s / n as f64),
+            rate_per_min: (duration_s > 0.0).then(|| 60.0 * n as f64 / duration_s),
+            flagged: phases.iter().filter(|p| !p.flags.is_empty()).count(),
+            outliers: phases.iter().filter(|p| p.outlier).count(),
+        }
+    }
+}
+
+impl PhaseRow {
+    /// The flags as one text: each flag in words (see [`PhaseRow::flag_words`]), separated
+    /// by `; ` (the CSV reports' `flags` cell).
+    pub fn flags_cell(&self) -> String {
+        self.flag_words().join("; ")
+    }
+
+    /// Each flag in words: `gap 12 frames bridged`, `gap 40 frames not bridged`, `long ×1.8`
+    /// (its frames over the median of its neighbours'), `rest 5.0 s`.
+    pub fn flag_words(&self) -> Vec<String> {
+        self.flags
+            .iter()
+            .map(|f| match f {
+                PhaseFlag::InterpolatedGap { frames } => {
+                    format!("gap {} bridged", numbers::count(*frames, "frame", "frames"))
+                }
+                PhaseFlag::LongGap { frames } => {
+                    format!(
+                        "gap {} not bridged",
+                        numbers::count(*frames, "frame", "frames")
+                    )
+                }
+                PhaseFlag::Long { median_frames } => format!(
+                    "long ×{:.1}",
+                    self.frames as f64 / (*median_frames).max(1) as f64
+                ),
+                PhaseFlag::Rest { seconds, .. } => format!("rest {seconds:.1} s"),
+            })
+            .collect()
+    }
+
+    /// The events as one text: `<name> at <frame> (<percent>%)` for each, in time order,
+    /// separated by `; ` (`Left Foot Off at 190 (61.2%)`); empty when there is none (the CSV
+    /// reports' `events` cell).
+    pub fn events_cell(&self) -> String {
+        let events: Vec<String> = self
+            .events
+            .iter()
+            .map(|e| format!("{} at {} ({:.1}%)", e.name(), e.frame, e.percent))
+            .collect();
+        events.join("; ")
+    }
+
+    /// The median percent of the events named `name` (`Left Foot Off`) that this phase holds;
+    /// an event on the phase's last frame belongs to the next phase (where it is at 0 %).
+    /// `None` when there is none.
+    pub fn median_percent(&self, name: &str) -> Option<f64> {
+        let mut percents: Vec<f64> = self
+            .events
+            .iter()
+            .filter(|e| e.frame < self.end_frame && e.name() == name)
+            .map(|e| e.percent)
+            .collect();
+        percents.sort_by(f64::total_cmp);
+        numbers::median_of_sorted(&percents)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A phase of 181 frames (105..=285) with `flags` and the given events.
+    fn row(flags: Vec<PhaseFlag>, events: Vec<PhaseEvent>) -> PhaseRow {
+        PhaseRow {
+            phase: 1,
+            start_frame: 105,
+            end_frame: 285,
+            start_time_s: 1.04,
+            end_time_s: 2.84,
+            frames: 181,
+            max: None,
+            min: None,
+            mean: None,
+            range: None,
+            duration_s: 1.8,
+            finish_frame: None,
+            drive_s: None,
+            recovery_s: None,
+            drive_recovery_ratio: None,
+            rate_per_min: None,
+            valid_frames: None,
+            flags,
+            rms_from_mean: None,
+            outlier: false,
+            local: None,
+            file: None,
+            events,
+            start_sample: 104,
+            end_sample: 284,
+        }
+    }
+
+    fn event(label: &str, context: &str, frame: u64) -> PhaseEvent {
+        PhaseEvent {
+            label: label.into(),
+            context: context.into(),
+            frame,
+            time_s: (frame - 1) as f64 / 100.0,
+            percent: 100.0 * (frame - 105) as f64 / 180.0,
+        }
+    }
+
+    #[test]
+    fn every_flag_kind_is_said_in_words() {
+        let r = row(
+            vec![
+                PhaseFlag::InterpolatedGap { frames: 12 },
+                PhaseFlag::InterpolatedGap { frames: 1 },
+                PhaseFlag::LongGap { frames: 40 },
+                PhaseFlag::Long { median_frames: 100 },
+                PhaseFlag::Rest {
+                    start: 120,
+                    frames: 500,
+                    seconds: 5.0,
+                },
+            ],
+            Vec::new(),
+        );
+        assert_eq!(
+            r.flag_words(),
+            [
+                "gap 12 frames bridged",
+                "gap 1 frame bridged",
+                "gap 40 frames not bridged",
+                "long ×1.8",
+                "rest 5.0 s"
+            ]
+        );
+        assert_eq!(
+            r.flags_cell(),
+            "gap 12 frames bridged; gap 1 frame bridged; gap 40 frames not bridged; long ×1.8; rest 5.0 s"
+        );
+        assert_eq!(row(Vec::new(), Vec::new()).flags_cell(), "");
+    }
+
+    #[test]
+    fn the_events_cell_and_the_median_percent() {
+        let r = row(
+            Vec::new(),
+            vec![
+                event("Foot Strike", "Left", 105),
+                event("Foot Off", "Left", 150),
+                event("Foot Off", "Left", 213),
+                event("Foot Off", "Left", 240),
+                event("Foot Strike", "Left", 285),
+            ],
+        );
+        assert_eq!(
+            r.events_cell(),
+            "Left Foot Strike at 105 (0.0%); Left Foot Off at 150 (25.0%); \
+             Left Foot Off at 213 (60.0%); Left Foot Off at 240 (75.0%); \
+             Left Foot Strike at 285 (100.0%)"
+        );
+        assert_eq!(r.median_percent("Left Foot Off"), Some(60.0));
+        // The event on the last frame belongs to the next phase.
+        assert_eq!(r.median_percent("Left Foot Strike"), Some(0.0));
+        assert_eq!(r.median_percent("Right Foot Off"), None);
+    }
+}
