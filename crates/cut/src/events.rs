@@ -97,9 +97,9 @@ fn contexts<'a>(file: &'a c3d::C3dFile<'_>, label: &str) -> Vec<(&'a str, usize)
 
 /// The frames of the events labelled `label` (and of `context`, when given), in time order
 /// whatever the order they are stored in. `Left Foot Strike` means label `Foot Strike` in
-/// context `Left` (see [`resolve`]). An error, naming the contexts with their counts, when the
-/// label's events have more than one context and none was chosen: mixing the sides would cut
-/// steps, not cycles.
+/// context `Left` (a label the file has is taken as it is). An error, naming the contexts
+/// with their counts, when the label's events have more than one context and none was chosen:
+/// mixing the sides would cut steps, not cycles.
 ///
 /// # Errors
 /// [`CutError::SeveralContexts`] as above; [`CutError::ContextMismatch`] when the label names
