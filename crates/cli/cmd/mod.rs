@@ -66,13 +66,13 @@ pub(crate) fn unknown_name(u: &c3d_cut::lookup::UnknownName, path: &std::path::P
 }
 
 /// A cut's error as the CLI reports it: prefixed with the input's path, unless it names its
-/// output; an unknown name says how to list the labels.
+/// output or a folder; an unknown name says how to list the labels.
 pub(crate) fn cut_error(e: c3d_cut::CutError, path: &std::path::Path) -> CliError {
     match &e {
         c3d_cut::CutError::UnknownName(u) => {
             CliError::msg(format!("{}: {}", path.display(), unknown_name(u, path)))
         }
-        e if e.names_output() => CliError::msg(e.to_string()),
+        e if e.names_path() => CliError::msg(e.to_string()),
         e => CliError::msg(format!("{}: {e}", path.display())),
     }
 }

@@ -8,8 +8,8 @@ use crate::signal::SignalSpec;
 /// Why [`cut`](crate::cut) or [`CutReport::write_phases`](crate::CutReport::write_phases)
 /// failed. The messages name the options as the `c3dcut cut` command line spells them
 /// (`--signal distance needs --reference`). Most are about the input file and leave it
-/// unnamed, so that the caller can prefix its path; those about an output name it
-/// ([`CutError::names_output`]).
+/// unnamed, so that the caller can prefix its path; those about an output or a folder name it
+/// ([`CutError::names_path`]).
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum CutError {
@@ -98,6 +98,21 @@ pub enum CutError {
     /// A phase file could not be cropped out of the input or written.
     #[error(transparent)]
     Write(#[from] c3d::WriteError),
+    /// A folder of inputs could not be read.
+    #[error("{}: {source}", dir.display())]
+    Folder {
+        /// The folder.
+        dir: PathBuf,
+        /// Why not.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A folder of inputs holds no `.c3d` file.
+    #[error("{}: no .c3d files in this folder", dir.display())]
+    NoC3dFiles {
+        /// The folder.
+        dir: PathBuf,
+    },
     /// An output exists and overwriting was not allowed.
     #[error("{}: already exists (use --force to overwrite)", path.display())]
     Exists {
@@ -122,13 +137,18 @@ pub enum CutError {
 }
 
 impl CutError {
-    /// Whether the message names the output it is about ([`CutError::Exists`],
-    /// [`CutError::OverInput`], [`CutError::Output`]); the others are about the input and
-    /// leave its name to the caller.
-    pub fn names_output(&self) -> bool {
+    /// Whether the message names the path it is about: an output ([`CutError::Exists`],
+    /// [`CutError::OverInput`], [`CutError::Output`]) or a folder of inputs
+    /// ([`CutError::Folder`], [`CutError::NoC3dFiles`]); the others are about the input file
+    /// and leave its name to the caller.
+    pub fn names_path(&self) -> bool {
         matches!(
             self,
-            CutError::Exists { .. } | CutError::OverInput { .. } | CutError::Output { .. }
+            CutError::Exists { .. }
+                | CutError::OverInput { .. }
+                | CutError::Output { .. }
+                | CutError::Folder { .. }
+                | CutError::NoC3dFiles { .. }
         )
     }
 }

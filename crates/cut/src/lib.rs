@@ -5,6 +5,7 @@
 pub mod compare;
 mod error;
 pub mod events;
+pub mod files;
 mod job;
 pub mod lookup;
 pub mod numbers;

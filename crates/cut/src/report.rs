@@ -192,6 +192,29 @@ impl Totals {
     }
 }
 
+impl CutReport {
+    /// The names (`Left Foot Off`) of the events found inside the phases, in order of first
+    /// appearance, each once, leaving out those cut at (at 0 and 100 % by construction).
+    pub fn event_names(&self) -> Vec<String> {
+        let cut_at = |e: &PhaseEvent| {
+            self.at_events.as_ref().is_some_and(|c| {
+                e.label.eq_ignore_ascii_case(c.label.trim())
+                    && c.context
+                        .as_deref()
+                        .is_none_or(|ctx| e.context.eq_ignore_ascii_case(ctx.trim()))
+            })
+        };
+        let mut names: Vec<String> = Vec::new();
+        for e in self.phases.iter().flat_map(|p| &p.events) {
+            let name = e.name();
+            if !cut_at(e) && !names.contains(&name) {
+                names.push(name);
+            }
+        }
+        names
+    }
+}
+
 impl PhaseRow {
     /// The flags as one text: each flag in words (see [`PhaseRow::flag_words`]), separated
     /// by `; ` (the CSV reports' `flags` cell).

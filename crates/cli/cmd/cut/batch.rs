@@ -1,5 +1,5 @@
-//! Batches: the inputs (files, and folders searched for `.c3d`), where each file's outputs go,
-//! and cutting them in parallel with the results kept in input order.
+//! Batches: where each file's outputs go, and cutting the files in parallel with the results
+//! kept in input order (the inputs are `c3d_cut::files::inputs`).
 
 use std::collections::HashMap;
 use std::io::IsTerminal;
@@ -11,71 +11,6 @@ use crate::cli::{CutArgs, PlotFormatArg};
 use crate::output::CliError;
 use crate::Progress;
 use c3d_cut::plot::Format;
-
-/// The files to cut: each FILE as given, and each folder's `.c3d` files (any letter case),
-/// searched recursively in name order, leaving out hidden entries and the `<stem>_phases`
-/// folders this command writes beside its inputs.
-pub fn inputs(args: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
-    let mut files = Vec::new();
-    for a in args {
-        if a.is_dir() {
-            let before = files.len();
-            walk(a, &mut files, 0)?;
-            if files.len() == before {
-                return Err(CliError::msg(format!(
-                    "{}: no .c3d files in this folder",
-                    a.display()
-                )));
-            }
-        } else {
-            files.push(a.clone());
-        }
-    }
-    Ok(files)
-}
-
-/// Folders deeper than this are not searched (a guard against link loops).
-const MAX_DEPTH: usize = 32;
-
-fn is_c3d(p: &Path) -> bool {
-    p.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d"))
-}
-
-fn walk(dir: &Path, files: &mut Vec<PathBuf>, depth: usize) -> Result<(), CliError> {
-    if depth > MAX_DEPTH {
-        return Ok(());
-    }
-    let read = |e: std::io::Error| CliError::msg(format!("{}: {e}", dir.display()));
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(read)?
-        .map(|e| e.map(|e| e.path()).map_err(read))
-        .collect::<Result<_, _>>()?;
-    entries.sort();
-    entries.retain(|p| {
-        !p.file_name()
-            .is_some_and(|n| n.to_string_lossy().starts_with('.'))
-    });
-    let stems: Vec<String> = entries
-        .iter()
-        .filter(|p| is_c3d(p) && p.is_file())
-        .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
-        .collect();
-    for p in entries {
-        if p.is_dir() {
-            let name = p
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            let ours = stems.iter().any(|s| name == format!("{s}_phases"));
-            if !ours {
-                walk(&p, files, depth + 1)?;
-            }
-        } else if is_c3d(&p) {
-            files.push(p);
-        }
-    }
-    Ok(())
-}
 
 /// Where each file's plot goes, checked before any work: several inputs never write to the
 /// same file.
@@ -105,10 +40,7 @@ impl Plan {
                 }
             }
         }
-        let stem = |p: &Path| {
-            p.file_stem()
-                .map_or_else(|| "c3d".into(), |s| s.to_string_lossy().into_owned())
-        };
+        let stem = |p: &Path| c3d_cut::files::stem(p);
         // A folder: for several files, an existing folder, or a path ending in a separator.
         let plot_dir = args.plot.as_ref().filter(|p| {
             files.len() > 1

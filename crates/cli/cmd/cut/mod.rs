@@ -33,7 +33,7 @@ pub fn run(
     progress: Progress,
 ) -> Result<u8, CliError> {
     let options = options(args)?;
-    let files = batch::inputs(&args.files)?;
+    let files = c3d_cut::files::inputs(&args.files).map_err(|e| CliError::msg(e.to_string()))?;
     let plan = batch::Plan::new(args, &files, options.wants_signal())?;
     let tables = Tables::open(args, &files)?;
     let outcomes = batch::map_in_order(files.len(), args.jobs, progress, |k| {
@@ -232,15 +232,12 @@ fn cut_one(
     let mut report = c3d_cut::cut(&file, options).map_err(|e| cut_error(e, path))?;
     report.file = path.display().to_string();
     if !args.no_files {
-        let stem = path
-            .file_stem()
-            .map_or_else(|| "c3d".into(), |s| s.to_string_lossy().into_owned());
         let dir = args
             .out_dir
             .clone()
-            .unwrap_or_else(|| path.with_file_name(format!("{stem}_phases")));
+            .unwrap_or_else(|| c3d_cut::files::phases_dir(path));
         let how = PhaseFiles {
-            stem,
+            stem: c3d_cut::files::stem(path),
             force: args.force,
             skip_flagged: args.skip_flagged,
             input: Some(path.to_path_buf()),

@@ -3,7 +3,6 @@
 
 use std::io::Write;
 
-use c3d_cut::events::{EventsUsed, PhaseEvent};
 use c3d_cut::motion_phases::compare::{Comparison, Spread};
 use c3d_cut::{numbers, CutReport, PhaseRow};
 
@@ -40,8 +39,9 @@ pub(super) fn write_text(out: &mut dyn Write, report: &CutReport) -> Result<(), 
         }
         return Ok(());
     }
-    write_phase_table(out, &report.phases, report.at_events.as_ref())?;
-    write_event_summary(out, &report.phases, report.at_events.as_ref())?;
+    let marks = event_columns(report);
+    write_phase_table(out, &report.phases, &marks)?;
+    write_event_summary(out, &report.phases, &marks)?;
     if let Some(comparison) = &report.comparison {
         write_comparison(out, comparison, &report.units)?;
     }
@@ -96,7 +96,7 @@ fn num(v: Option<f64>, width: usize) -> String {
 fn write_phase_table(
     out: &mut dyn Write,
     phases: &[PhaseRow],
-    cut_at: Option<&EventsUsed>,
+    marks: &[(String, usize)],
 ) -> Result<(), CliError> {
     let with_local = phases.iter().any(|p| p.local.is_some());
     let local_head = if with_local {
@@ -104,7 +104,6 @@ fn write_phase_table(
     } else {
         String::new()
     };
-    let marks = event_columns(phases, cut_at);
     let marks_head: String = marks
         .iter()
         .map(|(name, width)| format!(" {:>width$}", format!("{name} %")))
@@ -166,14 +165,14 @@ fn write_phase_table(
 fn write_event_summary(
     out: &mut dyn Write,
     phases: &[PhaseRow],
-    cut_at: Option<&EventsUsed>,
+    marks: &[(String, usize)],
 ) -> Result<(), CliError> {
-    let items: Vec<String> = event_columns(phases, cut_at)
-        .into_iter()
+    let items: Vec<String> = marks
+        .iter()
         .filter_map(|(name, _)| {
             let mut percents: Vec<f64> = phases
                 .iter()
-                .filter_map(|p| p.median_percent(&name))
+                .filter_map(|p| p.median_percent(name))
                 .collect();
             percents.sort_by(f64::total_cmp);
             let median = numbers::median_of_sorted(&percents)?;
@@ -191,27 +190,13 @@ fn write_event_summary(
     Ok(())
 }
 
-/// The event columns of the text table: each event name (`Left Foot Off`) found in a phase,
-/// in order of first appearance, with its column's width; the events cut at are left out
-/// (they are at 0 and 100 % by construction).
-fn event_columns(phases: &[PhaseRow], cut_at: Option<&EventsUsed>) -> Vec<(String, usize)> {
-    let is_cut_at = |e: &PhaseEvent| {
-        cut_at.is_some_and(|c| {
-            e.label.eq_ignore_ascii_case(c.label.trim())
-                && c.context
-                    .as_deref()
-                    .is_none_or(|ctx| e.context.eq_ignore_ascii_case(ctx.trim()))
-        })
+/// The event columns of the text table ([`CutReport::event_names`]), each with its width.
+fn event_columns(report: &CutReport) -> Vec<(String, usize)> {
+    let column = |name: String| {
+        let width = (name.chars().count() + 2).max(7);
+        (name, width)
     };
-    let mut names: Vec<(String, usize)> = Vec::new();
-    for e in phases.iter().flat_map(|p| &p.events) {
-        let name = e.name();
-        if !is_cut_at(e) && !names.iter().any(|(n, _)| *n == name) {
-            let width = (name.chars().count() + 2).max(7);
-            names.push((name, width));
-        }
-    }
-    names
+    report.event_names().into_iter().map(column).collect()
 }
 
 /// The summary lines under the table: the spread of the durations and statistics, then the
