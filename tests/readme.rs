@@ -19,6 +19,25 @@ fn readme_crate_example_is_the_compiled_example() {
     }
 }
 
+/// The root README shows the `c3d-cut` README's example (a doc-test there), run from the
+/// checkout's root rather than from `crates/cut`.
+#[test]
+fn readme_shows_the_cut_crate_example() {
+    let crate_readme = include_str!("../crates/cut/README.md");
+    let start = crate_readme.find("```rust\n").expect("a rust block") + "```rust\n".len();
+    let end = start + crate_readme[start..].find("```").expect("its end");
+    let shown = crate_readme[start..end]
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("assert"));
+    let mut lines = 0;
+    for line in shown {
+        let line = line.replace("../../samples/", "samples/");
+        assert!(README.contains(&line), "README lacks the line {line:?}");
+        lines += 1;
+    }
+    assert!((10..=15).contains(&lines), "{lines} lines");
+}
+
 #[test]
 fn readme_commands_are_the_ci_commands() {
     let ci = include_str!("../.ci/run");

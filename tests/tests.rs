@@ -6,6 +6,7 @@ mod bounded;
 mod cli;
 mod corpus;
 mod cut_events;
+mod cut_lib;
 mod edit;
 mod encodings;
 mod golden;
