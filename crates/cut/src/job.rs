@@ -222,34 +222,16 @@ fn cut_placed(
         })
         .collect();
     let totals = Totals::of(&phases);
-    let note = signal.as_ref().and_then(|s| {
-        (sampling.per_frame > 1).then(|| {
-            format!(
-                "{} at {} Hz, frames at {} Hz: boundaries at the sample, phase files in whole frames",
-                s.what, sampling.rate, rate
-            )
-        })
-    });
-    let method = match &segmentation {
-        None => "events",
-        Some(s) if matches!(s.method, Method::Paper) => "paper",
-        Some(_) => "robust",
-    };
-    let thresholds = segmentation
+    let note = signal
         .as_ref()
-        .map(|s| {
-            s.boundaries
-                .iter()
-                .map(|b| (b.index, b.threshold))
-                .collect()
-        })
-        .unwrap_or_default();
+        .and_then(|s| sampling_note(s, sampling, rate));
+    let thresholds = segmentation.as_ref().map(thresholds).unwrap_or_default();
     Ok(CutReport {
         file: String::new(),
         signal: signal.as_ref().map(|s| s.what.clone()),
         units: signal.as_ref().map(|s| s.units.clone()).unwrap_or_default(),
         rate_hz: rate,
-        method,
+        method: method_name(segmentation.as_ref()),
         boundary: config.boundary,
         midline: segmentation.as_ref().map(|s| s.midline),
         sample_rate_hz: sampling.rate,
@@ -269,6 +251,35 @@ fn cut_placed(
         samples: signal,
         thresholds,
     })
+}
+
+/// What the report says when the signal's samples are finer than the frames: `analog Angle at
+/// 1250 Hz, frames at 1 Hz: boundaries at the sample, phase files in whole frames`.
+fn sampling_note(signal: &Signal, sampling: Sampling, frame_rate: f64) -> Option<String> {
+    (sampling.per_frame > 1).then(|| {
+        format!(
+            "{} at {} Hz, frames at {} Hz: boundaries at the sample, phase files in whole frames",
+            signal.what, sampling.rate, frame_rate
+        )
+    })
+}
+
+/// The report's `method`: `paper` or `robust` for the detector, `events` without one.
+fn method_name(segmentation: Option<&Segmentation>) -> &'static str {
+    match segmentation {
+        None => "events",
+        Some(s) if matches!(s.method, Method::Paper) => "paper",
+        Some(_) => "robust",
+    }
+}
+
+/// The robust detector's local threshold at each boundary: (sample, value).
+fn thresholds(segmentation: &Segmentation) -> Vec<(usize, f64)> {
+    segmentation
+        .boundaries
+        .iter()
+        .map(|b| (b.index, b.threshold))
+        .collect()
 }
 
 /// At events: phase k runs from event k to event k+1, with the signal's statistics when there
