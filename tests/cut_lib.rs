@@ -90,7 +90,7 @@ fn a_window_gives_the_cli_phases_and_the_same_phase_files() {
         let b = std::fs::read(theirs.join(&name)).expect("theirs");
         assert!(a == b, "{name:?} differs");
         let phase = c3d::C3dFile::parse(&a).expect("a phase file parses");
-        assert_eq!(u64::from(phase.first_frame()), p.start_frame);
+        assert_eq!(phase.first_frame(), p.start_frame);
         assert_eq!(phase.frame_count(), p.frames);
     }
 }

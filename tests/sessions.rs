@@ -114,7 +114,7 @@ fn session_with_travel(odd: Option<usize>, travel: f32) -> Vec<u8> {
     if let Some(k) = odd {
         let (a, b) = (make_sample::CATCHES[k - 1], make_sample::CATCHES[k]);
         for i in a..=b {
-            let p = &mut m.points[i * labels + lfin];
+            let p = &mut m.point_data[i * labels + lfin];
             if p.residual >= 0.0 {
                 // At the catch the hand is 380 mm from the post; scale the travel beyond it.
                 p.x = 380.0 + travel * (p.x - 380.0);
@@ -123,7 +123,7 @@ fn session_with_travel(odd: Option<usize>, travel: f32) -> Vec<u8> {
     }
     m.events = make_sample::CATCHES
         .iter()
-        .map(|&c| c3d::model::ModelEvent {
+        .map(|&c| c3d::model::Event {
             label: "Catch".into(),
             context: "General".into(),
             description: String::new(),
@@ -222,7 +222,7 @@ fn treadmill_cut_at_left_foot_strikes() {
     assert_eq!(r["totals"]["phases"], 10);
     assert_eq!(r["totals"]["outliers"], 0);
 
-    let first = u64::from(f.first_frame());
+    let first = f.first_frame().unsigned_abs();
     for p in r["phases"].as_array().expect("phases") {
         let (a, b) = (
             p["start_frame"].as_u64().expect("start"),
@@ -233,7 +233,10 @@ fn treadmill_cut_at_left_foot_strikes() {
         let g_bytes = std::fs::read(p["file"].as_str().expect("phase file")).expect("written");
         let g = c3d::C3dFile::parse(&g_bytes).expect("phase file parses");
         assert_eq!(
-            (u64::from(g.first_frame()), u64::from(g.last_frame())),
+            (
+                g.first_frame().unsigned_abs(),
+                g.last_frame().unsigned_abs()
+            ),
             (a, b)
         );
         for (i, frame) in g.frames().enumerate() {

@@ -42,12 +42,12 @@ pub struct CutReport {
     /// A cut at events: the events cut at.
     pub at_events: Option<EventsUsed>,
     /// The file's first frame number.
-    pub first_frame: u32,
+    pub first_frame: i64,
     /// The file's frame count.
     pub frame_count: usize,
     /// A cut of a window: its first and last frame, numbered as in the file.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub window: Option<[u32; 2]>,
+    pub window: Option<[i64; 2]>,
     /// The phases, in order.
     pub phases: Vec<PhaseRow>,
     /// The phases compared with each other; `None` without a phase.
@@ -75,7 +75,7 @@ pub struct CutReport {
 #[derive(Debug, Clone, Serialize)]
 pub struct BoundaryRow {
     /// The frame holding the boundary, numbered as in the file.
-    pub frame: u64,
+    pub frame: i64,
     /// Seconds from the start of the capture.
     pub time_s: f64,
 }
@@ -87,9 +87,9 @@ pub struct PhaseRow {
     /// The phase number, from 1.
     pub phase: usize,
     /// Its first frame (its start boundary's), numbered as in the file.
-    pub start_frame: u64,
+    pub start_frame: i64,
     /// Its last frame (its end boundary's, the next phase's first).
-    pub end_frame: u64,
+    pub end_frame: i64,
     /// The start boundary's time from the start of the capture (the sample's time).
     pub start_time_s: f64,
     /// The end boundary's time from the start of the capture.
@@ -107,7 +107,7 @@ pub struct PhaseRow {
     /// From the start boundary to the end boundary, in seconds.
     pub duration_s: f64,
     /// The opposite extreme: in rowing, the finish between two catches.
-    pub finish_frame: Option<u64>,
+    pub finish_frame: Option<i64>,
     /// From the start to the opposite extreme, in seconds.
     pub drive_s: Option<f64>,
     /// From the opposite extreme to the end, in seconds.
@@ -158,7 +158,7 @@ pub struct Totals {
     /// How many phases.
     pub phases: usize,
     /// Frames from the first phase's start to the last phase's end, inclusive.
-    pub frames: u64,
+    pub frames: usize,
     /// The sum of the phase durations.
     pub duration_s: f64,
     /// Their mean.
@@ -177,7 +177,7 @@ impl Totals {
         let duration_s: f64 = phases.iter().map(|p| p.duration_s).sum();
         let n = phases.len();
         let frames = match (phases.first(), phases.last()) {
-            (Some(a), Some(b)) => b.end_frame - a.start_frame + 1,
+            (Some(a), Some(b)) => usize::try_from(b.end_frame - a.start_frame + 1).unwrap_or(0),
             _ => 0,
         };
         Totals {

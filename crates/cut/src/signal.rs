@@ -133,7 +133,7 @@ impl Signal {
         marker: Option<&str>,
         reference: Option<&str>,
     ) -> Result<Signal, CutError> {
-        let rate = file.points().rate;
+        let rate = file.point_info().rate;
         if let SignalSpec::Analog(channel) = spec {
             return analog_signal(file, channel);
         }
@@ -284,7 +284,7 @@ fn trajectories(
 /// missing).
 fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str) -> Result<Signal, CutError> {
     let c = lookup::channel(file, channel)?;
-    let per_frame = file.analog().samples_per_frame;
+    let per_frame = file.analog_info().samples_per_frame;
     if per_frame == 0 {
         return Err(CutError::NoAnalogSamples {
             channel: channel.to_string(),
@@ -295,8 +295,8 @@ fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str) -> Result<Signal, CutEr
     Ok(Signal {
         values: file.analog_channel(c),
         what: format!("analog {channel}"),
-        units: file.analog().units.get(c).cloned().unwrap_or_default(),
-        rate: file.points().rate * per_frame as f64,
+        units: file.analog_info().units.get(c).cloned().unwrap_or_default(),
+        rate: file.point_info().rate * per_frame as f64,
         samples_per_frame: per_frame,
     })
 }
@@ -305,11 +305,11 @@ fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str) -> Result<Signal, CutEr
 /// software stores as points (listed in POINT:ANGLES, FORCES, MOMENTS or POWERS), whose units
 /// are POINT:ANGLE_UNITS and so on.
 fn marker_units(file: &c3d::C3dFile<'_>, marker: Option<&str>) -> String {
-    let base = file.points().units.clone();
+    let base = file.point_info().units.clone();
     let Some(j) = marker.and_then(|m| file.point_index(m)) else {
         return base;
     };
-    let Some(label) = file.points().labels.get(j) else {
+    let Some(label) = file.point_info().labels.get(j) else {
         return base;
     };
     let p = file.parameters();

@@ -202,8 +202,8 @@ fn options(args: &CutArgs) -> Result<CutOptions, CliError> {
         at_events: args.at_events.clone(),
         context: args.context.clone(),
         frames: args.frames.map(|r| FrameWindow {
-            first: r.first,
-            last: r.last,
+            first: r.first.map(i64::from),
+            last: r.last.map(i64::from),
         }),
         config: c,
     })
