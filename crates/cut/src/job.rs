@@ -1,6 +1,6 @@
 //! The cut of one file: its options ([`CutOptions`]) and the run ([`cut`]).
 
-use motion_phases::{Config, Method, Segmentation};
+use motion_phases::{Config, RobustOptions, Segmentation};
 
 use crate::compare;
 use crate::error::CutError;
@@ -266,11 +266,7 @@ fn sampling_note(signal: &Signal, sampling: Sampling, frame_rate: f64) -> Option
 
 /// The report's `method`: `paper` or `robust` for the detector, `events` without one.
 fn method_name(segmentation: Option<&Segmentation>) -> &'static str {
-    match segmentation {
-        None => "events",
-        Some(s) if matches!(s.method, Method::Paper) => "paper",
-        Some(_) => "robust",
-    }
+    segmentation.map_or("events", |s| s.method.as_str())
 }
 
 /// The robust detector's local threshold at each boundary: (sample, value).
@@ -313,7 +309,12 @@ fn cuts_at_events(
     let stats = match values {
         Some(values) => {
             let config = &options.config;
-            let max_gap = (config.robust.max_gap_s * sampling.rate).round().max(0.0) as usize;
+            // The paper's method bridges no gap, but the events' phases flag long gaps as the
+            // robust method would, at its (default) limit.
+            let max_gap_s = config
+                .robust_options()
+                .map_or(RobustOptions::default().max_gap_s, |o| o.max_gap_s);
+            let max_gap = (max_gap_s * sampling.rate).round().max(0.0) as usize;
             motion_phases::compare::phases_between(
                 values,
                 sampling.rate,
@@ -370,14 +371,10 @@ fn cuts_detected(config: &Config, values: &[f64], sampling: Sampling) -> Result<
     })
 }
 
-/// A detector's warning: its serde `kind`, in kebab case, is the code.
+/// A detector's warning: its code, in kebab case.
 fn warning(w: &motion_phases::Warning) -> CutWarning {
-    let kind = serde_json::to_value(w)
-        .ok()
-        .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_owned))
-        .unwrap_or_default();
     CutWarning {
-        code: kind.replace('_', "-"),
+        code: w.code().replace('_', "-"),
         message: w.to_string(),
         offset: None,
     }

@@ -242,6 +242,8 @@ impl PhaseRow {
                     self.frames as f64 / (*median_frames).max(1) as f64
                 ),
                 PhaseFlag::Rest { seconds, .. } => format!("rest {seconds:.1} s"),
+                // A flag newer than this table: its tag, in words.
+                other => other.code().replace('_', " "),
             })
             .collect()
     }
@@ -268,8 +270,7 @@ impl PhaseRow {
             .filter(|e| e.frame < self.end_frame && e.name() == name)
             .map(|e| e.percent)
             .collect();
-        percents.sort_by(f64::total_cmp);
-        numbers::median_of_sorted(&percents)
+        motion_phases::stats::median(&mut percents)
     }
 }
 

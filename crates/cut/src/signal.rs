@@ -139,7 +139,7 @@ impl Signal {
         }
         let (m, r) = trajectories(file, marker, reference)?;
         let units = marker_units(file, marker);
-        let need = |v: Option<Vec<signal::Point>>, what: &'static str| {
+        let need = |v: Option<Trajectory>, what: &'static str| {
             v.ok_or_else(|| CutError::NeedsMarker {
                 signal: spec.clone(),
                 what,
@@ -257,8 +257,8 @@ impl Sampling {
     }
 }
 
-/// A marker's positions in every frame, `None` where it is invalid.
-type Trajectory = Vec<signal::Point>;
+/// A marker's positions in every frame as the file holds them, `None` where it is invalid.
+type Trajectory = Vec<signal::Point<f32>>;
 
 /// The trajectories of the moving and the reference marker, where they are named, decoded in
 /// one pass over the frames.
@@ -271,10 +271,7 @@ fn trajectories(
     let moving = find(marker, NameKind::MovingMarker)?;
     let reference = find(reference, NameKind::ReferenceMarker)?;
     let wanted: Vec<usize> = moving.iter().chain(&reference).copied().collect();
-    let mut decoded = file
-        .trajectories(&wanted)
-        .into_iter()
-        .map(|t| t.into_iter().map(|p| p.map(|c| c.map(f64::from))).collect());
+    let mut decoded = file.trajectories(&wanted).into_iter();
     let moving = moving.and_then(|_| decoded.next());
     let reference = reference.and_then(|_| decoded.next());
     Ok((moving, reference))

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use c3d_cut::plot::Format;
 use c3d_cut::{CutOptions, CutReport, FrameWindow, PhaseFiles};
-use motion_phases::{Boundary, Config};
+use motion_phases::{Boundary, Config, Method, RobustOptions};
 
 use super::cut_error;
 use crate::cli::{BoundaryArg, CutArgs, MethodArg};
@@ -162,39 +162,37 @@ fn report_each(
 /// The cut's options from the arguments; the robust method's options with `--method paper`
 /// are refused.
 fn options(args: &CutArgs) -> Result<CutOptions, CliError> {
-    let mut c = match args.method {
-        MethodArg::Paper => Config::paper(),
-        MethodArg::Robust => Config::robust(),
-    };
-    c.boundary = match args.boundary {
-        BoundaryArg::Min => Boundary::Min,
-        BoundaryArg::Max => Boundary::Max,
-    };
     let robust_only = [
         ("--lowpass", args.lowpass.is_some()),
         ("--min-phase", args.min_phase.is_some()),
         ("--hysteresis", args.hysteresis.is_some()),
         ("--max-gap", args.max_gap.is_some()),
     ];
-    if args.method == MethodArg::Paper {
-        if let Some((flag, _)) = robust_only.iter().find(|(_, set)| *set) {
-            return Err(CliError::msg(format!(
-                "{flag} tunes the robust method; the paper's method has no options"
-            )));
+    let method = match args.method {
+        // The paper's method has no options to put them in: refuse them by name.
+        MethodArg::Paper => match robust_only.iter().find(|(_, set)| *set) {
+            Some((flag, _)) => {
+                return Err(CliError::msg(format!(
+                    "{flag} tunes the robust method; the paper's method has no options"
+                )))
+            }
+            None => Method::Paper,
+        },
+        MethodArg::Robust => {
+            let defaults = RobustOptions::default();
+            Method::Robust(RobustOptions {
+                lowpass_hz: args.lowpass.or(defaults.lowpass_hz),
+                min_phase_s: args.min_phase.or(defaults.min_phase_s),
+                hysteresis: args.hysteresis.unwrap_or(defaults.hysteresis),
+                max_gap_s: args.max_gap.unwrap_or(defaults.max_gap_s),
+                ..defaults
+            })
         }
-    }
-    if let Some(v) = args.lowpass {
-        c.robust.lowpass_hz = Some(v);
-    }
-    if let Some(v) = args.min_phase {
-        c.robust.min_phase_s = Some(v);
-    }
-    if let Some(v) = args.hysteresis {
-        c.robust.hysteresis = v;
-    }
-    if let Some(v) = args.max_gap {
-        c.robust.max_gap_s = v;
-    }
+    };
+    let boundary = match args.boundary {
+        BoundaryArg::Min => Boundary::Min,
+        BoundaryArg::Max => Boundary::Max,
+    };
     Ok(CutOptions {
         signal: args.signal.clone(),
         marker: args.marker.clone(),
@@ -205,7 +203,7 @@ fn options(args: &CutArgs) -> Result<CutOptions, CliError> {
             first: r.first.map(i64::from),
             last: r.last.map(i64::from),
         }),
-        config: c,
+        config: Config { method, boundary },
     })
 }
 
