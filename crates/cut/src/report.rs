@@ -309,7 +309,7 @@ mod tests {
         }
     }
 
-    fn event(label: &str, context: &str, frame: u64) -> PhaseEvent {
+    fn event(label: &str, context: &str, frame: i64) -> PhaseEvent {
         PhaseEvent {
             label: label.into(),
             context: context.into(),
