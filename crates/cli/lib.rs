@@ -2,9 +2,9 @@
 //!
 //! This is the CLI's own library, not a stable API: it exists so that the binary
 //! (`crates/cli/main.rs`) is a thin wrapper and so that tests can run the commands in-process,
-//! with their output streams in memory, instead of spawning the binary. Use the `c3d` and
-//! `motion-phases` crates from other programs; what this crate exports may change in any
-//! release.
+//! with their output streams in memory, instead of spawning the binary. Use the `c3d`,
+//! `motion-phases` and `c3d-cut` (the cut job) crates from other programs; what this crate
+//! exports may change in any release.
 //!
 //! A run is [`cli::Cli`] (the arguments, parsed by clap) handed to [`run`], which calls
 //! [`cmd::run`] and turns its result into the process's exit code and diagnostics exactly as
