@@ -56,15 +56,6 @@ impl WarningInfo {
             offset: w.offset,
         }
     }
-
-    /// A detector's warning about the signal: its code, in kebab case, is the code.
-    pub fn of_phases(w: &motion_phases::Warning) -> WarningInfo {
-        WarningInfo {
-            code: w.code().replace('_', "-"),
-            message: w.to_string(),
-            offset: None,
-        }
-    }
 }
 
 impl Info {

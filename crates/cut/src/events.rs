@@ -1,7 +1,9 @@
-//! `--at-events`: the file's own events (header and EVENT group) as phase boundaries.
+//! Event selection (`--at-events`): the file's own events (header and EVENT group) as phase
+//! boundaries, chosen by label and context; and the events inside each phase.
 
 use serde::Serialize;
 
+use crate::error::CutError;
 use crate::numbers;
 
 /// The events a cut used, as reported.
@@ -13,7 +15,7 @@ pub struct EventsUsed {
     pub context: Option<String>,
     /// The boundary frames, numbered as in the file (the frame `info` reports for each event),
     /// sorted, each once, within the file's frames.
-    pub frames: Vec<u32>,
+    pub frames: Vec<i64>,
     /// Matching events left out because their frame lies outside the file's frames.
     pub outside: usize,
     /// Matching events that fell on a frame already taken (the same event in the header and
@@ -51,7 +53,7 @@ struct Asked {
 /// Resolves `label` (and `context`): a label the file has is taken as it is; otherwise, when it
 /// reads as `<context> <label>` for an event of the file (as `info` prints them), it means that
 /// label in that context. `--context` then must agree with the one in the label.
-fn resolve(file: &c3d::C3dFile<'_>, label: &str, context: Option<&str>) -> Result<Asked, String> {
+fn resolve(file: &c3d::C3dFile<'_>, label: &str, context: Option<&str>) -> Result<Asked, CutError> {
     let exact = Asked {
         label: label.to_string(),
         context: context.map(str::to_string),
@@ -67,10 +69,11 @@ fn resolve(file: &c3d::C3dFile<'_>, label: &str, context: Option<&str>) -> Resul
         return Ok(exact);
     };
     if let Some(c) = context.filter(|c| !same(c, &e.context)) {
-        return Err(format!(
-            "--at-events {label:?} names the context {:?}, but --context is {c:?}",
-            e.context.trim()
-        ));
+        return Err(CutError::ContextMismatch {
+            label: label.to_string(),
+            named: e.context.trim().to_string(),
+            given: c.to_string(),
+        });
     }
     Ok(Asked {
         label: e.label.trim().to_string(),
@@ -94,37 +97,27 @@ fn contexts<'a>(file: &'a c3d::C3dFile<'_>, label: &str) -> Vec<(&'a str, usize)
 
 /// The frames of the events labelled `label` (and of `context`, when given), in time order
 /// whatever the order they are stored in. `Left Foot Strike` means label `Foot Strike` in
-/// context `Left` (see [`resolve`]). An error, naming the contexts with their counts, when the
-/// label's events have more than one context and none was chosen: mixing the sides would cut
-/// steps, not cycles.
+/// context `Left` (a label the file has is taken as it is). An error, naming the contexts
+/// with their counts, when the label's events have more than one context and none was chosen:
+/// mixing the sides would cut steps, not cycles.
+///
+/// # Errors
+/// [`CutError::SeveralContexts`] as above; [`CutError::ContextMismatch`] when the label names
+/// a context and `context` another.
 pub fn select(
     file: &c3d::C3dFile<'_>,
     label: &str,
     context: Option<&str>,
-) -> Result<EventsUsed, String> {
+) -> Result<EventsUsed, CutError> {
     let asked = resolve(file, label, context)?;
     let (label, context) = (asked.label.as_str(), asked.context.as_deref());
     if context.is_none() {
         let found = contexts(file, label);
         if found.len() > 1 {
-            let list: Vec<String> = found
-                .iter()
-                .map(|(c, n)| {
-                    let name = if c.is_empty() { "(none)" } else { c };
-                    format!("{name} ×{n}")
-                })
-                .collect();
-            let example = found
-                .iter()
-                .find(|(c, _)| !c.is_empty())
-                .map_or_else(String::new, |(c, _)| {
-                    format!(": --context {c}, or --at-events \"{c} {label}\"")
-                });
-            return Err(format!(
-                "the {label:?} events have {} contexts: {}; choose one{example}",
-                found.len(),
-                list.join(", ")
-            ));
+            return Err(CutError::SeveralContexts {
+                label: label.to_string(),
+                contexts: found.iter().map(|(c, n)| (c.to_string(), *n)).collect(),
+            });
         }
     }
     let (f0, f1) = (file.first_frame(), file.last_frame());
@@ -134,9 +127,10 @@ pub fn select(
         if !same(&e.label, label) || context.is_some_and(|c| !same(&e.context, c)) {
             continue;
         }
-        match u32::try_from(e.frame) {
-            Ok(f) if (f0..=f1).contains(&e.frame) && file.frame_count() > 0 => frames.push(f),
-            _ => outside += 1,
+        if (f0..=f1).contains(&e.frame) && file.frame_count() > 0 {
+            frames.push(e.frame);
+        } else {
+            outside += 1;
         }
     }
     frames.sort_unstable();
@@ -177,7 +171,7 @@ pub struct PhaseEvent {
     /// The context (`Left`), empty when there is none.
     pub context: String,
     /// The frame it falls on, numbered as in the file.
-    pub frame: u64,
+    pub frame: i64,
     /// Seconds from the start of the capture (frame 1 at 0), as stored.
     pub time_s: f64,
     /// Where the frame lies in the phase: 0 at its first frame, 100 at its last.
@@ -205,7 +199,7 @@ pub fn name(label: &str, context: &str) -> String {
 /// name), for [`within`]. A header event that only repeats an EVENT-group event (the same
 /// frame, its 4-character label the start of that event's label: `Catc` for `Catch`, as
 /// writers fill the header's slots) is left out, so each event is listed once.
-pub fn timeline<'f>(file: &'f c3d::C3dFile<'_>) -> Vec<(u64, &'f c3d::Event)> {
+pub fn timeline<'f>(file: &'f c3d::C3dFile<'_>) -> Vec<(i64, &'f c3d::Event)> {
     let params: Vec<&c3d::Event> = file
         .events()
         .iter()
@@ -219,11 +213,11 @@ pub fn timeline<'f>(file: &'f c3d::C3dFile<'_>) -> Vec<(u64, &'f c3d::Event)> {
                 p.frame == e.frame && p.label.trim().to_ascii_lowercase().starts_with(&short)
             })
     };
-    let mut all: Vec<(u64, &c3d::Event)> = file
+    let mut all: Vec<(i64, &c3d::Event)> = file
         .events()
         .iter()
         .filter(|e| !repeats(e))
-        .filter_map(|e| u64::try_from(e.frame).ok().map(|f| (f, e)))
+        .map(|e| (e.frame, e))
         .collect();
     all.sort_by(|(fa, a), (fb, b)| {
         fa.cmp(fb)
@@ -236,7 +230,7 @@ pub fn timeline<'f>(file: &'f c3d::C3dFile<'_>) -> Vec<(u64, &'f c3d::Event)> {
 /// The events of `timeline` whose frame lies in `start..=end` (frames numbered as in the
 /// file), in time order, each with its percent of the phase: `100 × (frame − start) / (end −
 /// start)`, so the events a phase was cut at are at 0 and 100.
-pub fn within(timeline: &[(u64, &c3d::Event)], start: u64, end: u64) -> Vec<PhaseEvent> {
+pub fn within(timeline: &[(i64, &c3d::Event)], start: i64, end: i64) -> Vec<PhaseEvent> {
     let span = end.saturating_sub(start).max(1) as f64;
     timeline
         .iter()

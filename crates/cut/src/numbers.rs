@@ -1,4 +1,5 @@
-//! How the CLI writes numbers and counts for people: every measured value with at least
+//! How reports write numbers and counts for people (the text report of `c3dcut cut`, the
+//! plot): every measured value with at least
 //! [`MIN_SIGNIFICANT`] significant digits whatever its unit, a mean with the decimals its spread
 //! needs, and counts with the right noun (`1 phase`, `2 phases`).
 //!
