@@ -1,0 +1,149 @@
+//! The native part of the `c3dcut` Python package (`c3dcut._c3dcut`): the `c3d` reader and
+//! editor and the cut job, with numpy arrays. The package's `__init__.py` re-exports it; its
+//! `__init__.pyi` documents the Python API.
+
+mod error;
+mod file;
+mod lookup;
+mod output;
+mod select;
+
+use std::path::PathBuf;
+
+use pyo3::prelude::*;
+
+use c3d::{Processor, Storage};
+
+use crate::error::{bad_option, c3d_error, C3dError};
+use crate::file::{File, Parsed};
+use crate::select::{frame_numbers, FrameArg};
+
+/// Maps the C3D file at ``path`` (``str`` or ``os.PathLike``), reads its header and
+/// parameters, and returns a :class:`C3dFile`. Frames are decoded later, when asked for.
+///
+/// Raises ``FileNotFoundError`` (or another ``OSError``) when the file cannot be opened and
+/// :class:`C3dError` when it is not a readable C3D file.
+///
+/// >>> import c3dcut
+/// >>> f = c3dcut.open("samples/rowing.c3d")
+/// >>> f.frame_count, f.point_rate
+/// (2500, 100.0)
+#[pyfunction]
+fn open(py: Python<'_>, path: PathBuf) -> PyResult<File> {
+    File::open(py, path)
+}
+
+/// The processor a `convert` call names, in the CLI's words.
+fn processor_arg(name: Option<&str>) -> PyResult<Option<Processor>> {
+    Ok(match name {
+        None => None,
+        Some("intel") => Some(Processor::Intel),
+        Some("dec") => Some(Processor::Dec),
+        Some("mips") => Some(Processor::Mips),
+        Some(other) => {
+            return Err(bad_option(format!(
+                "invalid value '{other}' for 'processor' [possible values: intel, dec, mips]"
+            )))
+        }
+    })
+}
+
+/// The storage a `convert` call names, in the CLI's words.
+fn storage_arg(name: Option<&str>) -> PyResult<Option<Storage>> {
+    Ok(match name {
+        None => None,
+        Some("int16") => Some(Storage::Int16),
+        Some("float32") => Some(Storage::Float32),
+        Some(other) => {
+            return Err(bad_option(format!(
+                "invalid value '{other}' for 'storage' [possible values: int16, float32]"
+            )))
+        }
+    })
+}
+
+/// Writes to ``out`` the frames ``frames = (first, last)`` of the file at ``path``
+/// (inclusive, numbered as in the file; ``None`` at either end is the file's first or last
+/// frame), byte for byte: the frame records are copied, not re-encoded, and the header,
+/// parameters and events are brought in line. The output is written under a temporary name
+/// and renamed into place; an existing ``out`` is replaced, the input never.
+///
+/// >>> import c3dcut
+/// >>> c3dcut.crop("samples/rowing.c3d", "part.c3d", (100, 199))
+/// >>> c3dcut.open("part.c3d").frame_count
+/// 100
+#[pyfunction]
+fn crop(py: Python<'_>, path: PathBuf, out: PathBuf, frames: FrameArg) -> PyResult<()> {
+    let parsed = py
+        .detach(|| Parsed::open(&path, true))
+        .map_err(|e| error::open_error(py, e))?;
+    let file = parsed.file();
+    let (first, last) = frame_numbers(file, frames, &path)?;
+    let bytes = py.detach(|| {
+        let mut editor = c3d::Editor::new(file);
+        editor.frames(first, last).map_err(Err)?;
+        editor.to_vec().map_err(Ok)
+    });
+    let bytes = bytes.map_err(|e| match e {
+        Err(range) => bad_option(format!("{}: {range}", path.display())),
+        Ok(write) => c3d_error(py, format!("{}: {write}", path.display()), &path, None),
+    })?;
+    py.detach(|| output::write_atomic(&out, &path, &bytes))
+}
+
+/// Writes the file at ``path`` to ``out`` in another number encoding (``processor``:
+/// ``"intel"``, ``"dec"`` or ``"mips"``) and/or sample storage (``storage``: ``"int16"`` or
+/// ``"float32"``); what is not given stays as it is. With neither, the file is copied
+/// through the byte-preserving editor. Written under a temporary name and renamed into
+/// place; an existing ``out`` is replaced, the input never.
+///
+/// >>> import c3dcut
+/// >>> c3dcut.convert("samples/rowing.c3d", "rowing_dec.c3d", processor="dec")
+/// >>> c3dcut.open("rowing_dec.c3d").processor
+/// 'dec'
+#[pyfunction]
+#[pyo3(signature = (path, out, processor=None, storage=None))]
+fn convert(
+    py: Python<'_>,
+    path: PathBuf,
+    out: PathBuf,
+    processor: Option<String>,
+    storage: Option<String>,
+) -> PyResult<()> {
+    let processor = processor_arg(processor.as_deref())?;
+    let storage = storage_arg(storage.as_deref())?;
+    let parsed = py
+        .detach(|| Parsed::open(&path, true))
+        .map_err(|e| error::open_error(py, e))?;
+    let file = parsed.file();
+    let bytes = py.detach(|| {
+        if processor.is_none() && storage.is_none() {
+            c3d::Editor::new(file).to_vec()
+        } else {
+            let options = c3d::WriteOptions::new(
+                processor.unwrap_or(file.processor()),
+                storage.unwrap_or(file.storage()),
+            );
+            c3d::write::to_vec(&c3d::C3d::from_file(file), &options)
+        }
+    });
+    let bytes =
+        bytes.map_err(|e| c3d_error(py, format!("{}: {e}", path.display()), &path, None))?;
+    py.detach(|| output::write_atomic(&out, &path, &bytes))
+}
+
+/// The module `c3dcut._c3dcut`.
+#[pymodule]
+fn _c3dcut(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    let error = py.get_type::<C3dError>();
+    error.setattr("path", py.None())?;
+    error.setattr("offset", py.None())?;
+    m.add("C3dError", error)?;
+    m.add_class::<File>()?;
+    m.add_function(wrap_pyfunction!(open, m)?)?;
+    m.add_function(wrap_pyfunction!(crop, m)?)?;
+    m.add_function(wrap_pyfunction!(convert, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
