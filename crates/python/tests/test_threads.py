@@ -1,0 +1,67 @@
+"""A thread pool over a folder: one C3dFile per file, and one file shared by every thread.
+The decoding runs with the GIL released; the results are those of a lone run."""
+
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+import c3dcut
+
+
+@pytest.fixture
+def folder(sample, tmp_path):
+    """The sample in the six encodings, and crops of it."""
+    for processor in ["intel", "dec", "mips"]:
+        for storage in ["int16", "float32"]:
+            c3dcut.convert(sample, tmp_path / f"{processor}-{storage}.c3d", processor, storage)
+    for k in range(4):
+        c3dcut.crop(sample, tmp_path / f"crop{k}.c3d", (1 + 500 * k, 600 + 500 * k))
+    return tmp_path
+
+
+def summary(path):
+    f = c3dcut.open(path)
+    return path.name, f.frame_count, f.points(), f.analogs()
+
+
+def test_a_pool_reads_a_folder_as_a_loop_does(folder):
+    paths = sorted(folder.glob("*.c3d"))
+    assert len(paths) == 10
+    alone = [summary(p) for p in paths]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        pooled = list(pool.map(summary, paths))
+    for (n1, c1, p1, a1), (n2, c2, p2, a2) in zip(alone, pooled):
+        assert (n1, c1) == (n2, c2)
+        np.testing.assert_array_equal(p1, p2)
+        np.testing.assert_array_equal(a1, a2)
+
+
+def test_one_file_object_serves_many_threads(folder):
+    f = c3dcut.open(folder / "intel-float32.c3d")
+    expected = f.points()
+    ranges = [(1 + 100 * k, 100 + 100 * k) for k in range(20)]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        parts = list(pool.map(lambda r: f.points(frames=r), ranges))
+        views = list(pool.map(lambda _: f.point_data(), range(8)))
+    for (first, last), part in zip(ranges, parts):
+        np.testing.assert_array_equal(part, expected[first - 1 : last])
+    assert all(np.shares_memory(views[0], v) for v in views[1:])
+
+
+def test_a_pool_over_the_corpus(corpus):
+    paths = sorted(corpus.glob("*.c3d")) + sorted(corpus.glob("*.C3D"))
+    assert len(paths) >= 50
+
+    def read(p):
+        try:
+            f = c3dcut.open(p)
+        except c3dcut.C3dError as e:
+            return p.name, "error", str(e)
+        return p.name, f.frame_count, float(np.nansum(f.points())), float(np.nansum(f.analogs()))
+
+    alone = [read(p) for p in paths]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        pooled = list(pool.map(read, paths))
+    assert pooled == alone
+    assert sum(1 for r in alone if r[1] != "error") >= 50
