@@ -45,8 +45,20 @@ impl Parsed {
     }
 }
 
-/// A C3D file opened by `c3dcut.open`: its header and parameters are read and checked; its
-/// frames are decoded only when asked for, outside the GIL.
+/// A C3D file opened by :func:`c3dcut.open`: its header and parameters are read and
+/// checked; its frames are decoded only when asked for, with the GIL released, so one object
+/// can serve several threads.
+///
+/// >>> import c3dcut
+/// >>> f = c3dcut.open("samples/rowing.c3d")
+/// >>> f.first_frame, f.last_frame, f.point_labels
+/// (1, 2500, ['LFIN', 'RFIN', 'ERGO', 'SEAT'])
+/// >>> f.processor, f.storage, f.point_units
+/// ('intel', 'int16', 'mm')
+/// >>> f.events[1]
+/// {'label': 'Catch', 'context': 'General', 'time_s': 1.0499999523162842, 'frame': 106, 'source': 'parameters'}
+/// >>> f.parameters["POINT"]["LABELS"]
+/// ['LFIN', 'RFIN', 'ERGO', 'SEAT']
 #[pyclass(frozen, module = "c3dcut", name = "C3dFile")]
 pub struct File {
     parsed: Parsed,
@@ -354,6 +366,17 @@ impl File {
         Ok(groups)
     }
 
+    /// The markers' positions, float32 ``(frames, markers, 3)`` in ``point_units``, NaN
+    /// where a sample is invalid. ``markers`` is a name or a list of names (matched as
+    /// ``cut`` matches them: exact, then ignoring case, then a ``Subject:`` prefix); ``None``
+    /// is every marker in storage order. ``frames`` is ``(first, last)``, inclusive,
+    /// numbered as in the file.
+    ///
+    /// >>> f = c3dcut.open("samples/rowing.c3d")
+    /// >>> f.points().shape
+    /// (2500, 4, 3)
+    /// >>> f.points(["LFIN", "ERGO"], frames=(100, 199)).shape
+    /// (100, 2, 3)
     #[pyo3(signature = (markers=None, frames=None))]
     fn points<'py>(
         &self,
@@ -367,6 +390,11 @@ impl File {
         Ok(array.into_pyarray(py))
     }
 
+    /// Each sample's residual in ``point_units``, float32 ``(frames, markers)``, NaN where
+    /// the sample is invalid (0 where it was interpolated). Arguments as for ``points``.
+    ///
+    /// >>> c3dcut.open("samples/rowing.c3d").residuals().shape
+    /// (2500, 4)
     #[pyo3(signature = (markers=None, frames=None))]
     fn residuals<'py>(
         &self,
@@ -388,6 +416,11 @@ impl File {
         Ok(array.into_pyarray(py))
     }
 
+    /// Which cameras saw each sample, uint8 ``(frames, markers)``: bit k is camera k + 1.
+    /// Arguments as for ``points``.
+    ///
+    /// >>> c3dcut.open("samples/rowing.c3d").cameras().dtype
+    /// dtype('uint8')
     #[pyo3(signature = (markers=None, frames=None))]
     fn cameras<'py>(
         &self,
@@ -401,6 +434,16 @@ impl File {
         Ok(array.into_pyarray(py))
     }
 
+    /// The analog channels, float64 ``(channels, samples)``, scaled as ``c3dcut export``
+    /// scales them: (raw − ANALOG:OFFSET) × ANALOG:SCALE × ANALOG:GEN_SCALE. A frame holds
+    /// ``analog_samples_per_frame`` samples of each channel, so ``frames=(first, last)``
+    /// gives ``(last − first + 1) × analog_samples_per_frame`` samples.
+    ///
+    /// >>> f = c3dcut.open("samples/rowing.c3d")
+    /// >>> f.analogs().shape, f.analog_rate
+    /// ((1, 25000), 1000.0)
+    /// >>> f.analogs("FORCE", frames=(1, 10)).shape
+    /// (1, 100)
     #[pyo3(signature = (channels=None, frames=None))]
     fn analogs<'py>(
         &self,
@@ -415,6 +458,18 @@ impl File {
         Ok(array.into_pyarray(py))
     }
 
+    /// The stored point words as they lie in the file, float32 ``(frames, points, 4)``:
+    /// x, y, z and the fourth word (negative when invalid; otherwise camera mask × 256 +
+    /// residual / |POINT:SCALE|). A read-only view of the file's memory map: nothing is
+    /// copied or decoded, and the array keeps this object (and its map) alive as its
+    /// ``base``. Only an Intel float32 file holds IEEE floats in this machine's order; any
+    /// other encoding raises ``ValueError`` saying why (``points()`` decodes them all).
+    ///
+    /// >>> c3dcut.convert("samples/rowing.c3d", "rowing_f32.c3d", storage="float32")
+    /// >>> f = c3dcut.open("rowing_f32.c3d")
+    /// >>> raw = f.point_data()
+    /// >>> raw.shape, raw.flags.writeable, raw.base is f
+    /// ((2500, 4, 4), False, True)
     fn point_data<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyArray3<f32>>> {
         let py = slf.py();
         let this = slf.get();
