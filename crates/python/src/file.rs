@@ -105,19 +105,22 @@ impl File {
     }
 }
 
-/// Calls `each(k, point)` for every marker of `markers` in every frame of `rows`, `k`
-/// counting from 0 in that order (frame-major).
-fn each_point(
+/// Calls `each(row, frame_points)` for every frame of `rows`, with that frame's points of
+/// `markers` in order (invalid where the frame does not hold one) and the output row of
+/// `width × markers.len()` values that the frame fills.
+fn each_frame<T>(
     file: &C3dFile<'_>,
     markers: &[usize],
     rows: Range<usize>,
-    mut each: impl FnMut(usize, &Point),
+    out: &mut [T],
+    width: usize,
+    mut each: impl FnMut(&mut [T], &[Point]),
 ) {
     let count = file.points().count;
     let all = markers.len() == count && markers.iter().enumerate().all(|(i, &j)| i == j);
-    let mut buf = vec![INVALID; if all { count } else { 0 }];
-    let mut k = 0;
-    for index in rows {
+    let mut buf = vec![INVALID; if all { count } else { markers.len() }];
+    let row_len = (width * markers.len()).max(1);
+    for (index, row) in rows.zip(out.chunks_exact_mut(row_len)) {
         let Some(frame) = file.frame(index) else {
             break;
         };
@@ -127,16 +130,12 @@ fn each_point(
                 .into_iter()
                 .flatten()
                 .for_each(|p| *p = INVALID);
-            for p in &buf {
-                each(k, p);
-                k += 1;
-            }
         } else {
-            for &j in markers {
-                each(k, &frame.point(j).unwrap_or(INVALID));
-                k += 1;
+            for (slot, &j) in buf.iter_mut().zip(markers) {
+                *slot = frame.point(j).unwrap_or(INVALID);
             }
         }
+        each(row, &buf);
     }
 }
 
@@ -144,14 +143,13 @@ fn each_point(
 fn decode_points(file: &C3dFile<'_>, markers: &[usize], rows: Range<usize>) -> Array3<f32> {
     let shape = (rows.len(), markers.len(), 3);
     let mut out = vec![0f32; shape.0 * shape.1 * 3];
-    each_point(file, markers, rows, |k, p| {
-        let xyz = if p.is_valid() {
-            [p.x, p.y, p.z]
-        } else {
-            [f32::NAN; 3]
-        };
-        if let Some(slot) = out.get_mut(3 * k..3 * k + 3) {
-            slot.copy_from_slice(&xyz);
+    each_frame(file, markers, rows, &mut out, 3, |row, points| {
+        for (xyz, p) in row.chunks_exact_mut(3).zip(points) {
+            xyz.copy_from_slice(&if p.is_valid() {
+                [p.x, p.y, p.z]
+            } else {
+                [f32::NAN; 3]
+            });
         }
     });
     Array3::from_shape_vec(shape, out).unwrap_or_else(|_| Array3::zeros((0, 0, 3)))
@@ -166,8 +164,8 @@ fn decode_per_point<T: Copy + Default>(
 ) -> Array2<T> {
     let shape = (rows.len(), markers.len());
     let mut out = vec![T::default(); shape.0 * shape.1];
-    each_point(file, markers, rows, |k, p| {
-        if let Some(slot) = out.get_mut(k) {
+    each_frame(file, markers, rows, &mut out, 1, |row, points| {
+        for (slot, p) in row.iter_mut().zip(points) {
             *slot = value(p);
         }
     });
@@ -191,13 +189,14 @@ fn decode_analogs(file: &C3dFile<'_>, channels: &[usize], rows: Range<usize>) ->
             .into_iter()
             .flatten()
             .for_each(|v| *v = f64::NAN);
-        for (c, &channel) in channels.iter().enumerate() {
-            let row = c * samples + i * per_frame;
-            for s in 0..per_frame {
-                let v = values.get(s * a.channels + channel).copied();
-                if let Some(slot) = out.get_mut(row + s) {
-                    *slot = v.unwrap_or(f64::NAN);
-                }
+        let at = i * per_frame;
+        for (row, &channel) in out.chunks_exact_mut(samples.max(1)).zip(channels) {
+            let Some(dst) = row.get_mut(at..at + per_frame) else {
+                break;
+            };
+            let src = values.get(channel..).unwrap_or_default();
+            for (d, v) in dst.iter_mut().zip(src.iter().step_by(a.channels.max(1))) {
+                *d = *v;
             }
         }
     }
