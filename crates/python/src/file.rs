@@ -95,11 +95,12 @@ impl File {
     /// The marker indices and frame indices a call asks for.
     fn point_selection(
         &self,
+        py: Python<'_>,
         markers: Option<Names>,
         frames: FrameArg,
     ) -> PyResult<(Vec<usize>, Range<usize>)> {
         let file = self.file();
-        let markers = lookup::markers(file, markers.map(Names::into_vec), self.path())?;
+        let markers = lookup::markers(py, file, markers.map(Names::into_vec), self.path())?;
         let rows = frame_indices(file, frames, self.path())?;
         Ok((markers, rows))
     }
@@ -383,7 +384,7 @@ impl File {
         markers: Option<Names>,
         frames: FrameArg,
     ) -> PyResult<Bound<'py, PyArray3<f32>>> {
-        let (markers, rows) = self.point_selection(markers, frames)?;
+        let (markers, rows) = self.point_selection(py, markers, frames)?;
         let file = self.file();
         let array = py.detach(|| decode_points(file, &markers, rows));
         Ok(array.into_pyarray(py))
@@ -401,7 +402,7 @@ impl File {
         markers: Option<Names>,
         frames: FrameArg,
     ) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let (markers, rows) = self.point_selection(markers, frames)?;
+        let (markers, rows) = self.point_selection(py, markers, frames)?;
         let file = self.file();
         let array = py.detach(|| {
             decode_per_point(file, &markers, rows, |p| {
@@ -427,7 +428,7 @@ impl File {
         markers: Option<Names>,
         frames: FrameArg,
     ) -> PyResult<Bound<'py, PyArray2<u8>>> {
-        let (markers, rows) = self.point_selection(markers, frames)?;
+        let (markers, rows) = self.point_selection(py, markers, frames)?;
         let file = self.file();
         let array = py.detach(|| decode_per_point(file, &markers, rows, |p| p.cameras));
         Ok(array.into_pyarray(py))
@@ -451,7 +452,7 @@ impl File {
         frames: FrameArg,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let file = self.file();
-        let channels = lookup::channels(file, channels.map(Names::into_vec), self.path())?;
+        let channels = lookup::channels(py, file, channels.map(Names::into_vec), self.path())?;
         let rows = frame_indices(file, frames, self.path())?;
         let array = py.detach(|| decode_analogs(file, &channels, rows));
         Ok(array.into_pyarray(py))

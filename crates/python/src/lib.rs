@@ -2,6 +2,7 @@
 //! editor and the cut job, with numpy arrays. The package's `__init__.py` re-exports it; its
 //! `__init__.pyi` documents the Python API.
 
+mod cutting;
 mod error;
 mod file;
 mod lookup;
@@ -132,6 +133,86 @@ fn convert(
     py.detach(|| output::write_atomic(&out, &path, &bytes))
 }
 
+/// Cuts the file at ``path`` into phases (rowing strokes, gait cycles, wheelchair pushes) and
+/// returns the report that ``c3dcut cut PATH --json`` prints, as a dict with the same keys
+/// and values: ``boundaries``, ``phases`` (each with its frames numbered as in the file,
+/// times, max / min / mean, flags and the events inside it), ``comparison``, ``totals`` …
+///
+/// ``marker`` and ``reference`` name the moving and the static marker (``--marker``,
+/// ``--reference``); ``signal`` is what to segment (``"distance"``, ``"planar:xy"``, ``"x"``,
+/// ``"speed"``, ``"analog:CHANNEL"``), ``method`` ``"robust"`` or ``"paper"``, ``boundary``
+/// ``"min"`` or ``"max"``. ``at_events="Foot Strike"`` (with ``context="Left"``, or
+/// ``at_events="Left Foot Strike"``) cuts at the file's own events instead. ``frames=(first,
+/// last)`` cuts only that window. The robust method's ``lowpass`` (Hz), ``min_phase`` (s),
+/// ``hysteresis`` and ``max_gap`` (s) are the CLI's options of those names. Phase files are
+/// written only into ``out_dir`` (one C3D file per phase, as ``cut -o DIR`` writes them;
+/// ``force=True`` replaces existing ones, ``skip_flagged=True`` leaves flagged phases out).
+///
+/// Raises ``ValueError`` (or ``TypeError``) for a bad option, with the CLI's wording, and as
+/// :func:`open` does for the file.
+///
+/// >>> import c3dcut
+/// >>> r = c3dcut.cut("samples/rowing.c3d", "LFIN", "ERGO")
+/// >>> r["totals"]["phases"], r["phases"][0]["start_frame"], r["phases"][0]["end_frame"]
+/// (9, 105, 356)
+/// >>> [round(p["max"]) for p in r["phases"]][:3]
+/// [1497, 1503, 1509]
+#[pyfunction]
+#[pyo3(signature = (
+    path, marker=None, reference=None, *, signal=None, method=None, boundary=None,
+    at_events=None, context=None, frames=None, out_dir=None, lowpass=None, min_phase=None,
+    hysteresis=None, max_gap=None, skip_flagged=false, force=false
+))]
+#[pyo3(
+    text_signature = "(path, marker=None, reference=None, *, signal='distance', \
+    method='robust', boundary='min', at_events=None, context=None, frames=None, out_dir=None, \
+    lowpass=None, min_phase=None, hysteresis=None, max_gap=None, skip_flagged=False, force=False)"
+)]
+#[allow(clippy::too_many_arguments)]
+fn cut<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    marker: Option<String>,
+    reference: Option<String>,
+    signal: Option<String>,
+    method: Option<String>,
+    boundary: Option<String>,
+    at_events: Option<String>,
+    context: Option<String>,
+    frames: FrameArg,
+    out_dir: Option<PathBuf>,
+    lowpass: Option<f64>,
+    min_phase: Option<f64>,
+    hysteresis: Option<f64>,
+    max_gap: Option<f64>,
+    skip_flagged: bool,
+    force: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let call = cutting::CutCall {
+        marker,
+        reference,
+        signal: signal.unwrap_or_else(|| "distance".into()),
+        method: method.unwrap_or_else(|| "robust".into()),
+        boundary: boundary.unwrap_or_else(|| "min".into()),
+        at_events,
+        context,
+        frames,
+        robust: cutting::Robust {
+            lowpass,
+            min_phase,
+            hysteresis,
+            max_gap,
+        },
+    };
+    let output = out_dir.map(|dir| cutting::Output {
+        dir,
+        force,
+        skip_flagged,
+    });
+    let json = cutting::run(py, &path, &call, output)?;
+    py.import("json")?.call_method1("loads", (json,))
+}
+
 /// The module `c3dcut._c3dcut`.
 #[pymodule]
 fn _c3dcut(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -144,6 +225,7 @@ fn _c3dcut(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(open, m)?)?;
     m.add_function(wrap_pyfunction!(crop, m)?)?;
     m.add_function(wrap_pyfunction!(convert, m)?)?;
+    m.add_function(wrap_pyfunction!(cut, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

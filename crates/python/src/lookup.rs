@@ -1,16 +1,21 @@
-//! Markers and analog channels by name.
+//! Markers and analog channels by name, as `cut` finds them (`c3d_cut::lookup`): exact, then
+//! ignoring case, then a `Subject:` prefix left out unless that is ambiguous.
 
 use std::path::Path;
 
 use pyo3::prelude::*;
 
-use crate::error::bad_option;
+use c3d_cut::lookup::{self, NameKind};
+
+use crate::cutting::cut_error;
 
 /// The indices of the markers `names` names, or of every marker for `None`.
 ///
 /// # Errors
-/// `ValueError` naming the file and the marker when a name matches no label.
+/// `ValueError` naming the file, the marker and the closest labels when a name matches none,
+/// or the subjects when a bare name is ambiguous.
 pub fn markers(
+    py: Python<'_>,
     file: &c3d::C3dFile<'_>,
     names: Option<Vec<String>>,
     path: &Path,
@@ -20,18 +25,16 @@ pub fn markers(
     };
     names
         .iter()
-        .map(|n| {
-            file.point_index(n)
-                .ok_or_else(|| bad_option(format!("{}: no marker {n:?}", path.display())))
-        })
+        .map(|n| lookup::marker(file, n, NameKind::Marker).map_err(|e| cut_error(py, e, path)))
         .collect()
 }
 
 /// The indices of the analog channels `names` names, or of every channel for `None`.
 ///
 /// # Errors
-/// `ValueError` naming the file and the channel when a name matches no label.
+/// `ValueError` naming the file, the channel and the closest labels when a name matches none.
 pub fn channels(
+    py: Python<'_>,
     file: &c3d::C3dFile<'_>,
     names: Option<Vec<String>>,
     path: &Path,
@@ -41,9 +44,6 @@ pub fn channels(
     };
     names
         .iter()
-        .map(|n| {
-            file.analog_index(n)
-                .ok_or_else(|| bad_option(format!("{}: no analog channel {n:?}", path.display())))
-        })
+        .map(|n| lookup::channel(file, n).map_err(|e| cut_error(py, e, path)))
         .collect()
 }

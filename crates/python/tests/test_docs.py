@@ -14,6 +14,7 @@ PUBLIC = [
     c3dcut.open,
     c3dcut.crop,
     c3dcut.convert,
+    c3dcut.cut,
     c3dcut.C3dFile,
     c3dcut.C3dFile.points,
     c3dcut.C3dFile.residuals,

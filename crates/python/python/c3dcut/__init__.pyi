@@ -98,3 +98,25 @@ def convert(
 ) -> None:
     """Writes ``path`` to ``out`` as ``processor`` ("intel", "dec", "mips") and/or
     ``storage`` ("int16", "float32")."""
+
+def cut(
+    path: StrPath,
+    marker: Optional[str] = None,
+    reference: Optional[str] = None,
+    *,
+    signal: str = "distance",
+    method: str = "robust",
+    boundary: str = "min",
+    at_events: Optional[str] = None,
+    context: Optional[str] = None,
+    frames: Optional[FrameRange] = None,
+    out_dir: Optional[StrPath] = None,
+    lowpass: Optional[float] = None,
+    min_phase: Optional[float] = None,
+    hysteresis: Optional[float] = None,
+    max_gap: Optional[float] = None,
+    skip_flagged: bool = False,
+    force: bool = False,
+) -> Dict[str, Any]:
+    """The report ``c3dcut cut PATH --json`` prints, as a dict; phase files only into
+    ``out_dir``."""

@@ -1,0 +1,198 @@
+//! `c3dcut.cut`: the cut job of the `c3d-cut` crate, returning the report `c3dcut cut --json`
+//! prints.
+
+use std::path::{Path, PathBuf};
+
+use pyo3::exceptions::{PyFileExistsError, PyValueError};
+use pyo3::prelude::*;
+
+use c3d_cut::{CutError, CutOptions, FrameWindow, PhaseFiles, SignalSpec};
+use motion_phases::{Boundary, Config};
+
+use crate::error::{bad_option, c3d_error, os_error};
+use crate::file::Parsed;
+use crate::select::FrameArg;
+
+/// The robust method's tuning, as `cut`'s keyword arguments give it.
+pub struct Robust {
+    pub lowpass: Option<f64>,
+    pub min_phase: Option<f64>,
+    pub hysteresis: Option<f64>,
+    pub max_gap: Option<f64>,
+}
+
+/// Everything a `cut` call asks for, checked as the CLI checks its arguments.
+pub struct CutCall {
+    pub marker: Option<String>,
+    pub reference: Option<String>,
+    pub signal: String,
+    pub method: String,
+    pub boundary: String,
+    pub at_events: Option<String>,
+    pub context: Option<String>,
+    pub frames: FrameArg,
+    pub robust: Robust,
+}
+
+/// A frame number of `frames=`, which must be a C3D frame number (0 to 2³² − 1).
+fn frame_number(v: Option<i64>) -> PyResult<Option<u32>> {
+    v.map(|n| {
+        u32::try_from(n).map_err(|_| bad_option(format!("frames: {n} is not a frame number")))
+    })
+    .transpose()
+}
+
+impl CutCall {
+    /// The library's options, or the CLI's complaint about the arguments.
+    pub fn options(&self) -> PyResult<CutOptions> {
+        let mut config = match self.method.as_str() {
+            "robust" => Config::robust(),
+            "paper" => Config::paper(),
+            other => {
+                return Err(bad_option(format!(
+                    "invalid value '{other}' for 'method' [possible values: paper, robust]"
+                )))
+            }
+        };
+        config.boundary = match self.boundary.as_str() {
+            "min" => Boundary::Min,
+            "max" => Boundary::Max,
+            other => {
+                return Err(bad_option(format!(
+                    "invalid value '{other}' for 'boundary' [possible values: min, max]"
+                )))
+            }
+        };
+        let signal: SignalSpec = self.signal.parse().map_err(|e| {
+            bad_option(format!("invalid value '{}' for 'signal': {e}", self.signal))
+        })?;
+        let r = &self.robust;
+        let tuned = [
+            ("lowpass", r.lowpass.is_some()),
+            ("min_phase", r.min_phase.is_some()),
+            ("hysteresis", r.hysteresis.is_some()),
+            ("max_gap", r.max_gap.is_some()),
+        ];
+        let first_tuned = tuned.iter().find(|(_, set)| *set).map(|(name, _)| *name);
+        if self.at_events.is_some() {
+            if let Some(name) = first_tuned.or((self.method != "robust").then_some("method")) {
+                return Err(bad_option(format!(
+                    "the argument 'at_events' cannot be used with '{name}'"
+                )));
+            }
+        } else if self.context.is_some() {
+            return Err(bad_option(
+                "the argument 'context' needs 'at_events' (the events to cut at)",
+            ));
+        }
+        if self.method == "paper" {
+            if let Some(name) = first_tuned {
+                return Err(bad_option(format!(
+                    "{name} tunes the robust method; the paper's method has no options"
+                )));
+            }
+        }
+        if let Some(v) = r.lowpass {
+            config.robust.lowpass_hz = Some(v);
+        }
+        if let Some(v) = r.min_phase {
+            config.robust.min_phase_s = Some(v);
+        }
+        if let Some(v) = r.hysteresis {
+            config.robust.hysteresis = v;
+        }
+        if let Some(v) = r.max_gap {
+            config.robust.max_gap_s = v;
+        }
+        let frames = match self.frames {
+            None => None,
+            Some((first, last)) => Some(FrameWindow {
+                first: frame_number(first)?,
+                last: frame_number(last)?,
+            }),
+        };
+        Ok(CutOptions {
+            signal,
+            marker: self.marker.clone(),
+            reference: self.reference.clone(),
+            at_events: self.at_events.clone(),
+            context: self.context.clone(),
+            frames,
+            config,
+        })
+    }
+}
+
+/// Where the phase files go and how.
+pub struct Output {
+    pub dir: PathBuf,
+    pub force: bool,
+    pub skip_flagged: bool,
+}
+
+/// The Python exception for a cut's error, prefixed with the input's path unless the error
+/// names its output (as the CLI reports it).
+pub fn cut_error(py: Python<'_>, e: CutError, path: &Path) -> PyErr {
+    let prefixed = |e: &CutError| {
+        if e.names_path() {
+            e.to_string()
+        } else {
+            format!("{}: {e}", path.display())
+        }
+    };
+    match &e {
+        CutError::Read(source) => c3d_error(py, prefixed(&e), path, source.offset()),
+        CutError::Write(_) => c3d_error(py, prefixed(&e), path, None),
+        CutError::Exists { .. } => PyFileExistsError::new_err(prefixed(&e)),
+        CutError::OutDir { dir, source } => os_error(dir, source),
+        CutError::Output { path: out, source } => os_error(out, source),
+        CutError::UnknownName(unknown) => PyValueError::new_err(format!(
+            "{}: {}",
+            path.display(),
+            unknown.message(Some(&hint(unknown.kind.is_analog())))
+        )),
+        _ => PyValueError::new_err(prefixed(&e)),
+    }
+}
+
+/// How to list the labels from Python, after an unknown name's closest labels.
+fn hint(analog: bool) -> String {
+    let what = if analog {
+        "analog_labels"
+    } else {
+        "point_labels"
+    };
+    format!("c3dcut.open(path).{what} lists them")
+}
+
+/// Cuts the file at `path` and returns its report as JSON text (the CLI's `--json`), with
+/// the phase files written when `output` says where.
+pub fn run(
+    py: Python<'_>,
+    path: &Path,
+    call: &CutCall,
+    output: Option<Output>,
+) -> PyResult<String> {
+    let options = call.options()?;
+    let populate = options.wants_signal() || output.is_some();
+    let parsed = py
+        .detach(|| Parsed::open(path, populate))
+        .map_err(|e| crate::error::open_error(py, e))?;
+    let json = py.detach(|| -> Result<Result<String, serde_json::Error>, CutError> {
+        let file = parsed.file();
+        let mut report = c3d_cut::cut(file, &options)?;
+        report.file = path.display().to_string();
+        if let Some(out) = output {
+            let how = PhaseFiles {
+                stem: c3d_cut::files::stem(path),
+                force: out.force,
+                skip_flagged: out.skip_flagged,
+                input: Some(path.to_path_buf()),
+            };
+            report.write_phases(file, &out.dir, &how)?;
+        }
+        Ok(serde_json::to_string(&report))
+    });
+    json.map_err(|e| cut_error(py, e, path))?
+        .map_err(|e| bad_option(format!("{}: the report as JSON: {e}", path.display())))
+}
