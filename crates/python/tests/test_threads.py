@@ -65,3 +65,35 @@ def test_a_pool_over_the_corpus(corpus):
         pooled = list(pool.map(read, paths))
     assert pooled == alone
     assert sum(1 for r in alone if r[1] != "error") >= 50
+
+
+def test_decoding_releases_the_gil(corpus):
+    """While one thread decodes, another runs Python: its ticks fall inside the decoding
+    calls, which they could not if the calls held the GIL."""
+    import bisect
+    import threading
+    import time
+
+    f = c3dcut.open(corpus / "gaitalytics-treadmill_events.c3d")
+    calls, ticks, done = [], [], threading.Event()
+
+    def decode():
+        for _ in range(20):
+            t0 = time.perf_counter()
+            f.points()
+            f.analogs()
+            calls.append((t0, time.perf_counter()))
+        done.set()
+
+    worker = threading.Thread(target=decode)
+    worker.start()
+    while not done.is_set():
+        ticks.append(time.perf_counter())
+        time.sleep(0.0002)
+    worker.join()
+    starts = [a for a, _ in calls]
+    inside = 0
+    for t in ticks:
+        k = bisect.bisect_right(starts, t) - 1
+        inside += k >= 0 and t < calls[k][1]
+    assert inside >= 10, f"{inside} of {len(ticks)} ticks while {len(calls)} calls decoded"
