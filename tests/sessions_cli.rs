@@ -315,14 +315,14 @@ fn write_analog(
     let mut rng = Noise::new(seed);
     let mut m = C3d::new(frame_rate as f32);
     m.frame_count = frames;
-    m.first_frame = first_frame.max(1);
+    m.first_frame = i64::from(first_frame.max(1));
     m.analog_labels = vec![label.into()];
     m.analog_descriptions = vec![String::new()];
     m.analog_samples_per_frame = per_frame;
     m.analog_scales = vec![1.0];
     m.analog_offsets = vec![0];
     let rate = frame_rate * per_frame as f64;
-    m.analog = (0..frames * per_frame)
+    m.analog_data = (0..frames * per_frame)
         .map(|k| (value(k as f64 / rate) + noise * rng.normal()) as f32)
         .collect();
     m.set_parameter(

@@ -53,8 +53,8 @@ fn frame_indices(
     path: &std::path::Path,
 ) -> Result<std::ops::Range<usize>, CliError> {
     let (f0, f1) = (file.first_frame(), file.last_frame());
-    let first = range.first.unwrap_or(f0);
-    let last = range.last.unwrap_or(f1);
+    let first = range.first.map_or(f0, i64::from);
+    let last = range.last.map_or(f1, i64::from);
     if file.frame_count() == 0 || first > last || first < f0 || last > f1 {
         return Err(CliError::msg(format!(
             "{}: frames {first}..{last} are not within the file's frames {f0}..{f1}",
@@ -75,7 +75,7 @@ fn rows(
     path: &std::path::Path,
     err: &mut dyn Write,
 ) -> std::ops::Range<usize> {
-    let a = file.analog();
+    let a = file.analog_info();
     let nothing = if analog {
         (a.channels == 0).then(|| match a.samples_per_frame {
             0 | 1 => "the file has no analog channels: no sample rows".to_string(),
@@ -104,7 +104,7 @@ pub fn select_markers(
     path: &std::path::Path,
 ) -> Result<Vec<usize>, CliError> {
     if names.is_empty() {
-        return Ok((0..file.points().count).collect());
+        return Ok((0..file.point_info().count).collect());
     }
     names
         .iter()
@@ -123,7 +123,7 @@ fn select_channels(
     path: &std::path::Path,
 ) -> Result<Vec<usize>, CliError> {
     if names.is_empty() {
-        return Ok((0..file.analog().channels).collect());
+        return Ok((0..file.analog_info().channels).collect());
     }
     names
         .iter()
@@ -138,7 +138,7 @@ fn points_csv(
     rows: std::ops::Range<usize>,
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let labels = &file.points().labels;
+    let labels = &file.point_info().labels;
     let mut header = vec!["frame".to_string(), "time".to_string()];
     for &j in selected {
         let label = &labels[j];
@@ -153,13 +153,13 @@ fn points_csv(
     }
     csv_header(out, &header)?;
     let clock = file.clock();
-    let mut points = vec![c3d::Point::default(); file.points().count];
+    let mut points = vec![c3d::Point::default(); file.point_info().count];
     let mut row = Rows::new();
     for frame in file.frames().skip(rows.start).take(rows.len()) {
         frame.points_into(&mut points);
         row.int(frame.number());
         row.push(b',');
-        row.csv_f64(clock.time(frame_number(&frame)));
+        row.csv_f64(clock.time(frame.number()));
         for &j in selected {
             let point = points[j];
             match point.position() {
@@ -296,7 +296,7 @@ enum Line<'a> {
     // these variants are their schema, which the tests check the hand-written bytes against.
     #[allow(dead_code)]
     Frame {
-        frame: u64,
+        frame: i64,
         time: f64,
         points: Vec<Option<[f32; 3]>>,
         #[serde(skip_serializing_if = "Option::is_none")]
@@ -312,7 +312,7 @@ enum Line<'a> {
     },
     #[allow(dead_code)]
     Sample {
-        frame: u64,
+        frame: i64,
         sample: usize,
         time: f64,
         values: &'a [f64],
@@ -332,7 +332,7 @@ fn points_json(
     rows: std::ops::Range<usize>,
     w: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let info = file.points();
+    let info = file.point_info();
     json_line(
         w,
         &Line::Header {
@@ -349,7 +349,7 @@ fn points_json(
         frame_json(
             &mut row,
             frame.number(),
-            clock.time(frame_number(&frame)),
+            clock.time(frame.number()),
             selected.iter().map(|&j| points[j]),
             residuals,
         );
@@ -363,7 +363,7 @@ fn points_json(
 /// [`Line::Frame`].
 fn frame_json(
     row: &mut Rows,
-    number: u64,
+    number: i64,
     time: f64,
     chosen: impl Iterator<Item = c3d::Point> + Clone,
     residuals: bool,
@@ -425,7 +425,7 @@ fn analog_csv(
     rows: std::ops::Range<usize>,
     w: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let a = file.analog();
+    let a = file.analog_info();
     let mut header = vec!["frame".to_string(), "sample".into(), "time".into()];
     header.extend(channels.iter().map(|&c| a.labels[c].clone()));
     csv_header(w, &header)?;
@@ -454,24 +454,20 @@ fn analog_csv(
 
 /// The time of sample `sample` of `frame`, on the file's clock ([`c3d::Clock`]).
 fn analog_time(file: &c3d::C3dFile<'_>, frame: &c3d::Frame<'_>, sample: usize) -> f64 {
-    let a = file.analog();
+    let a = file.analog_info();
     file.clock()
-        .sample_time(frame_number(frame), sample, a.samples_per_frame, a.rate)
+        .sample_time(frame.number(), sample, a.samples_per_frame, a.rate)
 }
 
 /// A frame's number as the signed number [`c3d::Clock`] counts in (frame numbers are at most
 /// 2³² + 2³², far inside `i64`).
-fn frame_number(frame: &c3d::Frame<'_>) -> i64 {
-    i64::try_from(frame.number()).unwrap_or(i64::MAX)
-}
-
 fn analog_json(
     file: &c3d::C3dFile<'_>,
     channels: &[usize],
     rows: std::ops::Range<usize>,
     w: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let a = file.analog();
+    let a = file.analog_info();
     let units: Vec<String> = channels
         .iter()
         .map(|&c| a.units.get(c).cloned().unwrap_or_default())
@@ -511,7 +507,7 @@ fn analog_json(
 
 /// A `sample` line without its newline, byte for byte what `serde_json` makes of
 /// [`Line::Sample`].
-fn sample_json(row: &mut Rows, frame: u64, sample: usize, time: f64, values: &[f64]) {
+fn sample_json(row: &mut Rows, frame: i64, sample: usize, time: f64, values: &[f64]) {
     row.extend(br#"{"type":"sample","frame":"#);
     row.int(frame);
     row.extend(br#","sample":"#);

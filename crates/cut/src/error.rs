@@ -17,9 +17,9 @@ pub enum CutError {
     #[error("--frames {first}..{last}: {source}")]
     Window {
         /// The first frame asked for, numbered as in the file.
-        first: u32,
+        first: i64,
         /// The last frame asked for.
-        last: u32,
+        last: i64,
         /// Why not.
         #[source]
         source: c3d::WriteError,

@@ -15,7 +15,7 @@ pub struct EventsUsed {
     pub context: Option<String>,
     /// The boundary frames, numbered as in the file (the frame `info` reports for each event),
     /// sorted, each once, within the file's frames.
-    pub frames: Vec<u32>,
+    pub frames: Vec<i64>,
     /// Matching events left out because their frame lies outside the file's frames.
     pub outside: usize,
     /// Matching events that fell on a frame already taken (the same event in the header and
@@ -120,16 +120,17 @@ pub fn select(
             });
         }
     }
-    let (f0, f1) = (i64::from(file.first_frame()), i64::from(file.last_frame()));
+    let (f0, f1) = (file.first_frame(), file.last_frame());
     let mut frames = Vec::new();
     let mut outside = 0;
     for e in file.events() {
         if !same(&e.label, label) || context.is_some_and(|c| !same(&e.context, c)) {
             continue;
         }
-        match u32::try_from(e.frame) {
-            Ok(f) if (f0..=f1).contains(&e.frame) && file.frame_count() > 0 => frames.push(f),
-            _ => outside += 1,
+        if (f0..=f1).contains(&e.frame) && file.frame_count() > 0 {
+            frames.push(e.frame);
+        } else {
+            outside += 1;
         }
     }
     frames.sort_unstable();
@@ -170,7 +171,7 @@ pub struct PhaseEvent {
     /// The context (`Left`), empty when there is none.
     pub context: String,
     /// The frame it falls on, numbered as in the file.
-    pub frame: u64,
+    pub frame: i64,
     /// Seconds from the start of the capture (frame 1 at 0), as stored.
     pub time_s: f64,
     /// Where the frame lies in the phase: 0 at its first frame, 100 at its last.
@@ -198,7 +199,7 @@ pub fn name(label: &str, context: &str) -> String {
 /// name), for [`within`]. A header event that only repeats an EVENT-group event (the same
 /// frame, its 4-character label the start of that event's label: `Catc` for `Catch`, as
 /// writers fill the header's slots) is left out, so each event is listed once.
-pub fn timeline<'f>(file: &'f c3d::C3dFile<'_>) -> Vec<(u64, &'f c3d::Event)> {
+pub fn timeline<'f>(file: &'f c3d::C3dFile<'_>) -> Vec<(i64, &'f c3d::Event)> {
     let params: Vec<&c3d::Event> = file
         .events()
         .iter()
@@ -212,11 +213,11 @@ pub fn timeline<'f>(file: &'f c3d::C3dFile<'_>) -> Vec<(u64, &'f c3d::Event)> {
                 p.frame == e.frame && p.label.trim().to_ascii_lowercase().starts_with(&short)
             })
     };
-    let mut all: Vec<(u64, &c3d::Event)> = file
+    let mut all: Vec<(i64, &c3d::Event)> = file
         .events()
         .iter()
         .filter(|e| !repeats(e))
-        .filter_map(|e| u64::try_from(e.frame).ok().map(|f| (f, e)))
+        .map(|e| (e.frame, e))
         .collect();
     all.sort_by(|(fa, a), (fb, b)| {
         fa.cmp(fb)
@@ -229,7 +230,7 @@ pub fn timeline<'f>(file: &'f c3d::C3dFile<'_>) -> Vec<(u64, &'f c3d::Event)> {
 /// The events of `timeline` whose frame lies in `start..=end` (frames numbered as in the
 /// file), in time order, each with its percent of the phase: `100 × (frame − start) / (end −
 /// start)`, so the events a phase was cut at are at 0 and 100.
-pub fn within(timeline: &[(u64, &c3d::Event)], start: u64, end: u64) -> Vec<PhaseEvent> {
+pub fn within(timeline: &[(i64, &c3d::Event)], start: i64, end: i64) -> Vec<PhaseEvent> {
     let span = end.saturating_sub(start).max(1) as f64;
     timeline
         .iter()

@@ -1,6 +1,6 @@
 //! The cut of one file: its options ([`CutOptions`]) and the run ([`cut`]).
 
-use motion_phases::{Config, Method, Segmentation};
+use motion_phases::{Config, RobustOptions, Segmentation};
 
 use crate::compare;
 use crate::error::CutError;
@@ -41,9 +41,9 @@ pub struct CutOptions {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct FrameWindow {
     /// The first frame; `None` is the file's first.
-    pub first: Option<u32>,
+    pub first: Option<i64>,
     /// The last frame; `None` is the file's last.
-    pub last: Option<u32>,
+    pub last: Option<i64>,
 }
 
 impl CutOptions {
@@ -75,13 +75,13 @@ impl CutOptions {
 /// A [`CutError`] when the options do not fit the file (a marker it lacks, a window outside
 /// its frames, events in several contexts and none chosen) or the detector refuses the signal.
 pub fn cut(file: &c3d::C3dFile<'_>, options: &CutOptions) -> Result<CutReport, CutError> {
-    let start_s = file.clock().time(i64::from(file.first_frame()));
+    let start_s = file.clock().time(file.first_frame());
     match options.frames {
         Some(range) => {
             let (bytes, window) = crop_window(file, range)?;
             let cropped = c3d::C3dFile::parse(&bytes)?;
             // Frames of the capture before the window (the crop checked it starts in the file).
-            let skipped = cropped.first_frame().saturating_sub(file.first_frame()) as usize;
+            let skipped = usize::try_from(cropped.first_frame() - file.first_frame()).unwrap_or(0);
             let place = Place {
                 start_s,
                 skipped,
@@ -111,9 +111,9 @@ struct Place {
     /// Frames of the whole file before the window.
     skipped: usize,
     /// The whole file's first frame and frame count.
-    first_frame: u32,
+    first_frame: i64,
     frame_count: usize,
-    window: Option<[u32; 2]>,
+    window: Option<[i64; 2]>,
 }
 
 /// The frames `range` of `file` (open ends are the file's own), cropped as `crop` crops them:
@@ -121,7 +121,7 @@ struct Place {
 pub(crate) fn crop_window(
     file: &c3d::C3dFile<'_>,
     range: FrameWindow,
-) -> Result<(Vec<u8>, [u32; 2]), CutError> {
+) -> Result<(Vec<u8>, [i64; 2]), CutError> {
     let first = range.first.unwrap_or(file.first_frame());
     let last = range.last.unwrap_or(file.last_frame());
     let window = |source| CutError::Window {
@@ -130,7 +130,7 @@ pub(crate) fn crop_window(
         source,
     };
     let mut editor = c3d::Editor::new(file);
-    editor.frames(first, last).map_err(window)?;
+    editor.crop(first..=last).map_err(window)?;
     let bytes = editor.to_vec().map_err(window)?;
     Ok((bytes, [first, last]))
 }
@@ -163,7 +163,7 @@ fn cut_placed(
     options: &CutOptions,
     place: Place,
 ) -> Result<CutReport, CutError> {
-    let rate = file.points().rate;
+    let rate = file.rate();
     if !(rate.is_finite() && rate > 0.0) {
         return Err(CutError::Rate { rate });
     }
@@ -183,7 +183,7 @@ fn cut_placed(
             Sampling::of(s.rate, s.samples_per_frame)
         })
         .placed(place.start_s, place.skipped);
-    let first = u64::from(file.first_frame());
+    let first = file.first_frame();
     let values = signal.as_ref().map(|s| s.values.as_slice());
     let config = &options.config;
     let found = match &options.at_events {
@@ -200,7 +200,7 @@ fn cut_placed(
     let boundaries = bounds
         .iter()
         .map(|&k| BoundaryRow {
-            frame: first + sampling.frame_of(k) as u64,
+            frame: first + frame_offset(sampling.frame_of(k)),
             time_s: sampling.time_of(k),
         })
         .collect();
@@ -222,34 +222,16 @@ fn cut_placed(
         })
         .collect();
     let totals = Totals::of(&phases);
-    let note = signal.as_ref().and_then(|s| {
-        (sampling.per_frame > 1).then(|| {
-            format!(
-                "{} at {} Hz, frames at {} Hz: boundaries at the sample, phase files in whole frames",
-                s.what, sampling.rate, rate
-            )
-        })
-    });
-    let method = match &segmentation {
-        None => "events",
-        Some(s) if matches!(s.method, Method::Paper) => "paper",
-        Some(_) => "robust",
-    };
-    let thresholds = segmentation
+    let note = signal
         .as_ref()
-        .map(|s| {
-            s.boundaries
-                .iter()
-                .map(|b| (b.index, b.threshold))
-                .collect()
-        })
-        .unwrap_or_default();
+        .and_then(|s| sampling_note(s, sampling, rate));
+    let thresholds = segmentation.as_ref().map(thresholds).unwrap_or_default();
     Ok(CutReport {
         file: String::new(),
         signal: signal.as_ref().map(|s| s.what.clone()),
         units: signal.as_ref().map(|s| s.units.clone()).unwrap_or_default(),
         rate_hz: rate,
-        method,
+        method: method_name(segmentation.as_ref()),
         boundary: config.boundary,
         midline: segmentation.as_ref().map(|s| s.midline),
         sample_rate_hz: sampling.rate,
@@ -269,6 +251,31 @@ fn cut_placed(
         samples: signal,
         thresholds,
     })
+}
+
+/// What the report says when the signal's samples are finer than the frames: `analog Angle at
+/// 1250 Hz, frames at 1 Hz: boundaries at the sample, phase files in whole frames`.
+fn sampling_note(signal: &Signal, sampling: Sampling, frame_rate: f64) -> Option<String> {
+    (sampling.per_frame > 1).then(|| {
+        format!(
+            "{} at {} Hz, frames at {} Hz: boundaries at the sample, phase files in whole frames",
+            signal.what, sampling.rate, frame_rate
+        )
+    })
+}
+
+/// The report's `method`: `paper` or `robust` for the detector, `events` without one.
+fn method_name(segmentation: Option<&Segmentation>) -> &'static str {
+    segmentation.map_or("events", |s| s.method.as_str())
+}
+
+/// The robust detector's local threshold at each boundary: (sample, value).
+fn thresholds(segmentation: &Segmentation) -> Vec<(usize, f64)> {
+    segmentation
+        .boundaries
+        .iter()
+        .map(|b| (b.index, b.threshold))
+        .collect()
 }
 
 /// At events: phase k runs from event k to event k+1, with the signal's statistics when there
@@ -296,13 +303,18 @@ fn cuts_at_events(
     let bounds: Vec<usize> = used
         .frames
         .iter()
-        .filter_map(|&f| f.checked_sub(first))
-        .map(|f| sampling.sample_of(f as usize))
+        .filter_map(|&f| usize::try_from(f - first).ok())
+        .map(|f| sampling.sample_of(f))
         .collect();
     let stats = match values {
         Some(values) => {
             let config = &options.config;
-            let max_gap = (config.robust.max_gap_s * sampling.rate).round().max(0.0) as usize;
+            // The paper's method bridges no gap, but the events' phases flag long gaps as the
+            // robust method would, at its (default) limit.
+            let max_gap_s = config
+                .robust_options()
+                .map_or(RobustOptions::default().max_gap_s, |o| o.max_gap_s);
+            let max_gap = (max_gap_s * sampling.rate).round().max(0.0) as usize;
             motion_phases::compare::phases_between(
                 values,
                 sampling.rate,
@@ -359,14 +371,10 @@ fn cuts_detected(config: &Config, values: &[f64], sampling: Sampling) -> Result<
     })
 }
 
-/// A detector's warning: its serde `kind`, in kebab case, is the code.
+/// A detector's warning: its code, in kebab case.
 fn warning(w: &motion_phases::Warning) -> CutWarning {
-    let kind = serde_json::to_value(w)
-        .ok()
-        .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_owned))
-        .unwrap_or_default();
     CutWarning {
-        code: kind.replace('_', "-"),
+        code: w.code().replace('_', "-"),
         message: w.to_string(),
         offset: None,
     }
@@ -378,7 +386,7 @@ fn phase_row(
     cut: &Cut,
     comparison: Option<&motion_phases::Comparison>,
     sampling: Sampling,
-    first: u64,
+    first: i64,
 ) -> PhaseRow {
     let stats = cut.stats.as_ref();
     let compared = comparison.and_then(|c| c.phase(cut.phase));
@@ -386,8 +394,8 @@ fn phase_row(
     let (start, end) = (sampling.frame_of(cut.start), sampling.frame_of(cut.end));
     PhaseRow {
         phase: cut.phase,
-        start_frame: first + start as u64,
-        end_frame: first + end as u64,
+        start_frame: first + frame_offset(start),
+        end_frame: first + frame_offset(end),
         start_time_s: sampling.time_of(cut.start),
         end_time_s: sampling.time_of(cut.end),
         frames: end - start + 1,
@@ -396,7 +404,7 @@ fn phase_row(
         mean: stats.map(|s| s.mean),
         range: stats.map(|s| s.range),
         duration_s,
-        finish_frame: stats.map(|s| first + sampling.frame_of(s.opposite) as u64),
+        finish_frame: stats.map(|s| first + frame_offset(sampling.frame_of(s.opposite))),
         drive_s: stats.map(|s| s.drive_s),
         recovery_s: stats.map(|s| s.recovery_s),
         drive_recovery_ratio: stats.and_then(|s| s.drive_recovery_ratio),
@@ -411,4 +419,9 @@ fn phase_row(
         start_sample: cut.start,
         end_sample: cut.end,
     }
+}
+
+/// A 0-based frame index as an offset from the first frame's number.
+fn frame_offset(index: usize) -> i64 {
+    i64::try_from(index).unwrap_or(i64::MAX)
 }

@@ -99,7 +99,7 @@ impl UnknownName {
 /// # Errors
 /// [`CutError::AmbiguousMarker`], as above.
 pub fn find_marker(file: &c3d::C3dFile<'_>, name: &str) -> Result<Option<usize>, CutError> {
-    let labels = &file.points().labels;
+    let labels = &file.point_info().labels;
     if !name.contains(':') && !labels.iter().any(|l| l.eq_ignore_ascii_case(name)) {
         let matching: Vec<String> = labels
             .iter()
@@ -126,7 +126,7 @@ pub fn find_marker(file: &c3d::C3dFile<'_>, name: &str) -> Result<Option<usize>,
 /// [`CutError::AmbiguousMarker`], or [`CutError::UnknownName`] of `kind`.
 pub fn marker(file: &c3d::C3dFile<'_>, name: &str, kind: NameKind) -> Result<usize, CutError> {
     find_marker(file, name)?
-        .ok_or_else(|| UnknownName::new(kind, name, &file.points().labels).into())
+        .ok_or_else(|| UnknownName::new(kind, name, &file.point_info().labels).into())
 }
 
 /// The analog channel `name` names ([`c3d::C3dFile::analog_index`]); a name that matches
@@ -136,7 +136,7 @@ pub fn marker(file: &c3d::C3dFile<'_>, name: &str, kind: NameKind) -> Result<usi
 /// [`CutError::UnknownName`].
 pub fn channel(file: &c3d::C3dFile<'_>, name: &str) -> Result<usize, CutError> {
     file.analog_index(name).ok_or_else(|| {
-        UnknownName::new(NameKind::AnalogChannel, name, &file.analog().labels).into()
+        UnknownName::new(NameKind::AnalogChannel, name, &file.analog_info().labels).into()
     })
 }
 

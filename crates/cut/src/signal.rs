@@ -133,13 +133,13 @@ impl Signal {
         marker: Option<&str>,
         reference: Option<&str>,
     ) -> Result<Signal, CutError> {
-        let rate = file.points().rate;
+        let rate = file.point_info().rate;
         if let SignalSpec::Analog(channel) = spec {
             return analog_signal(file, channel);
         }
         let (m, r) = trajectories(file, marker, reference)?;
         let units = marker_units(file, marker);
-        let need = |v: Option<Vec<signal::Point>>, what: &'static str| {
+        let need = |v: Option<Trajectory>, what: &'static str| {
             v.ok_or_else(|| CutError::NeedsMarker {
                 signal: spec.clone(),
                 what,
@@ -257,8 +257,8 @@ impl Sampling {
     }
 }
 
-/// A marker's positions in every frame, `None` where it is invalid.
-type Trajectory = Vec<signal::Point>;
+/// A marker's positions in every frame as the file holds them, `None` where it is invalid.
+type Trajectory = Vec<signal::Point<f32>>;
 
 /// The trajectories of the moving and the reference marker, where they are named, decoded in
 /// one pass over the frames.
@@ -271,10 +271,7 @@ fn trajectories(
     let moving = find(marker, NameKind::MovingMarker)?;
     let reference = find(reference, NameKind::ReferenceMarker)?;
     let wanted: Vec<usize> = moving.iter().chain(&reference).copied().collect();
-    let mut decoded = file
-        .trajectories(&wanted)
-        .into_iter()
-        .map(|t| t.into_iter().map(|p| p.map(|c| c.map(f64::from))).collect());
+    let mut decoded = file.trajectories(&wanted).into_iter();
     let moving = moving.and_then(|_| decoded.next());
     let reference = reference.and_then(|_| decoded.next());
     Ok((moving, reference))
@@ -284,7 +281,7 @@ fn trajectories(
 /// missing).
 fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str) -> Result<Signal, CutError> {
     let c = lookup::channel(file, channel)?;
-    let per_frame = file.analog().samples_per_frame;
+    let per_frame = file.analog_info().samples_per_frame;
     if per_frame == 0 {
         return Err(CutError::NoAnalogSamples {
             channel: channel.to_string(),
@@ -295,8 +292,8 @@ fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str) -> Result<Signal, CutEr
     Ok(Signal {
         values: file.analog_channel(c),
         what: format!("analog {channel}"),
-        units: file.analog().units.get(c).cloned().unwrap_or_default(),
-        rate: file.points().rate * per_frame as f64,
+        units: file.analog_info().units.get(c).cloned().unwrap_or_default(),
+        rate: file.point_info().rate * per_frame as f64,
         samples_per_frame: per_frame,
     })
 }
@@ -305,11 +302,11 @@ fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str) -> Result<Signal, CutEr
 /// software stores as points (listed in POINT:ANGLES, FORCES, MOMENTS or POWERS), whose units
 /// are POINT:ANGLE_UNITS and so on.
 fn marker_units(file: &c3d::C3dFile<'_>, marker: Option<&str>) -> String {
-    let base = file.points().units.clone();
+    let base = file.point_info().units.clone();
     let Some(j) = marker.and_then(|m| file.point_index(m)) else {
         return base;
     };
-    let Some(label) = file.points().labels.get(j) else {
+    let Some(label) = file.point_info().labels.get(j) else {
         return base;
     };
     let p = file.parameters();

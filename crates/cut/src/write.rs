@@ -1,7 +1,7 @@
 //! Writing a cut's phase files: one C3D file per phase, each written under a temporary name
-//! and renamed into place, none over an existing file unless asked.
+//! and renamed into place ([`c3d::Editor::write_to_path`]), none over an existing file unless
+//! asked.
 
-use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
@@ -114,12 +114,20 @@ fn write_files(
     // The files are independent, so the pool's threads share them: a lone file's phases are
     // written on every core, and in a batch a thread that has finished its files helps with
     // another's instead of waiting (the kernel's copy into the page cache is the cost).
+    // Not synced: a cut writes hundreds of files, and a sync each would cost more than the
+    // writing.
+    let options = c3d::write::SaveOptions::new()
+        .overwrite(how.force)
+        .sync(false);
     let write_one = |p: &PhaseRow, target: &Path| -> Result<(), CutError> {
         let mut editor = c3d::Editor::new(file);
-        editor.frames(p.start_frame as u32, p.end_frame as u32)?;
-        let mut output = TempFile::create(target, how.force, how.input.as_deref())?;
-        editor.write_to_file(output.file()?)?;
-        output.rename()
+        editor.crop(p.start_frame..=p.end_frame)?;
+        refuse_input(target, how.input.as_deref())?;
+        editor.write_to_path(target, options).map_err(|e| match e {
+            c3d::WriteError::Exists { path } => CutError::Exists { path },
+            c3d::WriteError::Path { path, source } => CutError::Output { path, source },
+            other => CutError::Write(other),
+        })
     };
     phases
         .par_iter()
@@ -131,93 +139,16 @@ fn write_files(
         .collect()
 }
 
-/// Whether something already has the name `path` (a file, a folder, or a link, even one that
-/// points nowhere): what an output refuses to replace without `force`.
-pub(crate) fn occupied(path: &Path) -> bool {
-    std::fs::symlink_metadata(path).is_ok()
-}
+use c3d::write::occupied;
 
-/// A file written beside its target under a temporary name, renamed into place by
-/// [`TempFile::rename`]; dropped before, it is removed, so no half-written output is ever left
-/// under the target's name.
-pub(crate) struct TempFile {
-    target: PathBuf,
-    temp: PathBuf,
-    /// `None` once renamed.
-    file: Option<io::BufWriter<std::fs::File>>,
-}
-
-impl TempFile {
-    /// Refuses an existing target without `force`, and a target that is `input`.
-    pub(crate) fn create(
-        target: &Path,
-        force: bool,
-        input: Option<&Path>,
-    ) -> Result<TempFile, CutError> {
-        if occupied(target) {
-            if input.is_some_and(|i| same_file(i, target)) {
-                return Err(CutError::OverInput {
-                    path: target.to_path_buf(),
-                });
-            }
-            if !force {
-                return Err(CutError::Exists {
-                    path: target.to_path_buf(),
-                });
-            }
-        }
-        let dir = target
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "output".into());
-        let temp = dir.join(format!(".{name}.c3dcut-{}.tmp", std::process::id()));
-        let file = std::fs::File::create(&temp).map_err(|e| output(target, e))?;
-        Ok(TempFile {
-            target: target.to_path_buf(),
-            temp,
-            file: Some(io::BufWriter::new(file)),
-        })
+/// Refuses a target that is the input file (an existing target only: one `stat` per output).
+fn refuse_input(target: &Path, input: Option<&Path>) -> Result<(), CutError> {
+    if occupied(target) && input.is_some_and(|i| same_file(i, target)) {
+        return Err(CutError::OverInput {
+            path: target.to_path_buf(),
+        });
     }
-
-    /// The file itself, for writers that make a few large writes of their own.
-    pub(crate) fn file(&mut self) -> Result<&mut std::fs::File, CutError> {
-        match &mut self.file {
-            Some(f) => {
-                f.flush().map_err(|e| output(&self.target, e))?;
-                Ok(f.get_mut())
-            }
-            None => Err(output(&self.target, io::Error::other("already renamed"))),
-        }
-    }
-
-    /// Renames the whole file into place (without forcing it to disk first).
-    pub(crate) fn rename(mut self) -> Result<(), CutError> {
-        if let Some(f) = self.file.take() {
-            f.into_inner()
-                .map_err(|e| output(&self.target, e.into_error()))?;
-        }
-        std::fs::rename(&self.temp, &self.target).map_err(|e| output(&self.target, e))
-    }
-}
-
-impl Drop for TempFile {
-    fn drop(&mut self) {
-        if self.file.take().is_some() {
-            let _ = std::fs::remove_file(&self.temp);
-        }
-    }
-}
-
-/// An error writing the output `path`.
-fn output(path: &Path, source: io::Error) -> CutError {
-    CutError::Output {
-        path: path.to_path_buf(),
-        source,
-    }
+    Ok(())
 }
 
 /// Whether two paths name one file (the same device and inode, so links count too).

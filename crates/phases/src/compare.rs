@@ -9,13 +9,12 @@
 //! above [`OUTLIER_FLOOR`] of the mean curve's range, so that a perfectly
 //! steady movement, whose distances are all tiny, has no outlier at all.
 
-use serde::Serialize;
-
 use crate::config::Boundary;
 use crate::error::Error;
 use crate::gaps::{fill_all, find_gaps};
 use crate::metrics::{build_phases, SampleInfo};
 use crate::result::Phase;
+use crate::stats::median;
 
 /// The usual number of points of a time-normalised cycle (0 to 100 %).
 pub const DEFAULT_POINTS: usize = 101;
@@ -41,7 +40,8 @@ pub const OUTLIER_RULE: &str = "rms_from_mean > median + 3 x 1.4826 x MAD of the
 /// Phases on a common time base, and how each deviates from their mean: the
 /// one comparison schema of the workspace (the `comparison` of `c3dcut cut
 /// --json` is this type serialised, field for field).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Comparison {
     /// Points per normalised phase (from 0 % to 100 % inclusive).
     pub points: usize,
@@ -101,7 +101,8 @@ impl Comparison {
 }
 
 /// How one phase compares with the mean curve.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PhaseComparison {
     /// Phase number (1-based).
     pub phase: usize,
@@ -112,7 +113,7 @@ pub struct PhaseComparison {
     pub correlation: Option<f64>,
     /// The normalised curve itself (not serialised: reports keep the mean
     /// and SD curves).
-    #[serde(skip)]
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub curve: Vec<f64>,
     /// Whether `rms_from_mean` is beyond the outlier rule (see the module docs).
     pub outlier: bool,
@@ -120,7 +121,8 @@ pub struct PhaseComparison {
 
 /// Mean, sample standard deviation and coefficient of variation of one
 /// per-phase statistic.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Spread {
     /// How many phases had a finite value.
     pub n: usize,
@@ -162,7 +164,8 @@ impl Spread {
 }
 
 /// How much the phases' durations and statistics vary.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PhaseSpread {
     /// Of [`Phase::duration_s`].
     pub duration_s: Spread,
@@ -201,7 +204,7 @@ pub fn phases_between(
     let valid: Vec<bool> = d.iter().map(|v| v.is_finite()).collect();
     let interpolated = vec![false; d.len()];
     let info = SampleInfo {
-        d,
+        signal: d,
         valid: &valid,
         interpolated: &interpolated,
         max_gap_frames,
@@ -236,20 +239,6 @@ pub fn outlier_threshold(rms: &[f64], mean_curve: &[f64]) -> Option<f64> {
         0.0
     };
     Some((med + OUTLIER_MADS * MAD_TO_SD * mad).max(floor))
-}
-
-fn median(v: &mut [f64]) -> Option<f64> {
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    let hi = v.get(n / 2).copied()?;
-    Some(if n % 2 == 1 {
-        hi
-    } else {
-        (v.get(n / 2 - 1).copied()? + hi) / 2.0
-    })
 }
 
 /// Resamples `d[start..=end]` to `points` evenly spaced points by linear

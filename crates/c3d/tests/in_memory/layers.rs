@@ -27,8 +27,15 @@ const ORDER: &[&str] = &[
     "model.rs",
     "write/options.rs",
     "write/plan.rs",
+    "write/atomic.rs",
     "write/mod.rs",
-    "write/edit.rs",
+    "write/edit/edits.rs",
+    "write/edit/selection.rs",
+    "write/edit/vectored.rs",
+    "write/edit/header.rs",
+    "write/edit/changes.rs",
+    "write/edit/plan.rs",
+    "write/edit/mod.rs",
 ];
 
 /// The files that only declare and re-export modules: the crate root and `read/mod.rs`.

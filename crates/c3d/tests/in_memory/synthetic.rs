@@ -3,7 +3,7 @@
 //! operand, header events, and malformed input that must be refused with the right error at
 //! the right offset.
 
-use c3d::model::{ModelEvent, Value};
+use c3d::model::{self, Value};
 use c3d::write::{to_vec, LongFrames, WriteOptions};
 use c3d::{C3d, C3dFile, Editor, Malformed, Processor, ReadError, Storage};
 
@@ -23,13 +23,13 @@ pub fn moving_points(frames: usize) -> C3d {
     m.analog_scales = vec![0.5];
     m.analog_offsets = vec![0];
     m.analog_samples_per_frame = 2;
-    m.analog = (0..frames * 2)
+    m.analog_data = (0..frames * 2)
         .map(|i| (i % 2000) as f32 - 1000.0)
         .collect();
     m
 }
 
-fn long_file(style: LongFrames, first: u32) -> Vec<u8> {
+fn long_file(style: LongFrames, first: i64) -> Vec<u8> {
     let mut m = moving_points(70_000);
     m.first_frame = first;
     let opts = WriteOptions {
@@ -89,7 +89,7 @@ fn over_65535_frames_in_each_encoding() {
         // The last frame is really there: its values are the model's.
         let last = f.frame(69_999).expect("last frame");
         let got = last.point(0).and_then(|p| p.position()).expect("valid");
-        let half_step = f.points().scale / 2.0;
+        let half_step = f.point_info().scale / 2.0;
         for (g, want) in got.iter().zip([69_999.0 * 0.5, 100.0, 999.0]) {
             assert!((g - want).abs() <= half_step, "{style:?}: {got:?}");
         }
@@ -105,7 +105,7 @@ fn trial_fields_carry_a_first_frame_past_65535() {
     assert_eq!((f.first_frame(), f.last_frame()), (100_000, 169_999));
     // A crop in the middle keeps the 32-bit numbering.
     let mut e = Editor::new(&f);
-    e.frames(120_000, 150_000).expect("range");
+    e.crop(120_000..=150_000).expect("range");
     let g_bytes = e.to_vec().expect("crop");
     let g = C3dFile::parse(&g_bytes).expect("parses");
     assert_eq!(
@@ -124,7 +124,8 @@ fn float_point_frames_is_read_as_a_count() {
     let bytes = to_vec(&m, &WriteOptions::new(Processor::Dec, Storage::Float32)).expect("write");
     let f = C3dFile::parse(&bytes).expect("parses");
     let mut e = Editor::new(&f);
-    e.set_parameter("POINT", "FRAMES", Value::float(500.0));
+    e.set_parameter("POINT", "FRAMES", Value::float(500.0))
+        .expect("set");
     let bytes = e.to_vec().expect("edit");
     let g = C3dFile::parse(&bytes).expect("parses");
     assert_eq!(
@@ -145,7 +146,7 @@ fn labels2_continues_point_and_analog_labels() {
     m.analog_descriptions = vec![String::new(); 260];
     m.analog_scales = vec![1.0; 260];
     m.analog_offsets = vec![0; 260];
-    m.analog = (0..4 * 260).map(|i| (i % 260) as f32).collect();
+    m.analog_data = (0..4 * 260).map(|i| (i % 260) as f32).collect();
     for (p, s) in [
         (Processor::Intel, Storage::Float32),
         (Processor::Mips, Storage::Int16),
@@ -165,8 +166,8 @@ fn labels2_continues_point_and_analog_labels() {
         assert!(
             params.get("ANALOG", "SCALE2").is_some() && params.get("ANALOG", "OFFSET2").is_some()
         );
-        assert_eq!(f.points().labels, m.point_labels);
-        assert_eq!(f.analog().labels, m.analog_labels);
+        assert_eq!(f.point_info().labels, m.point_labels);
+        assert_eq!(f.analog_info().labels, m.analog_labels);
         assert_eq!(f.point_index("m299"), Some(299));
         let fr = f.frame(3).expect("frame");
         assert_eq!(
@@ -183,13 +184,13 @@ fn unsigned_analog_reads_samples_and_offsets_as_0_to_65535() {
     m.analog_unsigned = true;
     m.analog_offsets = vec![32768];
     m.analog_scales = vec![0.01];
-    m.analog = (0..20)
+    m.analog_data = (0..20)
         .map(|i| if i % 2 == 0 { 65535.0 } else { 0.0 })
         .collect();
     let bytes = to_vec(&m, &WriteOptions::new(Processor::Intel, Storage::Int16)).expect("write");
     let f = C3dFile::parse(&bytes).expect("parses");
-    assert!(f.analog().unsigned);
-    assert_eq!(f.analog().offsets, vec![32768.0]);
+    assert!(f.analog_info().unsigned);
+    assert_eq!(f.analog_info().offsets, vec![32768.0]);
     // As signed words these would be −1 and −32768; unsigned they span the converter's range.
     let fr = f.frame(0).expect("frame");
     let v0 = fr.analog(0, 0).expect("sample");
@@ -227,14 +228,14 @@ fn dec_reserved_operand_is_never_a_number() {
 fn header_events_and_event_group_are_read_as_one_list() {
     let mut m = moving_points(300);
     m.events = vec![
-        ModelEvent {
+        model::Event {
             label: "Foot Strike".into(),
             context: "Left".into(),
             description: String::new(),
             subject: "S1".into(),
             time_s: 0.5,
         },
-        ModelEvent {
+        model::Event {
             label: "Foot Off".into(),
             context: "Right".into(),
             description: "toe off".into(),
@@ -382,16 +383,17 @@ fn with_rotations(frames: usize, ratio: usize, used: usize) -> Vec<u8> {
     bytes.resize(bytes.len().next_multiple_of(512), 0);
     let f = C3dFile::parse(&bytes).expect("parses");
     let mut e = Editor::new(&f);
-    e.set_parameter("ROTATION", "DATA_START", Value::int16(block as i16))
-        .set_parameter("ROTATION", "USED", Value::int16(used as i16))
-        .set_parameter("ROTATION", "RATIO", Value::int16(ratio as i16))
-        .set_parameter("ROTATION", "RATE", Value::float(100.0 * ratio as f32))
-        .set_parameter("ROTATION", "FRAMES", Value::int16(frames as i16))
-        .set_parameter(
-            "ROTATION",
-            "LABELS",
-            Value::strings(&["PELVIS", "THIGH"][..used], 6),
-        );
+    let set = [
+        ("DATA_START", Value::int16(block as i16)),
+        ("USED", Value::int16(used as i16)),
+        ("RATIO", Value::int16(ratio as i16)),
+        ("RATE", Value::float(100.0 * ratio as f32)),
+        ("FRAMES", Value::int16(frames as i16)),
+        ("LABELS", Value::strings(&["PELVIS", "THIGH"][..used], 6)),
+    ];
+    for (name, value) in set {
+        e.set_parameter("ROTATION", name, value).expect(name);
+    }
     e.to_vec().expect("edit")
 }
 
@@ -409,7 +411,7 @@ fn rotation_data_is_located_and_follows_edits() {
 
     // A crop moves the kept frames' rotations to the block after the kept frames.
     let mut e = Editor::new(&f);
-    e.frames(11, 30).expect("range");
+    e.crop(11..=30).expect("range");
     let g_bytes = e.to_vec().expect("crop");
     let g = C3dFile::parse(&g_bytes).expect("parses");
     let gr = g.rotation().expect("ROTATION group");
@@ -432,7 +434,8 @@ fn rotation_data_is_located_and_follows_edits() {
     let mut e = Editor::new(&f);
     let long_note = "x".repeat(200);
     for k in 0..6 {
-        e.set_parameter("NOTES", &format!("N{k}"), Value::string(&long_note));
+        e.set_parameter("NOTES", &format!("N{k}"), Value::string(&long_note))
+            .expect("set");
     }
     let h_bytes = e.to_vec().expect("edit");
     let h = C3dFile::parse(&h_bytes).expect("parses");
@@ -454,13 +457,15 @@ fn write_to_file_writes_what_to_vec_does() {
         let bytes = to_vec(&model, &WriteOptions::new(processor, storage)).expect("write");
         let file = C3dFile::parse(&bytes).expect("parse");
         let mut crop = Editor::new(&file);
-        crop.frames(file.first_frame() + 100, file.first_frame() + 1099)
+        crop.crop(file.first_frame() + 100..=file.first_frame() + 1099)
             .expect("range");
         let mut dropped = crop.clone();
-        dropped.drop_points(&[0]);
+        dropped.drop_points(&[0]).expect("drop");
         let mut grown = Editor::new(&file);
         let labels: Vec<String> = (0..200).map(|k| format!("LABEL{k:03}")).collect();
-        grown.set_parameter("POINT", "EXTRA", Value::strings(&labels, 32));
+        grown
+            .set_parameter("POINT", "EXTRA", Value::strings(&labels, 32))
+            .expect("set");
         for (what, edit) in [
             ("unchanged", Editor::new(&file)),
             ("cropped", crop),

@@ -175,11 +175,11 @@ fn write_event_summary(
                 .filter_map(|p| p.median_percent(name))
                 .collect();
             percents.sort_by(f64::total_cmp);
-            let median = numbers::median_of_sorted(&percents)?;
-            let (lo, hi) = (percents.first()?, percents.last()?);
+            let (lo, hi) = (*percents.first()?, *percents.last()?);
+            let n = percents.len();
+            let median = c3d_cut::motion_phases::stats::median(&mut percents)?;
             Some(format!(
-                "{name} at {median:.1}% ({lo:.1}–{hi:.1}%, {} of {})",
-                percents.len(),
+                "{name} at {median:.1}% ({lo:.1}–{hi:.1}%, {n} of {})",
                 numbers::count(phases.len(), "phase", "phases")
             ))
         })
