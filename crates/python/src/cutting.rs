@@ -7,7 +7,7 @@ use pyo3::exceptions::{PyFileExistsError, PyValueError};
 use pyo3::prelude::*;
 
 use c3d_cut::{CutError, CutOptions, FrameWindow, PhaseFiles, SignalSpec};
-use motion_phases::{Boundary, Config};
+use motion_phases::{Boundary, Config, Method, RobustOptions};
 
 use crate::error::{bad_option, c3d_error, os_error};
 use crate::file::Parsed;
@@ -34,27 +34,10 @@ pub struct CutCall {
     pub robust: Robust,
 }
 
-/// A frame number of `frames=`, which must be a C3D frame number (0 to 2³² − 1).
-fn frame_number(v: Option<i64>) -> PyResult<Option<u32>> {
-    v.map(|n| {
-        u32::try_from(n).map_err(|_| bad_option(format!("frames: {n} is not a frame number")))
-    })
-    .transpose()
-}
-
 impl CutCall {
     /// The library's options, or the CLI's complaint about the arguments.
     pub fn options(&self) -> PyResult<CutOptions> {
-        let mut config = match self.method.as_str() {
-            "robust" => Config::robust(),
-            "paper" => Config::paper(),
-            other => {
-                return Err(bad_option(format!(
-                    "invalid value '{other}' for 'method' [possible values: paper, robust]"
-                )))
-            }
-        };
-        config.boundary = match self.boundary.as_str() {
+        let boundary = match self.boundary.as_str() {
             "min" => Boundary::Min,
             "max" => Boundary::Max,
             other => {
@@ -85,32 +68,33 @@ impl CutCall {
                 "the argument 'context' needs 'at_events' (the events to cut at)",
             ));
         }
-        if self.method == "paper" {
-            if let Some(name) = first_tuned {
-                return Err(bad_option(format!(
-                    "{name} tunes the robust method; the paper's method has no options"
-                )));
+        let method = match self.method.as_str() {
+            // The paper's method has no options to put them in: refuse them by name.
+            "paper" => match first_tuned {
+                Some(name) => {
+                    return Err(bad_option(format!(
+                        "{name} tunes the robust method; the paper's method has no options"
+                    )))
+                }
+                None => Method::Paper,
+            },
+            "robust" => {
+                let defaults = RobustOptions::default();
+                Method::Robust(RobustOptions {
+                    lowpass_hz: r.lowpass.or(defaults.lowpass_hz),
+                    min_phase_s: r.min_phase.or(defaults.min_phase_s),
+                    hysteresis: r.hysteresis.unwrap_or(defaults.hysteresis),
+                    max_gap_s: r.max_gap.unwrap_or(defaults.max_gap_s),
+                    ..defaults
+                })
             }
-        }
-        if let Some(v) = r.lowpass {
-            config.robust.lowpass_hz = Some(v);
-        }
-        if let Some(v) = r.min_phase {
-            config.robust.min_phase_s = Some(v);
-        }
-        if let Some(v) = r.hysteresis {
-            config.robust.hysteresis = v;
-        }
-        if let Some(v) = r.max_gap {
-            config.robust.max_gap_s = v;
-        }
-        let frames = match self.frames {
-            None => None,
-            Some((first, last)) => Some(FrameWindow {
-                first: frame_number(first)?,
-                last: frame_number(last)?,
-            }),
+            other => {
+                return Err(bad_option(format!(
+                    "invalid value '{other}' for 'method' [possible values: paper, robust]"
+                )))
+            }
         };
+        let frames = self.frames.map(|(first, last)| FrameWindow { first, last });
         Ok(CutOptions {
             signal,
             marker: self.marker.clone(),
@@ -118,7 +102,7 @@ impl CutCall {
             at_events: self.at_events.clone(),
             context: self.context.clone(),
             frames,
-            config,
+            config: Config { method, boundary },
         })
     }
 }

@@ -117,7 +117,7 @@ fn each_frame<T>(
     width: usize,
     mut each: impl FnMut(&mut [T], &[Point]),
 ) {
-    let count = file.points().count;
+    let count = file.point_info().count;
     let all = markers.len() == count && markers.iter().enumerate().all(|(i, &j)| i == j);
     let mut buf = vec![INVALID; if all { count } else { markers.len() }];
     let row_len = (width * markers.len()).max(1);
@@ -175,7 +175,7 @@ fn decode_per_point<T: Copy + Default>(
 
 /// The scaled samples of `channels` in the frames `rows`, `(channels, samples)`.
 fn decode_analogs(file: &C3dFile<'_>, channels: &[usize], rows: Range<usize>) -> Array2<f64> {
-    let a = file.analog();
+    let a = file.analog_info();
     let per_frame = a.samples_per_frame;
     let samples = rows.len() * per_frame;
     let mut out = vec![0f64; channels.len() * samples];
@@ -254,13 +254,13 @@ impl File {
 
     /// The number of the first frame, as the file numbers it (header word 4).
     #[getter]
-    fn first_frame(&self) -> u32 {
+    fn first_frame(&self) -> i64 {
         self.file().first_frame()
     }
 
     /// The number of the last frame read (the first when there are none).
     #[getter]
-    fn last_frame(&self) -> u32 {
+    fn last_frame(&self) -> i64 {
         self.file().last_frame()
     }
 
@@ -273,37 +273,37 @@ impl File {
     /// Frames per second (POINT:RATE).
     #[getter]
     fn point_rate(&self) -> f64 {
-        self.file().points().rate
+        self.file().point_info().rate
     }
 
     /// Samples per second of each analog channel (ANALOG:RATE).
     #[getter]
     fn analog_rate(&self) -> f64 {
-        self.file().analog().rate
+        self.file().analog_info().rate
     }
 
     /// Analog samples per channel in each frame.
     #[getter]
     fn analog_samples_per_frame(&self) -> usize {
-        self.file().analog().samples_per_frame
+        self.file().analog_info().samples_per_frame
     }
 
     /// The markers' labels (POINT:LABELS, LABELS2 …), in storage order.
     #[getter]
     fn point_labels(&self) -> Vec<String> {
-        self.file().points().labels.clone()
+        self.file().point_info().labels.clone()
     }
 
     /// The analog channels' labels (ANALOG:LABELS, LABELS2 …), in storage order.
     #[getter]
     fn analog_labels(&self) -> Vec<String> {
-        self.file().analog().labels.clone()
+        self.file().analog_info().labels.clone()
     }
 
     /// The unit of the point coordinates (POINT:UNITS), e.g. ``"mm"``.
     #[getter]
     fn point_units(&self) -> String {
-        self.file().points().units.clone()
+        self.file().point_info().units.clone()
     }
 
     /// The number encoding: ``"intel"``, ``"dec"`` or ``"mips"``.
@@ -490,7 +490,7 @@ impl File {
             )));
         }
         let data = file.frame_data();
-        let (frames, points) = (file.frame_count(), file.points().count);
+        let (frames, points) = (file.frame_count(), file.point_info().count);
         let stride = file.layout().frame_size / 4;
         let aligned = (data.as_ptr() as usize) % std::mem::align_of::<f32>() == 0;
         if !cfg!(target_endian = "little") || !aligned || frames == 0 || points == 0 {
@@ -537,9 +537,9 @@ impl File {
             f.frame_count(),
             f.first_frame(),
             f.last_frame(),
-            f.points().rate,
-            f.points().count,
-            f.analog().channels,
+            f.point_info().rate,
+            f.point_info().count,
+            f.analog_info().channels,
             f.processor(),
             f.storage()
         )

@@ -9,13 +9,14 @@ mod lookup;
 mod output;
 mod select;
 
+use std::io::Write;
 use std::path::PathBuf;
 
 use pyo3::prelude::*;
 
 use c3d::{Processor, Storage};
 
-use crate::error::{bad_option, c3d_error, C3dError};
+use crate::error::{bad_option, C3dError};
 use crate::file::{File, Parsed};
 use crate::select::{frame_numbers, FrameArg};
 
@@ -80,16 +81,16 @@ fn crop(py: Python<'_>, path: PathBuf, out: PathBuf, frames: FrameArg) -> PyResu
         .map_err(|e| error::open_error(py, e))?;
     let file = parsed.file();
     let (first, last) = frame_numbers(file, frames, &path)?;
-    let bytes = py.detach(|| {
+    output::refuse_input(&out, &path)?;
+    py.detach(|| {
         let mut editor = c3d::Editor::new(file);
-        editor.frames(first, last).map_err(Err)?;
-        editor.to_vec().map_err(Ok)
-    });
-    let bytes = bytes.map_err(|e| match e {
+        editor.crop(first..=last).map_err(Err)?;
+        editor.write_to_path(&out, output::replace()).map_err(Ok)
+    })
+    .map_err(|e| match e {
         Err(range) => bad_option(format!("{}: {range}", path.display())),
-        Ok(write) => c3d_error(py, format!("{}: {write}", path.display()), &path, None),
-    })?;
-    py.detach(|| output::write_atomic(&out, &path, &bytes))
+        Ok(write) => output::write_error(py, write, &path),
+    })
 }
 
 /// Writes the file at ``path`` to ``out`` in another number encoding (``processor``:
@@ -117,20 +118,26 @@ fn convert(
         .detach(|| Parsed::open(&path, true))
         .map_err(|e| error::open_error(py, e))?;
     let file = parsed.file();
-    let bytes = py.detach(|| {
+    output::refuse_input(&out, &path)?;
+    py.detach(|| {
         if processor.is_none() && storage.is_none() {
-            c3d::Editor::new(file).to_vec()
+            c3d::Editor::new(file).write_to_path(&out, output::replace())
         } else {
             let options = c3d::WriteOptions::new(
                 processor.unwrap_or(file.processor()),
                 storage.unwrap_or(file.storage()),
             );
-            c3d::write::to_vec(&c3d::C3d::from_file(file), &options)
+            let model = c3d::C3d::from_file(file);
+            let mut target = c3d::write::AtomicFile::create(&out, output::replace())?;
+            let mut w = std::io::BufWriter::new(target.file()?);
+            c3d::write::to_writer(&mut w, &model, &options)
+                .and_then(|()| w.flush().map_err(c3d::WriteError::Io))
+                .map_err(|e| output::at_path(e, &out))?;
+            drop(w);
+            target.commit()
         }
-    });
-    let bytes =
-        bytes.map_err(|e| c3d_error(py, format!("{}: {e}", path.display()), &path, None))?;
-    py.detach(|| output::write_atomic(&out, &path, &bytes))
+    })
+    .map_err(|e| output::write_error(py, e, &path))
 }
 
 /// Cuts the file at ``path`` into phases (rowing strokes, gait cycles, wheelchair pushes) and

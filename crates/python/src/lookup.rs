@@ -21,7 +21,7 @@ pub fn markers(
     path: &Path,
 ) -> PyResult<Vec<usize>> {
     let Some(names) = names else {
-        return Ok((0..file.points().count).collect());
+        return Ok((0..file.point_info().count).collect());
     };
     names
         .iter()
@@ -40,7 +40,7 @@ pub fn channels(
     path: &Path,
 ) -> PyResult<Vec<usize>> {
     let Some(names) = names else {
-        return Ok((0..file.analog().channels).collect());
+        return Ok((0..file.analog_info().channels).collect());
     };
     names
         .iter()

@@ -1,43 +1,54 @@
-//! Writing an output file whole or not at all: beside its target under a temporary name,
-//! renamed into place once written (as the CLI writes its outputs).
+//! Writing outputs as the CLI writes them: through `c3d::write::AtomicFile` (beside the
+//! target under a temporary name, renamed into place once whole), never over the input.
 
-use std::io::Write;
 use std::path::Path;
 
 use pyo3::prelude::*;
 
-use crate::error::{bad_option, os_error};
+use c3d::write::SaveOptions;
+use c3d::WriteError;
 
-/// Writes `bytes` to `target` atomically. Refuses a target that is the file `input`; an
-/// existing file of another name is replaced.
+use crate::error::{bad_option, c3d_error, os_error};
+
+/// How `crop` and `convert` save: an existing output is replaced (as Python's own writers
+/// do), synced before the rename.
+pub fn replace() -> SaveOptions {
+    SaveOptions::new().overwrite(true)
+}
+
+/// Refuses an output that is the input file itself.
 ///
 /// # Errors
-/// `ValueError` for the input itself as target; the `OSError` of the failing call otherwise.
-pub fn write_atomic(target: &Path, input: &Path, bytes: &[u8]) -> PyResult<()> {
+/// `ValueError` in the CLI's words when `target` names the file `input`.
+pub fn refuse_input(target: &Path, input: &Path) -> PyResult<()> {
     if same_file(input, target) {
         return Err(bad_option(format!(
             "{}: refusing to write over an input file",
             target.display()
         )));
     }
-    let dir = target
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = target
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "output".into());
-    let temp = dir.join(format!(".{name}.c3dcut-{}.tmp", std::process::id()));
-    let written = std::fs::File::create(&temp).and_then(|mut f| {
-        f.write_all(bytes)?;
-        f.sync_all()
-    });
-    let result = written.and_then(|()| std::fs::rename(&temp, target));
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&temp);
-        os_error(target, &e)
-    })
+    Ok(())
+}
+
+/// A write's I/O failure, named by the path it was writing.
+pub fn at_path(e: WriteError, target: &Path) -> WriteError {
+    match e {
+        WriteError::Io(source) => WriteError::Path {
+            path: target.to_path_buf(),
+            source,
+        },
+        other => other,
+    }
+}
+
+/// The Python exception for a failed write of what was read from `input`: the `OSError` of
+/// the system call for a path that could not be written, otherwise a `C3dError` saying why
+/// the file cannot be written so (an int16 overflow, a value DEC cannot hold …).
+pub fn write_error(py: Python<'_>, e: WriteError, input: &Path) -> PyErr {
+    match e {
+        WriteError::Path { path, source } => os_error(&path, &source),
+        other => c3d_error(py, format!("{}: {other}", input.display()), input, None),
+    }
 }
 
 /// Whether two paths name one existing file (same device and inode on Unix).

@@ -40,8 +40,8 @@ pub fn frame_numbers(
     file: &c3d::C3dFile<'_>,
     frames: FrameArg,
     path: &Path,
-) -> PyResult<(u32, u32)> {
-    let (f0, f1) = (i64::from(file.first_frame()), i64::from(file.last_frame()));
+) -> PyResult<(i64, i64)> {
+    let (f0, f1) = (file.first_frame(), file.last_frame());
     let (first, last) = match frames {
         None => (f0, f1),
         Some((a, b)) => (a.unwrap_or(f0), b.unwrap_or(f1)),
@@ -52,11 +52,7 @@ pub fn frame_numbers(
             path.display()
         )));
     }
-    // Both lie within the file's frames, which are u32 numbers.
-    Ok((
-        u32::try_from(first).unwrap_or(u32::MAX),
-        u32::try_from(last).unwrap_or(u32::MAX),
-    ))
+    Ok((first, last))
 }
 
 /// The frame indices (0-based) `frames` asks for.
@@ -73,5 +69,7 @@ pub fn frame_indices(
     }
     let (first, last) = frame_numbers(file, frames, path)?;
     let f0 = file.first_frame();
-    Ok((first - f0) as usize..(last - f0) as usize + 1)
+    // Both lie within the file's frames, so the differences are frame indices.
+    let index = |n: i64| usize::try_from(n - f0).unwrap_or(0);
+    Ok(index(first)..index(last) + 1)
 }
