@@ -97,3 +97,33 @@ def test_decoding_releases_the_gil(corpus):
         k = bisect.bisect_right(starts, t) - 1
         inside += k >= 0 and t < calls[k][1]
     assert inside >= 10, f"{inside} of {len(ticks)} ticks while {len(calls)} calls decoded"
+
+
+THREADED = """
+import hashlib, sys
+import c3dcut
+h = hashlib.sha256()
+for path in sys.argv[1:]:
+    f = c3dcut.open(path)
+    for a in (f.points(), f.residuals(), f.cameras(), f.analogs(), f.points(f.point_labels[::-1][:3], frames=(f.first_frame + 1, f.last_frame - 1))):
+        h.update(a.tobytes())
+print(h.hexdigest())
+"""
+
+
+@pytest.mark.parametrize("threads", ["2", "3", "7"])
+def test_threaded_decoding_gives_the_same_arrays(sample, corpus, threads):
+    """Large reads are decoded on several threads, each filling its frames' rows: forced
+    onto N threads for small files too (``C3DCUT_THREADS``), the arrays are those of one."""
+    import os
+    import subprocess
+    import sys
+
+    files = [sample, corpus / "gaitalytics-treadmill_events.c3d", corpus / "c3dorg-s17-128analogchannels.c3d"]
+
+    def digest(n):
+        env = dict(os.environ, C3DCUT_THREADS=n)
+        out = subprocess.run([sys.executable, "-c", THREADED, *map(str, files)], env=env, check=True, capture_output=True, text=True)
+        return out.stdout.strip()
+
+    assert digest(threads) == digest("1")
