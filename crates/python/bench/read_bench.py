@@ -6,7 +6,9 @@
 Each reader runs in a fresh subprocess (so that its peak memory is its own) on the file,
 which is read once first so that every reader finds it in the page cache:
 - c3dcut: ``c3dcut.open(p)``, then ``.points()`` (float32, NaN where invalid) and
-  ``.analogs()`` (float64, scaled), each timed, best of ``--repeat`` runs;
+  ``.analogs()`` (float64, scaled), each timed, best of ``--repeat`` runs; as it runs by
+  default (a read this large on every core, up to 4), and as ``c3dcut-1`` on one thread
+  (``C3DCUT_THREADS=1``), as the other two run;
 - ezc3d: ``ezc3d.c3d(p)``, which reads the points and analogs (float64) in one call;
 - py-c3d: ``c3d.Reader(f).read_frames()``, every frame stacked into the same two arrays.
 The ratios are the other reader's time over c3dcut's open + points + analogs. Peak memory
@@ -17,6 +19,7 @@ page cache, ``RssFile`` below), the others' are all their own allocations.
 
 import argparse
 import json
+import os
 import resource
 import subprocess
 import sys
@@ -85,7 +88,7 @@ def run_pyc3d(path, repeat):
     return {"total": t1 - t0}, base, pts.nbytes + an.nbytes, {"points": pts.shape, "analogs": an.shape}
 
 
-READERS = {"c3dcut": run_c3dcut, "ezc3d": run_ezc3d, "py-c3d": run_pyc3d}
+READERS = {"c3dcut": run_c3dcut, "c3dcut-1": run_c3dcut, "ezc3d": run_ezc3d, "py-c3d": run_pyc3d}
 
 
 def one(name, path, repeat):
@@ -110,7 +113,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("path", type=Path, nargs="?", default=Path("target/trial.c3d"))
     ap.add_argument("--repeat", type=int, default=3, help="c3dcut runs (the best is kept)")
-    ap.add_argument("--readers", default="c3dcut,ezc3d,py-c3d")
+    ap.add_argument("--readers", default="c3dcut,c3dcut-1,ezc3d,py-c3d")
     ap.add_argument("--one", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.one:
@@ -121,11 +124,15 @@ def main():
     size = args.path.stat().st_size / 1e6
     results = {}
     for name in args.readers.split(","):
+        # c3dcut-1: c3dcut decoding on one thread (its default for a large read is every
+        # core up to 4).
+        env = dict(os.environ, C3DCUT_THREADS="1") if name == "c3dcut-1" else None
         out = subprocess.run(
             [sys.executable, __file__, str(args.path), "--one", name, "--repeat", str(args.repeat)],
             check=True,
             capture_output=True,
             text=True,
+            env=env,
         )
         results[name] = json.loads(out.stdout.strip().splitlines()[-1])
     ours = results["c3dcut"]["times"]["total"]
@@ -137,11 +144,13 @@ def main():
             f"{name:8} {t:8.3f} {t / ours:9.1f} {r['peak_mb']:8.0f} {r['peak_mb'] - r['base_mb']:9.0f} "
             f"{r['rss_file_mb']:8.0f} {r['arrays_mb']:9.0f}"
         )
-    c = results["c3dcut"]["times"]
-    print(
-        f"c3dcut: open {c['open'] * 1e3:.1f} ms, points() {c['points'] * 1e3:.0f} ms, "
-        f"analogs() {c['analogs'] * 1e3:.0f} ms (best of {args.repeat})"
-    )
+    for name in ("c3dcut", "c3dcut-1"):
+        if name in results:
+            c = results[name]["times"]
+            print(
+                f"{name}: open {c['open'] * 1e3:.1f} ms, points() {c['points'] * 1e3:.0f} ms, "
+                f"analogs() {c['analogs'] * 1e3:.0f} ms (best of {args.repeat})"
+            )
     for name, r in results.items():
         print(f"  {name}: {r['shape']}")
 
