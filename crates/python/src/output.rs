@@ -1,0 +1,71 @@
+//! Writing outputs as the CLI writes them: through `c3d::write::AtomicFile` (beside the
+//! target under a temporary name, renamed into place once whole), never over the input.
+
+use std::path::Path;
+
+use pyo3::prelude::*;
+
+use c3d::write::SaveOptions;
+use c3d::WriteError;
+
+use crate::error::{bad_option, c3d_error, os_error};
+
+/// How `crop` and `convert` save: an existing output is replaced (as Python's own writers
+/// do), synced before the rename.
+pub fn replace() -> SaveOptions {
+    SaveOptions::new().overwrite(true)
+}
+
+/// Refuses an output that is the input file itself.
+///
+/// # Errors
+/// `ValueError` in the CLI's words when `target` names the file `input`.
+pub fn refuse_input(target: &Path, input: &Path) -> PyResult<()> {
+    if same_file(input, target) {
+        return Err(bad_option(format!(
+            "{}: refusing to write over an input file",
+            target.display()
+        )));
+    }
+    Ok(())
+}
+
+/// A write's I/O failure, named by the path it was writing.
+pub fn at_path(e: WriteError, target: &Path) -> WriteError {
+    match e {
+        WriteError::Io(source) => WriteError::Path {
+            path: target.to_path_buf(),
+            source,
+        },
+        other => other,
+    }
+}
+
+/// The Python exception for a failed write of what was read from `input`: the `OSError` of
+/// the system call for a path that could not be written, otherwise a `C3dError` saying why
+/// the file cannot be written so (an int16 overflow, a value DEC cannot hold …).
+pub fn write_error(py: Python<'_>, e: WriteError, input: &Path) -> PyErr {
+    match e {
+        WriteError::Path { path, source } => os_error(&path, &source),
+        other => c3d_error(py, format!("{}: {other}", input.display()), input, None),
+    }
+}
+
+/// Whether two paths name one existing file (same device and inode on Unix).
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(ma), Ok(mb)) => {
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::MetadataExt;
+                ma.dev() == mb.dev() && ma.ino() == mb.ino()
+            }
+            #[cfg(not(unix))]
+            {
+                let _ = (ma, mb);
+                std::fs::canonicalize(a).ok() == std::fs::canonicalize(b).ok()
+            }
+        }
+        _ => false,
+    }
+}
