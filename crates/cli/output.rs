@@ -234,25 +234,7 @@ fn save_error(e: c3d::WriteError) -> CliError {
 /// Whether something already has the name `path` (a file, a folder, or a link, even one that
 /// points nowhere): what an output refuses to replace without `--force`.
 pub use c3d::write::occupied;
-
-/// Whether two paths name one file: the same device and inode (so hard links and symbolic
-/// links count too), two `stat` calls rather than resolving both paths.
-#[cfg(unix)]
-fn same_file(a: &Path, b: &Path) -> bool {
-    use std::os::unix::fs::MetadataExt;
-    match (std::fs::metadata(a), std::fs::metadata(b)) {
-        (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
-        _ => false,
-    }
-}
-
-#[cfg(not(unix))]
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
-        (Ok(x), Ok(y)) => x == y,
-        _ => false,
-    }
-}
+use c3d::write::same_file;
 
 /// Writes one line of diagnostics to stderr with the `c3dcut: ` prefix.
 pub fn diag(err: &mut dyn Write, msg: impl fmt::Display) {

@@ -139,7 +139,7 @@ fn write_files(
         .collect()
 }
 
-use c3d::write::occupied;
+use c3d::write::{occupied, same_file};
 
 /// Refuses a target that is the input file (an existing target only: one `stat` per output).
 fn refuse_input(target: &Path, input: Option<&Path>) -> Result<(), CutError> {
@@ -149,22 +149,4 @@ fn refuse_input(target: &Path, input: Option<&Path>) -> Result<(), CutError> {
         });
     }
     Ok(())
-}
-
-/// Whether two paths name one file (the same device and inode, so links count too).
-#[cfg(unix)]
-fn same_file(a: &Path, b: &Path) -> bool {
-    use std::os::unix::fs::MetadataExt;
-    match (std::fs::metadata(a), std::fs::metadata(b)) {
-        (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
-        _ => false,
-    }
-}
-
-#[cfg(not(unix))]
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
-        (Ok(x), Ok(y)) => x == y,
-        _ => false,
-    }
 }

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use pyo3::prelude::*;
 
-use c3d::write::SaveOptions;
+use c3d::write::{same_file, SaveOptions};
 use c3d::WriteError;
 
 use crate::error::{bad_option, c3d_error, os_error};
@@ -48,24 +48,5 @@ pub fn write_error(py: Python<'_>, e: WriteError, input: &Path) -> PyErr {
     match e {
         WriteError::Path { path, source } => os_error(&path, &source),
         other => c3d_error(py, format!("{}: {other}", input.display()), input, None),
-    }
-}
-
-/// Whether two paths name one existing file (same device and inode on Unix).
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (std::fs::metadata(a), std::fs::metadata(b)) {
-        (Ok(ma), Ok(mb)) => {
-            #[cfg(unix)]
-            {
-                use std::os::unix::fs::MetadataExt;
-                ma.dev() == mb.dev() && ma.ino() == mb.ino()
-            }
-            #[cfg(not(unix))]
-            {
-                let _ = (ma, mb);
-                std::fs::canonicalize(a).ok() == std::fs::canonicalize(b).ok()
-            }
-        }
-        _ => false,
     }
 }

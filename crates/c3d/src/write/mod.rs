@@ -17,7 +17,7 @@ use crate::spec::{self, MAX_GROUP_ID};
 pub use options::{LongFrames, WriteOptions};
 use plan::Plan;
 
-pub use atomic::{occupied, AtomicFile, SaveOptions};
+pub use atomic::{occupied, same_file, AtomicFile, SaveOptions};
 
 mod atomic;
 pub mod edit;
