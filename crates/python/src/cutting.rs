@@ -3,15 +3,15 @@
 
 use std::path::{Path, PathBuf};
 
-use pyo3::exceptions::{PyFileExistsError, PyValueError};
 use pyo3::prelude::*;
 
-use c3d_cut::{CutError, CutOptions, FrameWindow, PhaseFiles, SignalSpec};
+use c3d_cut::{CutError, CutOptions, CutReport, CutWarning, FrameWindow, PhaseFiles, SignalSpec};
 use motion_phases::{Boundary, Config, Method, RobustOptions};
 
-use crate::error::{bad_option, c3d_error, os_error};
-use crate::file::Parsed;
-use crate::select::FrameArg;
+use crate::error::{bad_option, cut_error};
+use crate::parsed::Parsed;
+use crate::select::{FrameArg, Frames};
+use crate::warn;
 
 /// The robust method's tuning, as `cut`'s keyword arguments give it.
 pub struct Robust {
@@ -94,7 +94,9 @@ impl CutCall {
                 )))
             }
         };
-        let frames = self.frames.map(|(first, last)| FrameWindow { first, last });
+        let frames = self
+            .frames
+            .map(|Frames(first, last)| FrameWindow { first, last });
         Ok(CutOptions {
             signal,
             marker: self.marker.clone(),
@@ -114,43 +116,26 @@ pub struct Output {
     pub skip_flagged: bool,
 }
 
-/// The Python exception for a cut's error, prefixed with the input's path unless the error
-/// names its output (as the CLI reports it).
-pub fn cut_error(py: Python<'_>, e: CutError, path: &Path) -> PyErr {
-    let prefixed = |e: &CutError| {
-        if e.names_path() {
-            e.to_string()
-        } else {
-            format!("{}: {e}", path.display())
-        }
-    };
-    match &e {
-        CutError::Read(source) => c3d_error(py, prefixed(&e), path, source.offset()),
-        CutError::Write(_) => c3d_error(py, prefixed(&e), path, None),
-        CutError::Exists { .. } => PyFileExistsError::new_err(prefixed(&e)),
-        CutError::OutDir { dir, source } => os_error(dir, source),
-        CutError::Output { path: out, source } => os_error(out, source),
-        CutError::UnknownName(unknown) => PyValueError::new_err(format!(
-            "{}: {}",
-            path.display(),
-            unknown.message(Some(&hint(unknown.kind.is_analog())))
-        )),
-        _ => PyValueError::new_err(prefixed(&e)),
+/// The report's warnings start with the file's own, as `c3dcut info` lists them, and its
+/// total duration is never -0.0 (the sum of no phase).
+fn with_read_warnings(report: &mut CutReport, file: &c3d::C3dFile<'_>) {
+    let read: Vec<CutWarning> = file
+        .warnings()
+        .iter()
+        .map(|w| CutWarning {
+            code: w.code.as_str().to_string(),
+            message: w.message.clone(),
+            offset: w.offset,
+        })
+        .collect();
+    if !report.warnings.starts_with(&read) {
+        report.warnings.splice(0..0, read);
     }
-}
-
-/// How to list the labels from Python, after an unknown name's closest labels.
-fn hint(analog: bool) -> String {
-    let what = if analog {
-        "analog_labels"
-    } else {
-        "point_labels"
-    };
-    format!("c3dcut.open(path).{what} lists them")
+    report.totals.duration_s += 0.0;
 }
 
 /// Cuts the file at `path` and returns its report as JSON text (the CLI's `--json`), with
-/// the phase files written when `output` says where.
+/// the phase files written when `output` says where; the file's warnings are emitted first.
 pub fn run(
     py: Python<'_>,
     path: &Path,
@@ -162,10 +147,12 @@ pub fn run(
     let parsed = py
         .detach(|| Parsed::open(path, populate))
         .map_err(|e| crate::error::open_error(py, e))?;
+    warn::emit(py, path, parsed.file().warnings())?;
     let json = py.detach(|| -> Result<Result<String, serde_json::Error>, CutError> {
         let file = parsed.file();
         let mut report = c3d_cut::cut(file, &options)?;
         report.file = path.display().to_string();
+        with_read_warnings(&mut report, file);
         if let Some(out) = output {
             let how = PhaseFiles {
                 stem: c3d_cut::files::stem(path),

@@ -1,12 +1,17 @@
 //! Rust errors as Python exceptions: `C3dError` (a `ValueError`) with `.path` and `.offset` for
 //! a file that is not readable C3D, the `OSError` subclass that the system's error number
-//! names (`FileNotFoundError`, `PermissionError` …) for a file that cannot be opened, and
-//! `ValueError` with the CLI's wording for a bad option.
+//! names (`FileNotFoundError`, `PermissionError` …) for a file that cannot be opened,
+//! `FileExistsError` for an output that exists, and `ValueError` for a bad argument, each in
+//! Python's words (`context="Right"`, `pass force=True`; see [`crate::words`]).
 
 use std::path::Path;
 
-use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::exceptions::{PyFileExistsError, PyOSError, PyValueError};
 use pyo3::prelude::*;
+
+use c3d_cut::CutError;
+
+use crate::words;
 
 pyo3::create_exception!(
     c3dcut,
@@ -20,7 +25,7 @@ pyo3::create_exception!(
 
 /// A `C3dError` with its message, path and byte offset.
 pub fn c3d_error(py: Python<'_>, message: String, path: &Path, offset: Option<u64>) -> PyErr {
-    let err = C3dError::new_err(message);
+    let err = C3dError::new_err(words::python(&message));
     let value = err.value(py);
     // Setting attributes on a fresh exception instance cannot fail but for memory; the
     // exception is still raised then, without them (the class has `None` defaults).
@@ -39,7 +44,7 @@ pub fn open_error(py: Python<'_>, e: c3d::OpenError) -> PyErr {
             &path,
             source.offset(),
         ),
-        other => PyValueError::new_err(other.to_string()),
+        other => bad_option(other.to_string()),
     }
 }
 
@@ -61,7 +66,35 @@ fn strerror(e: &std::io::Error) -> String {
     }
 }
 
-/// A bad option: `ValueError` with the message as given.
+/// A bad argument: `ValueError` with the message in Python's words.
 pub fn bad_option(message: impl Into<String>) -> PyErr {
-    PyValueError::new_err(message.into())
+    PyValueError::new_err(words::python(&message.into()))
+}
+
+/// An output that exists: `FileExistsError('out.c3d: already exists (pass force=True to
+/// overwrite)')`.
+pub fn exists_error(path: &Path) -> PyErr {
+    PyFileExistsError::new_err(format!(
+        "{}: already exists (pass force=True to overwrite)",
+        path.display()
+    ))
+}
+
+/// The Python exception for a cut's error (or a name lookup's), prefixed with the input's
+/// path unless the error names its own (an output, a folder), in Python's words.
+pub fn cut_error(py: Python<'_>, e: CutError, path: &Path) -> PyErr {
+    let text = words::cut_error(&e);
+    let prefixed = if e.names_path() {
+        text
+    } else {
+        format!("{}: {text}", path.display())
+    };
+    match e {
+        CutError::Read(source) => c3d_error(py, prefixed, path, source.offset()),
+        CutError::Write(_) => c3d_error(py, prefixed, path, None),
+        CutError::Exists { path: out } => exists_error(&out),
+        CutError::OutDir { dir, source } => os_error(&dir, &source),
+        CutError::Output { path: out, source } => os_error(&out, &source),
+        _ => bad_option(prefixed),
+    }
 }

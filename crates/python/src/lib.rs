@@ -3,11 +3,18 @@
 //! `__init__.pyi` documents the Python API.
 
 mod cutting;
+mod decode;
 mod error;
 mod file;
 mod lookup;
 mod output;
+mod parsed;
 mod select;
+mod stamp;
+mod summary;
+mod values;
+mod warn;
+mod words;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -17,11 +24,15 @@ use pyo3::prelude::*;
 use c3d::{Processor, Storage};
 
 use crate::error::{bad_option, C3dError};
-use crate::file::{File, Parsed};
+use crate::file::File;
+use crate::parsed::Parsed;
 use crate::select::{frame_numbers, FrameArg};
+use crate::warn::C3dWarning;
 
 /// Maps the C3D file at ``path`` (``str`` or ``os.PathLike``), reads its header and
 /// parameters, and returns a :class:`C3dFile`. Frames are decoded later, when asked for.
+/// Each of the file's warnings (``C3dFile.warnings``) is emitted once as a
+/// :class:`C3dWarning`.
 ///
 /// Raises ``FileNotFoundError`` (or another ``OSError``) when the file cannot be opened and
 /// :class:`C3dError` when it is not a readable C3D file.
@@ -32,7 +43,18 @@ use crate::select::{frame_numbers, FrameArg};
 /// (2500, 100.0)
 #[pyfunction]
 fn open(py: Python<'_>, path: PathBuf) -> PyResult<File> {
-    File::open(py, path)
+    let file = File::open(py, path)?;
+    warn::emit(py, file.path(), file.parsed()?.file().warnings())?;
+    Ok(file)
+}
+
+/// Opens `path` for `crop` or `convert` (every page mapped at once) and emits its warnings.
+fn open_input(py: Python<'_>, path: &std::path::Path) -> PyResult<Parsed> {
+    let parsed = py
+        .detach(|| Parsed::open(path, true))
+        .map_err(|e| error::open_error(py, e))?;
+    warn::emit(py, path, parsed.file().warnings())?;
+    Ok(parsed)
 }
 
 /// The processor a `convert` call names, in the CLI's words.
@@ -68,24 +90,31 @@ fn storage_arg(name: Option<&str>) -> PyResult<Option<Storage>> {
 /// (inclusive, numbered as in the file; ``None`` at either end is the file's first or last
 /// frame), byte for byte: the frame records are copied, not re-encoded, and the header,
 /// parameters and events are brought in line. The output is written under a temporary name
-/// and renamed into place; an existing ``out`` is replaced, the input never.
+/// and renamed into place; an existing ``out`` raises ``FileExistsError`` unless
+/// ``force=True``; the input is never written. The input's warnings are emitted as for
+/// :func:`open`.
 ///
 /// >>> import c3dcut
 /// >>> c3dcut.crop("samples/rowing.c3d", "part.c3d", (100, 199))
 /// >>> c3dcut.open("part.c3d").frame_count
 /// 100
 #[pyfunction]
-fn crop(py: Python<'_>, path: PathBuf, out: PathBuf, frames: FrameArg) -> PyResult<()> {
-    let parsed = py
-        .detach(|| Parsed::open(&path, true))
-        .map_err(|e| error::open_error(py, e))?;
+#[pyo3(signature = (path, out, frames, *, force=false))]
+fn crop(
+    py: Python<'_>,
+    path: PathBuf,
+    out: PathBuf,
+    frames: FrameArg,
+    force: bool,
+) -> PyResult<()> {
+    let parsed = open_input(py, &path)?;
     let file = parsed.file();
     let (first, last) = frame_numbers(file, frames, &path)?;
     output::refuse_input(&out, &path)?;
     py.detach(|| {
         let mut editor = c3d::Editor::new(file);
         editor.crop(first..=last).map_err(Err)?;
-        editor.write_to_path(&out, output::replace()).map_err(Ok)
+        editor.write_to_path(&out, output::save(force)).map_err(Ok)
     })
     .map_err(|e| match e {
         Err(range) => bad_option(format!("{}: {range}", path.display())),
@@ -97,38 +126,38 @@ fn crop(py: Python<'_>, path: PathBuf, out: PathBuf, frames: FrameArg) -> PyResu
 /// ``"intel"``, ``"dec"`` or ``"mips"``) and/or sample storage (``storage``: ``"int16"`` or
 /// ``"float32"``); what is not given stays as it is. With neither, the file is copied
 /// through the byte-preserving editor. Written under a temporary name and renamed into
-/// place; an existing ``out`` is replaced, the input never.
+/// place; an existing ``out`` raises ``FileExistsError`` unless ``force=True``; the input is
+/// never written. The input's warnings are emitted as for :func:`open`.
 ///
 /// >>> import c3dcut
 /// >>> c3dcut.convert("samples/rowing.c3d", "rowing_dec.c3d", processor="dec")
 /// >>> c3dcut.open("rowing_dec.c3d").processor
 /// 'dec'
 #[pyfunction]
-#[pyo3(signature = (path, out, processor=None, storage=None))]
+#[pyo3(signature = (path, out, processor=None, storage=None, *, force=false))]
 fn convert(
     py: Python<'_>,
     path: PathBuf,
     out: PathBuf,
     processor: Option<String>,
     storage: Option<String>,
+    force: bool,
 ) -> PyResult<()> {
     let processor = processor_arg(processor.as_deref())?;
     let storage = storage_arg(storage.as_deref())?;
-    let parsed = py
-        .detach(|| Parsed::open(&path, true))
-        .map_err(|e| error::open_error(py, e))?;
+    let parsed = open_input(py, &path)?;
     let file = parsed.file();
     output::refuse_input(&out, &path)?;
     py.detach(|| {
         if processor.is_none() && storage.is_none() {
-            c3d::Editor::new(file).write_to_path(&out, output::replace())
+            c3d::Editor::new(file).write_to_path(&out, output::save(force))
         } else {
             let options = c3d::WriteOptions::new(
                 processor.unwrap_or(file.processor()),
                 storage.unwrap_or(file.storage()),
             );
             let model = c3d::C3d::from_file(file);
-            let mut target = c3d::write::AtomicFile::create(&out, output::replace())?;
+            let mut target = c3d::write::AtomicFile::create(&out, output::save(force))?;
             let mut w = std::io::BufWriter::new(target.file()?);
             c3d::write::to_writer(&mut w, &model, &options)
                 .and_then(|()| w.flush().map_err(c3d::WriteError::Io))
@@ -155,8 +184,12 @@ fn convert(
 /// written only into ``out_dir`` (one C3D file per phase, as ``cut -o DIR`` writes them;
 /// ``force=True`` replaces existing ones, ``skip_flagged=True`` leaves flagged phases out).
 ///
-/// Raises ``ValueError`` (or ``TypeError``) for a bad option, with the CLI's wording, and as
-/// :func:`open` does for the file.
+/// ``warnings`` in the result starts with the file's own (``code``, ``message``, ``offset``,
+/// as ``C3dFile.warnings`` lists them), each also emitted as a :class:`C3dWarning`.
+///
+/// Raises ``ValueError`` for a bad option and ``TypeError`` for a value of the wrong type,
+/// naming the keyword arguments, ``FileExistsError`` for a phase file that exists (unless
+/// ``force=True``), and as :func:`open` does for the file.
 ///
 /// >>> import c3dcut
 /// >>> r = c3dcut.cut("samples/rowing.c3d", "LFIN", "ERGO")
@@ -228,7 +261,14 @@ fn _c3dcut(m: &Bound<'_, PyModule>) -> PyResult<()> {
     error.setattr("path", py.None())?;
     error.setattr("offset", py.None())?;
     m.add("C3dError", error)?;
+    let warning = py.get_type::<C3dWarning>();
+    warning.setattr("code", "")?;
+    warning.setattr("path", "")?;
+    warning.setattr("offset", py.None())?;
+    m.add("C3dWarning", warning)?;
     m.add_class::<File>()?;
+    m.add_function(wrap_pyfunction!(file::_reopen, m)?)?;
+    m.add_function(wrap_pyfunction!(summary::summary_rows, m)?)?;
     m.add_function(wrap_pyfunction!(open, m)?)?;
     m.add_function(wrap_pyfunction!(crop, m)?)?;
     m.add_function(wrap_pyfunction!(convert, m)?)?;

@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 
 use c3d_cut::lookup::{self, NameKind};
 
-use crate::cutting::cut_error;
+use crate::error::cut_error;
 
 /// The indices of the markers `names` names, or of every marker for `None`.
 ///

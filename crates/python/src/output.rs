@@ -1,5 +1,6 @@
 //! Writing outputs as the CLI writes them: through `c3d::write::AtomicFile` (beside the
-//! target under a temporary name, renamed into place once whole), never over the input.
+//! target under a temporary name, renamed into place once whole), never over the input, and
+//! over an existing output only with `force=True`.
 
 use std::path::Path;
 
@@ -8,12 +9,11 @@ use pyo3::prelude::*;
 use c3d::write::{same_file, SaveOptions};
 use c3d::WriteError;
 
-use crate::error::{bad_option, c3d_error, os_error};
+use crate::error::{bad_option, c3d_error, exists_error, os_error};
 
-/// How `crop` and `convert` save: an existing output is replaced (as Python's own writers
-/// do), synced before the rename.
-pub fn replace() -> SaveOptions {
-    SaveOptions::new().overwrite(true)
+/// How `crop` and `convert` save: an existing output is replaced only with `force=True`.
+pub fn save(force: bool) -> SaveOptions {
+    SaveOptions::new().overwrite(force)
 }
 
 /// Refuses an output that is the input file itself.
@@ -47,6 +47,7 @@ pub fn at_path(e: WriteError, target: &Path) -> WriteError {
 pub fn write_error(py: Python<'_>, e: WriteError, input: &Path) -> PyErr {
     match e {
         WriteError::Path { path, source } => os_error(&path, &source),
+        WriteError::Exists { path } => exists_error(&path),
         other => c3d_error(py, format!("{}: {other}", input.display()), input, None),
     }
 }

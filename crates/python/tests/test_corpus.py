@@ -8,8 +8,12 @@ import json
 import math
 
 import numpy as np
+import pytest
 
 import c3dcut
+
+# The corpus holds files with vendor quirks: their warnings are expected here.
+pytestmark = pytest.mark.filterwarnings("ignore::c3dcut.C3dWarning")
 
 SCALARS = [
     "first_frame",

@@ -72,7 +72,7 @@ def test_cut_writes_the_phase_files_the_cli_writes(cli, sample, tmp_path):
         assert (ours_dir / name).read_bytes() == (cli_dir / name).read_bytes(), name
     first = c3dcut.open(ours_dir / names[0])
     assert (first.first_frame, first.last_frame) == (105, 356)
-    with pytest.raises(FileExistsError, match="already exists"):
+    with pytest.raises(FileExistsError, match=r"already exists \(pass force=True to overwrite\)$"):
         c3dcut.cut(sample, "LFIN", "ERGO", out_dir=ours_dir)
     c3dcut.cut(sample, "LFIN", "ERGO", out_dir=ours_dir, force=True)
 
@@ -95,7 +95,7 @@ def test_cut_errors_have_the_cli_wording(sample):
         c3dcut.cut(sample, "LFIN", "ERGO", at_events="Catch", hysteresis=0.1)
     with pytest.raises(ValueError, match="'context' needs 'at_events'"):
         c3dcut.cut(sample, "LFIN", "ERGO", context="Left")
-    with pytest.raises(ValueError, match="needs --reference"):
+    with pytest.raises(ValueError, match=r'signal="distance" needs reference= \(the static reference marker\)$'):
         c3dcut.cut(sample, "LFIN")
     with pytest.raises(ValueError, match="invalid value 'angle' for 'signal'"):
         c3dcut.cut(sample, "LFIN", "ERGO", signal="angle")

@@ -18,7 +18,7 @@ def test_point_data_views_the_map_without_copying(float_file):
     a, b = f.point_data(), f.point_data()
     assert a.shape == (f.frame_count, len(f.point_labels), 4) and a.dtype == np.float32
     assert np.shares_memory(a, b), "two views of one map"
-    assert a.base is f, "the array keeps the file (and its map) alive"
+    assert a.base is not None and a.base is not f, "the array keeps the map alive, not the file object"
     assert not a.flags.writeable and not a.flags.owndata
     with pytest.raises(ValueError):
         a[0, 0, 0] = 1.0

@@ -57,7 +57,9 @@ def test_points_shape_dtype_and_selection(sample):
     assert two.shape == (100, 2, 3)
     np.testing.assert_array_equal(two[:, 0], pts[99:199, 2])
     np.testing.assert_array_equal(two[:, 1], pts[99:199, 0])
-    np.testing.assert_array_equal(f.points("SEAT"), pts[:, 3:4])
+    # A bare name drops the name axis; a list keeps it.
+    np.testing.assert_array_equal(f.points("SEAT"), pts[:, 3])
+    np.testing.assert_array_equal(f.points(["SEAT"]), pts[:, 3:4])
     assert f.points(frames=(None, 10)).shape == (10, 4, 3)
     assert f.points(frames=(2491, None)).shape == (10, 4, 3)
 
@@ -101,7 +103,8 @@ def test_analogs_are_scaled_as_the_cli_export_scales_them(cli, sample):
     # The CLI prints the float32 nearest each value (scales are stored as float32).
     np.testing.assert_array_equal(a[0].astype(np.float32), theirs)
     part = f.analogs("FORCE", frames=(11, 20))
-    np.testing.assert_array_equal(part, a[:, 100:200])
+    np.testing.assert_array_equal(part, a[0, 100:200])
+    np.testing.assert_array_equal(f.analogs(["FORCE"], frames=(11, 20)), a[:, 100:200])
 
 
 def test_crop_keeps_the_frames_and_their_numbers(sample, tmp_path):

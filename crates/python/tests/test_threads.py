@@ -8,6 +8,9 @@ import pytest
 
 import c3dcut
 
+# A pool over the corpus: its files' vendor quirks are expected warnings here.
+pytestmark = pytest.mark.filterwarnings("ignore::c3dcut.C3dWarning")
+
 
 @pytest.fixture
 def folder(sample, tmp_path):
@@ -102,6 +105,7 @@ def test_decoding_releases_the_gil(corpus):
 THREADED = """
 import hashlib, sys
 import c3dcut
+
 h = hashlib.sha256()
 for path in sys.argv[1:]:
     f = c3dcut.open(path)
