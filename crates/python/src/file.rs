@@ -198,7 +198,7 @@ impl File {
         this.parsed()?;
         let reopen = py.import("c3dcut._c3dcut")?.getattr("_reopen")?;
         let s = &this.stamp;
-        let args = (s.path.clone(), s.size, s.mtime_ns);
+        let args = (s.path.as_os_str(), s.size, s.mtime_ns);
         PyTuple::new(py, [reopen, args.into_pyobject(py)?.into_any()])
     }
 
@@ -352,8 +352,9 @@ impl File {
     /// on the file's clock: the ``time`` column of ``c3dcut export --analog``, aligned with
     /// the columns of ``analogs(frames=...)``. Arguments as for ``frame_numbers``.
     ///
-    /// >>> c3dcut.open("samples/rowing.c3d").analog_times(frames=(1, 1))
-    /// array([0.   , 0.001, 0.002, 0.003, 0.004, 0.005, 0.006, 0.007, 0.008, 0.009])
+    /// >>> t = c3dcut.open("samples/rowing.c3d").analog_times(frames=(2, 3))
+    /// >>> t.shape, float(t[0]), float(t[-1])
+    /// ((20,), 0.01, 0.029)
     #[pyo3(signature = (frames=None))]
     fn analog_times<'py>(
         &self,

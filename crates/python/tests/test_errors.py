@@ -1,5 +1,7 @@
 """Errors: the exception types and the CLI's wording."""
 
+import re
+
 import pytest
 
 import c3dcut
@@ -83,3 +85,119 @@ def test_never_writes_over_its_input(sample, tmp_path):
         c3dcut.crop(copy, copy, (1, 10))
     assert copy.read_bytes() == sample.read_bytes()
     assert list(tmp_path.iterdir()) == [copy], "no temporary file left behind"
+
+
+WALK = "gaitalytics-treadmill_events.c3d"
+
+
+def error_paths(sample, tmp_path, walk):
+    """Calls that must raise, each with the exception type it must raise."""
+    f = c3dcut.open(sample)
+    closed = c3dcut.open(sample)
+    closed.close()
+    exists = tmp_path / "exists.c3d"
+    exists.write_bytes(b"")
+    not_c3d = tmp_path / "notes.c3d"
+    not_c3d.write_bytes(b"x" * 600)
+    S = sample
+    return [
+        (FileNotFoundError, lambda: c3dcut.open(tmp_path / "missing.c3d")),
+        (c3dcut.C3dError, lambda: c3dcut.open(not_c3d)),
+        (TypeError, lambda: c3dcut.open(42)),
+        (TypeError, lambda: f.points(5)),
+        (TypeError, lambda: f.points([5])),
+        (TypeError, lambda: f.points(frames=5)),
+        (TypeError, lambda: f.points(frames=(1, "a"))),
+        (TypeError, lambda: f.analogs(3.0)),
+        (TypeError, lambda: f.times(frames=[1, 2, 3])),
+        (ValueError, lambda: f.points("NOPE")),
+        (ValueError, lambda: f.residuals(["LFIN", "LFNI"])),
+        (ValueError, lambda: f.analogs("FZ")),
+        (ValueError, lambda: f.points(frames=(0, 10))),
+        (ValueError, lambda: f.analog_times(frames=(20, 10))),
+        (ValueError, lambda: c3dcut.open(sample).point_data()),
+        (ValueError, lambda: closed.points()),
+        (ValueError, lambda: closed.frame_count),
+        (FileExistsError, lambda: c3dcut.crop(S, exists, (1, 10))),
+        (FileExistsError, lambda: c3dcut.convert(S, exists, storage="float32")),
+        (ValueError, lambda: c3dcut.crop(S, S, (1, 10), force=True)),
+        (ValueError, lambda: c3dcut.crop(S, tmp_path / "o.c3d", (10, 1))),
+        (ValueError, lambda: c3dcut.convert(S, tmp_path / "o.c3d", processor="vax")),
+        (ValueError, lambda: c3dcut.convert(S, tmp_path / "o.c3d", storage="float64")),
+        (ValueError, lambda: c3dcut.cut(S, "LFIM", "ERGO")),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGA")),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN")),
+        (ValueError, lambda: c3dcut.cut(S, signal="speed")),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", signal="planar:xy")),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", signal="angle")),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", signal="analog:")),
+        (ValueError, lambda: c3dcut.cut(S, signal="analog:FZ")),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", method="fast")),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", boundary="mid")),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", method="paper", lowpass=5.0)),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", at_events="Catch", hysteresis=0.1)),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", at_events="Catch", method="paper")),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", context="Left")),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", min_phase=-1.0)),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", lowpass=-1.0)),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", max_gap=-1.0)),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", hysteresis=5.0)),
+        (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", frames=(0, 10))),
+        (TypeError, lambda: c3dcut.cut(S, "LFIN", "ERGO", frames=5)),
+        (TypeError, lambda: c3dcut.cut(S, 5)),
+        (TypeError, lambda: c3dcut.cut(S, "LFIN", "ERGO", smooth=3)),
+        (ValueError, lambda: c3dcut.cut(walk, "LHEE", signal="y", at_events="Foot Strike")),
+        (ValueError, lambda: c3dcut.cut(walk, at_events="Left Foot Strike", context="Right")),
+        (TypeError, lambda: c3dcut.summary_rows(5)),
+    ]
+
+
+def test_no_message_names_a_cli_option(sample, tmp_path, corpus):
+    """Python's errors name keyword arguments (``context="Right"``, ``pass force=True``),
+    never a CLI option (``--context``)."""
+    messages = []
+    for kind, call in error_paths(sample, tmp_path, corpus / WALK):
+        with pytest.raises(kind) as e:
+            call()
+        messages.append(str(e.value))
+    cli_words = [m for m in messages if re.search(r"--[A-Za-z]", m)]
+    assert cli_words == [], cli_words
+    assert len(messages) >= 45
+
+
+def test_the_errors_name_the_keywords(sample, tmp_path, corpus):
+    walk = corpus / WALK
+    with pytest.raises(ValueError, match=r'^.*: the "Foot Strike" events have 2 contexts: Right ×11, Left ×11; choose one: context="Right", or at_events="Right Foot Strike"$'):
+        c3dcut.cut(walk, "LHEE", signal="y", at_events="Foot Strike")
+    with pytest.raises(ValueError, match=r'at_events="Left Foot Strike" names the context "Left", but context="Right"$'):
+        c3dcut.cut(walk, at_events="Left Foot Strike", context="Right")
+    with pytest.raises(ValueError, match=r": min_phase=-1 is invalid: expected >= 0$"):
+        c3dcut.cut(sample, "LFIN", "ERGO", min_phase=-1.0)
+    with pytest.raises(ValueError, match=r": max_gap=-1 is invalid"):
+        c3dcut.cut(sample, "LFIN", "ERGO", max_gap=-1.0)
+    with pytest.raises(ValueError, match=r'signal="speed" needs marker= \(the moving marker\)$'):
+        c3dcut.cut(sample, signal="speed")
+    out = tmp_path / "o.c3d"
+    c3dcut.crop(sample, out, (1, 10))
+    with pytest.raises(FileExistsError, match=r"^" + re.escape(f"{out}: already exists (pass force=True to overwrite)") + "$"):
+        c3dcut.crop(sample, out, (1, 10))
+
+
+def test_wrong_types_say_what_was_expected(sample):
+    """The message says what was expected; PyO3 adds the argument's name as a note
+    (``while processing 'markers'``), which pytest's ``match`` also sees."""
+    f = c3dcut.open(sample)
+    with pytest.raises(TypeError, match=r"^expected a name \(str\) or a list of names \(list of str\), got int") as e:
+        f.points(5)
+    assert e.value.__notes__ == ["while processing 'markers'"]
+    with pytest.raises(TypeError, match=r"got a list holding int"):
+        f.cameras(["LFIN", 2])
+    with pytest.raises(TypeError, match=r"^expected \(first, last\): a tuple of two frame numbers \(int or None\), got int"):
+        f.analogs(frames=5)
+    with pytest.raises(TypeError, match=r"got str at position 1"):
+        f.times(frames=(1, "10"))
+    with pytest.raises(TypeError, match=r"got tuple"):
+        f.frame_numbers(frames=(1, 2, 3))
+    # Lists are pairs too, as are None at either end.
+    assert f.points("LFIN", frames=[1, 10]).shape == (10, 3)
+    assert f.points("LFIN", frames=(None, 10)).shape == (10, 3)

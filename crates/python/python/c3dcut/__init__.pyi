@@ -1,30 +1,63 @@
 """Type stubs for c3dcut: fast C3D files in numpy, and the cut into phases."""
 
 import os
-from typing import Any, Dict, List, Optional, Sequence, Tuple, TypedDict, Union
+from types import TracebackType
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Type, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
+
+from ._types import AtEvents as AtEvents
+from ._types import Boundary as Boundary
+from ._types import ComparedPhase as ComparedPhase
+from ._types import Comparison as Comparison
+from ._types import CutResult as CutResult
+from ._types import Event as Event
+from ._types import FileEvent as FileEvent
+from ._types import FileWarning as FileWarning
+from ._types import FrameRange as FrameRange
+from ._types import Phase as Phase
+from ._types import PhaseEvent as PhaseEvent
+from ._types import PhaseFlag as PhaseFlag
+from ._types import PhaseLocal as PhaseLocal
+from ._types import PhaseSpread as PhaseSpread
+from ._types import Spread as Spread
+from ._types import SummaryRow as SummaryRow
+from ._types import Totals as Totals
+
 __version__: str
+__all__ = [
+    "AtEvents",
+    "Boundary",
+    "C3dError",
+    "C3dFile",
+    "C3dWarning",
+    "ComparedPhase",
+    "Comparison",
+    "CutResult",
+    "Event",
+    "FileEvent",
+    "FileWarning",
+    "FrameRange",
+    "Phase",
+    "PhaseEvent",
+    "PhaseFlag",
+    "PhaseLocal",
+    "PhaseSpread",
+    "Spread",
+    "SummaryRow",
+    "Totals",
+    "__version__",
+    "convert",
+    "crop",
+    "cut",
+    "open",
+    "summary_rows",
+]
 
-StrPath = Union[str, "os.PathLike[str]"]
-#: ``(first, last)``, inclusive, numbered as in the file; ``None`` is the file's first or last.
-FrameRange = Tuple[Optional[int], Optional[int]]
-Names = Union[str, Sequence[str]]
-ParameterValue = Union[npt.NDArray[Any], str, List[str]]
-
-class Event(TypedDict):
-    label: str
-    context: str
-    time_s: float
-    frame: int
-    source: str  # "header" or "parameters"
-
-class Warning(TypedDict):
-    code: str
-    message: str
-    offset: Optional[int]
+_StrPath = Union[str, "os.PathLike[str]"]
+_ParameterValue = Union[npt.NDArray[Any], str, List[str]]
 
 class C3dError(ValueError):
     """A file that is not a readable C3D file (or cannot be written as asked)."""
@@ -32,13 +65,32 @@ class C3dError(ValueError):
     path: Optional[str]
     offset: Optional[int]
 
+class C3dWarning(UserWarning):
+    """What was off in a file that could still be read: ``'{path}: {message} [{code}]'``."""
+
+    code: str
+    offset: Optional[int]
+    path: str
+
+@final
 class C3dFile:
-    """A C3D file opened by :func:`open`; frames decode only when asked for."""
+    """A C3D file opened by :func:`open`; frames decode only when asked for. Closed by
+    ``close()`` or a ``with`` block; pickled as its path, size and modification time."""
 
     @property
     def path(self) -> str: ...
     @property
-    def first_frame(self) -> int: ...
+    def closed(self) -> bool: ...
+    def close(self) -> None: ...
+    def __enter__(self) -> "C3dFile": ...
+    def __exit__(
+        self,
+        *_args: Union[Optional[Type[BaseException]], Optional[BaseException], Optional[TracebackType]],
+    ) -> bool: ...
+    def __reduce__(self) -> Tuple[Any, Tuple[str, int, int]]: ...
+    @property
+    def first_frame(self) -> int:
+        """The first frame's number; time 0 is frame 0 in a file numbered from 0, else 1."""
     @property
     def last_frame(self) -> int: ...
     @property
@@ -54,53 +106,65 @@ class C3dFile:
     @property
     def analog_labels(self) -> List[str]: ...
     @property
+    def analog_units(self) -> List[str]: ...
+    @property
     def point_units(self) -> str: ...
     @property
     def processor(self) -> str: ...
     @property
     def storage(self) -> str: ...
     @property
-    def events(self) -> List[Event]: ...
+    def events(self) -> List[FileEvent]: ...
     @property
-    def warnings(self) -> List[Warning]: ...
+    def warnings(self) -> List[FileWarning]: ...
     @property
-    def parameters(self) -> Dict[str, Dict[str, ParameterValue]]: ...
+    def parameters(self) -> Dict[str, Dict[str, _ParameterValue]]: ...
+    def frame_numbers(self, frames: Optional[FrameRange] = None) -> npt.NDArray[np.int64]:
+        """int64 ``(frames,)``, numbered as in the file."""
+    def times(self, frames: Optional[FrameRange] = None) -> npt.NDArray[np.float64]:
+        """float64 ``(frames,)`` seconds on the file's clock (``export``'s time column)."""
+    def analog_times(self, frames: Optional[FrameRange] = None) -> npt.NDArray[np.float64]:
+        """float64 ``(frames × analog_samples_per_frame,)``, aligned with ``analogs()``."""
     def points(
-        self, markers: Optional[Names] = None, frames: Optional[FrameRange] = None
+        self, markers: Optional[Union[str, Sequence[str]]] = None, frames: Optional[FrameRange] = None
     ) -> npt.NDArray[np.float32]:
-        """float32 ``(frames, points, 3)``, NaN where a sample is invalid."""
+        """float32 ``(frames, markers, 3)`` (``(frames, 3)`` for a bare ``str``), NaN where
+        a sample is invalid."""
     def residuals(
-        self, markers: Optional[Names] = None, frames: Optional[FrameRange] = None
+        self, markers: Optional[Union[str, Sequence[str]]] = None, frames: Optional[FrameRange] = None
     ) -> npt.NDArray[np.float32]:
-        """float32 ``(frames, points)``, NaN where a sample is invalid."""
+        """float32 ``(frames, markers)`` (``(frames,)`` for a bare ``str``)."""
     def cameras(
-        self, markers: Optional[Names] = None, frames: Optional[FrameRange] = None
+        self, markers: Optional[Union[str, Sequence[str]]] = None, frames: Optional[FrameRange] = None
     ) -> npt.NDArray[np.uint8]:
-        """uint8 ``(frames, points)``: bit k set when camera k + 1 saw the point."""
+        """uint8 ``(frames, markers)``: bit k set when camera k + 1 saw the point."""
     def analogs(
-        self, channels: Optional[Names] = None, frames: Optional[FrameRange] = None
+        self, channels: Optional[Union[str, Sequence[str]]] = None, frames: Optional[FrameRange] = None
     ) -> npt.NDArray[np.float64]:
-        """float64 ``(channels, samples)``: (raw − OFFSET) × SCALE × GEN_SCALE."""
+        """float64 ``(channels, samples)`` (``(samples,)`` for a bare ``str``):
+        (raw − OFFSET) × SCALE × GEN_SCALE."""
     def point_data(self) -> npt.NDArray[np.float32]:
         """Read-only zero-copy view ``(frames, points, 4)`` of an Intel float32 file's map."""
 
-def open(path: StrPath) -> C3dFile:
-    """Maps and parses the file; raises FileNotFoundError, C3dError."""
+def open(path: _StrPath) -> C3dFile:
+    """Maps and parses the file; raises FileNotFoundError, C3dError; emits C3dWarning."""
 
-def crop(path: StrPath, out: StrPath, frames: FrameRange) -> None:
+def crop(path: _StrPath, out: _StrPath, frames: FrameRange, *, force: bool = False) -> None:
     """Writes frames ``first..last`` of ``path`` to ``out``, byte for byte."""
 
 def convert(
-    path: StrPath,
-    out: StrPath,
+    path: _StrPath,
+    out: _StrPath,
     processor: Optional[str] = None,
     storage: Optional[str] = None,
+    *,
+    force: bool = False,
 ) -> None:
     """Writes ``path`` to ``out`` as ``processor`` ("intel", "dec", "mips") and/or
     ``storage`` ("int16", "float32")."""
 
 def cut(
-    path: StrPath,
+    path: _StrPath,
     marker: Optional[str] = None,
     reference: Optional[str] = None,
     *,
@@ -110,13 +174,16 @@ def cut(
     at_events: Optional[str] = None,
     context: Optional[str] = None,
     frames: Optional[FrameRange] = None,
-    out_dir: Optional[StrPath] = None,
+    out_dir: Optional[_StrPath] = None,
     lowpass: Optional[float] = None,
     min_phase: Optional[float] = None,
     hysteresis: Optional[float] = None,
     max_gap: Optional[float] = None,
     skip_flagged: bool = False,
     force: bool = False,
-) -> Dict[str, Any]:
+) -> CutResult:
     """The report ``c3dcut cut PATH --json`` prints, as a dict; phase files only into
     ``out_dir``."""
+
+def summary_rows(result: Union[CutResult, Sequence[CutResult]]) -> List[SummaryRow]:
+    """The rows of ``c3dcut cut --summary`` for one result or a list of them."""

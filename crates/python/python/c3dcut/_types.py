@@ -23,8 +23,10 @@ class FileEvent(TypedDict):
     source: str  # "header" or "parameters"
 
 
-#: ``FileEvent``'s former name, kept as an alias.
-Event = FileEvent
+class Event(FileEvent):
+    """``FileEvent``'s former name, kept for old code: the same keys, so either annotates
+    ``C3dFile.events``. (A subclass rather than ``Event = FileEvent``: type checkers' stub
+    tests cannot check an alias of a ``TypedDict``.)"""
 
 
 class FileWarning(TypedDict):
