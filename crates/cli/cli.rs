@@ -130,6 +130,8 @@ pub struct ParamsArgs {
 
 /// The arguments of `c3dcut export`.
 #[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("plate_output").args(["forces", "mot"]).multiple(true)))]
+#[command(group(clap::ArgGroup::new("opensim_output").args(["trc", "mot"]).multiple(true)))]
 pub struct ExportArgs {
     /// The C3D file.
     #[arg(value_name = "FILE")]
@@ -153,19 +155,69 @@ pub struct ExportArgs {
         requires = "analog"
     )]
     pub channels: Vec<String>,
+    /// Export each force plate's force, moment, centre of pressure and free moment
+    /// (FORCE_PLATFORM), in the lab frame at every analog sample, instead of the points.
+    #[arg(long, conflicts_with_all = ["analog", "channels", "markers", "residuals"])]
+    pub forces: bool,
+    /// With `--forces` or `--mot`, only these plates: the file's plate numbers (1-based, as
+    /// `c3dcut info` lists them), comma-separated.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "N,M",
+        requires = "plate_output"
+    )]
+    pub plates: Vec<usize>,
+    /// With `--forces` or `--mot`, subtract each plate channel's mean over the frames
+    /// FORCE_PLATFORM:ZERO names (the first 10 frames, with a warning, when it names none).
+    #[arg(long, requires = "plate_output")]
+    pub baseline: bool,
+    /// With `--forces` or `--mot`: the centre of pressure and free moment are undefined while
+    /// the force is below N newtons, or below P % of the plate's largest force over the file.
+    #[arg(
+        long,
+        value_name = "N|P%",
+        default_value = "5%",
+        requires = "plate_output"
+    )]
+    pub cop_threshold: String,
+    /// With `--trc` or `--mot`: write OpenSim's Y-up frame from a Z-up lab, (x, y, z) →
+    /// (x, z, −y), for positions, forces and moments.
+    #[arg(long, requires = "opensim_output")]
+    pub y_up: bool,
     /// Only frames A..B (numbered as in the file, inclusive; `A..` or `..B` leave that end
     /// open), as for `crop`.
     #[arg(long, short = 'f', value_name = "A..B", value_parser = parse_range)]
     pub frames: Option<FrameRange>,
-    /// The output format (`--json`, `--csv`).
+    /// The output format (`--json`, `--csv`, `--trc`, `--mot`).
     #[command(flatten)]
-    pub format: FormatArgs,
-    /// Write to this file instead of stdout (`-` is stdout).
+    pub format: ExportFormat,
+    /// Write to this file instead of stdout (`-` is stdout). Its extension does not choose
+    /// the format.
     #[arg(long, short = 'o', value_name = "OUT")]
     pub output: Option<PathBuf>,
     /// Overwrite OUT if it exists.
     #[arg(long)]
     pub force: bool,
+}
+
+/// The output format of `export`: CSV unless one of the others is named.
+#[derive(Debug, Args, Clone, Copy)]
+pub struct ExportFormat {
+    /// Print JSON Lines instead of CSV.
+    #[arg(long, conflicts_with_all = ["csv", "trc", "mot"])]
+    pub json: bool,
+    /// Print CSV (the default).
+    #[arg(long, conflicts_with_all = ["trc", "mot"])]
+    pub csv: bool,
+    /// Write the markers as OpenSim's TRC file (tab-separated, POINT:UNITS).
+    #[arg(long, conflicts_with_all = ["mot", "analog", "forces", "residuals"])]
+    pub trc: bool,
+    /// Write the force plates as OpenSim's MOT storage file for ExternalLoads (implies
+    /// `--forces`): each plate's force at its centre of pressure with the free moment, in
+    /// metres and N·m.
+    #[arg(long, conflicts_with_all = ["analog", "channels", "markers", "residuals"])]
+    pub mot: bool,
 }
 
 const CUT_AFTER_HELP: &str = "\

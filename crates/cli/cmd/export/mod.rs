@@ -7,10 +7,18 @@ use serde::Serialize;
 use crate::cli::ExportArgs;
 use crate::output::{sink, CliError};
 
+mod rows;
+mod trc;
+
+use rows::{csv_header, Rows};
+
 pub fn run(args: &ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, CliError> {
     let data = c3d::FileData::open(&args.file)?;
     let file = data.parse()?;
     super::print_warnings(err, &args.file, &file);
+    if args.y_up {
+        warn_if_y_up(&file, &args.file, err);
+    }
     if args.analog && !args.markers.is_empty() {
         // `-m` picks markers; with --analog the names are meant as channels: check them as
         // channels (an unknown one gets the closest channel names), then say which flag.
@@ -35,6 +43,15 @@ pub fn run(args: &ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
     }
     let mut sink = sink(out, args.output.as_deref(), args.force, &[&args.file])?;
     let w = sink.writer();
+    if args.format.trc {
+        let name = output_name(args, "trc");
+        let options = trc::TrcOptions {
+            name: &name,
+            y_up: args.y_up,
+        };
+        trc::write(&file, &selected, rows, &options, w)?;
+        return sink.finish().map(|()| 0);
+    }
     match (args.analog, args.format.json) {
         (false, false) => points_csv(&file, &selected, args.residuals, rows, w)?,
         (false, true) => points_json(&file, &selected, args.residuals, rows, w)?,
@@ -43,6 +60,52 @@ pub fn run(args: &ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
     }
     sink.finish()?;
     Ok(0)
+}
+
+/// The name an OpenSim file gives itself in its header: the output's file name, or for stdout
+/// the input's stem with `extension`.
+fn output_name(args: &ExportArgs, extension: &str) -> String {
+    match args.output.as_deref() {
+        Some(p) if p.as_os_str() != "-" => p.file_name().map_or_else(
+            || p.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        ),
+        _ => args
+            .file
+            .with_extension(extension)
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+    }
+}
+
+/// `--y-up` on a file that says it is Y-up already (POINT:Y_SCREEN `+Y` or `-Y`, as some
+/// treadmill labs and ART record): the rotation is still applied, as asked, with a warning.
+fn warn_if_y_up(file: &c3d::C3dFile<'_>, path: &std::path::Path, err: &mut dyn Write) {
+    let y_screen = file
+        .parameters()
+        .get("POINT", "Y_SCREEN")
+        .and_then(|p| p.string().or_else(|| p.strings()?.into_iter().next()));
+    if let Some(axis) = y_screen.filter(|a| matches!(a.trim(), "+Y" | "-Y" | "Y")) {
+        crate::output::diag(
+            err,
+            format_args!(
+                "{}: warning: POINT:Y_SCREEN is {:?}: the file is Y-up already, and --y-up \
+                 turns its Z axis up",
+                path.display(),
+                axis.trim()
+            ),
+        );
+    }
+}
+
+/// A position, force or moment as written: unchanged, or turned into OpenSim's Y-up frame from
+/// a Z-up lab, (x, y, z) → (x, z, −y) (`--y-up`), a rotation of −90° about x.
+fn axes<T: std::ops::Neg<Output = T> + Copy>([x, y, z]: [T; 3], y_up: bool) -> [T; 3] {
+    if y_up {
+        [x, z, -y]
+    } else {
+        [x, y, z]
+    }
 }
 
 /// `--frames A..B` as frame indices: numbered as in the file, inclusive, an open end being the
@@ -187,101 +250,6 @@ fn points_csv(
     }
     row.flush(out)?;
     Ok(())
-}
-
-/// The header row, quoted where a label needs it.
-fn csv_header(w: &mut dyn Write, header: &[String]) -> Result<(), CliError> {
-    let mut wtr = csv::WriterBuilder::new().from_writer(w);
-    wtr.write_record(header)?;
-    wtr.flush()?;
-    Ok(())
-}
-
-/// Output rows formatted into one reused buffer, written out in large pieces.
-///
-/// Numbers are printed by `zmij` (floats; the shortest round-trip formatter serde_json uses,
-/// faster than `ryu`) and `itoa` (integers) rather than `core::fmt`: each float is the shortest
-/// decimal that parses back to the same value (`f32` for points, `f64` for times), so nothing
-/// is lost and no noise digits are printed.
-struct Rows {
-    buf: Vec<u8>,
-    floats: zmij::Buffer,
-    ints: itoa::Buffer,
-}
-
-/// The buffer is written out once it holds this much.
-const FLUSH_AT: usize = 64 * 1024;
-
-impl Rows {
-    fn new() -> Rows {
-        Rows {
-            buf: Vec::with_capacity(FLUSH_AT + 4096),
-            floats: zmij::Buffer::new(),
-            ints: itoa::Buffer::new(),
-        }
-    }
-
-    fn push(&mut self, b: u8) {
-        self.buf.push(b);
-    }
-
-    fn extend(&mut self, b: &[u8]) {
-        self.buf.extend_from_slice(b);
-    }
-
-    fn int(&mut self, v: impl itoa::Integer) {
-        self.buf.extend_from_slice(self.ints.format(v).as_bytes());
-    }
-
-    /// A CSV cell: shortest round-trip digits, integers without a `.0` (as `Display` prints
-    /// them), `NaN`, `inf` and `-inf` for the non-finite.
-    fn csv_f32(&mut self, v: f32) {
-        let s = self.floats.format(v);
-        self.buf
-            .extend_from_slice(s.strip_suffix(".0").unwrap_or(s).as_bytes());
-    }
-
-    /// As [`Rows::csv_f32`], for an `f64`.
-    fn csv_f64(&mut self, v: f64) {
-        let s = self.floats.format(v);
-        self.buf
-            .extend_from_slice(s.strip_suffix(".0").unwrap_or(s).as_bytes());
-    }
-
-    /// A JSON number as `serde_json` writes it (`1.0`, `1e-7`), `null` when not finite.
-    fn json_f32(&mut self, v: f32) {
-        if v.is_finite() {
-            self.buf
-                .extend_from_slice(self.floats.format_finite(v).as_bytes());
-        } else {
-            self.buf.extend_from_slice(b"null");
-        }
-    }
-
-    /// As [`Rows::json_f32`], for an `f64`.
-    fn json_f64(&mut self, v: f64) {
-        if v.is_finite() {
-            self.buf
-                .extend_from_slice(self.floats.format_finite(v).as_bytes());
-        } else {
-            self.buf.extend_from_slice(b"null");
-        }
-    }
-
-    /// Ends the row, writing the buffer out when it is full enough.
-    fn end_line(&mut self, w: &mut dyn Write) -> Result<(), CliError> {
-        self.buf.push(b'\n');
-        if self.buf.len() >= FLUSH_AT {
-            self.flush(w)?;
-        }
-        Ok(())
-    }
-
-    fn flush(&mut self, w: &mut dyn Write) -> Result<(), CliError> {
-        w.write_all(&self.buf)?;
-        self.buf.clear();
-        Ok(())
-    }
 }
 
 #[derive(Serialize)]
@@ -527,7 +495,6 @@ fn sample_json(row: &mut Rows, frame: i64, sample: usize, time: f64, values: &[f
 #[cfg(test)]
 mod tests {
     use super::*;
-    use proptest::prelude::*;
 
     /// Floats that print in each of the formatter's shapes: integers, fractions, exponents both ways,
     /// signed zero, subnormals, extremes.
@@ -611,50 +578,5 @@ mod tests {
         })
         .expect("serialises");
         assert_eq!(String::from_utf8(row.buf).expect("utf-8"), want);
-    }
-
-    #[test]
-    fn csv_cells_print_integers_without_a_fraction() {
-        let mut row = Rows::new();
-        for v in [1.0f32, -0.0, 1000.0, 0.5, f32::NAN, f32::INFINITY, 1e-7] {
-            row.csv_f32(v);
-            row.push(b' ');
-        }
-        assert_eq!(
-            String::from_utf8(row.buf).expect("utf-8"),
-            "1 -0 1000 0.5 NaN inf 1e-7 "
-        );
-    }
-
-    proptest! {
-        /// Every printed f32 parses back to the same f32, in CSV and in JSON.
-        #[test]
-        fn printed_f32_parses_back_exactly(bits in any::<u32>()) {
-            let v = f32::from_bits(bits);
-            let mut row = Rows::new();
-            row.csv_f32(v);
-            let csv = String::from_utf8(std::mem::take(&mut row.buf)).expect("utf-8");
-            let back: f32 = csv.parse().expect("a number");
-            prop_assert!(back.to_bits() == v.to_bits() || (v.is_nan() && back.is_nan()), "{v} -> {csv}");
-            row.json_f32(v);
-            let json = String::from_utf8(row.buf).expect("utf-8");
-            if v.is_finite() {
-                let back: f32 = serde_json::from_str(&json).expect("a number");
-                prop_assert_eq!(back.to_bits(), v.to_bits(), "{} -> {}", v, json);
-            } else {
-                prop_assert_eq!(json, "null");
-            }
-        }
-
-        /// Times and other f64 cells round-trip as f64.
-        #[test]
-        fn printed_f64_parses_back_exactly(bits in any::<u64>()) {
-            let v = f64::from_bits(bits);
-            let mut row = Rows::new();
-            row.csv_f64(v);
-            let csv = String::from_utf8(row.buf).expect("utf-8");
-            let back: f64 = csv.parse().expect("a number");
-            prop_assert!(back.to_bits() == v.to_bits() || (v.is_nan() && back.is_nan()), "{v} -> {csv}");
-        }
     }
 }
