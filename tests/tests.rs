@@ -11,6 +11,7 @@ mod edit;
 mod encodings;
 mod golden;
 mod numbering;
+mod opensim;
 mod phases_corpus;
 mod plot;
 mod readme;
