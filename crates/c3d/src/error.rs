@@ -279,6 +279,9 @@ warning_codes! {
     PointWord => "point-word",
     /// Event information that could not be fully interpreted.
     Event => "event",
+    /// A force plate whose FORCE_PLATFORM parameters cannot give forces, or a force
+    /// computation's fallback (a baseline without a usable FORCE_PLATFORM:ZERO).
+    ForcePlate => "force-plate",
 }
 
 /// Why a model could not be written.

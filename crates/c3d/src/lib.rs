@@ -70,6 +70,7 @@
 // `write::options`). `tests/in_memory/layers.rs` checks this order against the imports.
 pub mod encoding;
 mod error;
+pub mod forces;
 mod limits;
 pub mod model;
 mod read;
