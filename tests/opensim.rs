@@ -193,3 +193,362 @@ fn trc_cells_are_the_csv_cells_on_a_corpus_file() {
     }
     assert_eq!(rows, 1249);
 }
+
+/// What a synthetic plate file holds besides its two plates' defaults.
+struct PlateSpec<'a> {
+    /// POINT:UNITS.
+    units: &'a str,
+    /// FORCE_PLATFORM:CHANNEL of each plate (6 each); the file has 12 channels.
+    channels: [[i16; 6]; 2],
+}
+
+impl Default for PlateSpec<'_> {
+    fn default() -> Self {
+        PlateSpec {
+            units: "mm",
+            channels: [[1, 2, 3, 4, 5, 6], [7, 8, 9, 10, 11, 12]],
+        }
+    }
+}
+
+/// Frames in the synthetic plate trial (at 100 Hz, 4 analog samples per frame).
+const PLATE_FRAMES: usize = 400;
+
+/// A 4 s trial numbered from 1 with two type-2 plates side by side (600 × 400 units) and a
+/// hand rowing against a post every second (so `cut -m HAND -r POST` finds phases): each
+/// plate is loaded for 0.6 s of every second, plate 2 a quarter second after plate 1, with
+/// Fz up to 700 N and small shear forces and moments.
+fn plate_trial(dir: &TempDir, name: &str, spec: &PlateSpec<'_>) -> PathBuf {
+    let mut m = C3d::new(100.0);
+    let hand: Vec<Option<[f32; 3]>> = (0..PLATE_FRAMES)
+        .map(|f| {
+            let t = f as f64 / 100.0;
+            let x = 900.0 + 400.0 * (2.0 * std::f64::consts::PI * t).cos();
+            Some([x as f32, 100.0, 800.0])
+        })
+        .collect();
+    m.add_point("HAND", &hand);
+    m.add_point("POST", &vec![Some([0.0, 0.0, 600.0]); PLATE_FRAMES]);
+    m.set_parameter("POINT", "UNITS", Value::string(spec.units));
+    m.analog_labels = (1..=12).map(|c| format!("CH{c}")).collect();
+    m.analog_descriptions = vec![String::new(); 12];
+    m.analog_samples_per_frame = 4;
+    m.analog_scales = vec![1.0; 12];
+    m.analog_offsets = vec![0; 12];
+    m.analog_data = Vec::with_capacity(PLATE_FRAMES * 4 * 12);
+    for i in 0..PLATE_FRAMES * 4 {
+        let t = i as f64 / 400.0;
+        for plate in 0..2 {
+            let phase = (t - 0.25 * plate as f64).rem_euclid(1.0);
+            let load = if phase < 0.6 {
+                (std::f64::consts::PI * phase / 0.6).sin()
+            } else {
+                0.0
+            };
+            let fz = 700.0 * load + 0.5;
+            let values = [
+                30.0 * load,
+                -20.0 * load + 0.25,
+                fz,
+                fz * (40.0 + 30.0 * phase),
+                -fz * (60.0 - 50.0 * phase),
+                5000.0 * load,
+            ];
+            m.analog_data.extend(values.map(|v| v as f32));
+        }
+    }
+    let corners: [f32; 24] = [
+        600.0, 400.0, 0.0, 0.0, 400.0, 0.0, 0.0, 0.0, 0.0, 600.0, 0.0, 0.0, //
+        1200.0, 400.0, 0.0, 600.0, 400.0, 0.0, 600.0, 0.0, 0.0, 1200.0, 0.0, 0.0,
+    ];
+    m.set_parameter("FORCE_PLATFORM", "USED", Value::int16(2));
+    m.set_parameter("FORCE_PLATFORM", "TYPE", Value::int16s(vec![2, 2]));
+    m.set_parameter(
+        "FORCE_PLATFORM",
+        "CHANNEL",
+        Value::Int16 {
+            dims: vec![6, 2],
+            data: spec.channels.concat(),
+        },
+    );
+    m.set_parameter(
+        "FORCE_PLATFORM",
+        "CORNERS",
+        Value::Float {
+            dims: vec![3, 4, 2],
+            data: corners.to_vec(),
+        },
+    );
+    m.set_parameter(
+        "FORCE_PLATFORM",
+        "ORIGIN",
+        Value::Float {
+            dims: vec![3, 2],
+            data: vec![0.0, 0.0, -40.0, 0.0, 0.0, -40.0],
+        },
+    );
+    m.set_parameter("FORCE_PLATFORM", "ZERO", Value::int16s(vec![1, 10]));
+    let p = dir.path(name);
+    let bytes = to_vec(&m, &WriteOptions::new(Processor::Intel, Storage::Float32)).expect("writes");
+    std::fs::write(&p, bytes).expect("written");
+    p
+}
+
+/// The library's values for `file` with `options`: what every CLI cell must be.
+fn library(path: &std::path::Path, options: &c3d::forces::ForceOptions) -> c3d::forces::Forces {
+    let data = c3d::FileData::open(path).expect("opens");
+    let file = data.parse().expect("parses");
+    c3d::forces::compute(&file, options).expect("computes")
+}
+
+/// A CSV cell of a plate value: the library's value as float32 digits, empty when undefined.
+#[track_caller]
+fn assert_cells(cells: &[&str], want: Option<[f64; 3]>, what: &str) {
+    match want {
+        Some(v) => {
+            for (c, w) in cells.iter().zip(v) {
+                let got: f32 = c.parse().unwrap_or_else(|e| panic!("{what}: {c:?}: {e}"));
+                assert_eq!(got.to_bits(), (w as f32).to_bits(), "{what}: {c} vs {w}");
+            }
+        }
+        None => assert_eq!(cells, ["", "", ""], "{what}"),
+    }
+}
+
+/// Checks every row of a `--forces` CSV against the library and the `--analog` export's
+/// `frame,sample,time` cells; returns the number of rows.
+fn check_forces_csv(csv: &str, analog: &str, forces: &c3d::forces::Forces) -> usize {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let mut want = vec!["frame".to_string(), "sample".into(), "time".into()];
+    for p in &forces.plates {
+        for q in [
+            "Fx", "Fy", "Fz", "Mx", "My", "Mz", "COPx", "COPy", "COPz", "Tx", "Ty", "Tz",
+        ] {
+            want.push(format!("FP{}_{q}", p.plate.number));
+        }
+    }
+    assert_eq!(header, want);
+    let mut rows = 0;
+    for (i, (line, a)) in lines.zip(analog.lines().skip(1)).enumerate() {
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells.len(), header.len(), "row {i}");
+        assert_eq!(
+            cells[..3],
+            a.split(',').take(3).collect::<Vec<_>>()[..],
+            "row {i}"
+        );
+        for (k, p) in forces.plates.iter().enumerate() {
+            let c = &cells[3 + 12 * k..15 + 12 * k];
+            assert_cells(&c[0..3], Some(p.force[i]), "force");
+            assert_cells(&c[3..6], Some(p.moment[i]), "moment");
+            assert_cells(&c[6..9], p.cop[i], "cop");
+            assert_cells(&c[9..12], p.free_moment[i], "free moment");
+        }
+        rows += 1;
+    }
+    rows
+}
+
+/// On OpenSim's walking trial (two type-2 plates, 9992 analog samples), every `--forces`
+/// cell is the library's value, the first three columns are `--analog`'s, and the COP is
+/// empty exactly where the library leaves it undefined.
+#[test]
+fn forces_csv_cells_are_the_librarys_on_a_corpus_file() {
+    require_corpus!();
+    let f = corpus_file("opensim-walking2.c3d");
+    let csv = text(&run_code(&["export", s(&f), "--forces"], 0).stdout);
+    let analog = text(&run_code(&["export", s(&f), "--analog"], 0).stdout);
+    let forces = library(&f, &c3d::forces::ForceOptions::default());
+    assert_eq!(forces.plates.len(), 2);
+    assert_eq!(check_forces_csv(&csv, &analog, &forces), 9992);
+    assert!(csv.lines().any(|l| l.contains(",,,")), "unloaded samples");
+}
+
+/// `--plates`, `--frames`, `--baseline` and `--cop-threshold` reach the library: the rows of
+/// a window are the full export's rows (the threshold is the whole file's), one plate gives
+/// its twelve columns only, and a 20 N threshold defines the COP at more samples than 5 %.
+#[test]
+fn forces_options_on_a_synthetic_trial() {
+    let dir = TempDir::new("forces-options");
+    let f = plate_trial(&dir, "plates.c3d", &PlateSpec::default());
+    let full = text(&run_code(&["export", s(&f), "--forces"], 0).stdout);
+    let window = text(&run_code(&["export", s(&f), "--forces", "--frames", "101..150"], 0).stdout);
+    let lines: Vec<&str> = full.lines().collect();
+    let w: Vec<&str> = window.lines().collect();
+    assert_eq!(w.len(), 1 + 50 * 4);
+    assert_eq!(w[0], lines[0]);
+    assert_eq!(w[1..], lines[1 + 400..1 + 600]);
+    let analog = text(&run_code(&["export", s(&f), "--analog"], 0).stdout);
+    for (args, options) in [
+        (
+            &["--plates", "2"][..],
+            c3d::forces::ForceOptions {
+                plates: Some(vec![2]),
+                ..Default::default()
+            },
+        ),
+        (
+            &["--baseline", "--cop-threshold", "20"],
+            c3d::forces::ForceOptions {
+                baseline: true,
+                cop_threshold: c3d::forces::CopThreshold::Newtons(20.0),
+                ..Default::default()
+            },
+        ),
+    ] {
+        let mut argv = vec!["export", s(&f), "--forces"];
+        argv.extend(args);
+        let csv = text(&run_code(&argv, 0).stdout);
+        assert_eq!(
+            check_forces_csv(&csv, &analog, &library(&f, &options)),
+            1600,
+            "{args:?}"
+        );
+    }
+    let empty = |csv: &str| csv.lines().filter(|l| l.ends_with(",,,,,,")).count();
+    let at_20n = text(&run_code(&["export", s(&f), "--forces", "--cop-threshold", "20"], 0).stdout);
+    assert!(
+        empty(&at_20n) < empty(&full),
+        "{} {}",
+        empty(&at_20n),
+        empty(&full)
+    );
+    assert!(full.lines().nth(1).expect("row").starts_with("1,0,0,"));
+    let o = run_code(&["export", s(&f), "--forces", "--cop-threshold", "five"], 2);
+    assert!(
+        text(&o.stderr).contains("--cop-threshold"),
+        "{}",
+        text(&o.stderr)
+    );
+}
+
+/// A JSON `[x, y, z]` (or `null`) as the library's value: to the ulp serde_json's default
+/// float parsing may be off by (the text is the shortest that reads back exactly).
+#[track_caller]
+fn assert_triple(got: &serde_json::Value, want: Option<[f64; 3]>) {
+    match want {
+        None => assert!(got.is_null(), "{got} for null"),
+        Some(w) => {
+            let g: Vec<f64> = (0..3).map(|k| got[k].as_f64().expect("a number")).collect();
+            for (g, w) in g.iter().zip(w) {
+                assert!(
+                    (g - w).abs() <= 2.0 * f64::EPSILON * w.abs(),
+                    "{got} vs {w:?}"
+                );
+            }
+        }
+    }
+}
+
+/// `--json`: a header line (plates, rate, units), then one line per sample with each plate's
+/// four vectors, `null` where undefined, the numbers the library's f64s exactly.
+#[test]
+fn forces_json_lines() {
+    let dir = TempDir::new("forces-json");
+    let f = plate_trial(&dir, "plates.c3d", &PlateSpec::default());
+    let out = text(
+        &run_code(
+            &["export", s(&f), "--forces", "--json", "--frames", "..20"],
+            0,
+        )
+        .stdout,
+    );
+    let forces = library(
+        &f,
+        &c3d::forces::ForceOptions {
+            frames: Some(1..=20),
+            ..Default::default()
+        },
+    );
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("JSON"))
+        .collect();
+    assert_eq!(
+        lines[0],
+        serde_json::json!({"type": "forces_header", "plates": [1, 2], "rate": 400.0,
+            "samples_per_frame": 4, "units": "mm"})
+    );
+    assert_eq!(lines.len(), 1 + 80);
+    let mut nulls = 0;
+    for (i, line) in lines[1..].iter().enumerate() {
+        assert_eq!(line["type"], "sample");
+        assert_eq!(line["frame"], 1 + i / 4);
+        assert_eq!(line["sample"], i % 4);
+        for (k, p) in forces.plates.iter().enumerate() {
+            let got = &line["plates"][k];
+            assert_eq!(got["number"], p.plate.number);
+            assert_triple(&got["force"], Some(p.force[i]));
+            assert_triple(&got["moment"], Some(p.moment[i]));
+            assert_triple(&got["cop"], p.cop[i]);
+            assert_triple(&got["free_moment"], p.free_moment[i]);
+            nulls += usize::from(got["cop"].is_null());
+        }
+    }
+    assert!(nulls > 0 && nulls < 160, "{nulls}");
+}
+
+/// A file with no plates: the header row and a warning, exit 0 (JSON: the header line);
+/// `--plates` naming a plate it lacks, and `--mot`, are errors of one line.
+#[test]
+fn forces_of_a_file_without_plates() {
+    let dir = TempDir::new("forces-none");
+    let f = markers_file(&dir, "mm", "+Z");
+    let o = run_code(&["export", s(&f), "--forces"], 0);
+    assert_eq!(text(&o.stdout), "frame,sample,time\n");
+    let err = text(&o.stderr);
+    assert!(
+        err.contains("warning: the file has no force plates"),
+        "{err}"
+    );
+    let o = run_code(&["export", s(&f), "--forces", "--json"], 0);
+    assert!(text(&o.stdout).starts_with(r#"{"type":"forces_header","plates":[],"#));
+    for args in [&["--forces", "--plates", "1"][..], &["--mot"]] {
+        let mut argv = vec!["export", s(&f)];
+        argv.extend(args);
+        let out = dir.path("out.mot");
+        argv.extend(["-o", s(&out)]);
+        let o = run_code(&argv, 2);
+        let err = text(&o.stderr);
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains("force plate"), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?}: an output was left");
+    }
+}
+
+/// A bad plate (a CHANNEL past ANALOG:USED) is a `force-plate` warning and the good plate is
+/// written, exit 0; naming the bad plate, or having no good one, is exit 2 with one line.
+#[test]
+fn a_bad_plate_is_a_warning_and_the_others_are_written() {
+    let dir = TempDir::new("forces-bad");
+    let spec = PlateSpec {
+        channels: [[1, 2, 3, 4, 5, 6], [7, 8, 9, 10, 11, 13]],
+        ..PlateSpec::default()
+    };
+    let f = plate_trial(&dir, "bad.c3d", &spec);
+    let o = run_code(&["export", s(&f), "--forces"], 0);
+    let err = text(&o.stderr);
+    assert!(err.contains("warning:") && err.contains("plate 2"), "{err}");
+    let out = text(&o.stdout);
+    assert!(out.starts_with("frame,sample,time,FP1_Fx,") && !out.contains("FP2"));
+    let info = text(&run_code(&["info", s(&f), "--json"], 0).stdout);
+    let info: serde_json::Value = serde_json::from_str(&info).expect("JSON");
+    assert!(info["force_plates"][1]["error"].is_string(), "{info}");
+    assert!(info["force_plates"][0]["error"].is_null(), "{info}");
+    let o = run_code(&["export", s(&f), "--forces", "--plates", "1,2"], 2);
+    assert_eq!(text(&o.stderr).lines().count(), 1, "{}", text(&o.stderr));
+    let all_bad = PlateSpec {
+        channels: [[1, 2, 3, 4, 5, 99], [7, 8, 9, 10, 11, 13]],
+        ..PlateSpec::default()
+    };
+    let f = plate_trial(&dir, "all-bad.c3d", &all_bad);
+    let o = run_code(&["export", s(&f), "--forces"], 2);
+    let err = text(&o.stderr);
+    assert!(o.stdout.is_empty());
+    assert_eq!(
+        err.lines().filter(|l| !l.contains("warning:")).count(),
+        1,
+        "{err}"
+    );
+}

@@ -178,9 +178,10 @@ pub struct ExportArgs {
         long,
         value_name = "N|P%",
         default_value = "5%",
+        value_parser = parse_cop_threshold,
         requires = "plate_output"
     )]
-    pub cop_threshold: String,
+    pub cop_threshold: CopThreshold,
     /// With `--trc` or `--mot`: write OpenSim's Y-up frame from a Z-up lab, (x, y, z) →
     /// (x, z, −y), for positions, forces and moments.
     #[arg(long, requires = "opensim_output")]
@@ -218,6 +219,13 @@ pub struct ExportFormat {
     /// metres and N·m.
     #[arg(long, conflicts_with_all = ["analog", "channels", "markers", "residuals"])]
     pub mot: bool,
+}
+
+pub use c3d::forces::CopThreshold;
+
+/// Parses `--cop-threshold` as [`CopThreshold`]'s `FromStr` does: `20` (newtons) or `5%`.
+fn parse_cop_threshold(s: &str) -> Result<CopThreshold, String> {
+    s.parse()
 }
 
 const CUT_AFTER_HELP: &str = "\
@@ -326,6 +334,15 @@ pub struct CutArgs {
     /// Report only; write no phase files.
     #[arg(long)]
     pub no_files: bool,
+    /// Also write each phase's markers as OpenSim's TRC file, `<stem>_phaseNN.trc` beside
+    /// its phase file (as `export --trc` writes them).
+    #[arg(long, conflicts_with = "no_files")]
+    pub trc: bool,
+    /// Also write each phase's force plates as OpenSim's MOT file, `<stem>_phaseNN.mot`
+    /// beside its phase file (as `export --mot` writes them); a file with no plates is an
+    /// error.
+    #[arg(long, conflicts_with = "no_files")]
+    pub mot: bool,
     /// Write no file for a flagged phase (a rest, a long phase, a gap); it stays in the report.
     #[arg(long)]
     pub skip_flagged: bool,

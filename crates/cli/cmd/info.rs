@@ -26,7 +26,46 @@ pub struct Info {
     pub point_labels: Vec<String>,
     pub analog_labels: Vec<String>,
     pub events: Vec<EventInfo>,
+    /// FORCE_PLATFORM's plates (`[]` when there are none).
+    pub force_plates: Vec<PlateInfo>,
     pub warnings: Vec<WarningInfo>,
+}
+
+/// One force plate as FORCE_PLATFORM describes it ([`c3d::forces::ForcePlate`]).
+#[derive(Debug, Serialize)]
+pub struct PlateInfo {
+    /// 1-based, its position in FORCE_PLATFORM.
+    pub number: usize,
+    /// FORCE_PLATFORM:TYPE as stored.
+    #[serde(rename = "type")]
+    pub plate_type: i32,
+    /// The analog channels, 1-based as stored.
+    pub channels: Vec<i32>,
+    /// The four corners in the lab frame, POINT:UNITS.
+    pub corners: [[f64; 3]; 4],
+    /// FORCE_PLATFORM:ORIGIN as stored.
+    pub origin: [f64; 3],
+    /// |c1 − c2| and |c2 − c3|, POINT:UNITS.
+    pub size: [f64; 2],
+    /// The mean of the corners.
+    pub centre: [f64; 3],
+    /// Why the plate's values cannot be computed, if they cannot.
+    pub error: Option<String>,
+}
+
+impl PlateInfo {
+    fn of(p: &c3d::forces::ForcePlate) -> PlateInfo {
+        PlateInfo {
+            number: p.number,
+            plate_type: p.plate_type,
+            channels: p.channels.clone(),
+            corners: p.corners,
+            origin: p.origin,
+            size: p.size,
+            centre: p.centre,
+            error: p.error.clone(),
+        }
+    }
 }
 
 #[derive(Debug, Serialize)]
@@ -86,6 +125,7 @@ impl Info {
                     source: e.source.name(),
                 })
                 .collect(),
+            force_plates: f.force_plates().iter().map(PlateInfo::of).collect(),
             warnings: f.warnings().iter().map(WarningInfo::of_file).collect(),
         }
     }
@@ -211,6 +251,7 @@ fn write_text(out: &mut dyn Write, info: &Info, file: &c3d::C3dFile<'_>) -> Resu
             )?;
         }
     }
+    write_plates(out, &info.force_plates, &info.point_units)?;
     if let Some(rotation) = file.rotation() {
         writeln!(
             out,
@@ -220,6 +261,40 @@ fn write_text(out: &mut dyn Write, info: &Info, file: &c3d::C3dFile<'_>) -> Resu
     }
     if !info.warnings.is_empty() {
         writeln!(out, "  warnings   {}", info.warnings.len())?;
+    }
+    Ok(())
+}
+
+/// The plates, one line each: number, type, channels, size, centre, and why a plate cannot
+/// be computed.
+fn write_plates(out: &mut dyn Write, plates: &[PlateInfo], units: &str) -> Result<(), CliError> {
+    if plates.is_empty() {
+        return Ok(());
+    }
+    writeln!(out, "  plates     {}", plates.len())?;
+    let n = crate::numbers::fmt;
+    for p in plates {
+        let channels: Vec<String> = p.channels.iter().map(i32::to_string).collect();
+        write!(
+            out,
+            "    {}  type {}  channels {}  {} × {} {units}  centre ({}, {}, {})",
+            p.number,
+            p.plate_type,
+            if channels.is_empty() {
+                "none".to_string()
+            } else {
+                channels.join(",")
+            },
+            n(p.size[0]),
+            n(p.size[1]),
+            n(p.centre[0]),
+            n(p.centre[1]),
+            n(p.centre[2]),
+        )?;
+        match &p.error {
+            Some(e) => writeln!(out, "  error: {e}")?,
+            None => writeln!(out)?,
+        }
     }
     Ok(())
 }

@@ -616,6 +616,29 @@ impl File {
         Ok(array)
     }
 
+    /// Each force plate's force, moment, centre of pressure and free moment at every analog
+    /// sample, as ``c3dcut export --forces`` writes them: a list of :class:`ForcePlate`
+    /// (see ``crates/python/src/plates.rs``). ``plates`` picks plate numbers, ``frames``
+    /// a window, ``baseline=True`` subtracts each channel's mean over FORCE_PLATFORM:ZERO,
+    /// ``cop_threshold`` is ``"5%"`` of the plate's peak force or a number of newtons.
+    /// Bad plates are left out with a warning; a ``plates`` list naming a missing or bad
+    /// plate raises ``ValueError``.
+    ///
+    /// >>> c3dcut.open("samples/rowing.c3d").force_plates()
+    /// []
+    #[pyo3(signature = (plates=None, frames=None, *, baseline=false, cop_threshold=None))]
+    fn force_plates(
+        &self,
+        py: Python<'_>,
+        plates: Option<Vec<usize>>,
+        frames: FrameArg,
+        baseline: bool,
+        cop_threshold: Option<crate::plates::ThresholdArg>,
+    ) -> PyResult<Vec<crate::plates::ForcePlate>> {
+        let threshold = cop_threshold.unwrap_or(crate::plates::ThresholdArg::Text("5%".into()));
+        crate::plates::force_plates(py, self.file(), self.path(), plates, frames, baseline, threshold)
+    }
+
     fn __repr__(&self) -> String {
         let f = self.file();
         format!(

@@ -7,6 +7,7 @@ mod error;
 mod file;
 mod lookup;
 mod output;
+mod plates;
 mod select;
 
 use std::io::Write;
@@ -229,6 +230,7 @@ fn _c3dcut(m: &Bound<'_, PyModule>) -> PyResult<()> {
     error.setattr("offset", py.None())?;
     m.add("C3dError", error)?;
     m.add_class::<File>()?;
+    m.add_class::<plates::ForcePlate>()?;
     m.add_function(wrap_pyfunction!(open, m)?)?;
     m.add_function(wrap_pyfunction!(crop, m)?)?;
     m.add_function(wrap_pyfunction!(convert, m)?)?;

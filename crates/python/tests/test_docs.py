@@ -21,6 +21,7 @@ PUBLIC = [
     c3dcut.C3dFile.cameras,
     c3dcut.C3dFile.analogs,
     c3dcut.C3dFile.point_data,
+    c3dcut.C3dFile.force_plates,
 ]
 
 

@@ -7,6 +7,7 @@
 //! files and the exit code.
 
 mod batch;
+mod opensim;
 mod report;
 mod tables;
 
@@ -227,6 +228,7 @@ fn cut_one(
     };
     let file = data.parse()?;
     super::print_warnings(err, path, &file);
+    opensim::check(args, &file, path)?;
     let mut report = c3d_cut::cut(&file, options).map_err(|e| cut_error(e, path))?;
     report.file = path.display().to_string();
     if !args.no_files {
@@ -243,6 +245,7 @@ fn cut_one(
         report
             .write_phases(&file, &dir, &how)
             .map_err(|e| cut_error(e, path))?;
+        opensim::write_beside(args, &file, &report, path, err)?;
     }
     if let Some(target) = target {
         *plotted = write_plot(args, path, target, &report);

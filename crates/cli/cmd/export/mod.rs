@@ -7,6 +7,8 @@ use serde::Serialize;
 use crate::cli::ExportArgs;
 use crate::output::{sink, CliError};
 
+mod forces;
+mod mot;
 mod rows;
 mod trc;
 
@@ -18,6 +20,9 @@ pub fn run(args: &ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
     super::print_warnings(err, &args.file, &file);
     if args.y_up {
         warn_if_y_up(&file, &args.file, err);
+    }
+    if args.forces || args.format.mot {
+        return forces::run(&file, args, out, err);
     }
     if args.analog && !args.markers.is_empty() {
         // `-m` picks markers; with --analog the names are meant as channels: check them as
@@ -62,19 +67,81 @@ pub fn run(args: &ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resul
     Ok(0)
 }
 
+/// Where `cut --trc` / `--mot` writes one phase's OpenSim file.
+pub(crate) struct OpenSimFile<'a> {
+    /// The file to write (`<stem>_phaseNN.trc`).
+    pub target: &'a std::path::Path,
+    /// Replace it if it exists.
+    pub force: bool,
+    /// The input, which is never written over.
+    pub input: &'a std::path::Path,
+}
+
+/// Writes the TRC of every marker over `frames` (numbered as in the file) to `how.target`,
+/// as `export --trc --frames` does.
+pub(crate) fn trc_file(
+    file: &c3d::C3dFile<'_>,
+    frames: std::ops::RangeInclusive<i64>,
+    how: &OpenSimFile<'_>,
+) -> Result<(), CliError> {
+    let f0 = file.first_frame();
+    let index = |frame: i64| {
+        usize::try_from(frame - f0)
+            .unwrap_or(0)
+            .min(file.frame_count())
+    };
+    let rows = index(*frames.start())..index(*frames.end() + 1);
+    let selected: Vec<usize> = (0..file.point_info().count).collect();
+    let name = file_name(how.target);
+    let options = trc::TrcOptions {
+        name: &name,
+        y_up: false,
+    };
+    let mut out = crate::output::AtomicFile::create(how.target, how.force, &[how.input])?;
+    trc::write(file, &selected, rows, &options, out.writer())?;
+    // A cut writes one per phase: unsynced, as the phase files are.
+    out.commit_unsynced()
+}
+
+/// Writes the MOT of every plate over `frames` (numbered as in the file) to `how.target`, as
+/// `export --mot --frames` does; returns the plates' warnings.
+pub(crate) fn mot_file(
+    file: &c3d::C3dFile<'_>,
+    frames: std::ops::RangeInclusive<i64>,
+    how: &OpenSimFile<'_>,
+) -> Result<Vec<c3d::Warning>, CliError> {
+    let options = c3d::forces::ForceOptions {
+        frames: Some(frames),
+        ..c3d::forces::ForceOptions::default()
+    };
+    let forces = c3d::forces::compute(file, &options)
+        .map_err(|e| CliError::msg(format!("{}: {e}", how.input.display())))?;
+    let name = file_name(how.target);
+    let options = mot::MotOptions {
+        name: &name,
+        metres_per_unit: mot::metres_per_unit(file, how.input, Some(&forces))?,
+        y_up: false,
+    };
+    let mut out = crate::output::AtomicFile::create(how.target, how.force, &[how.input])?;
+    mot::write(file, &forces, &options, out.writer())?;
+    out.commit_unsynced()?;
+    Ok(forces.warnings)
+}
+
+/// A path's file name, for the header of the file it names.
+fn file_name(path: &std::path::Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
 /// The name an OpenSim file gives itself in its header: the output's file name, or for stdout
 /// the input's stem with `extension`.
 fn output_name(args: &ExportArgs, extension: &str) -> String {
     match args.output.as_deref() {
-        Some(p) if p.as_os_str() != "-" => p.file_name().map_or_else(
-            || p.display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        ),
-        _ => args
-            .file
-            .with_extension(extension)
-            .file_name()
-            .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+        Some(p) if p.as_os_str() != "-" => file_name(p),
+        _ => file_name(&args.file.with_extension(extension)),
     }
 }
 

@@ -2,16 +2,17 @@
 //! `opensim.TimeSeriesTableVec3(path)` and OpenSim's GUI read.
 //!
 //! ```text
-//! PathFileType	4	(X/Y/Z)	walk.trc
-//! DataRate	CameraRate	NumFrames	NumMarkers	Units	OrigDataRate	OrigDataStartFrame	OrigNumFrames
-//! 250	250	1249	44	mm	250	1	1249
-//! Frame#	Time	RTH1			RFHD			…
-//! 		X1	Y1	Z1	X2	Y2	Z2	…
+//! PathFileType 4 (X/Y/Z) walk.trc
+//! DataRate CameraRate NumFrames NumMarkers Units OrigDataRate OrigDataStartFrame OrigNumFrames
+//! 250 250 1249 44 mm 250 1 1249
+//! Frame# Time RTH1 · · RFHD · · …
+//!  · X1 Y1 Z1 X2 Y2 Z2 …
 //!
-//! 1	0	812.5	-41.25	903	…
+//! 1 0 812.5 -41.25 903 …
 //! ```
-//! Every line is tab-separated, with the tabs where OpenSim's own writer puts them (the
-//! column lines and each row end with one). Frames are numbered as in the file, times are those of
+//! Every line is tab-separated (a `·` above is an empty cell between two tabs), with the
+//! tabs where OpenSim's own writer puts them (the column lines and each row end with one).
+//! Frames are numbered as in the file, times are those of
 //! `export` (the file's clock), coordinates are in POINT:UNITS, printed as the CSV export
 //! prints them; an invalid sample is three empty cells. The `Orig…` fields describe the
 //! whole file, the others the rows written (`--frames`, `--markers`).

@@ -12,6 +12,15 @@ several files at once. ``crop`` and ``convert`` write files byte for byte where 
 (2500, 2, 3)
 """
 
-from ._c3dcut import C3dError, C3dFile, __version__, convert, crop, cut, open
+from ._c3dcut import C3dError, C3dFile, ForcePlate, __version__, convert, crop, cut, open
 
-__all__ = ["C3dError", "C3dFile", "__version__", "convert", "crop", "cut", "open"]
+__all__ = [
+    "C3dError",
+    "C3dFile",
+    "ForcePlate",
+    "__version__",
+    "convert",
+    "crop",
+    "cut",
+    "open",
+]

@@ -83,6 +83,47 @@ class C3dFile:
         """float64 ``(channels, samples)``: (raw − OFFSET) × SCALE × GEN_SCALE."""
     def point_data(self) -> npt.NDArray[np.float32]:
         """Read-only zero-copy view ``(frames, points, 4)`` of an Intel float32 file's map."""
+    def force_plates(
+        self,
+        plates: Optional[Sequence[int]] = None,
+        frames: Optional[FrameRange] = None,
+        *,
+        baseline: bool = False,
+        cop_threshold: Union[str, float] = "5%",
+    ) -> List["ForcePlate"]:
+        """Each good plate's values at every analog sample, as ``export --forces``."""
+
+class ForcePlate:
+    """One force plate of :meth:`C3dFile.force_plates`, lab frame, POINT:UNITS."""
+
+    @property
+    def number(self) -> int: ...
+    @property
+    def type(self) -> int: ...
+    @property
+    def channels(self) -> List[int]:
+        """1-based, as FORCE_PLATFORM:CHANNEL stores them."""
+    @property
+    def corners(self) -> npt.NDArray[np.float64]:
+        """``(4, 3)``."""
+    @property
+    def origin(self) -> npt.NDArray[np.float64]:
+        """``(3,)``, FORCE_PLATFORM:ORIGIN as stored."""
+    @property
+    def centre(self) -> npt.NDArray[np.float64]:
+        """``(3,)``, the mean of the corners."""
+    @property
+    def force(self) -> npt.NDArray[np.float64]:
+        """``(samples, 3)``, N."""
+    @property
+    def moment(self) -> npt.NDArray[np.float64]:
+        """``(samples, 3)``, N × POINT:UNITS about ``centre``."""
+    @property
+    def cop(self) -> npt.NDArray[np.float64]:
+        """``(samples, 3)``, POINT:UNITS; NaN below the COP threshold."""
+    @property
+    def free_moment(self) -> npt.NDArray[np.float64]:
+        """``(samples, 3)``, N × POINT:UNITS; NaN below the COP threshold."""
 
 def open(path: StrPath) -> C3dFile:
     """Maps and parses the file; raises FileNotFoundError, C3dError."""
