@@ -9,6 +9,7 @@ mod file;
 mod lookup;
 mod output;
 mod parsed;
+mod plates;
 mod select;
 mod stamp;
 mod summary;
@@ -269,6 +270,7 @@ fn _c3dcut(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<File>()?;
     m.add_function(wrap_pyfunction!(file::_reopen, m)?)?;
     m.add_function(wrap_pyfunction!(summary::summary_rows, m)?)?;
+    m.add_class::<plates::ForcePlate>()?;
     m.add_function(wrap_pyfunction!(open, m)?)?;
     m.add_function(wrap_pyfunction!(crop, m)?)?;
     m.add_function(wrap_pyfunction!(convert, m)?)?;
