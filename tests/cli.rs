@@ -807,11 +807,20 @@ mod export {
     }
 
     /// Subject-prefixed labels (`Daphnee:ASISr`, `Derrick:LFIN`) are found with or without the
-    /// prefix and in any case; a prefixed name also finds an unprefixed label.
+    /// prefix and in any case; a prefix the file does not name as a subject (`Subject:RFT1`
+    /// where the labels are bare) is an unknown name, with the bare label as the closest.
     #[test]
     fn markers_forgive_a_subject_prefix() {
         crate::util::require_corpus!();
-        let cases: [(&str, &str, &[&str]); 3] = [
+        let made_up = corpus_file(EB015PI);
+        let o = run(&["export", s(&made_up), "--markers", "Subject:RFT1"]);
+        assert_eq!(o.status.code(), Some(2));
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            e.contains("no marker \"Subject:RFT1\"; closest: RFT1"),
+            "{e}"
+        );
+        let cases: [(&str, &str, &[&str]); 2] = [
             (
                 "ezc3d-Vicon.c3d",
                 "asisr,Daphnee:XIPH,BOITE:GAUCHE_EXT,T1",
@@ -827,7 +836,6 @@ mod export {
                 "lfin,Derrick:RFIN,c7",
                 &["Derrick:LFIN", "Derrick:RFIN", "Derrick:C7"],
             ),
-            (EB015PI, "Subject:RFT1", &["RFT1"]),
         ];
         for (name, ask, labels) in cases {
             let f = corpus_file(name);

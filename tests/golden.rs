@@ -435,6 +435,52 @@ fn cut_a_batch() {
     }
 }
 
+/// A truncated file: its read warning (the frames the data section holds) comes first in the
+/// JSON report's warnings, and once on stderr, not again in the text report; cut to the first
+/// 3000 bytes (28 frames), the report names the truncation and its duration is 0, not -0.
+#[test]
+fn cut_of_a_truncated_file() {
+    let dir = TempDir::new("golden-truncated");
+    let bytes = std::fs::read(sample()).expect("the bundled sample");
+    let part = dir.path("part.c3d");
+    std::fs::write(&part, &bytes[..80_000]).expect("write the truncated copy");
+    let args = ["cut", s(&part), "-m", "LFIN", "-r", "ERGO", "--no-files"];
+    golden("cut-truncated", "txt", &args, 0, Some(&dir));
+    golden(
+        "cut-truncated",
+        "json",
+        &[&args[..], &["--json"]].concat(),
+        0,
+        Some(&dir),
+    );
+    let head = dir.path("head.c3d");
+    std::fs::write(&head, &bytes[..3000]).expect("write the truncated copy");
+    let args = [
+        "cut",
+        s(&head),
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+        "--json",
+    ];
+    let o = golden("cut-truncated-to-28-frames", "json", &args, 1, Some(&dir));
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(report["warnings"][0]["code"], "frame-count");
+    assert_eq!(report["warnings"][0]["offset"], 1536);
+    let message = report["warnings"][0]["message"]
+        .as_str()
+        .unwrap_or_default();
+    assert!(
+        message.starts_with("the file is truncated") && message.contains("holds 28"),
+        "{message}"
+    );
+    assert!(report["totals"]["duration_s"]
+        .as_f64()
+        .is_some_and(|d| d == 0.0 && d.is_sign_positive()));
+}
+
 #[test]
 fn synthetic_info_and_cut() {
     let dir = TempDir::new("golden-synthetic");

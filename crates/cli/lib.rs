@@ -16,8 +16,9 @@ pub mod cli;
 pub mod cmd;
 mod output;
 
-/// How reports write numbers: the cut library's formatter, which its plot uses too.
-pub use c3d_cut::numbers;
+/// How reports write numbers: the cut library's formatter ([`c3d_cut::text`]), which its plot
+/// uses too.
+pub use c3d_cut::text as numbers;
 
 use std::io::Write;
 

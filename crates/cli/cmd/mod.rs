@@ -72,6 +72,10 @@ pub(crate) fn cut_error(e: c3d_cut::CutError, path: &std::path::Path) -> CliErro
         c3d_cut::CutError::UnknownName(u) => {
             CliError::msg(format!("{}: {}", path.display(), unknown_name(u, path)))
         }
+        c3d_cut::CutError::NothingToCut => CliError::msg(format!(
+            "{}: nothing to cut: give --marker (and --reference), or --at-events",
+            path.display()
+        )),
         e if e.names_path() => CliError::msg(e.to_string()),
         e => CliError::msg(format!("{}: {e}", path.display())),
     }

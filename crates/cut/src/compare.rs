@@ -18,25 +18,3 @@ pub(crate) fn build(
     c.spread.duration_s = Spread::of(durations.iter().copied());
     Ok(c)
 }
-
-/// The outlier rule in the words of the text report, from motion-phases' constants:
-/// `median + 3 × 1.4826 × MAD, at least 5% of the mean curve's range`.
-pub fn outlier_rule_words() -> String {
-    format!(
-        "median + {} × {} × MAD, at least {}% of the mean curve's range",
-        cmp::OUTLIER_MADS,
-        cmp::MAD_TO_SD,
-        (cmp::OUTLIER_FLOOR * 100.0).round()
-    )
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn the_rule_in_words_is_the_constants() {
-        assert_eq!(
-            super::outlier_rule_words(),
-            "median + 3 × 1.4826 × MAD, at least 5% of the mean curve's range"
-        );
-    }
-}

@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
-use crate::lookup::UnknownName;
-use crate::signal::SignalSpec;
+use crate::names::{AmbiguousName, UnknownName};
+use crate::spec::SignalSpec;
 
 /// Why [`cut`](crate::cut) or [`CutReport::write_phases`](crate::CutReport::write_phases)
 /// failed. The messages name the options as the `c3dcut cut` command line spells them
@@ -27,6 +27,13 @@ pub enum CutError {
     /// The frames cropped out of the file did not read back as a C3D file.
     #[error(transparent)]
     Read(#[from] c3d::ReadError),
+    /// The options say neither what to segment nor which events to cut at:
+    /// [`CutOptions::default()`](crate::CutOptions) alone is no cut.
+    #[error(
+        "nothing to cut: neither a signal nor events; use CutOptions::between(marker, \
+         reference) or CutOptions::at_events(label) (--marker/--reference or --at-events)"
+    )]
+    NothingToCut,
     /// The file's point rate (frames per second) is zero, negative or not a number.
     #[error("the point rate {rate} Hz is not usable")]
     Rate {
@@ -42,17 +49,24 @@ pub enum CutError {
         /// The missing option: `--marker` or `--reference`.
         what: &'static str,
     },
-    /// A bare marker name matches the labels of several subjects (`Anna:LFIN`, `Ben:LFIN`).
+    /// A name matches several labels: a bare name two subjects' labels share (`Anna:LFIN`,
+    /// `Ben:LFIN`), or a label the file holds twice; the message lists them with their
+    /// positions.
+    #[error(transparent)]
+    Ambiguous(AmbiguousName),
+    /// An occurrence index past the labels a name matches
+    /// ([`lookup::marker_occurrence`](crate::lookup::marker_occurrence)).
     #[error(
-        "marker {name:?} is ambiguous: it matches {}; give the subject, e.g. {:?}",
-        matching.join(", "),
-        matching.first().map_or("", String::as_str)
+        "{} {:?} has no occurrence {occurrence} (from 0): it matches {}",
+        matched.kind.as_str(),
+        matched.name,
+        occurrences(matched)
     )]
-    AmbiguousMarker {
-        /// The name as given.
-        name: String,
-        /// Every label it matches.
-        matching: Vec<String>,
+    NoOccurrence {
+        /// The occurrence asked for, 0-based.
+        occurrence: usize,
+        /// The name and every label it matches, with their positions.
+        matched: AmbiguousName,
     },
     /// No marker or analog channel has the name given.
     #[error(transparent)]
@@ -174,4 +188,15 @@ fn several_contexts(label: &str, contexts: &[(String, usize)]) -> String {
         contexts.len(),
         list.join(", ")
     )
+}
+
+/// `LFIN (position 0), LFIN (position 2)`, or `1 label, LFIN (position 0)`.
+fn occurrences(matched: &AmbiguousName) -> String {
+    let list: Vec<String> = matched
+        .matches
+        .iter()
+        .map(|(at, label)| format!("{label} (position {at})"))
+        .collect();
+    let count = crate::numbers::count(list.len(), "label", "labels");
+    format!("{count}: {}", list.join(", "))
 }

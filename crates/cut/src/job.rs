@@ -9,29 +9,37 @@ use crate::report::{BoundaryRow, CutReport, CutWarning, PhaseRow, Totals};
 use crate::signal::{Sampling, Signal, SignalSpec};
 
 /// What to cut and how: the `c3dcut cut` options that are about the job rather than the
-/// command line.
+/// command line. Start from [`CutOptions::between`] (detect the phases of a signal) or
+/// [`CutOptions::at_events`] (cut at the file's events); [`CutOptions::default()`] alone names
+/// neither, and [`cut`] refuses it ([`CutError::NothingToCut`]).
 ///
 /// ```
 /// use c3d_cut::CutOptions;
 /// let options = CutOptions::between("LFIN", "ERGO");
 /// assert!(options.wants_signal());
+/// let strikes = CutOptions::at_events("Foot Strike").context("Left");
+/// assert_eq!(strikes.context.as_deref(), Some("Left"));
+/// assert!(!strikes.wants_signal());
 /// ```
 #[derive(Debug, Clone, Default)]
 pub struct CutOptions {
     /// What to segment (`--signal`; default the 3-D distance).
     pub signal: SignalSpec,
-    /// The moving marker (`--marker`).
+    /// The moving marker (`--marker`). `None`: no marker, which a cut at events or of an
+    /// analog channel may do without.
     pub marker: Option<String>,
-    /// The reference marker (`--reference`).
+    /// The reference marker (`--reference`). `None`: no reference, for the signals that take
+    /// none (a coordinate of the marker, its speed, an analog channel) and for a cut at events.
     pub reference: Option<String>,
     /// Cut at the file's own events with this label instead of detecting (`--at-events`):
     /// phase k runs from event k to event k+1. A marker then is optional; with one, the
-    /// phases get the signal's statistics.
+    /// phases get the signal's statistics. `None`: the phases are detected in the signal.
     pub at_events: Option<String>,
-    /// With `at_events`: only events of this context (`--context Left`).
+    /// With `at_events`: only events of this context (`--context Left`). `None`: every
+    /// context, which is an error when the label's events have several.
     pub context: Option<String>,
     /// Cut only these frames (`--frames A..B`), exactly as the file cropped to them would be
-    /// cut, with times still from the start of the capture.
+    /// cut, with times still from the start of the capture. `None`: every frame.
     pub frames: Option<FrameWindow>,
     /// The detector: method, boundary and the robust method's options.
     pub config: Config,
@@ -40,9 +48,9 @@ pub struct CutOptions {
 /// An inclusive range of frames, numbered as in the file; an open end is the file's own.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct FrameWindow {
-    /// The first frame; `None` is the file's first.
+    /// The first frame; `None`: the file's first.
     pub first: Option<i64>,
-    /// The last frame; `None` is the file's last.
+    /// The last frame; `None`: the file's last.
     pub last: Option<i64>,
 }
 
@@ -54,6 +62,34 @@ impl CutOptions {
             reference: Some(reference.to_string()),
             ..CutOptions::default()
         }
+    }
+
+    /// The cut at the file's events labelled `label` (`Foot Strike`, or `Left Foot Strike` as
+    /// `info` prints it), without a signal: phase k runs from event k to event k+1. Choose
+    /// the context with [`CutOptions::context`], add a marker for the phases' statistics.
+    pub fn at_events(label: &str) -> CutOptions {
+        CutOptions {
+            at_events: Some(label.to_string()),
+            ..CutOptions::default()
+        }
+    }
+
+    /// The same cut, only at events of `context` (`Left`, `General`).
+    #[must_use]
+    pub fn context(self, context: &str) -> CutOptions {
+        CutOptions {
+            context: Some(context.to_string()),
+            ..self
+        }
+    }
+
+    /// Whether the options name something to cut at: a marker or a reference, an analog
+    /// channel, or events.
+    fn names_a_cut(&self) -> bool {
+        self.at_events.is_some()
+            || self.marker.is_some()
+            || self.reference.is_some()
+            || matches!(self.signal, SignalSpec::Analog(_))
     }
 
     /// Whether the cut has a signal: always when detecting; at events, when a marker or an
@@ -71,10 +107,29 @@ impl CutOptions {
 /// totals. No phase is not an error: the report says why in its warnings. Write the phase
 /// files with [`CutReport::write_phases`].
 ///
+/// The report's warnings start with the file's own (a truncation, a damaged parameter: what
+/// [`c3d::C3dFile::warnings`] holds), then come the cut's.
+///
 /// # Errors
 /// A [`CutError`] when the options do not fit the file (a marker it lacks, a window outside
-/// its frames, events in several contexts and none chosen) or the detector refuses the signal.
+/// its frames, events in several contexts and none chosen), name nothing to cut at
+/// ([`CutError::NothingToCut`]), or the detector refuses the signal.
 pub fn cut(file: &c3d::C3dFile<'_>, options: &CutOptions) -> Result<CutReport, CutError> {
+    if !options.names_a_cut() {
+        return Err(CutError::NothingToCut);
+    }
+    let mut report = cut_whole_or_window(file, options)?;
+    let read: Vec<CutWarning> = file.warnings().iter().map(CutWarning::from).collect();
+    report.file_warnings = read.len();
+    report.warnings.splice(0..0, read);
+    Ok(report)
+}
+
+/// Cuts `file`, or the window of it that `options` names.
+fn cut_whole_or_window(
+    file: &c3d::C3dFile<'_>,
+    options: &CutOptions,
+) -> Result<CutReport, CutError> {
     let start_s = file.clock().time(file.first_frame());
     match options.frames {
         Some(range) => {
@@ -246,6 +301,7 @@ fn cut_placed(
         comparison,
         totals,
         warnings,
+        file_warnings: 0,
         params: segmentation.map(|s| s.params),
         out_dir: None,
         samples: signal,

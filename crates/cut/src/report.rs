@@ -6,7 +6,6 @@ use serde::Serialize;
 use motion_phases::{Boundary, Comparison, PhaseFlag};
 
 use crate::events::{EventsUsed, PhaseEvent};
-use crate::numbers;
 use crate::signal::Signal;
 
 /// What a cut found in one file. Serialised with serde it is exactly the object `c3dcut cut
@@ -54,8 +53,14 @@ pub struct CutReport {
     pub comparison: Option<Comparison>,
     /// The totals over the phases.
     pub totals: Totals,
-    /// What to warn about: `{code, message, offset}`, as `c3dcut info --json` gives a file's.
+    /// What to warn about: `{code, message, offset}`, as `c3dcut info --json` gives a file's;
+    /// first the file's own read warnings ([`c3d::C3dFile::warnings`], a truncation among
+    /// them), then the cut's ([`CutReport::cut_warnings`]).
     pub warnings: Vec<CutWarning>,
+    /// How many of `warnings`, from the first, are the file's read warnings (not
+    /// serialised).
+    #[serde(skip)]
+    pub file_warnings: usize,
     /// The detector's parameters; `None` for a cut at events.
     pub params: Option<motion_phases::Params>,
     /// Where the phase files were written ([`CutReport::write_phases`]); `None` when none
@@ -140,16 +145,30 @@ pub struct PhaseRow {
     pub end_sample: usize,
 }
 
-/// A warning about the signal or the events: the same fields as a file's warning in `c3dcut
-/// info --json`.
+/// A warning of a cut: one of the file's read warnings, or one about the signal or the
+/// events; the same fields as a file's warning in `c3dcut info --json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CutWarning {
-    /// A stable tag in kebab case (`too-few-events`, a detector warning's code).
+    /// A stable tag in kebab case (a reader's code such as `frame-count`, `too-few-events`,
+    /// a detector warning's code).
     pub code: String,
     /// The warning in words.
     pub message: String,
-    /// The byte offset it is about, if any (always `None` here: these are about the signal).
+    /// The byte offset in the file a read warning is about. `None` for a read warning that
+    /// is not about one place, and for the cut's own warnings (about the signal or the
+    /// events, not the bytes).
     pub offset: Option<u64>,
+}
+
+impl From<&c3d::Warning> for CutWarning {
+    /// A file's read warning, as `c3dcut info --json` gives it.
+    fn from(w: &c3d::Warning) -> CutWarning {
+        CutWarning {
+            code: w.code.as_str().to_string(),
+            message: w.message.clone(),
+            offset: w.offset,
+        }
+    }
 }
 
 /// A file's totals.
@@ -174,7 +193,8 @@ pub struct Totals {
 impl Totals {
     /// The totals of `phases`.
     pub fn of(phases: &[PhaseRow]) -> Totals {
-        let duration_s: f64 = phases.iter().map(|p| p.duration_s).sum();
+        // From +0.0: an empty sum of floats is -0.0.
+        let duration_s = phases.iter().fold(0.0, |sum, p| sum + p.duration_s);
         let n = phases.len();
         let frames = match (phases.first(), phases.last()) {
             (Some(a), Some(b)) => usize::try_from(b.end_frame - a.start_frame + 1).unwrap_or(0),
@@ -193,6 +213,12 @@ impl Totals {
 }
 
 impl CutReport {
+    /// The cut's own warnings (about the signal, the detection or the events): `warnings`
+    /// after the file's read warnings, which whoever opened the file has already seen.
+    pub fn cut_warnings(&self) -> &[CutWarning] {
+        self.warnings.get(self.file_warnings..).unwrap_or_default()
+    }
+
     /// The names (`Left Foot Off`) of the events found inside the phases, in order of first
     /// appearance, each once, leaving out those cut at (at 0 and 100 % by construction).
     pub fn event_names(&self) -> Vec<String> {
@@ -216,50 +242,6 @@ impl CutReport {
 }
 
 impl PhaseRow {
-    /// The flags as one text: each flag in words (see [`PhaseRow::flag_words`]), separated
-    /// by `; ` (the CSV reports' `flags` cell).
-    pub fn flags_cell(&self) -> String {
-        self.flag_words().join("; ")
-    }
-
-    /// Each flag in words: `gap 12 frames bridged`, `gap 40 frames not bridged`, `long ×1.8`
-    /// (its frames over the median of its neighbours'), `rest 5.0 s`.
-    pub fn flag_words(&self) -> Vec<String> {
-        self.flags
-            .iter()
-            .map(|f| match f {
-                PhaseFlag::InterpolatedGap { frames } => {
-                    format!("gap {} bridged", numbers::count(*frames, "frame", "frames"))
-                }
-                PhaseFlag::LongGap { frames } => {
-                    format!(
-                        "gap {} not bridged",
-                        numbers::count(*frames, "frame", "frames")
-                    )
-                }
-                PhaseFlag::Long { median_frames } => format!(
-                    "long ×{:.1}",
-                    self.frames as f64 / (*median_frames).max(1) as f64
-                ),
-                PhaseFlag::Rest { seconds, .. } => format!("rest {seconds:.1} s"),
-                // A flag newer than this table: its tag, in words.
-                other => other.code().replace('_', " "),
-            })
-            .collect()
-    }
-
-    /// The events as one text: `<name> at <frame> (<percent>%)` for each, in time order,
-    /// separated by `; ` (`Left Foot Off at 190 (61.2%)`); empty when there is none (the CSV
-    /// reports' `events` cell).
-    pub fn events_cell(&self) -> String {
-        let events: Vec<String> = self
-            .events
-            .iter()
-            .map(|e| format!("{} at {} ({:.1}%)", e.name(), e.frame, e.percent))
-            .collect();
-        events.join("; ")
-    }
-
     /// The median percent of the events named `name` (`Left Foot Off`) that this phase holds;
     /// an event on the phase's last frame belongs to the next phase (where it is at 0 %).
     /// `None` when there is none.
@@ -336,7 +318,7 @@ mod tests {
             Vec::new(),
         );
         assert_eq!(
-            r.flag_words(),
+            crate::text::flag_words(&r),
             [
                 "gap 12 frames bridged",
                 "gap 1 frame bridged",
@@ -346,10 +328,10 @@ mod tests {
             ]
         );
         assert_eq!(
-            r.flags_cell(),
+            crate::text::flags_cell(&r),
             "gap 12 frames bridged; gap 1 frame bridged; gap 40 frames not bridged; long ×1.8; rest 5.0 s"
         );
-        assert_eq!(row(Vec::new(), Vec::new()).flags_cell(), "");
+        assert_eq!(crate::text::flags_cell(&row(Vec::new(), Vec::new())), "");
     }
 
     #[test]
@@ -365,7 +347,7 @@ mod tests {
             ],
         );
         assert_eq!(
-            r.events_cell(),
+            crate::text::events_cell(&r),
             "Left Foot Strike at 105 (0.0%); Left Foot Off at 150 (25.0%); \
              Left Foot Off at 213 (60.0%); Left Foot Off at 240 (75.0%); \
              Left Foot Strike at 285 (100.0%)"

@@ -1,105 +1,12 @@
 //! The signal a cut segments: what `--signal` names ([`SignalSpec`]), built from marker
 //! trajectories or an analog channel ([`Signal`]).
 
-use std::fmt;
-use std::str::FromStr;
-
-use motion_phases::signal::{self, Axis, Plane};
+use motion_phases::signal;
 
 use crate::error::CutError;
 use crate::lookup::{self, NameKind};
-
-/// What to segment, with the syntax of `c3dcut cut --signal`: `distance`, `planar:xy|xz|yz`,
-/// `x|y|z`, `speed`, `analog:CHANNEL` ([`FromStr`] takes the names in any case and keeps an
-/// analog label's; [`Display`](fmt::Display) writes them back).
-///
-/// ```
-/// use c3d_cut::SignalSpec;
-/// let s: SignalSpec = "Planar:XZ".parse()?;
-/// assert_eq!(s.to_string(), "planar:xz");
-/// assert_eq!("analog:Force.Fz1".parse::<SignalSpec>()?, SignalSpec::Analog("Force.Fz1".into()));
-/// # Ok::<(), String>(())
-/// ```
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
-pub enum SignalSpec {
-    /// The 3-D distance between the marker and the reference (the default).
-    #[default]
-    Distance,
-    /// The distance between the marker and the reference in one plane.
-    Planar(Plane),
-    /// One coordinate of the marker, or of marker − reference when there is a reference.
-    Coordinate(Axis),
-    /// The marker's speed.
-    Speed,
-    /// An analog channel (its label as given), every sample at the channel's own rate.
-    Analog(String),
-}
-
-impl fmt::Display for SignalSpec {
-    /// The spelling `--signal` accepts, lower case (an analog label as given).
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::Distance => f.write_str("distance"),
-            Self::Planar(plane) => write!(f, "planar:{}", plane_name(*plane)),
-            Self::Coordinate(axis) => f.write_str(axis_name(*axis)),
-            Self::Speed => f.write_str("speed"),
-            Self::Analog(channel) => write!(f, "analog:{channel}"),
-        }
-    }
-}
-
-impl FromStr for SignalSpec {
-    type Err = String;
-
-    /// The names in any case; an analog channel's label keeps its case. The error says what
-    /// is accepted.
-    fn from_str(s: &str) -> Result<SignalSpec, String> {
-        const PREFIX: &str = "analog:";
-        if let Some(prefix) = s.get(..PREFIX.len()) {
-            if prefix.eq_ignore_ascii_case(PREFIX) {
-                let channel = s.get(PREFIX.len()..).unwrap_or_default();
-                if channel.is_empty() {
-                    return Err("analog: needs a channel label, e.g. analog:Fx1".into());
-                }
-                return Ok(SignalSpec::Analog(channel.to_string()));
-            }
-        }
-        let lower = s.to_ascii_lowercase();
-        Ok(match lower.as_str() {
-            "distance" => SignalSpec::Distance,
-            "planar:xy" => SignalSpec::Planar(Plane::Xy),
-            "planar:xz" => SignalSpec::Planar(Plane::Xz),
-            "planar:yz" => SignalSpec::Planar(Plane::Yz),
-            "x" => SignalSpec::Coordinate(Axis::X),
-            "y" => SignalSpec::Coordinate(Axis::Y),
-            "z" => SignalSpec::Coordinate(Axis::Z),
-            "speed" => SignalSpec::Speed,
-            _ => {
-                return Err(format!(
-                    "unknown signal {s:?} (distance, planar:xy|xz|yz, x|y|z, speed, analog:CHANNEL)"
-                ))
-            }
-        })
-    }
-}
-
-/// `xy`, `xz` or `yz`.
-pub fn plane_name(plane: Plane) -> &'static str {
-    match plane {
-        Plane::Xy => "xy",
-        Plane::Xz => "xz",
-        Plane::Yz => "yz",
-    }
-}
-
-/// `x`, `y` or `z`.
-pub fn axis_name(axis: Axis) -> &'static str {
-    match axis {
-        Axis::X => "x",
-        Axis::Y => "y",
-        Axis::Z => "z",
-    }
-}
+pub use crate::spec::SignalSpec;
+use crate::spec::{axis_name, plane_name};
 
 /// A signal built from a file: its samples (`NaN` where invalid), what it is of, its units and
 /// its rate.
@@ -121,7 +28,7 @@ pub struct Signal {
 impl Signal {
     /// The signal `spec` of the marker named `marker` (relative to `reference`, where the
     /// signal takes one), or of an analog channel, from every frame of `file`. Names are found
-    /// as [`lookup::find_marker`] and [`lookup::channel`] find them.
+    /// as [`lookup::marker`] and [`lookup::channel`] find them.
     ///
     /// # Errors
     /// [`CutError::NeedsMarker`] when the signal needs a name that is not given; the lookup's
@@ -137,8 +44,11 @@ impl Signal {
         if let SignalSpec::Analog(channel) = spec {
             return analog_signal(file, channel);
         }
-        let (m, r) = trajectories(file, marker, reference)?;
-        let units = marker_units(file, marker);
+        let find =
+            |name: Option<&str>, kind| name.map(|n| lookup::marker(file, n, kind)).transpose();
+        let moving = find(marker, NameKind::MovingMarker)?;
+        let (m, r) = trajectories(file, moving, find(reference, NameKind::ReferenceMarker)?);
+        let units = marker_units(file, moving);
         let need = |v: Option<Trajectory>, what: &'static str| {
             v.ok_or_else(|| CutError::NeedsMarker {
                 signal: spec.clone(),
@@ -260,21 +170,18 @@ impl Sampling {
 /// A marker's positions in every frame as the file holds them, `None` where it is invalid.
 type Trajectory = Vec<signal::Point<f32>>;
 
-/// The trajectories of the moving and the reference marker, where they are named, decoded in
-/// one pass over the frames.
+/// The trajectories of the moving and the reference marker (their indices), where there are
+/// both, decoded in one pass over the frames.
 fn trajectories(
     file: &c3d::C3dFile<'_>,
-    marker: Option<&str>,
-    reference: Option<&str>,
-) -> Result<(Option<Trajectory>, Option<Trajectory>), CutError> {
-    let find = |name: Option<&str>, kind| name.map(|n| lookup::marker(file, n, kind)).transpose();
-    let moving = find(marker, NameKind::MovingMarker)?;
-    let reference = find(reference, NameKind::ReferenceMarker)?;
+    moving: Option<usize>,
+    reference: Option<usize>,
+) -> (Option<Trajectory>, Option<Trajectory>) {
     let wanted: Vec<usize> = moving.iter().chain(&reference).copied().collect();
     let mut decoded = file.trajectories(&wanted).into_iter();
     let moving = moving.and_then(|_| decoded.next());
     let reference = reference.and_then(|_| decoded.next());
-    Ok((moving, reference))
+    (moving, reference)
 }
 
 /// The analog channel `channel`, every sample at the channel's own rate (NaN where a sample is
@@ -301,9 +208,9 @@ fn analog_signal(file: &c3d::C3dFile<'_>, channel: &str) -> Result<Signal, CutEr
 /// The units of a marker's coordinates: POINT:UNITS, except for the modelled outputs a lab's
 /// software stores as points (listed in POINT:ANGLES, FORCES, MOMENTS or POWERS), whose units
 /// are POINT:ANGLE_UNITS and so on.
-fn marker_units(file: &c3d::C3dFile<'_>, marker: Option<&str>) -> String {
+fn marker_units(file: &c3d::C3dFile<'_>, marker: Option<usize>) -> String {
     let base = file.point_info().units.clone();
-    let Some(j) = marker.and_then(|m| file.point_index(m)) else {
+    let Some(j) = marker else {
         return base;
     };
     let Some(label) = file.point_info().labels.get(j) else {
@@ -329,42 +236,4 @@ fn marker_units(file: &c3d::C3dFile<'_>, marker: Option<&str>) -> String {
         }
     }
     base
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn signals_parse_in_any_case_and_print_back() {
-        let parse = |s: &str| s.parse::<SignalSpec>();
-        assert_eq!(parse("distance"), Ok(SignalSpec::Distance));
-        assert_eq!(parse("Distance"), Ok(SignalSpec::Distance));
-        assert_eq!(parse("PLANAR:XZ"), Ok(SignalSpec::Planar(Plane::Xz)));
-        assert_eq!(parse("y"), Ok(SignalSpec::Coordinate(Axis::Y)));
-        assert_eq!(parse("Z"), Ok(SignalSpec::Coordinate(Axis::Z)));
-        assert_eq!(parse("speed"), Ok(SignalSpec::Speed));
-        // The prefix in any case; the label as given, even with a colon or non-ASCII.
-        assert_eq!(
-            parse("Analog:Force.Fz1"),
-            Ok(SignalSpec::Analog("Force.Fz1".into()))
-        );
-        assert_eq!(parse("analog:a:b"), Ok(SignalSpec::Analog("a:b".into())));
-        assert_eq!(parse("analog:é"), Ok(SignalSpec::Analog("é".into())));
-        for bad in [
-            "",
-            "analog:",
-            "planar",
-            "planar:xx",
-            "w",
-            "speedy",
-            "é",
-            "anal",
-        ] {
-            assert!(parse(bad).is_err(), "{bad:?}");
-        }
-        for spec in ["distance", "planar:yz", "x", "speed", "analog:EMG 1"] {
-            assert_eq!(parse(spec).map(|s| s.to_string()).as_deref(), Ok(spec));
-        }
-    }
 }

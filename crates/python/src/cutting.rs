@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use pyo3::exceptions::{PyFileExistsError, PyValueError};
 use pyo3::prelude::*;
 
-use c3d_cut::{CutError, CutOptions, FrameWindow, PhaseFiles, SignalSpec};
+use c3d_cut::{CutError, CutOptions, FrameWindow, PhaseFileOptions, SignalSpec};
 use motion_phases::{Boundary, Config, Method, RobustOptions};
 
 use crate::error::{bad_option, c3d_error, os_error};
@@ -167,7 +167,7 @@ pub fn run(
         let mut report = c3d_cut::cut(file, &options)?;
         report.file = path.display().to_string();
         if let Some(out) = output {
-            let how = PhaseFiles {
+            let how = PhaseFileOptions {
                 stem: c3d_cut::files::stem(path),
                 force: out.force,
                 skip_flagged: out.skip_flagged,

@@ -434,7 +434,7 @@ pub(crate) fn frame_count(
         claimed.min(limits.max_empty_frames)
     } else if claimed > frames_in_data {
         warnings.push(WarningCode::FrameCount,
-            format!("the file claims {claimed} frames but the data section holds {frames_in_data}; reading {frames_in_data}"),
+            format!("the file is truncated: it claims {claimed} frames but the data section holds {frames_in_data}; reading {frames_in_data}"),
             Some(section.offset),
         );
         frames_in_data

@@ -14,7 +14,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use c3d_cut::plot::Format;
-use c3d_cut::{CutOptions, CutReport, FrameWindow, PhaseFiles};
+use c3d_cut::{CutOptions, CutReport, FrameWindow, PhaseFileOptions};
 use motion_phases::{Boundary, Config, Method, RobustOptions};
 
 use super::cut_error;
@@ -129,8 +129,9 @@ fn report_each(
         match outcome.cut {
             Ok(report) => {
                 if report.phases.is_empty() {
-                    let reasons: Vec<&str> =
-                        report.warnings.iter().map(|w| w.message.as_str()).collect();
+                    let reasons: Vec<&str> = (report.cut_warnings().iter())
+                        .map(|w| w.message.as_str())
+                        .collect();
                     let (path, reasons) = (path.display(), reasons.join("; "));
                     diag(err, format_args!("{path}: no phases found ({reasons})"));
                     tally.empty += 1;
@@ -234,7 +235,7 @@ fn cut_one(
             .out_dir
             .clone()
             .unwrap_or_else(|| c3d_cut::files::phases_dir(path));
-        let how = PhaseFiles {
+        let how = PhaseFileOptions {
             stem: c3d_cut::files::stem(path),
             force: args.force,
             skip_flagged: args.skip_flagged,

@@ -4,7 +4,8 @@
 use std::io::Write;
 
 use c3d_cut::motion_phases::compare::{Comparison, Spread};
-use c3d_cut::{numbers, CutReport, PhaseRow};
+use c3d_cut::text::{self as numbers, events_cell, flag_words, flags_cell};
+use c3d_cut::{CutReport, PhaseRow};
 
 use crate::output::CliError;
 
@@ -45,7 +46,8 @@ pub(super) fn write_text(out: &mut dyn Write, report: &CutReport) -> Result<(), 
     if let Some(comparison) = &report.comparison {
         write_comparison(out, comparison, &report.units)?;
     }
-    for warning in &report.warnings {
+    // The file's own warnings went to stderr when it was opened.
+    for warning in report.cut_warnings() {
         writeln!(out, "  warning: {}", warning.message)?;
     }
     Ok(())
@@ -133,7 +135,7 @@ fn write_phase_table(
                 format!(" {cell:>width$}")
             })
             .collect();
-        let flags = phase.flag_words();
+        let flags = flag_words(phase);
         writeln!(
             out,
             "{:>5} {:>6} {} {} {} {:>7} {:>7} {} {} {} {:>7}{local}{marks}  {}{}",
@@ -255,7 +257,7 @@ fn write_comparison(
         "  comparison: {} at {} points; outliers: {outliers} ({threshold}; {})",
         numbers::count(comparison.phases.len(), "phase", "phases"),
         comparison.points,
-        c3d_cut::compare::outlier_rule_words()
+        numbers::outlier_rule_words()
     )?;
     Ok(())
 }
@@ -283,7 +285,7 @@ const COLUMNS: &[Column] = &[
     ("drive_recovery_ratio", |_, p| cell(p.drive_recovery_ratio)),
     ("rate_per_min", |_, p| cell(p.rate_per_min)),
     ("valid_frames", |_, p| cell(p.valid_frames)),
-    ("flags", |_, p| p.flags_cell()),
+    ("flags", |_, p| flags_cell(p)),
     ("phase_file", |_, p| p.file.clone().unwrap_or_default()),
     ("rms_from_mean", |_, p| cell(p.rms_from_mean)),
     ("outlier", |_, p| p.outlier.to_string()),
@@ -292,7 +294,7 @@ const COLUMNS: &[Column] = &[
     ("local_band", |_, p| local(p, |l| l.band)),
     ("local_period_s", |_, p| local(p, |l| l.period_s)),
     ("local_min_phase_s", |_, p| local(p, |l| l.min_phase_s)),
-    ("events", |_, p| p.events_cell()),
+    ("events", |_, p| events_cell(p)),
 ];
 
 /// The columns of `--summary`, in order.
