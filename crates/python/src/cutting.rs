@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use pyo3::prelude::*;
 
-use c3d_cut::{CutError, CutOptions, CutReport, CutWarning, FrameWindow, PhaseFiles, SignalSpec};
+use c3d_cut::{CutError, CutOptions, FrameWindow, PhaseFileOptions, SignalSpec};
 use motion_phases::{Boundary, Config, Method, RobustOptions};
 
 use crate::error::{bad_option, cut_error};
@@ -116,24 +116,6 @@ pub struct Output {
     pub skip_flagged: bool,
 }
 
-/// The report's warnings start with the file's own, as `c3dcut info` lists them, and its
-/// total duration is never -0.0 (the sum of no phase).
-fn with_read_warnings(report: &mut CutReport, file: &c3d::C3dFile<'_>) {
-    let read: Vec<CutWarning> = file
-        .warnings()
-        .iter()
-        .map(|w| CutWarning {
-            code: w.code.as_str().to_string(),
-            message: w.message.clone(),
-            offset: w.offset,
-        })
-        .collect();
-    if !report.warnings.starts_with(&read) {
-        report.warnings.splice(0..0, read);
-    }
-    report.totals.duration_s += 0.0;
-}
-
 /// Cuts the file at `path` and returns its report as JSON text (the CLI's `--json`), with
 /// the phase files written when `output` says where; the file's warnings are emitted first.
 pub fn run(
@@ -152,9 +134,8 @@ pub fn run(
         let file = parsed.file();
         let mut report = c3d_cut::cut(file, &options)?;
         report.file = path.display().to_string();
-        with_read_warnings(&mut report, file);
         if let Some(out) = output {
-            let how = PhaseFiles {
+            let how = PhaseFileOptions {
                 stem: c3d_cut::files::stem(path),
                 force: out.force,
                 skip_flagged: out.skip_flagged,

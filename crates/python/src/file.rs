@@ -14,7 +14,7 @@ use c3d::{C3dFile, Processor, Storage};
 
 use crate::decode;
 use crate::error::{bad_option, c3d_error, open_error};
-use crate::lookup;
+use crate::lookup::{self, Kind};
 use crate::parsed::Parsed;
 use crate::select::{frame_indices, FrameArg, Names};
 use crate::stamp::Stamp;
@@ -105,9 +105,10 @@ impl File {
         py: Python<'_>,
         file: &C3dFile<'_>,
         markers: Option<Names>,
+        index: Option<usize>,
         frames: FrameArg,
     ) -> PyResult<(Vec<usize>, Range<usize>)> {
-        let markers = lookup::markers(py, file, markers.map(Names::into_vec), self.path())?;
+        let markers = lookup::find(py, file, Kind::Marker, markers, index, self.path())?;
         let rows = frame_indices(file, frames, self.path())?;
         Ok((markers, rows))
     }
@@ -118,13 +119,14 @@ impl File {
         &self,
         py: Python<'py>,
         markers: Option<Names>,
+        index: Option<usize>,
         frames: FrameArg,
         value: impl Fn(&c3d::Point) -> T + Sync + Send,
     ) -> PyResult<Bound<'py, PyAny>> {
         let parsed = self.parsed()?;
         let file = parsed.file();
         let one = Names::is_one(markers.as_ref());
-        let (markers, rows) = self.point_selection(py, file, markers, frames)?;
+        let (markers, rows) = self.point_selection(py, file, markers, index, frames)?;
         let array = py.detach(|| decode::per_point(file, &markers, rows, value));
         Ok(if one {
             array
@@ -376,7 +378,10 @@ impl File {
     /// where a sample is invalid. ``markers`` is a list of names (matched as ``cut``
     /// matches them: exact, then ignoring case, then without a ``Subject:`` prefix), or one
     /// name as a bare ``str``, which gives ``(frames, 3)``; ``None`` is every marker in
-    /// storage order. ``frames`` is ``(first, last)``, inclusive, numbered as in the file.
+    /// storage order. A name that matches several labels (two subjects', or a label the file
+    /// holds twice) raises ``ValueError`` listing their positions; ``index=k`` picks the k-th
+    /// (0-based) of them, for one name. ``frames`` is ``(first, last)``, inclusive, numbered
+    /// as in the file.
     ///
     /// >>> f = c3dcut.open("samples/rowing.c3d")
     /// >>> f.points().shape
@@ -385,17 +390,18 @@ impl File {
     /// (100, 2, 3)
     /// >>> f.points("LFIN").shape
     /// (2500, 3)
-    #[pyo3(signature = (markers=None, frames=None))]
+    #[pyo3(signature = (markers=None, frames=None, *, index=None))]
     fn points<'py>(
         &self,
         py: Python<'py>,
         markers: Option<Names>,
         frames: FrameArg,
+        index: Option<usize>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let parsed = self.parsed()?;
         let file = parsed.file();
         let one = Names::is_one(markers.as_ref());
-        let (markers, rows) = self.point_selection(py, file, markers, frames)?;
+        let (markers, rows) = self.point_selection(py, file, markers, index, frames)?;
         let array = py.detach(|| decode::points(file, &markers, rows));
         Ok(if one {
             array
@@ -413,14 +419,15 @@ impl File {
     ///
     /// >>> c3dcut.open("samples/rowing.c3d").residuals().shape
     /// (2500, 4)
-    #[pyo3(signature = (markers=None, frames=None))]
+    #[pyo3(signature = (markers=None, frames=None, *, index=None))]
     fn residuals<'py>(
         &self,
         py: Python<'py>,
         markers: Option<Names>,
         frames: FrameArg,
+        index: Option<usize>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.per_point(py, markers, frames, |p| {
+        self.per_point(py, markers, index, frames, |p| {
             if p.is_valid() {
                 p.residual
             } else {
@@ -434,14 +441,15 @@ impl File {
     ///
     /// >>> c3dcut.open("samples/rowing.c3d").cameras().dtype
     /// dtype('uint8')
-    #[pyo3(signature = (markers=None, frames=None))]
+    #[pyo3(signature = (markers=None, frames=None, *, index=None))]
     fn cameras<'py>(
         &self,
         py: Python<'py>,
         markers: Option<Names>,
         frames: FrameArg,
+        index: Option<usize>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.per_point(py, markers, frames, |p| p.cameras)
+        self.per_point(py, markers, index, frames, |p| p.cameras)
     }
 
     /// The analog channels, float64 ``(channels, samples)`` (``(samples,)`` for one channel
@@ -456,17 +464,18 @@ impl File {
     /// ((1, 25000), 1000.0)
     /// >>> f.analogs("FORCE", frames=(1, 10)).shape
     /// (100,)
-    #[pyo3(signature = (channels=None, frames=None))]
+    #[pyo3(signature = (channels=None, frames=None, *, index=None))]
     fn analogs<'py>(
         &self,
         py: Python<'py>,
         channels: Option<Names>,
         frames: FrameArg,
+        index: Option<usize>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let parsed = self.parsed()?;
         let file = parsed.file();
         let one = Names::is_one(channels.as_ref());
-        let channels = lookup::channels(py, file, channels.map(Names::into_vec), self.path())?;
+        let channels = lookup::find(py, file, Kind::Channel, channels, index, self.path())?;
         let rows = frame_indices(file, frames, self.path())?;
         let array: Array2<f64> = py.detach(|| decode::analogs(file, &channels, rows));
         Ok(if one {

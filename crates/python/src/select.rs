@@ -98,14 +98,6 @@ impl Names {
     pub fn is_one(names: Option<&Names>) -> bool {
         matches!(names, Some(Names::One(_)))
     }
-
-    /// The names as a list.
-    pub fn into_vec(self) -> Vec<String> {
-        match self {
-            Names::One(name) => vec![name],
-            Names::Many(names) => names,
-        }
-    }
 }
 
 /// The frame numbers `frames` asks for, checked against the file's: `(first, last)`.

@@ -7,7 +7,7 @@ use pyo3::types::{PyDict, PyList};
 
 use c3d_cut::events::PhaseEvent;
 use c3d_cut::motion_phases::PhaseFlag;
-use c3d_cut::PhaseRow;
+use c3d_cut::{text, PhaseRow};
 
 /// The columns of `cut --summary`, in order, and where a row's value comes from: the
 /// phase's key of that name, except `file` (the result's) and the two text cells.
@@ -152,13 +152,13 @@ pub fn summary_rows<'py>(
         let file = item(r, "file")?;
         for p in item(r, "phases")?.cast::<PyList>()?.iter() {
             let p = p.cast::<PyDict>()?;
-            let text = phase_row(p)?;
+            let cells = phase_row(p)?;
             let row = PyDict::new(py);
             for &column in COLUMNS {
                 match column {
                     "file" => row.set_item(column, &file)?,
-                    "flags" => row.set_item(column, text.flags_cell())?,
-                    "events" => row.set_item(column, text.events_cell())?,
+                    "flags" => row.set_item(column, text::flags_cell(&cells))?,
+                    "events" => row.set_item(column, text::events_cell(&cells))?,
                     key => row.set_item(column, item(p, key)?)?,
                 }
             }

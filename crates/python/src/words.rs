@@ -101,6 +101,18 @@ pub fn cut_error(e: &CutError) -> String {
             "{}={value} is invalid: expected {expected}",
             robust_keyword(name)
         ),
+        CutError::NothingToCut => "nothing to cut: neither a signal nor events; pass marker= \
+                                   (and reference=, for a distance) or at_events="
+            .to_string(),
+        CutError::Ambiguous(ambiguous) => {
+            let how = if ambiguous.subjects_differ() {
+                let first = ambiguous.matches.first().map_or("", |(_, l)| l.as_str());
+                format!("give the subject, e.g. {first:?}, or pick one with index=k (0-based)")
+            } else {
+                "pick one with index=k (0-based), e.g. index=1 for the second".to_string()
+            };
+            ambiguous.message(Some(&how))
+        }
         CutError::UnknownName(unknown) => {
             unknown.message(Some(&list_hint(unknown.kind.is_analog())))
         }

@@ -2,6 +2,7 @@
 
 import re
 
+import numpy as np
 import pytest
 
 import c3dcut
@@ -128,6 +129,13 @@ def error_paths(sample, tmp_path, walk):
         (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGA")),
         (ValueError, lambda: c3dcut.cut(S, "LFIN")),
         (ValueError, lambda: c3dcut.cut(S, signal="speed")),
+        (ValueError, lambda: c3dcut.cut(S, reference="ERGO", signal="speed")),
+        (ValueError, lambda: c3dcut.cut(S)),
+        (ValueError, lambda: c3dcut.cut(S, "Subject:LFIN", "ERGO")),
+        (ValueError, lambda: f.points("LFIN", index=1)),
+        (TypeError, lambda: f.points(["LFIN"], index=0)),
+        (ValueError, lambda: f.force_plates(plates=[3])),
+        (TypeError, lambda: f.force_plates(cop_threshold=[5])),
         (ValueError, lambda: c3dcut.cut(S, "LFIN", signal="planar:xy")),
         (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", signal="angle")),
         (ValueError, lambda: c3dcut.cut(S, "LFIN", "ERGO", signal="analog:")),
@@ -176,7 +184,9 @@ def test_the_errors_name_the_keywords(sample, tmp_path, corpus):
     with pytest.raises(ValueError, match=r": max_gap=-1 is invalid"):
         c3dcut.cut(sample, "LFIN", "ERGO", max_gap=-1.0)
     with pytest.raises(ValueError, match=r'signal="speed" needs marker= \(the moving marker\)$'):
-        c3dcut.cut(sample, signal="speed")
+        c3dcut.cut(sample, reference="ERGO", signal="speed")
+    with pytest.raises(ValueError, match=r": nothing to cut: neither a signal nor events; pass marker= \(and reference=, for a distance\) or at_events=$"):
+        c3dcut.cut(sample)
     out = tmp_path / "o.c3d"
     c3dcut.crop(sample, out, (1, 10))
     with pytest.raises(FileExistsError, match=r"^" + re.escape(f"{out}: already exists (pass force=True to overwrite)") + "$"):
@@ -201,3 +211,39 @@ def test_wrong_types_say_what_was_expected(sample):
     # Lists are pairs too, as are None at either end.
     assert f.points("LFIN", frames=[1, 10]).shape == (10, 3)
     assert f.points("LFIN", frames=(None, 10)).shape == (10, 3)
+
+
+def test_a_name_matching_several_labels_lists_their_positions(corpus):
+    dup = corpus / "kinetics-duplicate_labels.c3d"
+    f = c3dcut.open(dup)
+    assert [i for i, label in enumerate(f.point_labels) if label == "T8"] == [0, 46, 47]
+    with pytest.raises(ValueError, match=r'marker "T8" is ambiguous: it matches T8 \(position 0\), T8 \(position 46\), T8 \(position 47\); pick one with index=k \(0-based\)'):
+        f.points("T8")
+    with pytest.raises(ValueError, match="is ambiguous"):
+        f.residuals([f.point_labels[1], "T8"])
+    whole = f.points()
+    for k, at in enumerate([0, 46, 47]):
+        np.testing.assert_array_equal(f.points("T8", index=k), whole[:, at], err_msg=str(k))
+        np.testing.assert_array_equal(f.cameras("T8", index=k), f.cameras()[:, at])
+    with pytest.raises(ValueError, match=r'marker "T8" has no occurrence 3 \(from 0\): it matches 3 labels'):
+        f.points("T8", index=3)
+    with pytest.raises(TypeError, match="index= picks one occurrence of a single name"):
+        f.points(["T8"], index=0)
+    # The cut finds it ambiguous too, in the CLI's words for the CLI and in Python's here.
+    with pytest.raises(ValueError, match=r'moving marker "T8" is ambiguous'):
+        c3dcut.cut(dup, "T8", signal="z")
+    # A name that matches one label takes index=0 only.
+    assert f.points(f.point_labels[1], index=0).shape == (f.frame_count, 3)
+
+
+def test_a_made_up_subject_prefix_is_an_unknown_name(sample):
+    f = c3dcut.open(sample)
+    with pytest.raises(ValueError, match=r'no marker "Subject:LFIN"; closest: LFIN'):
+        f.points("Subject:LFIN")
+    with pytest.raises(ValueError, match=r'no moving marker "Nobody:LFIN"; closest: LFIN'):
+        c3dcut.cut(sample, "Nobody:LFIN", "ERGO")
+
+
+def test_a_swapped_pair_of_letters_gets_the_closest_label(sample):
+    with pytest.raises(ValueError, match=r'no marker "LFNI"; closest: LFIN \(of 4 markers; c3dcut.open\(path\).point_labels lists them\)$'):
+        c3dcut.open(sample).points(["LFNI"])

@@ -68,7 +68,7 @@ def test_the_default_filter_shows_it(truncated):
         warnings.simplefilter("default")
         c3dcut.open(truncated)
     assert len(seen) == 1
-    with pytest.warns(c3dcut.C3dWarning, match=r"truncated\.c3d: the file claims 2500 frames but the data section holds 28; reading 28 \[frame-count\]"):
+    with pytest.warns(c3dcut.C3dWarning, match=r"truncated\.c3d: the file is truncated: it claims 2500 frames but the data section holds 28; reading 28 \[frame-count\]"):
         c3dcut.open(truncated)
 
 
@@ -86,7 +86,8 @@ def test_the_cut_report_starts_with_the_read_warnings(truncated):
     assert report["warnings"][: len(f.warnings)] == f.warnings
     truncation = report["warnings"][0]
     assert truncation["code"] == "frame-count" and truncation["offset"] == f.warnings[0]["offset"]
-    assert "2500 frames" in truncation["message"] and "holds 28" in truncation["message"]
+    assert truncation["message"].startswith("the file is truncated: it claims 2500 frames")
+    assert "holds 28" in truncation["message"]
     assert report["totals"]["phases"] == 0
     duration = report["totals"]["duration_s"]
     assert duration == 0.0 and math.copysign(1.0, duration) == 1.0, "never -0.0"

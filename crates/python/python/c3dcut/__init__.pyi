@@ -127,20 +127,36 @@ class C3dFile:
     def analog_times(self, frames: Optional[FrameRange] = None) -> npt.NDArray[np.float64]:
         """float64 ``(frames × analog_samples_per_frame,)``, aligned with ``analogs()``."""
     def points(
-        self, markers: Optional[Union[str, Sequence[str]]] = None, frames: Optional[FrameRange] = None
+        self,
+        markers: Optional[Union[str, Sequence[str]]] = None,
+        frames: Optional[FrameRange] = None,
+        *,
+        index: Optional[int] = None,
     ) -> npt.NDArray[np.float32]:
         """float32 ``(frames, markers, 3)`` (``(frames, 3)`` for a bare ``str``), NaN where
         a sample is invalid."""
     def residuals(
-        self, markers: Optional[Union[str, Sequence[str]]] = None, frames: Optional[FrameRange] = None
+        self,
+        markers: Optional[Union[str, Sequence[str]]] = None,
+        frames: Optional[FrameRange] = None,
+        *,
+        index: Optional[int] = None,
     ) -> npt.NDArray[np.float32]:
         """float32 ``(frames, markers)`` (``(frames,)`` for a bare ``str``)."""
     def cameras(
-        self, markers: Optional[Union[str, Sequence[str]]] = None, frames: Optional[FrameRange] = None
+        self,
+        markers: Optional[Union[str, Sequence[str]]] = None,
+        frames: Optional[FrameRange] = None,
+        *,
+        index: Optional[int] = None,
     ) -> npt.NDArray[np.uint8]:
         """uint8 ``(frames, markers)``: bit k set when camera k + 1 saw the point."""
     def analogs(
-        self, channels: Optional[Union[str, Sequence[str]]] = None, frames: Optional[FrameRange] = None
+        self,
+        channels: Optional[Union[str, Sequence[str]]] = None,
+        frames: Optional[FrameRange] = None,
+        *,
+        index: Optional[int] = None,
     ) -> npt.NDArray[np.float64]:
         """float64 ``(channels, samples)`` (``(samples,)`` for a bare ``str``):
         (raw − OFFSET) × SCALE × GEN_SCALE."""
