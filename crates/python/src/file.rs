@@ -5,7 +5,7 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, PoisonError};
 
-use numpy::ndarray::{Array1, Array2, Array3, ArrayView3, Axis, ShapeBuilder};
+use numpy::ndarray::{Array, Array1, Array2, Array3, ArrayView3, Axis, RemoveAxis, ShapeBuilder};
 use numpy::{IntoPyArray, PyArray1, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
@@ -128,18 +128,24 @@ impl File {
         let one = Names::is_one(markers.as_ref());
         let (markers, rows) = self.point_selection(py, file, markers, index, frames)?;
         let array = py.detach(|| decode::per_point(file, &markers, rows, value));
-        Ok(if one {
-            array
-                .index_axis_move(Axis(1), 0)
-                .into_pyarray(py)
-                .into_any()
-        } else {
-            array.into_pyarray(py).into_any()
-        })
+        Ok(without_name_axis(py, array, one.then_some(Axis(1))))
     }
 }
 
-/// The frames a read asks for, with the file's clock and first frame number.
+/// `array` for Python, without its name axis `axis` (of length 1) when one bare name was
+/// given.
+fn without_name_axis<'py, T: numpy::Element, D: RemoveAxis>(
+    py: Python<'py>,
+    array: Array<T, D>,
+    axis: Option<Axis>,
+) -> Bound<'py, PyAny> {
+    match axis {
+        Some(axis) => array.index_axis_move(axis, 0).into_pyarray(py).into_any(),
+        None => array.into_pyarray(py).into_any(),
+    }
+}
+
+/// The frame numbers a read asks for.
 fn frame_rows(file: &C3dFile<'_>, frames: FrameArg, path: &Path) -> PyResult<Vec<i64>> {
     let rows = frame_indices(file, frames, path)?;
     let first = file.first_frame();
@@ -403,14 +409,7 @@ impl File {
         let one = Names::is_one(markers.as_ref());
         let (markers, rows) = self.point_selection(py, file, markers, index, frames)?;
         let array = py.detach(|| decode::points(file, &markers, rows));
-        Ok(if one {
-            array
-                .index_axis_move(Axis(1), 0)
-                .into_pyarray(py)
-                .into_any()
-        } else {
-            array.into_pyarray(py).into_any()
-        })
+        Ok(without_name_axis(py, array, one.then_some(Axis(1))))
     }
 
     /// Each sample's residual in ``point_units``, float32 ``(frames, markers)`` (``(frames,)``
@@ -478,14 +477,7 @@ impl File {
         let channels = lookup::find(py, file, Kind::Channel, channels, index, self.path())?;
         let rows = frame_indices(file, frames, self.path())?;
         let array: Array2<f64> = py.detach(|| decode::analogs(file, &channels, rows));
-        Ok(if one {
-            array
-                .index_axis_move(Axis(0), 0)
-                .into_pyarray(py)
-                .into_any()
-        } else {
-            array.into_pyarray(py).into_any()
-        })
+        Ok(without_name_axis(py, array, one.then_some(Axis(0))))
     }
 
     /// The stored point words as they lie in the file, float32 ``(frames, points, 4)``:
