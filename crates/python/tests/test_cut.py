@@ -84,7 +84,7 @@ def test_cut_without_out_dir_writes_nothing(sample, tmp_path, monkeypatch):
     assert not (sample.parent / "rowing_phases").exists()
 
 
-def test_cut_errors_have_the_cli_wording(sample):
+def test_cut_errors_name_the_keyword_arguments(sample):
     with pytest.raises(ValueError, match=r'no moving marker "LFIM"; closest: LFIN'):
         c3dcut.cut(sample, "LFIM", "ERGO")
     with pytest.raises(ValueError, match="lowpass tunes the robust method; the paper's method has no options"):

@@ -1,6 +1,8 @@
-"""Errors: the exception types and the CLI's wording."""
+"""Errors: the exception types, and their words: the keyword arguments of Python, never the
+CLI's options."""
 
 import re
+import sys
 
 import numpy as np
 import pytest
@@ -199,7 +201,8 @@ def test_wrong_types_say_what_was_expected(sample):
     f = c3dcut.open(sample)
     with pytest.raises(TypeError, match=r"^expected a name \(str\) or a list of names \(list of str\), got int") as e:
         f.points(5)
-    assert e.value.__notes__ == ["while processing 'markers'"]
+    if sys.version_info >= (3, 11):  # exception notes came in 3.11
+        assert e.value.__notes__ == ["while processing 'markers'"]
     with pytest.raises(TypeError, match=r"got a list holding int"):
         f.cameras(["LFIN", 2])
     with pytest.raises(TypeError, match=r"^expected \(first, last\): a tuple of two frame numbers \(int or None\), got int"):
