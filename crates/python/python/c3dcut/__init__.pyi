@@ -245,5 +245,5 @@ def cut(
     """The report ``c3dcut cut PATH --json`` prints, as a dict; phase files only into
     ``out_dir``."""
 
-def summary_rows(result: Union[CutResult, Sequence[CutResult]]) -> List[SummaryRow]:
+def summary_rows(result: Union[CutResult, List[CutResult]]) -> List[SummaryRow]:
     """The rows of ``c3dcut cut --summary`` for one result or a list of them."""
