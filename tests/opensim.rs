@@ -552,3 +552,39 @@ fn a_bad_plate_is_a_warning_and_the_others_are_written() {
         "{err}"
     );
 }
+
+/// `info` lists the plates: one text line each (number, type, channels, size, centre), and
+/// JSON `force_plates` with the library's geometry, channels 1-based as stored.
+#[test]
+fn info_lists_the_plates() {
+    let dir = TempDir::new("info-plates");
+    let f = plate_trial(&dir, "plates.c3d", &PlateSpec::default());
+    let o = run_code(&["info", s(&f)], 0);
+    let out = text(&o.stdout);
+    let plates: Vec<&str> = out
+        .lines()
+        .skip_while(|l| !l.starts_with("  plates"))
+        .take(3)
+        .collect();
+    assert_eq!(
+        plates,
+        [
+            "  plates     2",
+            "    1  type 2  channels 1,2,3,4,5,6  600.0 × 400.0 mm  centre (300.0, 200.0, 0)",
+            "    2  type 2  channels 7,8,9,10,11,12  600.0 × 400.0 mm  centre (900.0, 200.0, 0)",
+        ],
+        "{out}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&run_code(&["info", s(&f), "--json"], 0).stdout).expect("JSON");
+    assert_eq!(
+        json["force_plates"][1],
+        serde_json::json!({
+            "number": 2, "type": 2, "channels": [7, 8, 9, 10, 11, 12],
+            "corners": [[1200.0, 400.0, 0.0], [600.0, 400.0, 0.0], [600.0, 0.0, 0.0],
+                        [1200.0, 0.0, 0.0]],
+            "origin": [0.0, 0.0, -40.0], "size": [600.0, 400.0],
+            "centre": [900.0, 200.0, 0.0], "error": null
+        })
+    );
+}
