@@ -99,3 +99,122 @@ def test_our_trc_matches_opensims_marker_standard(cli, walk, corpus, tmp_path):
                 compared += 1
     # Every value the standard has was compared (126 rows: every 10th frame, and the last).
     assert len(s_times) == 126 and compared == np.isfinite(s_xyz).sum() > 8000
+
+
+def storage_table(path):
+    """An OpenSim ``Storage`` (a .mot or .sto) as (labels without time, times, values)."""
+    st = opensim.Storage(str(path))
+    names = st.getColumnLabels()
+    labels = [names.get(i) for i in range(names.getSize())]
+    assert labels[0] == "time"
+    times = opensim.ArrayDouble()
+    st.getTimeColumn(times)
+    columns = []
+    for label in labels[1:]:
+        column = opensim.ArrayDouble()
+        st.getDataColumn(label, column)
+        columns.append([column.get(i) for i in range(column.getSize())])
+    t = np.array([times.get(i) for i in range(times.getSize())])
+    return labels[1:], t, np.array(columns, dtype=np.float64).T
+
+
+def read_mot_text(path):
+    """The MOT's numbers as its text holds them, for comparison with what OpenSim read."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    body = lines[lines.index("endheader") + 1 :]
+    return body[0].split("\t"), np.array([[float(c) for c in l.split("\t")] for l in body[1:]])
+
+
+@pytest.fixture(scope="module")
+def grf(cli, walk, tmp_path_factory):
+    """walking2's MOT and its `export --forces` CSV."""
+    tmp = tmp_path_factory.mktemp("grf")
+    mot, csv = tmp / "walk.mot", tmp / "forces.csv"
+    export(cli, walk, "--mot", "-o", mot)
+    export(cli, walk, "--forces", "-o", csv)
+    return mot, csv
+
+
+def test_opensim_reads_every_row_of_our_mot_as_our_export(grf):
+    mot, csv = grf
+    labels, times, values = storage_table(mot)
+    header, text_values = read_mot_text(mot)
+    assert labels == header[1:] and len(labels) == 18
+    assert labels[:9] == [
+        "ground_force_1_vx", "ground_force_1_vy", "ground_force_1_vz",
+        "ground_force_1_px", "ground_force_1_py", "ground_force_1_pz",
+        "ground_torque_1_x", "ground_torque_1_y", "ground_torque_1_z",
+    ]
+    assert len(times) == len(text_values) == 9992  # every analog sample
+    np.testing.assert_array_equal(times, text_values[:, 0])
+    np.testing.assert_array_equal(values, text_values[:, 1:])
+    names, ours = read_csv(csv)
+    np.testing.assert_array_equal(times, ours[:, 2])
+    for n in (1, 2):
+        col = lambda q: ours[:, names.index(f"FP{n}_{q}")]
+        mcol = lambda q: values[:, labels.index(q.format(n=n))]
+        loaded = ~np.isnan(col("COPx"))
+        assert loaded.any() and not loaded.all()
+        for k, axis in enumerate("xyz"):
+            # The force as written in both: the same float32 digits.
+            np.testing.assert_array_equal(
+                mcol(f"ground_force_{{n}}_v{axis}")[loaded], col(f"F{axis}")[loaded]
+            )
+            # mm and N·mm in the CSV, m and N·m in the MOT (both float32 digits).
+            for mot_label, csv_label in (
+                (f"ground_force_{{n}}_p{axis}", f"COP{axis}"),
+                (f"ground_torque_{{n}}_{axis}", f"T{axis}"),
+            ):
+                np.testing.assert_allclose(
+                    mcol(mot_label)[loaded] * 1000, col(csv_label)[loaded], rtol=2e-7, atol=1e-9
+                )
+        # Below the COP threshold, all nine values of that plate are 0.
+        for q in ("ground_force_{n}_v", "ground_force_{n}_p", "ground_torque_{n}_"):
+            for axis in "xyz":
+                assert (mcol(q + axis)[~loaded] == 0).all()
+
+
+def matched_rows(times, std_times):
+    """Our row for each of the standard's rows, matched by time."""
+    rows = [np.flatnonzero(np.abs(times - t) < 1e-9) for t in std_times]
+    assert all(len(r) == 1 for r in rows)
+    return np.array([r[0] for r in rows])
+
+
+def test_our_mot_matches_opensims_grf_standards(grf, corpus):
+    """Rows matched by time. The MOT (m, N·m, converted back to mm and N·mm) where a plate is
+    loaded: force 1e-3 N, COP 1e-3 mm, free moment 1e-3 N·mm, against
+    ``std_cop_walking2_grfs.sto``; below the threshold the MOT's values are 0 and the
+    standard's are not, so those rows are the CSV's: its force at every row, and its moment
+    about the plate's centre (float32 digits of ~1e5 N·mm) against ``std_walking2_grfs.sto``."""
+    mot, csv = grf
+    labels, times, values = storage_table(mot)
+    names, ours = read_csv(csv)
+    s_labels, s_times, s_cop = storage_table(corpus / "opensim" / "std_cop_walking2_grfs.sto")
+    c_labels, c_times, s_centre = storage_table(corpus / "opensim" / "std_walking2_grfs.sto")
+    assert c_labels == s_labels
+    np.testing.assert_array_equal(s_times, c_times)
+    rows = matched_rows(times, s_times)
+    ours, values = ours[rows], values[rows]
+    every = np.ones(len(rows), dtype=bool)
+    compared = 0
+    for n in (1, 2):
+        loaded = ~np.isnan(ours[:, names.index(f"FP{n}_COPx")])
+        every &= loaded
+        for k, axis in enumerate("xyz"):
+            std_cop = lambda q: s_cop[:, s_labels.index(f"{q}{n}_{k + 1}")]
+            mot = lambda q: values[:, labels.index(q.format(n=n, a=axis))]
+            assert np.abs(mot("ground_force_{n}_v{a}") - std_cop("f"))[loaded].max() <= 1e-3
+            cop = mot("ground_force_{n}_p{a}") * 1000
+            assert np.abs(cop - std_cop("p"))[loaded].max() <= 1e-3, (n, axis)
+            torque = mot("ground_torque_{n}_{a}") * 1000
+            assert np.abs(torque - std_cop("m"))[loaded].max() <= 1e-3, (n, axis)
+            force = ours[:, names.index(f"FP{n}_F{axis}")]
+            assert np.abs(force - std_cop("f")).max() <= 1e-3
+            std_m = s_centre[:, s_labels.index(f"m{n}_{k + 1}")]
+            moment = ours[:, names.index(f"FP{n}_M{axis}")]
+            assert np.abs(moment - std_m).max() <= 1e-6 * np.abs(std_m).max() + 1e-3
+            compared += loaded.sum()
+    # Both feet on the plates at once is rare in this walk: one standard row, compared above.
+    assert every.sum() >= 1 and compared >= 3 * 15, compared
