@@ -636,7 +636,15 @@ impl File {
         cop_threshold: Option<crate::plates::ThresholdArg>,
     ) -> PyResult<Vec<crate::plates::ForcePlate>> {
         let threshold = cop_threshold.unwrap_or(crate::plates::ThresholdArg::Text("5%".into()));
-        crate::plates::force_plates(py, self.file(), self.path(), plates, frames, baseline, threshold)
+        crate::plates::force_plates(
+            py,
+            self.file(),
+            self.path(),
+            plates,
+            frames,
+            baseline,
+            threshold,
+        )
     }
 
     fn __repr__(&self) -> String {
