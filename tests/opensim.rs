@@ -588,3 +588,71 @@ fn info_lists_the_plates() {
         })
     );
 }
+
+/// The commands of the README's "Force plates and OpenSim" block.
+fn readme_commands() -> Vec<String> {
+    let readme = include_str!("../README.md");
+    let section = readme
+        .split_once("## Force plates and OpenSim")
+        .map(|(_, rest)| rest)
+        .expect("the README has the section");
+    let block = section
+        .split_once("```sh\n")
+        .and_then(|(_, rest)| rest.split_once("```"))
+        .map(|(block, _)| block)
+        .expect("a sh block");
+    block
+        .lines()
+        .filter(|l| l.starts_with("c3dcut "))
+        .map(str::to_string)
+        .collect()
+}
+
+/// The README's force-plate commands run as written on OpenSim's walking trial (as
+/// `walk.c3d`) and leave the files they name; the JSON header it shows is the real one.
+#[test]
+fn readme_force_plate_commands_run() {
+    require_corpus!();
+    let commands = readme_commands();
+    assert!(commands.len() >= 6, "{commands:?}");
+    let dir = TempDir::new("readme-plates");
+    std::fs::copy(corpus_file("opensim-walking2.c3d"), dir.path("walk.c3d")).expect("copy");
+    for line in &commands {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_c3dcut"))
+            .args(&words[1..])
+            .current_dir(&dir.0)
+            .output()
+            .expect("c3dcut runs");
+        assert_eq!(o.status.code(), Some(0), "{line}: {}", text(&o.stderr));
+        if let Some(k) = words.iter().position(|w| *w == "-o") {
+            assert!(
+                dir.path(words[k + 1]).exists(),
+                "{line}: no {}",
+                words[k + 1]
+            );
+        }
+        if words[1] == "info" {
+            assert!(
+                text(&o.stdout).contains("  plates     2\n"),
+                "{}",
+                text(&o.stdout)
+            );
+        }
+    }
+    for name in ["walk_phase01.c3d", "walk_phase01.trc", "walk_phase01.mot"] {
+        assert!(
+            dir.0.join("cycles").join(name).is_file(),
+            "no cycles/{name}"
+        );
+    }
+    let o = run_code(
+        &["export", s(&dir.path("walk.c3d")), "--forces", "--json"],
+        0,
+    );
+    let header = text(&o.stdout).lines().next().expect("header").to_string();
+    assert!(
+        include_str!("../README.md").contains(&format!("`{header}`")),
+        "{header}"
+    );
+}

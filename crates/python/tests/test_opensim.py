@@ -218,3 +218,39 @@ def test_our_mot_matches_opensims_grf_standards(grf, corpus):
             compared += loaded.sum()
     # Both feet on the plates at once is rare in this walk: one standard row, compared above.
     assert every.sum() >= 1 and compared >= 3 * 15, compared
+
+
+def test_the_readmes_external_loads_apply_our_mot(cli, walk, tmp_path, monkeypatch):
+    """The README's ExternalLoads.xml, with the MOT its commands write, loads into a model
+    with the two feet's bodies: each ExternalForce finds its columns, and OpenSim's force,
+    point and torque at a sample's time are the MOT's values there."""
+    from conftest import REPO
+
+    readme = (REPO / "README.md").read_text()
+    section = readme.split("## Force plates and OpenSim", 1)[1]
+    xml = section.split("```xml\n", 1)[1].split("```", 1)[0]
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "loads.xml").write_text(xml)
+    export(cli, walk, "--mot", "--y-up", "-o", "walk_grf.mot")
+    model = opensim.Model()
+    for name in ("calcn_r", "calcn_l"):
+        body = opensim.Body(name, 1.0, opensim.Vec3(0), opensim.Inertia(1, 1, 1))
+        model.addBody(body)
+        model.addJoint(opensim.FreeJoint(name + "_free", model.getGround(), body))
+    loads = opensim.ExternalLoads("loads.xml", True)
+    assert loads.getSize() == 2 and loads.getDataFileName() == "walk_grf.mot"
+    model.addModelComponent(loads)
+    model.initSystem()
+    labels, times, values = storage_table(tmp_path / "walk_grf.mot")
+    for k, (n, t) in enumerate([(1, 3.0), (2, 2.5)]):  # right on plate 1, left on plate 2
+        force = loads.get(k)
+        assert force.getAppliedToBodyName() == ("calcn_r", "calcn_l")[k]
+        (row,) = np.flatnonzero(np.abs(times - t) < 1e-9)
+        at = lambda q: [values[row, labels.index(f"{q.format(n=n)}{a}")] for a in "xyz"]
+        assert at("ground_force_{n}_v")[1] > 200, "the foot is on the plate then"
+        for got, want in (
+            (force.getForceAtTime(t), at("ground_force_{n}_v")),
+            (force.getPointAtTime(t), at("ground_force_{n}_p")),
+            (force.getTorqueAtTime(t), at("ground_torque_{n}_")),
+        ):
+            np.testing.assert_allclose([got.get(i) for i in range(3)], want, atol=1e-6)
