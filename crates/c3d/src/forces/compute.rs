@@ -155,15 +155,16 @@ fn select(
             chosen
         }
     };
-    let reasons: Vec<String> = chosen
+    let bad: Vec<(usize, &String)> = chosen
         .iter()
-        .filter_map(|p| p.error.as_ref().map(|e| format!("plate {}: {e}", p.number)))
+        .filter_map(|p| p.error.as_ref().map(|e| (p.number, e)))
         .collect();
-    if reasons.len() == chosen.len() {
+    if bad.len() == chosen.len() {
+        let reasons = bad.iter().map(|(n, e)| format!("plate {n}: {e}")).collect();
         return Err(ForceError::NoGoodPlate { reasons });
     }
-    for reason in reasons {
-        warnings.push(warning(format!("force plate {reason}; it is left out")));
+    for (n, e) in bad {
+        warnings.push(warning(format!("force plate {n}: {e}; it is left out")));
     }
     Ok(chosen.into_iter().filter(|p| p.error.is_none()).collect())
 }

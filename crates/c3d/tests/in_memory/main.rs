@@ -5,6 +5,7 @@
 //! them; the corpus and CLI tests live in the workspace's root `tests/`.
 
 mod convert;
+mod forces;
 mod fuzz_replay;
 mod layers;
 mod model_props;
