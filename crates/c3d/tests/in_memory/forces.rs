@@ -231,6 +231,7 @@ fn the_threshold_is_of_the_whole_file_so_a_window_gives_the_same_rows() {
     let count = |k: usize| high.plates[k].cop.iter().filter(|c| c.is_some()).count();
     assert_eq!(count(0), 67);
     assert!((1..10).contains(&count(1)), "{}", count(1));
+    #[allow(clippy::reversed_empty_ranges)]
     for frames in [0..=3, 39..=41, 5..=4] {
         let options = ForceOptions {
             frames: Some(frames),
