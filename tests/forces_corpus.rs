@@ -29,8 +29,9 @@ fn reference_name(name: &str) -> &str {
 fn physics_only(name: &str) -> Option<&'static str> {
     Some(match name {
         "c3dorg-s17-128analogchannels.c3d" => {
-            "ANALOG:FORMAT is UNSIGNED: ezc3d takes |OFFSET| of signed offsets, while our analog \
-             values agree with py-c3d's (tests/corpus.rs checks them against its reference)"
+            "ANALOG:FORMAT is UNSIGNED: ezc3d reads the samples signed and takes |OFFSET| of the \
+             signed offsets, while our analog values agree with py-c3d's (tests/corpus.rs); read \
+             that way, our plates equal ezc3d's (s17_read_as_ezc3d_reads_it_gives_ezc3ds_values)"
         }
         _ => return None,
     })
@@ -169,8 +170,9 @@ fn compare_plate(ours: &PlateForces, reference: &Value, unit_mm: f64, moments: b
 
 /// The physics every plate must obey, at every sample: moment = (COP − centre) × force + free
 /// moment where the COP is defined; the COP inside the corners grown by 10 mm while |F| is at
-/// least 20 % of the plate's peak. Returns the failures.
-fn physics(ours: &PlateForces, unit_mm: f64) -> Vec<String> {
+/// least 20 % of the plate's peak. Returns how many COPs were checked against the corners, and
+/// the failures.
+fn physics(ours: &PlateForces, unit_mm: f64) -> (usize, Vec<String>) {
     let p = &ours.plate;
     let mut failures = Vec::new();
     let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
@@ -228,8 +230,7 @@ fn physics(ours: &PlateForces, unit_mm: f64) -> Vec<String> {
             }
         }
     }
-    let _ = inside_checked;
-    failures
+    (inside_checked, failures)
 }
 
 #[test]
@@ -270,50 +271,72 @@ fn check_file(path: &Path, name: &str, reference: &Value, failures: &mut Vec<Str
     let data = std::fs::read(path).expect("corpus file");
     let file = c3d::C3dFile::parse(&data).expect("corpus file parses");
     let unit_mm = mm_per_unit(&file.point_info().units);
-    let options = ForceOptions {
-        cop_threshold: CopThreshold::Newtons(0.0),
-        ..ForceOptions::default()
-    };
-    let ours = match forces::compute(&file, &options) {
+    let ours = match forces::compute(&file, &all_samples()) {
         Ok(f) => f,
         Err(e) => {
             failures.push(format!("{name}: {e}"));
             return format!("{name}: ERROR {e}");
         }
     };
+    let mut line = format!("{name}: {} plates", ours.plates.len());
+    if ours.plates.is_empty() {
+        line.push_str(" (FORCE_PLATFORM:USED is 0 or missing)");
+    }
     let why = physics_only(name)
         .map(str::to_string)
         .or_else(|| refused(reference));
-    let mut line = format!("{name}: {} plates", ours.plates.len());
-    let mut physics_failures = Vec::new();
-    for p in &ours.plates {
-        physics_failures.extend(physics(p, unit_mm));
+    if let Some(why) = &why {
+        let mut inside = 0;
+        for p in &ours.plates {
+            let (checked, bad) = physics(p, unit_mm);
+            inside += checked;
+            failures.extend(bad.into_iter().map(|f| format!("{name}: {f}")));
+        }
+        line.push_str(&format!(
+            ", physics only: identity and {inside} loaded COPs inside the corners ({why})"
+        ));
     }
-    if let Some(why) = why {
-        line.push_str(&format!(", physics only ({why})"));
-        failures.extend(physics_failures.iter().map(|f| format!("{name}: {f}")));
+    if reference.get("plates").is_none() {
         return line;
     }
-    let plates = reference["plates"].as_array().expect("plates");
+    let mut found = Vec::new();
+    let deltas = compare_file(&ours, reference, unit_mm, &mut found);
+    if why.is_none() {
+        for p in ours.plates.iter().filter(|p| p.plate.plate_type == 1) {
+            let (_, bad) = physics(p, unit_mm);
+            failures.extend(bad.into_iter().map(|f| format!("{name}: {f}")));
+        }
+        failures.extend(found.into_iter().map(|f| format!("{name}: {f}")));
+        line.push_str(&format!(", vs ezc3d {deltas}"));
+    } else {
+        line.push_str(&format!("; vs ezc3d, not asserted: {deltas}"));
+    }
+    line
+}
+
+/// Every sample's COP where |F| > 0: the comparison looks at the reference's loaded samples.
+fn all_samples() -> ForceOptions {
+    ForceOptions {
+        cop_threshold: CopThreshold::Newtons(0.0),
+        ..ForceOptions::default()
+    }
+}
+
+/// Compares every plate of a reference; returns the worst differences as text.
+fn compare_file(
+    ours: &forces::Forces,
+    reference: &Value,
+    unit_mm: f64,
+    failures: &mut Vec<String>,
+) -> String {
     let (mut df, mut dm, mut dc, mut dt, mut n) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0);
-    for r in plates {
+    for r in reference["plates"].as_array().expect("plates") {
         let number = r["number"].as_u64().expect("number") as usize;
         let Some(p) = ours.plates.iter().find(|p| p.plate.number == number) else {
-            failures.push(format!(
-                "{name}: plate {number} not computed ({:?})",
-                ours.warnings
-            ));
+            failures.push(format!("plate {number} not computed ({:?})", ours.warnings));
             continue;
         };
-        let type1 = p.plate.plate_type == 1;
-        if type1 {
-            failures.extend(
-                physics(p, unit_mm)
-                    .into_iter()
-                    .map(|f| format!("{name}: {f}")),
-            );
-        }
-        let c = compare_plate(p, r, unit_mm, !type1);
+        let c = compare_plate(p, r, unit_mm, p.plate.plate_type != 1);
         (df, dm, dc, dt) = (
             df.max(c.force),
             dm.max(c.moment),
@@ -321,16 +344,84 @@ fn check_file(path: &Path, name: &str, reference: &Value, failures: &mut Vec<Str
             dt.max(c.free),
         );
         n += c.checked;
-        failures.extend(
-            c.failures
-                .into_iter()
-                .take(5)
-                .map(|f| format!("{name}: {f}")),
-        );
+        failures.extend(c.failures.into_iter().take(5));
     }
-    line.push_str(&format!(
-        ", {n} values: max ΔF {df:.2e} N, ΔM {dm:.2e}, ΔCOP {:.2e} mm, ΔT {dt:.2e}",
+    format!(
+        "{n} values: max ΔF {df:.1e} N, ΔM {dm:.1e}, ΔCOP {:.1e} mm, ΔT {dt:.1e}",
         dc * unit_mm
-    ));
-    line
+    )
+}
+
+#[test]
+fn s17_read_as_ezc3d_reads_it_gives_ezc3ds_values() {
+    // The evidence for s17's exception: with ANALOG:FORMAT SIGNED and |OFFSET| (what ezc3d
+    // reads, ignoring UNSIGNED), our plates equal ezc3d's; as the file says, they do not.
+    crate::util::require_corpus!();
+    let name = "c3dorg-s17-128analogchannels.c3d";
+    let data = std::fs::read(corpus_dir().join(name)).expect("s17");
+    let file = c3d::C3dFile::parse(&data).expect("parses");
+    assert!(file.analog_info().unsigned);
+    let offsets = file
+        .parameters()
+        .get("ANALOG", "OFFSET")
+        .and_then(|p| p.i16s())
+        .expect("OFFSET");
+    // As floats, since |−32768| is no int16 (the reader takes a float OFFSET, with a warning).
+    let absolute: Vec<f32> = offsets.iter().map(|&o| f32::from(o).abs()).collect();
+    let mut edit = c3d::Editor::new(&file);
+    edit.set_parameter("ANALOG", "FORMAT", c3d::model::Value::string("SIGNED"))
+        .expect("FORMAT");
+    edit.set_parameter("ANALOG", "OFFSET", c3d::model::Value::floats(absolute))
+        .expect("OFFSET");
+    let as_ezc3d = edit.to_vec().expect("writes");
+    let as_ezc3d = c3d::C3dFile::parse(&as_ezc3d).expect("parses");
+    let text = std::fs::read_to_string(corpus_dir().join("forces").join(format!("{name}.json")));
+    let reference: Value = serde_json::from_str(&text.expect("reference")).expect("JSON");
+    let unit_mm = mm_per_unit(&file.point_info().units);
+    let mut found = Vec::new();
+    let ezc3d_like = forces::compute(&as_ezc3d, &all_samples()).expect("computes");
+    let summary = compare_file(&ezc3d_like, &reference, unit_mm, &mut found);
+    println!("{name} read as ezc3d reads it: {summary}");
+    assert_eq!(ezc3d_like.plates.len(), 14);
+    assert!(found.is_empty(), "{}", found.join("\n"));
+    let mut differ = Vec::new();
+    let ours = forces::compute(&file, &all_samples()).expect("computes");
+    compare_file(&ours, &reference, unit_mm, &mut differ);
+    assert!(
+        !differ.is_empty(),
+        "read as the file says, s17 differs from ezc3d's values"
+    );
+}
+
+#[test]
+fn s10_type_2_and_type_4_describe_the_same_plate() {
+    crate::util::require_corpus!();
+    let fz = |name: &str| {
+        let data = std::fs::read(corpus_dir().join(name)).expect("s10");
+        let file = c3d::C3dFile::parse(&data).expect("parses");
+        let out = forces::compute(&file, &ForceOptions::default()).expect("computes");
+        assert_eq!(out.plates.len(), 1);
+        (
+            out.plates[0].plate.plate_type,
+            out.plates[0].force.iter().map(|f| f[2]).collect::<Vec<_>>(),
+        )
+    };
+    let (t2, fz2) = fz("c3dorg-s10-TYPE-2.C3D");
+    let (t4, fz4) = fz("c3dorg-s10-TYPE-4.C3D");
+    assert_eq!((t2, t4, fz2.len()), (2, 4, fz4.len()));
+    let peak = fz2.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let worst = fz2
+        .iter()
+        .zip(&fz4)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "s10: max |Fz2 − Fz4| = {worst:.2} N = {:.2} % of max |Fz2| {peak:.1} N",
+        100.0 * worst / peak
+    );
+    assert!(peak > 300.0, "{peak}");
+    assert!(
+        worst <= 0.02 * peak,
+        "max |Fz2 − Fz4| {worst} N over 2 % of {peak} N"
+    );
 }
