@@ -9,7 +9,7 @@ use crate::read::header::Header;
 use crate::read::layout::{
     analog_info, analog_layout, bound_by_data, check_point_words, data_section, data_start,
     frame_count, frame_range, layout, point_info, point_layout, rotation_info, scale_and_storage,
-    AnalogInfo, Layout, PointInfo, RotationInfo,
+    word10_layout, AnalogInfo, DataExtent, DataStart, Layout, PointInfo, RotationInfo,
 };
 use crate::read::params::{self, Parameters};
 use crate::spec;
@@ -59,7 +59,17 @@ impl<'a> C3dFile<'a> {
         let params = &parameters;
         let (scale, storage) = scale_and_storage(&header, params, warnings)?;
         let (point_count, point_rate) = point_layout(&header, params, limits, warnings)?;
-        let shape = analog_layout(&header, params, point_rate, limits, warnings)?;
+        let shape = match word10_layout(
+            &header,
+            params,
+            point_rate,
+            data_extent(data, &header, params, start, point_count, storage),
+            limits,
+            warnings,
+        ) {
+            Some(shape) => shape,
+            None => analog_layout(&header, params, point_rate, limits, warnings)?,
+        };
         let frame_words = point_count * 4 + shape.words;
         let section = data_section(
             data,
@@ -353,6 +363,25 @@ fn header_block(data: &[u8]) -> Result<(&[u8; spec::HEADER_SIZE], u8), ReadError
         ));
     }
     Ok((block, param_block))
+}
+
+/// The data section's extent for the word-10 rule ([`word10_layout`]): the claimed frame
+/// count is worked out here without its warnings, which the reader gives in their place later.
+fn data_extent(
+    data: &[u8],
+    header: &Header,
+    params: &Parameters<'_>,
+    start: DataStart,
+    point_count: usize,
+    storage: Storage,
+) -> DataExtent {
+    let (_, claimed) = frame_range(header, params, &mut Warnings::new());
+    DataExtent {
+        available_bytes: data.len().saturating_sub(start.offset),
+        point_words: point_count * 4,
+        storage,
+        claimed,
+    }
 }
 
 /// Parses the parameter section at `param_block`, bounded by the header's data start.

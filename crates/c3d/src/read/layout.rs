@@ -326,6 +326,64 @@ pub(crate) fn analog_layout(
     })
 }
 
+/// What a file's data section offers the word-10 rule: its bytes from the data start, the
+/// 3-D words per frame, the storage, and the frames the file claims.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DataExtent {
+    /// Bytes from the data start to the end of the file.
+    pub(crate) available_bytes: usize,
+    /// 3-D point words per frame (4 per point).
+    pub(crate) point_words: usize,
+    /// int16 or float32.
+    pub(crate) storage: Storage,
+    /// Frames the header and parameters claim.
+    pub(crate) claimed: usize,
+}
+
+/// The analog layout of header word 10, when header word 3 gets it wrong: word 3 is not
+/// ANALOG:USED × word 10, ANALOG:RATE / POINT:RATE is word 10 (to 1e-6), and the data section
+/// holds exactly the claimed frames at word 10 samples per frame (as a MotionMonitor file
+/// does, with word 3 = USED = 16, word 10 = 7, 980 / 140 Hz). With a `header-mismatch`
+/// warning; `None` when the rule does not hold, and word 3 decides.
+pub(crate) fn word10_layout(
+    header: &Header,
+    parameters: &Parameters<'_>,
+    point_rate: f64,
+    extent: DataExtent,
+    limits: &Limits,
+    warnings: &mut Warnings,
+) -> Option<AnalogShape> {
+    let used = parameters.get("ANALOG", "USED")?.first_count()? as usize;
+    let spf = usize::from(header.analog_samples_per_frame);
+    let words = used.checked_mul(spf)?;
+    let rate = parameters.get("ANALOG", "RATE")?.first_number()?;
+    let ratio_holds = point_rate > 0.0 && (rate / point_rate - spf as f64).abs() <= 1e-6;
+    if used == 0 || spf == 0 || words == usize::from(header.analog_per_frame) || !ratio_holds {
+        return None;
+    }
+    if used > limits.max_analog_channels || extent.claimed == 0 {
+        return None;
+    }
+    let frame_bytes = (extent.point_words + words) * extent.storage.word_size();
+    if extent.available_bytes / frame_bytes != extent.claimed {
+        return None;
+    }
+    warnings.push(
+        WarningCode::HeaderMismatch,
+        format!(
+            "header word 3 says {} analog words per frame, but ANALOG:USED {used} × header word 10's {spf} samples per frame is {words}, which the rates ({rate} / {point_rate} Hz) and the data section's {} frames agree with; reading {spf} samples per frame",
+            header.analog_per_frame, extent.claimed
+        ),
+        Some(spec::header::ANALOG_PER_FRAME),
+    );
+    Some(AnalogShape {
+        words,
+        channels: used,
+        samples_per_frame: spf,
+        rate,
+    })
+}
+
 /// ANALOG:RATE, checked against the point rate × samples per frame (which it is when missing).
 pub(crate) fn analog_rate(
     parameters: &Parameters<'_>,

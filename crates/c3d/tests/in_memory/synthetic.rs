@@ -485,3 +485,79 @@ fn write_to_file_writes_what_to_vec_does() {
     }
     let _ = std::fs::remove_file(&path);
 }
+
+/// A file laid out as a MotionMonitor file from another lab is: 16 channels at 7 samples per
+/// frame (header word 10), 980 / 140 Hz, 840 frames, but header word 3 says 16 analog words
+/// per frame (ANALOG:USED, not 16 × 7). `rate` is ANALOG:RATE, `frames_written` the frames in
+/// the data section.
+fn motion_monitor(rate: f32, frames_written: usize) -> (Vec<u8>, c3d::C3d) {
+    let mut m = c3d::C3d::new(140.0);
+    m.add_point("M", &vec![Some([1.0, 2.0, 3.0]); frames_written]);
+    m.analog_labels = (1..=16).map(|c| format!("A{c}")).collect();
+    m.analog_descriptions = vec![String::new(); 16];
+    m.analog_samples_per_frame = 7;
+    m.analog_scales = vec![1.0; 16];
+    m.analog_offsets = vec![0; 16];
+    m.analog_data = (0..frames_written * 7 * 16)
+        .map(|k| (k % 1000) as f32)
+        .collect();
+    let mut bytes = c3d::write::to_vec(&m, &c3d::WriteOptions::default()).expect("writes");
+    // POINT:FRAMES and the header's last frame claim 840 frames whatever was written.
+    bytes[8..10].copy_from_slice(&840u16.to_le_bytes());
+    bytes[4..6].copy_from_slice(&16u16.to_le_bytes());
+    let file = c3d::C3dFile::parse(&bytes).expect("parses");
+    let mut edit = c3d::Editor::new(&file);
+    edit.set_parameter("ANALOG", "RATE", c3d::model::Value::float(rate))
+        .expect("RATE");
+    edit.set_parameter("POINT", "FRAMES", c3d::model::Value::int16(840))
+        .expect("FRAMES");
+    (edit.to_vec().expect("edits"), m)
+}
+
+#[test]
+fn header_word_3_that_counts_only_the_channels_gives_way_to_word_10() {
+    let (bytes, model) = motion_monitor(980.0, 840);
+    let file = c3d::C3dFile::parse(&bytes).expect("parses");
+    assert_eq!(file.header().analog_per_frame, 16);
+    let a = file.analog_info();
+    assert_eq!((a.channels, a.samples_per_frame, a.rate), (16, 7, 980.0));
+    assert_eq!(file.frame_count(), 840);
+    let w: Vec<_> = file
+        .warnings()
+        .iter()
+        .filter(|w| w.code == c3d::WarningCode::HeaderMismatch)
+        .collect();
+    assert_eq!(w.len(), 1, "{:?}", file.warnings());
+    assert!(
+        w[0].message.contains("reading 7 samples per frame"),
+        "{}",
+        w[0]
+    );
+    // Every frame comes out right, not only every third.
+    for frame in [0, 1, 2, 419, 839] {
+        for sample in 0..7 {
+            for channel in [0, 15] {
+                assert_eq!(
+                    file.frame(frame).and_then(|f| f.analog(sample, channel)),
+                    model.analog_value(frame, sample, channel),
+                    "frame {frame} sample {sample} channel {channel}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn word_3_stands_where_the_rates_or_the_data_disagree_with_word_10() {
+    // The rates say 6 samples per frame, or the data holds more frames than claimed: the
+    // header's word 3 is read as before (1 sample per frame), with its old warning.
+    for (rate, written) in [(840.0, 840), (980.0, 900)] {
+        let (bytes, _) = motion_monitor(rate, written);
+        let file = c3d::C3dFile::parse(&bytes).expect("parses");
+        assert_eq!(file.analog_info().samples_per_frame, 1, "{rate} {written}");
+        assert!(file
+            .warnings()
+            .iter()
+            .any(|w| w.message.contains("header word 10 says 7")));
+    }
+}
