@@ -1,6 +1,8 @@
 //! No truncation of any corpus file makes the reader panic, hang or over-allocate: every
 //! length that cuts the header or parameter section is tried, byte by byte, and lengths that cut
-//! the data section are tried around the first frames and at spread-out points.
+//! the data section are tried around the first frames and at spread-out points. Where a cut
+//! file still parses, its force plates are computed too (the plate files among them: types 1–4,
+//! up to 14 plates).
 
 use crate::util::corpus_files;
 
@@ -21,6 +23,32 @@ fn exercise(data: &[u8]) {
     assert!(f.frame_count() * f.layout().frame_size <= data.len());
     for j in 0..f.point_info().count.min(3) {
         assert_eq!(f.trajectory(j).len(), f.frame_count());
+    }
+    exercise_plates(&f);
+}
+
+/// Computes the plates of a (possibly cut) file, with and without the baseline: each gives
+/// values for every sample read, or a one-line error, never a panic.
+pub fn exercise_plates(f: &c3d::C3dFile<'_>) {
+    let samples = f.frame_count() * f.analog_info().samples_per_frame;
+    for baseline in [false, true] {
+        let options = c3d::forces::ForceOptions {
+            baseline,
+            ..c3d::forces::ForceOptions::default()
+        };
+        match c3d::forces::compute(f, &options) {
+            Ok(out) => {
+                for p in &out.plates {
+                    assert!(p.plate.error.is_none());
+                    assert_eq!(p.force.len(), samples);
+                    assert_eq!(
+                        (p.moment.len(), p.cop.len(), p.free_moment.len()),
+                        (samples, samples, samples)
+                    );
+                }
+            }
+            Err(e) => assert!(!e.to_string().contains('\n'), "{e}"),
+        }
     }
 }
 

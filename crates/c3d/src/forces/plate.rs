@@ -176,7 +176,7 @@ impl Table {
         errors: &mut Vec<String>,
     ) -> Vec<i32> {
         let Some((values, per_plate)) = &self.channels else {
-            errors.push("FORCE_PLATFORM:CHANNEL is missing".to_string());
+            errors.push("FORCE_PLATFORM:CHANNEL is missing or not numbers".to_string());
             return Vec::new();
         };
         let stored: Vec<i32> = values
@@ -214,7 +214,7 @@ impl Table {
         let mut corners = [[0.0; 3]; 4];
         let Some(values) = self.slice(&self.corners, index, 12) else {
             errors.push(match &self.corners {
-                None => "FORCE_PLATFORM:CORNERS is missing".to_string(),
+                None => "FORCE_PLATFORM:CORNERS is missing or not numbers".to_string(),
                 Some(_) => "FORCE_PLATFORM:CORNERS has no 4 corners for it".to_string(),
             });
             return corners;
@@ -234,7 +234,7 @@ impl Table {
     fn origin(&self, index: usize, errors: &mut Vec<String>) -> [f64; 3] {
         let Some(values) = self.slice(&self.origin, index, 3) else {
             errors.push(match &self.origin {
-                None => "FORCE_PLATFORM:ORIGIN is missing".to_string(),
+                None => "FORCE_PLATFORM:ORIGIN is missing or not numbers".to_string(),
                 Some(_) => "FORCE_PLATFORM:ORIGIN has no 3 values for it".to_string(),
             });
             return [0.0; 3];
