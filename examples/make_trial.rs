@@ -2,9 +2,14 @@
 //! 100 Hz) of 90 markers plus 16 analog channels at 10 samples per frame, Intel float32,
 //! about 135 MB, holding 318 rowing strokes.
 //!
-//! `cargo run --release --example make_trial [-- OUT [FRAMES]]`; OUT defaults to
+//! `cargo run --release --example make_trial [-- [--plates] OUT [FRAMES]]`; OUT defaults to
 //! `target/trial.c3d`, FRAMES to 65000 (`benches/compare.sh` also writes a 1,000-frame one for
 //! the `info` comparison). The file is generated, never committed.
+//!
+//! `--plates` describes 12 of the 16 channels (`CH01`…`CH12`) as two type-2 force plates
+//! (FORCE_PLATFORM: two 464 × 508 mm plates side by side, corners as Vicon writes them), whose
+//! channels then hold the rower's feet pushing on the stretcher through each drive, as a plate
+//! measures it: Fx Fy Fz Mx My Mz about the sensor, 40 mm under the surface.
 //!
 //! Marker `HAND` moves towards the static `POST` at each catch and away at each finish, once
 //! every 2.038 s (318 strokes in 65,000 frames); the other 88 markers (`M02`…`M89`) wander
@@ -102,15 +107,118 @@ pub fn trial(frames: usize) -> C3d {
     m
 }
 
+/// The first analog channel (0-based) of the plates' 12.
+const PLATE_CHANNELS: usize = 1;
+
+/// The 12 corners (x, y, z per corner) of plate `k` (0 or 1): 464 × 508 mm, side by side
+/// along x, numbered as Vicon numbers them (corner 1 at +x, y 0), so that the plate frame is
+/// the lab's turned over: x along x, y along −y, z down.
+fn plate_corners(k: usize) -> [f32; 12] {
+    let x0 = 500.0 * k as f32;
+    [
+        x0 + 464.0,
+        0.0,
+        0.0,
+        x0,
+        0.0,
+        0.0,
+        x0,
+        508.0,
+        0.0,
+        x0 + 464.0,
+        508.0,
+        0.0,
+    ]
+}
+
+/// Describes channels `CH01`…`CH12` of a [`trial`] as two type-2 force plates and fills them:
+/// each foot pushes with the stroke's drive (400 N at rest, up to 900 N), its COP sliding
+/// along the plate, with a little noise, written as the plate's six channels about a sensor
+/// 40 mm below the surface (FORCE_PLATFORM:ORIGIN (0, 0, 40)).
+pub fn add_plates(m: &mut C3d) {
+    use c3d::model::Value;
+    let channels = m.analog_labels.len();
+    let mut rng = 0x2545_f491_4f6c_dd1du64;
+    let mut noise = move || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let samples = m.analog_data.len() / channels;
+    for i in 0..samples {
+        // The drive's phase, from FORCE (channel 0): 0 at rest, 1 at its 900 N peak.
+        let drive = (f64::from(m.analog_data[i * channels]) / 900.0).clamp(0.0, 1.0);
+        for k in 0..2 {
+            let push = 400.0 + 500.0 * drive;
+            // Lab frame: forward and down on the plate; the COP from heel towards toe.
+            let force = [-60.0 * drive, 8.0 * (k as f64 - 0.5), push];
+            let cop = [-120.0 + 240.0 * drive, 30.0 * (k as f64 - 0.5)];
+            // Plate frame (x, −y, −z), then the moment about the sensor 40 mm below.
+            let f = [force[0], -force[1], -force[2]];
+            let r = [cop[0], -cop[1]];
+            let mz = r[0] * f[1] - r[1] * f[0] + 300.0 * drive;
+            let m6 = [
+                f[0],
+                f[1],
+                f[2],
+                r[1] * f[2] + 40.0 * f[1],
+                -r[0] * f[2] - 40.0 * f[0],
+                mz,
+            ];
+            for (c, v) in m6.into_iter().enumerate() {
+                let at = i * channels + PLATE_CHANNELS + 6 * k + c;
+                m.analog_data[at] = (v + 2.0 * noise()) as f32;
+            }
+        }
+    }
+    let set = |m: &mut C3d, name: &str, v: Value| m.set_parameter("FORCE_PLATFORM", name, v);
+    set(m, "USED", Value::int16(2));
+    set(m, "TYPE", Value::int16s(vec![2, 2]));
+    let channel = (PLATE_CHANNELS as i16 + 1..PLATE_CHANNELS as i16 + 13).collect();
+    set(
+        m,
+        "CHANNEL",
+        Value::Int16 {
+            dims: vec![6, 2],
+            data: channel,
+        },
+    );
+    let corners = [plate_corners(0), plate_corners(1)].concat();
+    set(
+        m,
+        "CORNERS",
+        Value::Float {
+            dims: vec![3, 4, 2],
+            data: corners,
+        },
+    );
+    let origin = vec![0.0, 0.0, 40.0, 0.0, 0.0, 40.0];
+    set(
+        m,
+        "ORIGIN",
+        Value::Float {
+            dims: vec![3, 2],
+            data: origin,
+        },
+    );
+    set(m, "ZERO", Value::int16s(vec![1, 10]));
+}
+
 #[allow(dead_code)]
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut args = std::env::args().skip(1);
+    let all: Vec<String> = std::env::args().skip(1).collect();
+    let plates = all.iter().any(|a| a == "--plates");
+    let mut args = all.into_iter().filter(|a| a != "--plates");
     let out = args.next().unwrap_or_else(|| "target/trial.c3d".into());
     let frames = match args.next() {
         Some(n) => n.parse()?,
         None => 65_000,
     };
-    let model = trial(frames);
+    let mut model = trial(frames);
+    if plates {
+        add_plates(&mut model);
+    }
     let file = std::fs::File::create(&out)?;
     let mut w = std::io::BufWriter::new(file);
     c3d::write::to_writer(
@@ -119,6 +227,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &WriteOptions::new(Processor::Intel, Storage::Float32),
     )?;
     std::io::Write::flush(&mut w)?;
-    eprintln!("wrote {out} ({frames} frames)");
+    let described = if plates { ", 2 force plates" } else { "" };
+    eprintln!("wrote {out} ({frames} frames{described})");
     Ok(())
 }
