@@ -45,7 +45,8 @@
 //! ```
 //!
 //! The crate has three layers, which its folders show: `read/` gives [`C3dFile`] (borrowed,
-//! lazy views over the bytes); [`model::C3d`] is an owned, editable file; `write/` writes a
+//! lazy views over the bytes), over which [`forces`] computes force plates' forces, moments
+//! and centres of pressure; [`model::C3d`] is an owned, editable file; `write/` writes a
 //! model in any encoding ([`mod@write`]) and edits a read file keeping every untouched byte
 //! ([`Editor`], which saves to a path through [`write::AtomicFile`]). It has no Cargo features and no unsafe code outside the one
 //! memory-map call in [`FileData::open`].
@@ -61,6 +62,8 @@
 //   model, the writer and the editor share);
 // - `read/`: the borrowed, lazy reader (header → parameters → layout → frames → events → file;
 //   `open` maps a file);
+// - `forces/`: force plates over a read file (the types' arithmetic → options → plates →
+//   compute);
 // - `model`: the owned file, built from a `read::file::C3dFile` or from scratch;
 // - `write/`: the writer of a model (`write`, with its `options` and `plan`), the
 //   write-whole-or-not-at-all file (`atomic`) and the byte-preserving editor of a read file

@@ -3,7 +3,7 @@
 //! frame.
 //!
 //! [`C3dFile::force_plates`](crate::C3dFile::force_plates) lists the plates (a plate whose
-//! parameters are wrong says why in [`ForcePlate::error`]); [`compute`] gives their values.
+//! parameters are wrong says why in [`ForcePlate::error`]); [`compute()`] gives their values.
 //! Forces are in N; COPs in POINT:UNITS; moments in N × POINT:UNITS. Types 1–4 are computed:
 //! type 1 (Fx Fy Fz Px Py Tz), type 2 (Fx Fy Fz Mx My Mz), type 3 (Kistler's eight channels,
 //! with ORIGIN's a and b) and type 4 (type 2 through the 6 × 6 CAL_MATRIX). Types 2–4 give

@@ -1,4 +1,4 @@
-//! What [`compute`](crate::forces::compute) is asked for ([`ForceOptions`], with its
+//! What [`compute`](crate::forces::compute()) is asked for ([`ForceOptions`], with its
 //! [`CopThreshold`]) and why it can refuse ([`ForceError`]).
 
 use std::fmt;
@@ -93,7 +93,7 @@ pub struct ForceOptions {
     pub cop_threshold: CopThreshold,
 }
 
-/// Why [`compute`](crate::forces::compute) gives no forces. Each message is one line.
+/// Why [`compute`](crate::forces::compute()) gives no forces. Each message is one line.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ForceError {

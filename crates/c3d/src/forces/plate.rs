@@ -137,9 +137,7 @@ impl Table {
             }
         };
         let needed = ForcePlate::channels_needed(plate_type);
-        if needed.is_none() && !errors.is_empty() {
-            // TYPE missing: said already.
-        } else if needed.is_none() {
+        if needed.is_none() && errors.is_empty() {
             errors.push(format!(
                 "FORCE_PLATFORM:TYPE {plate_type} is not a type this reader computes (1, 2, 3 or 4)"
             ));
