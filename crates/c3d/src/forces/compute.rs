@@ -5,7 +5,7 @@ use std::ops::Range;
 
 use crate::error::{Warning, WarningCode};
 use crate::forces::math::{self, Local, PlateFrame, V3};
-use crate::forces::options::{ForceError, ForceOptions};
+use crate::forces::options::{ForceError, ForceOptions, MAX_OUTPUT_BYTES};
 use crate::forces::plate::{cop_polynomial, ForcePlate};
 use crate::read::file::C3dFile;
 
@@ -70,6 +70,7 @@ pub fn compute(file: &C3dFile<'_>, options: &ForceOptions) -> Result<Forces, For
     let window = window(file, options)?;
     let analog = file.analog_info();
     let spf = analog.samples_per_frame;
+    check_size(selected.len(), window.len().saturating_mul(spf))?;
     let mut plates: Vec<Computing> = selected
         .into_iter()
         .filter_map(|p| {
@@ -167,6 +168,24 @@ fn select(
         warnings.push(warning(format!("force plate {n}: {e}; it is left out")));
     }
     Ok(chosen.into_iter().filter(|p| p.error.is_none()).collect())
+}
+
+/// Refuses a computation whose values would pass [`MAX_OUTPUT_BYTES`].
+fn check_size(plates: usize, samples: usize) -> Result<(), ForceError> {
+    // Force, moment, COP and free moment per sample.
+    let per_sample = (2 * std::mem::size_of::<V3>() + 2 * std::mem::size_of::<Option<V3>>()) as u64;
+    let bytes = (plates as u64)
+        .saturating_mul(samples as u64)
+        .saturating_mul(per_sample);
+    if bytes > MAX_OUTPUT_BYTES {
+        return Err(ForceError::TooLarge {
+            plates,
+            samples,
+            bytes,
+            limit: MAX_OUTPUT_BYTES,
+        });
+    }
+    Ok(())
 }
 
 /// The frame indices of the window asked for.

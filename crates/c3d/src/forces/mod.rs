@@ -28,5 +28,5 @@ mod options;
 mod plate;
 
 pub use compute::{compute, Forces, PlateForces, FALLBACK_ZERO_FRAMES};
-pub use options::{CopThreshold, ForceError, ForceOptions};
+pub use options::{CopThreshold, ForceError, ForceOptions, MAX_OUTPUT_BYTES};
 pub use plate::{ForcePlate, MAX_PLATES};

@@ -93,6 +93,11 @@ pub struct ForceOptions {
     pub cop_threshold: CopThreshold,
 }
 
+/// The most memory [`compute`](crate::forces::compute()) fills with values (4 GiB): a real
+/// file's 14 plates over an hour at 1000 Hz need 5.6 GB, so such a file is computed a frame
+/// window at a time.
+pub const MAX_OUTPUT_BYTES: u64 = 4 << 30;
+
 /// Why [`compute`](crate::forces::compute()) gives no forces. Each message is one line.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -118,6 +123,19 @@ pub enum ForceError {
         number: usize,
         /// Its [`ForcePlate::error`](crate::forces::ForcePlate::error).
         reason: String,
+    },
+    /// The values asked for would take more memory than [`MAX_OUTPUT_BYTES`]: a damaged
+    /// FORCE_PLATFORM can point hundreds of plates at the same channels.
+    #[error("{plates} plates × {samples} samples need {bytes} bytes of values, over the limit of {limit}; ask for fewer plates or frames")]
+    TooLarge {
+        /// Plates selected.
+        plates: usize,
+        /// Analog samples in the window.
+        samples: usize,
+        /// Bytes their values need.
+        bytes: u64,
+        /// [`MAX_OUTPUT_BYTES`].
+        limit: u64,
     },
     /// The frames asked for are not within the file's frames.
     #[error("frames {first}..{last} are not within the file's frames {file_first}..{file_last}")]

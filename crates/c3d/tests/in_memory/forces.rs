@@ -459,3 +459,110 @@ fn cop_thresholds_parse_and_print_as_typed() {
     assert_eq!(CopThreshold::default(), CopThreshold::Fraction(0.05));
     assert_eq!(CopThreshold::Fraction(0.05).newtons(800.0), 40.0);
 }
+
+#[test]
+fn hundreds_of_plates_on_one_channel_are_refused_before_any_allocation() {
+    // 255 type-2 plates all reading channel 1 of a 640 kB file: their values would need
+    // 4.6 GB, past forces::MAX_OUTPUT_BYTES.
+    let (plates, frames) = (255usize, 16_000usize);
+    let mut m = C3d::new(100.0);
+    m.frame_count = frames;
+    m.analog_labels = vec!["A".into()];
+    m.analog_descriptions = vec![String::new()];
+    m.analog_samples_per_frame = 10;
+    m.analog_scales = vec![1.0];
+    m.analog_offsets = vec![0];
+    m.analog_data = vec![1.0; frames * 10];
+    let corners: Vec<f32> = (0..plates)
+        .flat_map(|_| corners(0).into_iter().flatten())
+        .collect();
+    m.set_parameter("FORCE_PLATFORM", "USED", Value::int16(plates as i16));
+    m.set_parameter("FORCE_PLATFORM", "TYPE", Value::int16s(vec![2; plates]));
+    m.set_parameter(
+        "FORCE_PLATFORM",
+        "CHANNEL",
+        Value::Int16 {
+            dims: vec![6, plates as u8],
+            data: vec![1; 6 * plates],
+        },
+    );
+    m.set_parameter(
+        "FORCE_PLATFORM",
+        "CORNERS",
+        Value::Float {
+            dims: vec![3, 4, plates as u8],
+            data: corners,
+        },
+    );
+    m.set_parameter(
+        "FORCE_PLATFORM",
+        "ORIGIN",
+        Value::Float {
+            dims: vec![3, plates as u8],
+            data: vec![0.0; 3 * plates],
+        },
+    );
+    let data = bytes(&m);
+    let file = C3dFile::parse(&data).expect("parses");
+    assert_eq!(file.force_plates().len(), plates);
+    let e = forces::compute(&file, &ForceOptions::default()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ForceError::TooLarge {
+                plates: 255,
+                samples: 160_000,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // A window, or fewer plates, fits.
+    let few = ForceOptions {
+        frames: Some(1..=100),
+        ..ForceOptions::default()
+    };
+    assert_eq!(
+        forces::compute(&file, &few).expect("fits").plates.len(),
+        plates
+    );
+}
+
+#[test]
+fn type_1_keeps_the_identity_with_its_own_cop_and_free_moment() {
+    // Fx Fy Fz Px Py Tz in the plate frame (z down): 600 N at (80, −40) mm from the centre,
+    // Tz 1500 N·mm.
+    let mut m = two_plates(0.0, None);
+    let per_sample = [10.0, 20.0, -600.0, 80.0, -40.0, 1500.0];
+    for (k, v) in m.analog_data.iter_mut().enumerate() {
+        *v = (per_sample[k % 12 % 6] / 0.5 + 7.0) as f32;
+    }
+    m.set_parameter("FORCE_PLATFORM", "TYPE", Value::int16s(vec![1, 1]));
+    let data = bytes(&m);
+    let file = C3dFile::parse(&data).expect("parses");
+    let out = forces::compute(&file, &ForceOptions::default()).expect("computes");
+    let p = &out.plates[0];
+    assert!(
+        near(p.force[3], [10.0, -20.0, 600.0], 1e-3),
+        "{:?}",
+        p.force[3]
+    );
+    // The COP in the lab: x along x, y along −y from the centre (232, 254, 0).
+    assert!(
+        near(p.cop[3].expect("loaded"), [312.0, 294.0, 0.0], 1e-3),
+        "{:?}",
+        p.cop[3]
+    );
+    assert!(near(
+        p.free_moment[3].expect("loaded"),
+        [0.0, 0.0, -1500.0],
+        1e-2
+    ));
+    let (f, r) = (p.force[3], [80.0, 40.0, 0.0]);
+    let m = [
+        r[1] * f[2] - r[2] * f[1],
+        r[2] * f[0] - r[0] * f[2],
+        r[0] * f[1] - r[1] * f[0] - 1500.0,
+    ];
+    assert!(near(p.moment[3], m, 1e-1), "{:?} vs {m:?}", p.moment[3]);
+}
