@@ -656,3 +656,226 @@ fn readme_force_plate_commands_run() {
         "{header}"
     );
 }
+
+/// The MOT of the synthetic trial: OpenSim's header lines, then tab-separated `time` and nine
+/// columns per plate at every analog sample; each value is the `--forces` CSV's, the COP
+/// and torque converted to metres for each of POINT:UNITS mm, cm and m, and all nine 0 where
+/// the COP is undefined. `--y-up` maps each vector (x, y, z) to (x, z, −y).
+#[test]
+fn mot_layout_units_and_y_up() {
+    let dir = TempDir::new("mot-units");
+    for (units, to_m) in [("mm", 1e-3), ("cm", 1e-2), ("m", 1.0)] {
+        let spec = PlateSpec {
+            units,
+            ..PlateSpec::default()
+        };
+        let f = plate_trial(&dir, &format!("{units}.c3d"), &spec);
+        let out = dir.path(&format!("{units}.mot"));
+        run_code(&["export", s(&f), "--mot", "-o", s(&out)], 0);
+        let mot = text(&std::fs::read(&out).expect("written"));
+        let csv = text(&run_code(&["export", s(&f), "--forces"], 0).stdout);
+        let lines: Vec<&str> = mot.lines().collect();
+        assert_eq!(
+            lines[..6],
+            [
+                &format!("{units}.mot")[..],
+                "version=1",
+                "nRows=1600",
+                "nColumns=19",
+                "inDegrees=no",
+                "endheader"
+            ]
+        );
+        let mut columns = vec!["time".to_string()];
+        for n in 1..=2 {
+            for q in ["force_{n}_v", "force_{n}_p", "torque_{n}_"] {
+                for a in ["x", "y", "z"] {
+                    columns.push(format!("ground_{}{a}", q.replace("{n}", &n.to_string())));
+                }
+            }
+        }
+        assert_eq!(lines[6].split('\t').collect::<Vec<_>>(), columns);
+        assert_eq!(lines.len(), 7 + 1600);
+        let y_up = text(&run_code(&["export", s(&f), "--mot", "--y-up"], 0).stdout);
+        let (mut loaded, mut unloaded) = (0, 0);
+        for ((row, c), up) in lines[7..]
+            .iter()
+            .zip(csv.lines().skip(1))
+            .zip(y_up.lines().skip(7))
+        {
+            let m: Vec<f64> = row
+                .split('\t')
+                .map(|v| v.parse().expect("number"))
+                .collect();
+            let u: Vec<f64> = up.split('\t').map(|v| v.parse().expect("number")).collect();
+            let c: Vec<&str> = c.split(',').collect();
+            assert_eq!(m[0], c[2].parse::<f64>().expect("time"));
+            for p in 0..2 {
+                let (mot, csv, up) = (
+                    &m[1 + 9 * p..10 + 9 * p],
+                    &c[3 + 12 * p..15 + 12 * p],
+                    &u[1 + 9 * p..10 + 9 * p],
+                );
+                if csv[6].is_empty() {
+                    assert!(mot.iter().chain(up).all(|&v| v == 0.0), "{row}");
+                    unloaded += 1;
+                    continue;
+                }
+                loaded += 1;
+                let cell = |k: usize| csv[k].parse::<f64>().expect("number");
+                for a in 0..3 {
+                    assert_eq!(mot[a] as f32, cell(a) as f32, "force");
+                    for (j, k) in [(3, 6), (6, 9)] {
+                        let want = cell(k + a) * to_m;
+                        assert!(
+                            (mot[j + a] - want).abs() <= 1e-6 * want.abs() + 1e-12,
+                            "{units} {row}"
+                        );
+                    }
+                }
+                for j in [0, 3, 6] {
+                    assert_eq!(
+                        [up[j], up[j + 1], up[j + 2]],
+                        [mot[j], mot[j + 2], -mot[j + 1]]
+                    );
+                }
+            }
+        }
+        assert!(loaded > 500 && unloaded > 500, "{loaded} {unloaded}");
+    }
+}
+
+/// Units that are not a length OpenSim's metres can be had from: exit 2 naming them, no file.
+#[test]
+fn mot_refuses_other_units() {
+    let dir = TempDir::new("mot-inches");
+    for units in ["in", "", "mete"] {
+        let spec = PlateSpec {
+            units,
+            ..PlateSpec::default()
+        };
+        let f = plate_trial(&dir, "odd.c3d", &spec);
+        let out = dir.path("odd.mot");
+        let o = run_code(&["export", s(&f), "--mot", "-o", s(&out)], 2);
+        let err = text(&o.stderr);
+        assert!(err.contains(&format!("POINT:UNITS is {units:?}")), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(!out.exists());
+        // The CSV export has no conversion to make: it works.
+        run_code(&["export", s(&f), "--forces"], 0);
+    }
+}
+
+/// `cut --trc --mot`: beside each phase file its TRC and MOT, equal to `export --trc` /
+/// `--mot` of the original over the phase's frames but for the name they carry; refused
+/// without `--force` when there, replaced with it; `--mot` on a file without plates is exit 2
+/// before any file is written.
+#[test]
+fn cut_writes_trc_and_mot_beside_each_phase() {
+    let dir = TempDir::new("cut-opensim");
+    let f = plate_trial(&dir, "row.c3d", &PlateSpec::default());
+    let out = dir.path("phases");
+    let args = [
+        "cut",
+        s(&f),
+        "-m",
+        "HAND",
+        "-r",
+        "POST",
+        "--trc",
+        "--mot",
+        "-o",
+        s(&out),
+        "--json",
+    ];
+    let o = run_code(&args, 0);
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let phases = report["phases"].as_array().expect("phases");
+    assert!(phases.len() >= 2, "{report}");
+    for p in phases {
+        let c3d = PathBuf::from(p["file"].as_str().expect("a phase file"));
+        let frames = format!("{}..{}", p["start_frame"], p["end_frame"]);
+        for ext in ["trc", "mot"] {
+            let written = text(&std::fs::read(c3d.with_extension(ext)).expect("beside the phase"));
+            let flag = format!("--{ext}");
+            let want = text(&run_code(&["export", s(&f), &flag, "--frames", &frames], 0).stdout);
+            let (w1, rest) = written.split_once('\n').expect("lines");
+            let (_, want_rest) = want.split_once('\n').expect("lines");
+            assert_eq!(rest, want_rest, "{ext} of {frames}");
+            let name = c3d.with_extension(ext);
+            assert!(
+                w1.ends_with(name.file_name().and_then(|n| n.to_str()).expect("name")),
+                "{w1}"
+            );
+        }
+    }
+    let o = run_code(&args, 2);
+    assert!(
+        text(&o.stderr).contains("already exists"),
+        "{}",
+        text(&o.stderr)
+    );
+    let mut forced = args.to_vec();
+    forced.push("--force");
+    run_code(&forced, 0);
+    // A .trc in the way (the phase files gone) is refused too: before any TRC or MOT is
+    // written, and it is kept.
+    for p in phases {
+        std::fs::remove_file(p["file"].as_str().expect("file")).expect("rm");
+    }
+    let first = PathBuf::from(phases[0]["file"].as_str().expect("file"));
+    std::fs::write(first.with_extension("trc"), "mine").expect("write");
+    let last = PathBuf::from(phases[phases.len() - 1]["file"].as_str().expect("file"));
+    let before = std::fs::read(last.with_extension("mot")).expect("a MOT");
+    let o = run_code(&args, 2);
+    let err = text(&o.stderr);
+    assert!(err.contains("row_phase01.trc: already exists"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(first.with_extension("trc")).expect("kept"),
+        "mine"
+    );
+    assert_eq!(
+        std::fs::read(last.with_extension("mot")).expect("kept"),
+        before
+    );
+    let none = markers_file(&dir, "mm", "+Z");
+    let empty = dir.path("none");
+    let o = run_code(
+        &[
+            "cut",
+            s(&none),
+            "-m",
+            "HAND",
+            "-r",
+            "BASE",
+            "--mot",
+            "-o",
+            s(&empty),
+        ],
+        2,
+    );
+    assert!(
+        text(&o.stderr).contains("no force plates"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(!empty.exists());
+    let o = run_code(
+        &[
+            "cut",
+            s(&f),
+            "-m",
+            "HAND",
+            "-r",
+            "POST",
+            "--trc",
+            "--no-files",
+        ],
+        2,
+    );
+    assert!(
+        text(&o.stderr).contains("--no-files"),
+        "{}",
+        text(&o.stderr)
+    );
+}
