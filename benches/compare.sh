@@ -43,7 +43,10 @@ big=$dir/trial.c3d
 small=$dir/trial1k.c3d
 [ -f "$big" ] || target/release/examples/make_trial "$big"
 [ -f "$small" ] || target/release/examples/make_trial "$small" 1000
-cat "$big" "$small" >/dev/null # into the page cache
+# The same trial with 12 of its 16 channels described as two type-2 force plates.
+plates=$dir/trial-plates.c3d
+[ -f "$plates" ] || target/release/examples/make_trial --plates "$plates"
+cat "$big" "$small" "$plates" >/dev/null # into the page cache
 
 cut_args="--marker HAND --reference POST --method paper"
 times=$dir/times.tsv
@@ -76,13 +79,17 @@ EOF
     done
 }
 
-clean="rm -rf $out/phases $out/copy.c3d $out/points.csv $out/batch"
+clean="rm -rf $out/phases $out/copy.c3d $out/points.csv $out/batch $out/forces.csv $out/analog.csv"
 
 pair "cut --method paper (318 phase files) | cp" "$rounds" "$clean" \
     "$bin cut $big $cut_args -o $out/phases" "cp $big $out/copy.c3d"
 pair "export (points CSV) | cp" "$rounds" "$clean" \
     "$bin export $big -o $out/points.csv" "cp $big $out/copy.c3d"
 pair "info | cp" "$rounds" "$clean" "$bin info $big" "cp $big $out/copy.c3d"
+# Each plate's force, moment, COP and free moment at every analog sample (650,000 rows of 24
+# values) against the 16 scaled channels they come from (650,000 rows of 16).
+pair "export --forces (2 plates) | export --analog" "$rounds" "$clean" \
+    "$bin export $plates --forces -o $out/forces.csv" "$bin export $plates --analog -o $out/analog.csv"
 # Milliseconds each, where one round is mostly noise: five times the rounds.
 pair "info, 135 MB | info, 1,000 frames" "$((5 * rounds))" "$clean" "$bin info $big" "$bin info $small"
 

@@ -227,7 +227,8 @@ fn json(
     Ok(())
 }
 
-/// A sample line without its newline, byte for byte what `serde_json` makes of [`Sample`].
+/// A sample line without its newline, byte for byte what `serde_json` makes of the
+/// tests' `Sample` schema.
 fn sample_json(
     row: &mut Rows,
     (frame, sample, time): (i64, usize, f64),
