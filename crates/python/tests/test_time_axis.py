@@ -87,7 +87,9 @@ def test_analog_times_equal_the_export_analog_time_column(cli, numbered):
 
 def test_the_clock_rule(sample, numbered_from_0, numbered_from_10):
     """Time 0 is frame 0 in a file numbered from 0, frame 1 otherwise: ``(n - 1) / rate``
-    would be a frame off in the first."""
+    would be a frame off in the first. ``first_frame``'s docstring says so."""
+    doc = " ".join(c3dcut.C3dFile.first_frame.__doc__.split())
+    assert "time 0 is frame 0 in a file numbered from 0, and frame 1 otherwise" in doc
     zero, ten, one = (c3dcut.open(p) for p in (numbered_from_0, numbered_from_10, sample))
     assert (zero.first_frame, ten.first_frame, one.first_frame) == (0, 10, 1)
     assert zero.times()[0] == 0.0 and zero.frame_numbers()[0] == 0
