@@ -10,6 +10,7 @@ mod cut_lib;
 mod edit;
 mod encodings;
 mod golden;
+mod import_cycles;
 mod numbering;
 mod phases_corpus;
 mod plot;
