@@ -38,6 +38,29 @@ fn readme_shows_the_cut_crate_example() {
     assert!((10..=15).contains(&lines), "{lines} lines");
 }
 
+/// The `c3d-cut` README's example stays short: the cut of a signal, its phase files and the
+/// cut at the sample's Catch events (context General) in at most 12 lines, blank lines and
+/// `#`-hidden ones not counted.
+#[test]
+fn the_cut_crate_example_is_short_and_cuts_at_events_too() {
+    let crate_readme = include_str!("../crates/cut/README.md");
+    let start = crate_readme.find("```rust\n").expect("a rust block") + "```rust\n".len();
+    let end = start + crate_readme[start..].find("```").expect("its end");
+    let block = &crate_readme[start..end];
+    let counted = block
+        .lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .count();
+    assert!(counted <= 12, "{counted} lines");
+    for wanted in [
+        "CutOptions::between(\"LFIN\", \"ERGO\")",
+        "CutOptions::at_events(\"Catch\").context(\"General\")",
+        "write_phases(",
+    ] {
+        assert!(block.contains(wanted), "the example lacks {wanted}");
+    }
+}
+
 #[test]
 fn readme_commands_are_the_ci_commands() {
     let ci = include_str!("../.ci/run");

@@ -41,7 +41,8 @@ pub struct CutOptions {
     /// Cut only these frames (`--frames A..B`), exactly as the file cropped to them would be
     /// cut, with times still from the start of the capture. `None`: every frame.
     pub frames: Option<FrameWindow>,
-    /// The detector: method, boundary and the robust method's options.
+    /// The detector ([`motion_phases::Config`]): method, boundary and the robust method's
+    /// options.
     pub config: Config,
 }
 

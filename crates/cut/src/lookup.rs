@@ -21,8 +21,7 @@
 //! ```
 
 use crate::error::CutError;
-use crate::names::matching;
-pub use crate::names::{closest, AmbiguousName, NameKind, UnknownName};
+pub use crate::names::{closest, matching, AmbiguousName, NameKind, UnknownName};
 
 /// The subjects a file names: SUBJECTS:NAMES and SUBJECTS:LABEL_PREFIXES (without the colon),
 /// and the older SUBJECT:NAME, so that `Rower:LFIN` finds a bare `LFIN` in a file of the
@@ -75,7 +74,7 @@ fn find(
 }
 
 /// The marker `name` names (its 0-based position in POINT:LABELS): the label equal to it, else
-/// equal ignoring case, else across a `Subject:` prefix ([`crate::names`]'s rules).
+/// equal ignoring case, else across a `Subject:` prefix ([`matching`]'s rules).
 ///
 /// # Errors
 /// [`CutError::UnknownName`] of `kind`, with the closest labels, when it names none;

@@ -33,23 +33,26 @@ pub struct CutReport {
     pub sample_rate_hz: f64,
     /// The signal's samples in each frame (1 for a marker signal).
     pub samples_per_frame: usize,
-    /// When the samples are finer than the frames, the sentence that says so.
+    /// When the samples are finer than the frames, the sentence that says so; `None` for one
+    /// sample per frame.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sampling: Option<String>,
     /// Every boundary found, whatever the count (one gives no phase).
     pub boundaries: Vec<BoundaryRow>,
-    /// A cut at events: the events cut at.
+    /// A cut at events: the events cut at; `None` when the phases were detected.
     pub at_events: Option<EventsUsed>,
     /// The file's first frame number.
     pub first_frame: i64,
     /// The file's frame count.
     pub frame_count: usize,
-    /// A cut of a window: its first and last frame, numbered as in the file.
+    /// A cut of a window: its first and last frame, numbered as in the file; `None` for a
+    /// cut of every frame.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub window: Option<[i64; 2]>,
     /// The phases, in order.
     pub phases: Vec<PhaseRow>,
-    /// The phases compared with each other; `None` without a phase.
+    /// The phases compared with each other ([`motion_phases::Comparison`]); `None` without a
+    /// phase.
     pub comparison: Option<Comparison>,
     /// The totals over the phases.
     pub totals: Totals,
@@ -61,12 +64,12 @@ pub struct CutReport {
     /// serialised).
     #[serde(skip)]
     pub file_warnings: usize,
-    /// The detector's parameters; `None` for a cut at events.
+    /// The detector's parameters ([`motion_phases::Params`]); `None` for a cut at events.
     pub params: Option<motion_phases::Params>,
     /// Where the phase files were written ([`CutReport::write_phases`]); `None` when none
     /// were.
     pub out_dir: Option<String>,
-    /// The signal itself, when there is one (not serialised).
+    /// The signal itself (not serialised); `None` for a cut at events without a signal.
     #[serde(skip)]
     pub samples: Option<Signal>,
     /// The robust detector's local threshold at each boundary: (sample, value) (not
@@ -85,8 +88,9 @@ pub struct BoundaryRow {
     pub time_s: f64,
 }
 
-/// One phase, frames numbered as in the original file. The statistics of the signal are
-/// `None` for a cut at events without a signal.
+/// One phase, frames numbered as in the original file. The statistics of the signal (`max`
+/// to `valid_frames`) are `None` when the phase has none: in a cut at events without a signal,
+/// and in one with a signal for a phase with no valid sample.
 #[derive(Debug, Clone, Serialize)]
 pub struct PhaseRow {
     /// The phase number, from 1.
@@ -101,38 +105,44 @@ pub struct PhaseRow {
     pub end_time_s: f64,
     /// Its frames, both ends included.
     pub frames: usize,
-    /// The signal's maximum over the phase.
+    /// The signal's maximum over the phase; `None` without statistics (see above).
     pub max: Option<f64>,
-    /// The signal's minimum.
+    /// The signal's minimum; `None` without statistics.
     pub min: Option<f64>,
-    /// The signal's mean.
+    /// The signal's mean; `None` without statistics.
     pub mean: Option<f64>,
-    /// `max − min`.
+    /// `max − min`; `None` without statistics.
     pub range: Option<f64>,
     /// From the start boundary to the end boundary, in seconds.
     pub duration_s: f64,
-    /// The opposite extreme: in rowing, the finish between two catches.
+    /// The opposite extreme (the maximum between two minima): in rowing, the finish between
+    /// two catches; `None` without statistics.
     pub finish_frame: Option<i64>,
-    /// From the start to the opposite extreme, in seconds.
+    /// From the start to the opposite extreme, in seconds; `None` without statistics.
     pub drive_s: Option<f64>,
-    /// From the opposite extreme to the end, in seconds.
+    /// From the opposite extreme to the end, in seconds; `None` without statistics.
     pub recovery_s: Option<f64>,
-    /// `drive_s / recovery_s`.
+    /// `drive_s / recovery_s`; `None` without statistics, or when the recovery takes no time
+    /// (the opposite extreme on the end boundary).
     pub drive_recovery_ratio: Option<f64>,
-    /// `60 / duration_s`.
+    /// `60 / duration_s`; `None` for a phase of no duration.
     pub rate_per_min: Option<f64>,
-    /// The samples with a valid value.
+    /// The samples with a valid value; `None` without statistics.
     pub valid_frames: Option<usize>,
-    /// What is unusual about the phase (gaps, a rest, its length).
+    /// What is unusual about the phase (gaps, a rest, its length:
+    /// [`motion_phases::PhaseFlag`]).
     pub flags: Vec<PhaseFlag>,
-    /// RMS distance of the normalised phase from the mean curve (see `comparison`).
+    /// RMS distance of the normalised phase from the mean curve (see `comparison`); `None`
+    /// without a signal, and for a phase without statistics (it is not compared).
     pub rms_from_mean: Option<f64>,
     /// Beyond the comparison's outlier rule.
     pub outlier: bool,
-    /// Robust: the local threshold and period the detector used here.
+    /// Robust: the local threshold and period the detector used here
+    /// ([`motion_phases::PhaseLocal`]); `None` for the paper's method and at events.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub local: Option<motion_phases::PhaseLocal>,
-    /// Its phase file, once written ([`CutReport::write_phases`]).
+    /// Its phase file, once written ([`CutReport::write_phases`]); `None` before, and for a
+    /// flagged phase left out (`skip_flagged`).
     pub file: Option<String>,
     /// The file's events in the phase's frames (both ends), in time order.
     pub events: Vec<PhaseEvent>,
@@ -178,11 +188,11 @@ pub struct Totals {
     pub phases: usize,
     /// Frames from the first phase's start to the last phase's end, inclusive.
     pub frames: usize,
-    /// The sum of the phase durations.
+    /// The sum of the phase durations; `0.0` without a phase (never `-0.0`).
     pub duration_s: f64,
-    /// Their mean.
+    /// Their mean; `None` without a phase.
     pub mean_duration_s: Option<f64>,
-    /// Phases per minute over the whole span.
+    /// Phases per minute over the whole span; `None` without a phase (or of no duration).
     pub rate_per_min: Option<f64>,
     /// Phases with a flag.
     pub flagged: usize,

@@ -121,7 +121,7 @@ pub(crate) struct Sampling {
     /// file's first frame), so that times are from the start of the capture.
     pub(crate) origin: usize,
     /// Seconds from the start of the capture to the file's first frame: 0 for a file numbered
-    /// from 0 or 1; (first − 1) / rate for a trimmed one (`c3d::Clock`, as export and events).
+    /// from 0 or 1; (first − 1) / rate for a trimmed one ([`c3d::Clock`], as export and events).
     pub(crate) start_s: f64,
 }
 
