@@ -12,6 +12,7 @@ mod encodings;
 mod forces_corpus;
 mod forces_mutants;
 mod golden;
+mod import_cycles;
 mod numbering;
 mod opensim;
 mod phases_corpus;
