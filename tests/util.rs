@@ -196,3 +196,9 @@ impl Drop for TempDir {
 pub fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-3 * a.abs().max(b.abs()).max(1.0)
 }
+
+/// The bundled sample, `samples/rowing.c3d` (6 events: 3 Catch in the EVENT group and 3
+/// `Catc` in the header).
+pub fn sample_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/rowing.c3d")
+}

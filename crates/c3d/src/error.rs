@@ -478,6 +478,21 @@ pub enum WriteError {
         /// The longest entry's length.
         len: usize,
     },
+    /// An edit that would leave more events in the EVENT group than its one-byte dimensions
+    /// hold ([`crate::edit::MAX_EVENTS`]).
+    #[error("{events} events do not fit one EVENT group, which holds at most {max}", max = spec::MAX_DIMENSION_SIZE)]
+    TooManyEvents {
+        /// The events the group would hold.
+        events: usize,
+    },
+    /// An event to write whose time is not a finite number.
+    #[error("event {label:?} has time {time}, not a finite number of seconds")]
+    EventTime {
+        /// The event's label.
+        label: String,
+        /// Its time.
+        time: f64,
+    },
     /// A save refused to replace what is already at its target
     /// ([`crate::write::SaveOptions::overwrite`] not set).
     #[error("{}: already exists", path.display())]

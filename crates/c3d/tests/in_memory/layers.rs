@@ -29,11 +29,13 @@ const ORDER: &[&str] = &[
     "write/plan.rs",
     "write/atomic.rs",
     "write/mod.rs",
+    "write/edit/new_event.rs",
     "write/edit/edits.rs",
     "write/edit/selection.rs",
     "write/edit/vectored.rs",
     "write/edit/header.rs",
     "write/edit/changes.rs",
+    "write/edit/events.rs",
     "write/edit/plan.rs",
     "write/edit/mod.rs",
 ];

@@ -2,6 +2,8 @@
 //! selection and the plan read.
 
 use crate::model::Value;
+
+use super::new_event::NewEvent;
 use crate::read::file::C3dFile;
 
 /// The edits made so far, in the order made.
@@ -21,4 +23,8 @@ pub(super) struct Edits<'f, 'a> {
     pub(super) drop_points: Vec<usize>,
     /// Analog channels dropped.
     pub(super) drop_analog: Vec<usize>,
+    /// Events added to the EVENT group.
+    pub(super) new_events: Vec<NewEvent>,
+    /// Labels whose events the edit removes (EVENT group and header).
+    pub(super) replace_labels: Vec<String>,
 }

@@ -1,29 +1,23 @@
-//! Rewriting the header block's events for a cropped frame range.
+//! Rewriting the header block's events: those a crop or a replaced label leaves.
 
 use crate::encoding::Processor;
 use crate::error::WriteError;
 use crate::read::file::C3dFile;
+use crate::read::header::HeaderEvent;
 use crate::spec;
 
-/// Keeps the header's events that fall in `first..=last`, compacted; unused slots are cleared.
+/// Keeps the header's events that `keep` keeps, compacted; unused slots are cleared. When it
+/// keeps them all the block is left as it is.
 pub(super) fn header_events(
     header: &mut [u8],
     file: &C3dFile<'_>,
-    first: u32,
-    last: u32,
+    keep: &dyn Fn(&HeaderEvent) -> bool,
     processor: Processor,
 ) -> Result<(), WriteError> {
     use spec::header as h;
     let hdr = file.header();
-    let clock = file.clock();
     let used = hdr.used_events();
-    let kept: Vec<&crate::read::header::HeaderEvent> = used
-        .iter()
-        .filter(|e| {
-            let fr = clock.frame(f64::from(e.time));
-            fr >= i64::from(first) && fr <= i64::from(last)
-        })
-        .collect();
+    let kept: Vec<&HeaderEvent> = used.iter().filter(|e| keep(e)).collect();
     if kept.len() == used.len() {
         return Ok(());
     }

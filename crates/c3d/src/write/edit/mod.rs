@@ -19,9 +19,13 @@ use edits::Edits;
 use plan::EditPlan;
 use vectored::write_all_vectored;
 
+pub use new_event::{NewEvent, MAX_EVENTS};
+
 mod changes;
 mod edits;
+mod events;
 mod header;
+mod new_event;
 mod plan;
 mod selection;
 mod vectored;
@@ -46,6 +50,8 @@ struct Mark {
     analog_names: usize,
     drop_points: usize,
     drop_analog: usize,
+    new_events: usize,
+    replace_labels: usize,
 }
 
 impl<'f, 'a> Editor<'f, 'a> {
@@ -60,6 +66,8 @@ impl<'f, 'a> Editor<'f, 'a> {
                 analog_names: Vec::new(),
                 drop_points: Vec::new(),
                 drop_analog: Vec::new(),
+                new_events: Vec::new(),
+                replace_labels: Vec::new(),
             },
         }
     }
@@ -158,6 +166,51 @@ impl<'f, 'a> Editor<'f, 'a> {
         self.checked(before)
     }
 
+    /// Adds events to the EVENT group, after the file's own (which are kept), written as
+    /// Vicon writes the group (see [`NewEvent`]); each gets SUBJECTS:NAMES\[0\] as its subject.
+    /// The header's events are left as they are.
+    ///
+    /// ```
+    /// use c3d::edit::NewEvent;
+    /// let mut model = c3d::C3d::new(100.0);
+    /// model.add_point("LHEE", &vec![Some([0.0, 0.0, 50.0]); 200]);
+    /// let bytes = c3d::write::to_vec(&model, &c3d::WriteOptions::default())?;
+    /// let file = c3d::C3dFile::parse(&bytes)?;
+    /// let mut edit = c3d::Editor::new(&file);
+    /// edit.add_events(&[NewEvent::new("Foot Strike", "Left", 0.42)])?;
+    /// let out = edit.to_vec()?;
+    /// let back = c3d::C3dFile::parse(&out)?;
+    /// let e = &back.events()[0];
+    /// assert_eq!((e.label.as_str(), e.context.as_str(), e.frame), ("Foot Strike", "Left", 43));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`WriteError::TooManyEvents`] when the group would hold more than [`MAX_EVENTS`];
+    /// [`WriteError::EventTime`] for a time that is not finite; the edit is then not made.
+    pub fn add_events(&mut self, events: &[NewEvent]) -> Result<&mut Self, WriteError> {
+        let before = self.mark();
+        self.edits.new_events.extend_from_slice(events);
+        self.checked(before)
+    }
+
+    /// Removes the file's events labelled one of `labels` (trimmed, case ignored, in any
+    /// context) from the EVENT group, and the header's events whose stored label is such a
+    /// label's start (`Catc` for `Catch`): what [`Editor::add_events`] then writes replaces
+    /// them.
+    ///
+    /// # Errors
+    /// As [`Editor::add_events`]; the edit is then not made.
+    pub fn replace_event_labels<S: AsRef<str>>(
+        &mut self,
+        labels: &[S],
+    ) -> Result<&mut Self, WriteError> {
+        let before = self.mark();
+        let labels = labels.iter().map(|l| l.as_ref().to_string());
+        self.edits.replace_labels.extend(labels);
+        self.checked(before)
+    }
+
     /// How much of each kind of edit has been made, to undo the one being checked.
     fn mark(&self) -> Mark {
         Mark {
@@ -167,6 +220,8 @@ impl<'f, 'a> Editor<'f, 'a> {
             analog_names: self.edits.analog_names.len(),
             drop_points: self.edits.drop_points.len(),
             drop_analog: self.edits.drop_analog.len(),
+            new_events: self.edits.new_events.len(),
+            replace_labels: self.edits.replace_labels.len(),
         }
     }
 
@@ -183,6 +238,8 @@ impl<'f, 'a> Editor<'f, 'a> {
                 self.edits.analog_names.truncate(before.analog_names);
                 self.edits.drop_points.truncate(before.drop_points);
                 self.edits.drop_analog.truncate(before.drop_analog);
+                self.edits.new_events.truncate(before.new_events);
+                self.edits.replace_labels.truncate(before.replace_labels);
                 Err(e)
             }
         }

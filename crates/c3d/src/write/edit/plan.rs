@@ -9,6 +9,7 @@ use crate::spec;
 
 use super::changes::{rotation_block, zero_data_start, Changes, Out};
 use super::edits::Edits;
+use super::events;
 use super::header::header_events;
 use super::selection::Selection;
 
@@ -42,7 +43,7 @@ impl EditPlan {
             rebuilt,
             data_offset,
         };
-        plan.header = plan.header_block(file)?;
+        plan.header = plan.header_block(file, &edits.replace_labels)?;
         Ok(plan)
     }
 
@@ -55,6 +56,9 @@ impl EditPlan {
         // A full-range crop changes nothing, even where the file's own counts disagree.
         if sel.range_changed {
             changes.frame_count(file, sel.first, sel.last, sel.count)?;
+        }
+        // New or replaced events rewrite the EVENT group (crop included); a crop alone filters it.
+        if !events::rewrite(&mut changes, edits, sel)? && sel.range_changed {
             changes.events(file, sel.first, sel.last)?;
         }
         if let Some((i, _)) = edits.point_names.iter().find(|(i, _)| *i >= n_points) {
@@ -179,8 +183,13 @@ impl EditPlan {
         Ok((region, data_offset, true))
     }
 
-    /// The header block: the frame range, data start, counts and header events the edit moves.
-    pub(super) fn header_block(&self, file: &C3dFile<'_>) -> Result<Vec<u8>, WriteError> {
+    /// The header block: the frame range, data start, counts and header events the edit moves
+    /// (those outside a crop, and those of the `replaced` labels).
+    pub(super) fn header_block(
+        &self,
+        file: &C3dFile<'_>,
+        replaced: &[String],
+    ) -> Result<Vec<u8>, WriteError> {
         let processor = file.processor();
         let sel = &self.sel;
         let mut header = file
@@ -217,8 +226,15 @@ impl EditPlan {
             );
             put16(&mut header, spec::header::ANALOG_PER_FRAME, words as u16);
         }
-        if sel.range_changed {
-            header_events(&mut header, file, sel.first, sel.last, processor)?;
+        if sel.range_changed || !replaced.is_empty() {
+            let clock = file.clock();
+            let (first, last) = (i64::from(sel.first), i64::from(sel.last));
+            let keep = |e: &crate::read::header::HeaderEvent| {
+                let frame = clock.frame(f64::from(e.time));
+                let inside = !sel.range_changed || (frame >= first && frame <= last);
+                inside && !events::header_replaced(file, e, replaced)
+            };
+            header_events(&mut header, file, &keep, processor)?;
         }
         Ok(header)
     }
