@@ -15,7 +15,6 @@ use crate::read::events::{self, Event, EventSource};
 use crate::read::file::C3dFile;
 use crate::read::header::HeaderEvent;
 use crate::read::params::DataType;
-use crate::spec;
 use crate::text::name_eq;
 
 use super::changes::Changes;
