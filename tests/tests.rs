@@ -9,6 +9,7 @@ mod cut_events;
 mod cut_lib;
 mod edit;
 mod encodings;
+mod events_cli;
 mod events_write;
 mod golden;
 mod numbering;

@@ -16,6 +16,7 @@ Examples:
   c3dcut export trial.c3d --frames 120..480            frames 120 to 480 only
   c3dcut crop trial.c3d --frames 120..480 -o part.c3d
   c3dcut convert old_dec.c3d --processor intel --storage float32 -o new.c3d
+  c3dcut events walk.c3d -o walk_events.c3d           gait events from plates and markers
 
 Exit status: 0 success; 1 the command ran but found nothing (cut: no phase); 2 error (a bad
 file, a missing marker, a usage error). Diagnostics go to stderr prefixed 'c3dcut:'; data
@@ -87,7 +88,45 @@ pub enum Command {
         after_help = "Examples:\n  c3dcut convert dec_file.c3d --processor intel -o intel.c3d\n  c3dcut convert trial.c3d --storage int16 -o small.c3d"
     )]
     Convert(ConvertArgs),
+    /// Detect gait events (Foot Strike, Foot Off; Left, Right), or any movement's phase
+    /// boundaries, and write them into the file's EVENT group.
+    ///
+    /// Gait (the default): from the force plates where a foot struck one (--from plates),
+    /// from the heel, toe and pelvis markers elsewhere (--from markers); `auto` takes both.
+    /// Any movement (-m MARKER --label L): the boundaries of the phases `cut` finds, with the
+    /// same detection options, as events of context General, and with --finish each phase's
+    /// opposite extreme; `cut --at-events L --context General` on the written file then
+    /// cuts the same frames.
+    ///
+    /// stdout gets the events table (or JSON). -o OUT writes a copy with the events added to
+    /// its EVENT group as Vicon writes it (--in-place: the file itself, through a temporary
+    /// file and a rename); the file's own events are kept, and a detected event within 20 ms
+    /// of one of them with the same label and context is left out. Every other byte is kept.
+    #[command(after_help = EVENTS_AFTER_HELP)]
+    Events(EventsArgs),
 }
+
+const EVENTS_AFTER_HELP: &str = "\
+Examples:
+  c3dcut events walk.c3d
+      the gait events found, as a table (nothing is written)
+  c3dcut events walk.c3d -o walk_events.c3d
+      a copy with the events in its EVENT group; then
+      c3dcut cut walk_events.c3d --at-events \"Left Foot Strike\" -m LHEE --signal z
+  c3dcut events walk.c3d --from markers --heel L=LCAL,R=RCAL --toe L=LMT2,R=RMT2 --json
+      from the markers only, naming the foot markers
+  c3dcut events walk.c3d --in-place --replace
+      rewrite the file's own Foot Strike / Foot Off events
+  c3dcut events row.c3d -m LFIN -r ERGO --label Catch --finish Finish -o row_events.c3d
+      each stroke's catch and finish as events
+
+Markers tried by default (the first match wins; any `Subject:` prefix is forgiven): the heel
+LHEE, LCAL, L.Heel, L.Heel.Bottom, L_FCC; the toe LTOE, LMT2, L.MT1, L_FM1 (R… likewise); the
+pelvis SACR, VSAC, else the mean of LPSI/RPSI (L_IPS/R_IPS).
+
+Exit status: 0 events found (and written); 1 none found; 2 an error: a missing marker or,
+with --from plates, no force plate (the message names the flag to pass), more than 255 events
+for one EVENT group (use --frames), an existing OUT without --force, OUT equal to FILE.";
 
 /// Output format shared by the reporting commands.
 #[derive(Debug, Args, Clone, Copy)]
@@ -308,6 +347,122 @@ pub struct CutArgs {
     pub format: FormatArgs,
 }
 
+/// `--from`: where gait events come from.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum FromArg {
+    /// The plates where a foot struck one, the markers elsewhere (default).
+    Auto,
+    /// The force plates only.
+    Plates,
+    /// The foot markers only.
+    Markers,
+}
+
+/// The arguments of `c3dcut events`.
+#[derive(Debug, Args)]
+pub struct EventsArgs {
+    /// The C3D file.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// Write a copy of FILE with the events added (never FILE itself: see --in-place).
+    #[arg(long, short = 'o', value_name = "OUT", conflicts_with = "in_place")]
+    pub output: Option<PathBuf>,
+    /// Write the events into FILE itself, through a temporary file and a rename.
+    #[arg(long)]
+    pub in_place: bool,
+    /// Overwrite OUT if it exists.
+    #[arg(long)]
+    pub force: bool,
+    /// Remove the file's events of the labels written first (EVENT group, any context, case
+    /// ignored; and header events labelled with the label's first four characters).
+    #[arg(long)]
+    pub replace: bool,
+    /// Print JSON: {"file", "events": [{"label", "context", "time_s", "frame", "detector",
+    /// "plate"}], "warnings"}.
+    #[arg(long)]
+    pub json: bool,
+    /// Gait: where the events come from.
+    #[arg(long, value_enum, value_name = "SOURCE", conflicts_with = "marker")]
+    pub from: Option<FromArg>,
+    /// Gait: the plate force (N) a contact starts and ends at (default 20).
+    #[arg(long, value_name = "N", conflicts_with = "marker")]
+    pub threshold: Option<f64>,
+    /// Gait: the heel markers, `L=LHEE,R=RHEE`.
+    #[arg(long, value_name = "L=A,R=B", value_parser = parse_sides, conflicts_with = "marker")]
+    pub heel: Option<[String; 2]>,
+    /// Gait: the toe markers, `L=LTOE,R=RTOE`.
+    #[arg(long, value_name = "L=A,R=B", value_parser = parse_sides, conflicts_with = "marker")]
+    pub toe: Option<[String; 2]>,
+    /// Gait: the pelvis marker, or several to average (`LPSI,RPSI`).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "A[,B]",
+        conflicts_with = "marker"
+    )]
+    pub pelvis: Vec<String>,
+    /// Any movement: the moving marker, as for `cut` (needs --label).
+    #[arg(long, short = 'm', value_name = "LABEL", requires = "label")]
+    pub marker: Option<String>,
+    /// Any movement: the reference marker.
+    #[arg(long, short = 'r', value_name = "LABEL", requires = "marker")]
+    pub reference: Option<String>,
+    /// Any movement: the label of the boundary events (e.g. Catch).
+    #[arg(long, value_name = "LABEL", requires = "marker")]
+    pub label: Option<String>,
+    /// Any movement: the label of each phase's opposite extreme (e.g. Finish).
+    #[arg(long, value_name = "LABEL", requires = "label")]
+    pub finish: Option<String>,
+    /// Any movement: what to segment, as for `cut` (default distance).
+    #[arg(long, value_name = "SIGNAL", value_parser = parse_signal, requires = "marker")]
+    pub signal: Option<SignalSpec>,
+    /// Any movement: the detector, as for `cut` (default robust).
+    #[arg(long, value_enum, requires = "marker")]
+    pub method: Option<MethodArg>,
+    /// Any movement: cut at minima or maxima (default min).
+    #[arg(long, value_enum, requires = "marker")]
+    pub boundary: Option<BoundaryArg>,
+    /// Any movement, robust: low-pass cutoff (Hz), as for `cut`.
+    #[arg(long, value_name = "HZ", requires = "marker")]
+    pub lowpass: Option<f64>,
+    /// Any movement, robust: the shortest phase (s).
+    #[arg(long, value_name = "S", requires = "marker")]
+    pub min_phase: Option<f64>,
+    /// Any movement, robust: the hysteresis half-band (fraction of the local range).
+    #[arg(long, value_name = "F", requires = "marker")]
+    pub hysteresis: Option<f64>,
+    /// Any movement, robust: the longest gap interpolated for detection (s).
+    #[arg(long, value_name = "S", requires = "marker")]
+    pub max_gap: Option<f64>,
+    /// Detect only in frames A..B (numbered as in the file, inclusive; open ends allowed).
+    #[arg(long, short = 'f', value_name = "A..B", value_parser = parse_range)]
+    pub frames: Option<FrameRange>,
+}
+
+/// Parses `L=A,R=B` (either order, case of `L`/`R` ignored) into `[A, B]`.
+fn parse_sides(s: &str) -> Result<[String; 2], String> {
+    let mut sides: [Option<String>; 2] = [None, None];
+    for part in s.split(',') {
+        let (side, name) = part
+            .split_once('=')
+            .ok_or_else(|| format!("expected L=A,R=B, got {s:?}"))?;
+        let k = match side.trim().to_ascii_uppercase().as_str() {
+            "L" => 0,
+            "R" => 1,
+            other => return Err(format!("{other:?} is not a side: expected L=A,R=B")),
+        };
+        let name = name.trim();
+        if name.is_empty() {
+            return Err(format!("no marker named for {} in {s:?}", side.trim()));
+        }
+        sides[k] = Some(name.to_string());
+    }
+    match sides {
+        [Some(l), Some(r)] => Ok([l, r]),
+        _ => Err(format!("expected both sides, L=A,R=B, got {s:?}")),
+    }
+}
+
 /// Where an output file goes, and whether it may replace one.
 #[derive(Debug, Args)]
 pub struct OutputArgs {
@@ -448,6 +603,16 @@ mod tests {
         );
         assert!(parse_range("20..10").is_err());
         assert!(parse_range("ten").is_err());
+    }
+
+    #[test]
+    fn sides_parse_in_either_order() {
+        let want = ["LCAL".to_string(), "RCAL".to_string()];
+        assert_eq!(parse_sides("L=LCAL,R=RCAL"), Ok(want.clone()));
+        assert_eq!(parse_sides("r=RCAL, l=LCAL"), Ok(want));
+        assert!(parse_sides("L=LCAL").is_err());
+        assert!(parse_sides("LCAL,RCAL").is_err());
+        assert!(parse_sides("X=A,R=B").is_err());
     }
 
     #[test]

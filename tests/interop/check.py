@@ -950,6 +950,98 @@ def check_corpus(tally, binary, corpus, tmp, only=None):
           f"{conversions} conversions, {crops} crops")
 
 
+# ---------------------------------------------------------------------------------------------
+# Files with events written by `c3dcut events` (events-*.c3d, each with an events-*.json that
+# names its source and lists the events written)
+
+
+def whole_ezc3d(path):
+    """ezc3d's points, analog and EVENT-group events (label, context, seconds) of a file."""
+    c = ezc3d.c3d(path)
+    P = c["parameters"]
+    events = []
+    if "EVENT" in P and "LABELS" in P["EVENT"]:
+        labels = strip(P["EVENT"]["LABELS"]["value"])
+        contexts = strip(P["EVENT"]["CONTEXTS"]["value"]) if "CONTEXTS" in P["EVENT"] else []
+        times = np.asarray(P["EVENT"]["TIMES"]["value"], float).reshape(2, -1)
+        used = int(P["EVENT"]["USED"]["value"][0]) if "USED" in P["EVENT"] else len(labels)
+        events = [(labels[k], contexts[k] if k < len(contexts) else "",
+                   60.0 * times[0, k] + times[1, k]) for k in range(used)]
+    return c["data"]["points"][:3], c["data"]["analogs"], events
+
+
+def whole_pyc3d(path):
+    """py-c3d's points, analog and EVENT-group events of a file."""
+    with open(path, "rb") as handle, warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        r = pyc3d.Reader(handle)
+        pts, ana = [], []
+        for _, p, a in r.read_frames():
+            pts.append(np.array(p, float))
+            ana.append(np.array(a, float))
+        events = []
+        lab = r.get("EVENT:LABELS")
+        if lab is not None:
+            labels = strip(lab.string_array)
+            ctx = r.get("EVENT:CONTEXTS")
+            contexts = strip(ctx.string_array) if ctx is not None else []
+            times = np.asarray(r.get("EVENT:TIMES").float_array, float).reshape(-1, 2)
+            used = r.get("EVENT:USED")
+            used = used.int16_value if used is not None else len(labels)
+            events = [(labels[k], contexts[k] if k < len(contexts) else "",
+                       60.0 * times[k, 0] + times[k, 1]) for k in range(used)]
+    return np.array(pts), np.array(ana), events
+
+
+def events_problems(src, out, written):
+    """What differs between a reader's view of the source and of the written file: the points
+    and analog values must be equal (NaN where the source has NaN), the events the source's
+    plus those written, labels and contexts exactly, times to 0.5 ms."""
+    problems = []
+    for what, a, b in (("points", src[0], out[0]), ("analog", src[1], out[1])):
+        if a.shape != b.shape:
+            problems.append(f"{what}: shape {b.shape}, the source's is {a.shape}")
+        elif not np.array_equal(a, b, equal_nan=True):
+            n = int(np.sum(~((a == b) | (np.isnan(a) & np.isnan(b)))))
+            problems.append(f"{what}: {n} values differ from the source's")
+    want = sorted(src[2] + [(e["label"], e["context"], e["time_s"]) for e in written],
+                  key=lambda e: (e[2], e[0], e[1]))
+    got = sorted(out[2], key=lambda e: (e[2], e[0], e[1]))
+    if len(want) != len(got):
+        problems.append(f"{len(got)} events, expected {len(want)}")
+    for w, g in zip(want, got):
+        if w[:2] != g[:2] or abs(w[2] - g[2]) > 0.0005:
+            problems.append(f"event {g}, expected {w}")
+            break
+    return problems
+
+
+def check_events_files(tally, workdir):
+    """Each events-*.c3d against its source, through both readers."""
+    for name in sorted(os.listdir(workdir)):
+        if not (name.startswith("events-") and name.endswith(".json")):
+            continue
+        with open(os.path.join(workdir, name)) as fh:
+            spec = json.load(fh)
+        out = os.path.join(workdir, name[:-5] + ".c3d")
+        written = spec["events"]
+        for reader, read in (("ezc3d", whole_ezc3d), ("py-c3d", whole_pyc3d)):
+            tag = f"{reader:6} {os.path.basename(out)} [{len(written)} events written into " \
+                  f"{os.path.basename(spec['source'])}]"
+            if (ezc3d if reader == "ezc3d" else pyc3d) is None:
+                tally.line(tag, "FAIL", f"{reader} is not installed")
+                continue
+            try:
+                problems = events_problems(read(spec["source"]), read(out), written)
+            except Exception as e:
+                tally.line(tag, "FAIL", f"{type(e).__name__}: {e}")
+                continue
+            if problems:
+                tally.line(tag, "FAIL", "; ".join(problems))
+            else:
+                tally.line(tag, "ok")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--c3dcut", required=True, help="the c3dcut binary")
@@ -991,6 +1083,7 @@ def main():
             return (f"{reader:6} {name} [{exp['processor']} {exp['storage']}, "
                     f"{exp['frame_count']} frames, expected from {source}]")
         check_file(tally, binary, path, exp, tag_of, by)
+    check_events_files(tally, args.workdir)
     if args.corpus:
         with tempfile.TemporaryDirectory(dir=args.workdir) as tmp:
             check_corpus(tally, binary, args.corpus, tmp, args.only)

@@ -77,6 +77,23 @@ run_c3dcut convert "$work/labels2-300.c3d" --processor dec --storage int16 \
 # Expected values for this one are in expected.json, from the model.
 run_c3dcut crop "$work/long-70000.c3d" --frames 1000..69000 -o "$work/long-70000-crop.c3d"
 
+# Events written by `c3dcut events`: check.py compares each with its source through both
+# readers (points and analog unchanged, the events read back). events-NAME.json names the
+# source and lists the events written (from the --json output).
+write_events() {
+    local name="$1" source="$2"
+    shift 2
+    "$bin" events "$source" "$@" --json -o "$work/events-$name.c3d" >"$work/events-$name.out"
+    "$py" -c 'import json, sys
+doc = json.load(open(sys.argv[2]))
+json.dump({"source": sys.argv[1], "events": doc["events"]}, sys.stdout)' \
+        "$source" "$work/events-$name.out" >"$work/events-$name.json"
+    rm "$work/events-$name.out"
+}
+write_events rowing "$root/samples/rowing.c3d" -m LFIN -r ERGO --label Stroke --finish Finish
+write_events vicon-walking "$corpus/c3dorg-s00-Vicon-pyCGM2_CGM24_Walking01.c3d" \
+    -m LHEE --signal z --label "Heel Low" --finish "Heel High"
+
 # Then every corpus file a peer reader reads, in the six encodings and cropped (--corpus).
 # numpy's thread pools only cost time on files this small.
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1

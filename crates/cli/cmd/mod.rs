@@ -4,6 +4,7 @@
 mod convert;
 mod crop;
 mod cut;
+mod events;
 mod export;
 mod info;
 mod params;
@@ -31,6 +32,7 @@ pub fn run(
         Command::Crop(a) => crop::run(a, out, err),
         Command::Cut(a) => cut::run(a, out, err, progress),
         Command::Convert(a) => convert::run(a, out, err),
+        Command::Events(a) => events::run(a, out, err),
     }
 }
 

@@ -162,13 +162,55 @@ fn report_each(
 /// The cut's options from the arguments; the robust method's options with `--method paper`
 /// are refused.
 fn options(args: &CutArgs) -> Result<CutOptions, CliError> {
+    let robust = RobustArgs {
+        lowpass: args.lowpass,
+        min_phase: args.min_phase,
+        hysteresis: args.hysteresis,
+        max_gap: args.max_gap,
+    };
+    let config = config(args.method, args.boundary, &robust)?;
+    Ok(CutOptions {
+        signal: args.signal.clone(),
+        marker: args.marker.clone(),
+        reference: args.reference.clone(),
+        at_events: args.at_events.clone(),
+        context: args.context.clone(),
+        frames: args.frames.map(|r| FrameWindow {
+            first: r.first.map(i64::from),
+            last: r.last.map(i64::from),
+        }),
+        config,
+    })
+}
+
+/// The robust method's options as given (`--lowpass --min-phase --hysteresis --max-gap`).
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct RobustArgs {
+    /// `--lowpass`.
+    pub lowpass: Option<f64>,
+    /// `--min-phase`.
+    pub min_phase: Option<f64>,
+    /// `--hysteresis`.
+    pub hysteresis: Option<f64>,
+    /// `--max-gap`.
+    pub max_gap: Option<f64>,
+}
+
+/// The detector's configuration from `--method`, `--boundary` and the robust method's
+/// options (shared by `cut` and `events -m`); those options with `--method paper` are
+/// refused by name.
+pub(crate) fn config(
+    method: MethodArg,
+    boundary: BoundaryArg,
+    robust: &RobustArgs,
+) -> Result<Config, CliError> {
     let robust_only = [
-        ("--lowpass", args.lowpass.is_some()),
-        ("--min-phase", args.min_phase.is_some()),
-        ("--hysteresis", args.hysteresis.is_some()),
-        ("--max-gap", args.max_gap.is_some()),
+        ("--lowpass", robust.lowpass.is_some()),
+        ("--min-phase", robust.min_phase.is_some()),
+        ("--hysteresis", robust.hysteresis.is_some()),
+        ("--max-gap", robust.max_gap.is_some()),
     ];
-    let method = match args.method {
+    let method = match method {
         // The paper's method has no options to put them in: refuse them by name.
         MethodArg::Paper => match robust_only.iter().find(|(_, set)| *set) {
             Some((flag, _)) => {
@@ -181,30 +223,19 @@ fn options(args: &CutArgs) -> Result<CutOptions, CliError> {
         MethodArg::Robust => {
             let defaults = RobustOptions::default();
             Method::Robust(RobustOptions {
-                lowpass_hz: args.lowpass.or(defaults.lowpass_hz),
-                min_phase_s: args.min_phase.or(defaults.min_phase_s),
-                hysteresis: args.hysteresis.unwrap_or(defaults.hysteresis),
-                max_gap_s: args.max_gap.unwrap_or(defaults.max_gap_s),
+                lowpass_hz: robust.lowpass.or(defaults.lowpass_hz),
+                min_phase_s: robust.min_phase.or(defaults.min_phase_s),
+                hysteresis: robust.hysteresis.unwrap_or(defaults.hysteresis),
+                max_gap_s: robust.max_gap.unwrap_or(defaults.max_gap_s),
                 ..defaults
             })
         }
     };
-    let boundary = match args.boundary {
+    let boundary = match boundary {
         BoundaryArg::Min => Boundary::Min,
         BoundaryArg::Max => Boundary::Max,
     };
-    Ok(CutOptions {
-        signal: args.signal.clone(),
-        marker: args.marker.clone(),
-        reference: args.reference.clone(),
-        at_events: args.at_events.clone(),
-        context: args.context.clone(),
-        frames: args.frames.map(|r| FrameWindow {
-            first: r.first.map(i64::from),
-            last: r.last.map(i64::from),
-        }),
-        config: Config { method, boundary },
-    })
+    Ok(Config { method, boundary })
 }
 
 /// Cuts one file into its report and writes its phase files; its plot, when asked for, is

@@ -4,7 +4,13 @@
 use serde::Serialize;
 
 use crate::error::CutError;
+
+pub mod detect;
+mod from_cut;
+pub mod write;
+
 use crate::numbers;
+pub use from_cut::{from_cut, GENERAL};
 
 /// The events a cut used, as reported.
 #[derive(Debug, Clone, Serialize)]

@@ -1,0 +1,414 @@
+//! `c3dcut events` (issue 23): the any-movement mode on the sample, the gait mode on the
+//! corpus, where the output goes, the exit codes, and EVENT groups that are not as they should
+//! be.
+
+use std::path::{Path, PathBuf};
+
+use c3d::edit::NewEvent;
+use c3d::model::Value;
+use c3d::{C3dFile, Editor};
+use serde_json::Value as Json;
+
+use crate::util::{boundary_frames, run, run_json, sample_path, TempDir};
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 path")
+}
+
+fn stderr(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// `info --json`'s events of a file: (label, context, source, frame).
+fn info_events(path: &Path) -> Vec<(String, String, String, i64)> {
+    let info = run_json(&["info", s(path), "--json"]);
+    info["events"]
+        .as_array()
+        .expect("events")
+        .iter()
+        .map(|e| {
+            (
+                e["label"].as_str().unwrap().to_string(),
+                e["context"].as_str().unwrap().to_string(),
+                e["source"].as_str().unwrap().to_string(),
+                e["frame"].as_i64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn the_written_catches_cut_the_same_frames() {
+    let dir = TempDir::new("events-catch");
+    let out = dir.path("row.c3d");
+    let sample = sample_path();
+    let r = run(&[
+        "events",
+        s(&sample),
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--label",
+        "Catch",
+        "--finish",
+        "Finish",
+        "--replace",
+        "-o",
+        s(&out),
+    ]);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    let err = stderr(&r);
+    assert!(
+        err.contains(&format!(
+            "{}: 19 events written (10 Catch, 9 Finish; 19 from the signal)",
+            out.display()
+        )),
+        "{err}"
+    );
+    let cut = run_json(&[
+        "cut",
+        s(&sample),
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+        "--json",
+    ]);
+    let at = run_json(&[
+        "cut",
+        s(&out),
+        "--at-events",
+        "Catch",
+        "--context",
+        "General",
+        "--no-files",
+        "--json",
+    ]);
+    assert_eq!(boundary_frames(&at), boundary_frames(&cut));
+    assert_eq!(boundary_frames(&cut).len(), 10);
+    // Each finish is the phase's opposite extreme, inside it.
+    let finishes: Vec<i64> = cut["phases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["finish_frame"].as_i64().unwrap())
+        .collect();
+    let written: Vec<i64> = info_events(&out)
+        .into_iter()
+        .filter(|e| e.0 == "Finish")
+        .map(|e| e.3)
+        .collect();
+    assert_eq!(written, finishes);
+}
+
+#[test]
+fn replace_leaves_no_stale_header_event() {
+    let dir = TempDir::new("events-replace");
+    let out = dir.path("row.c3d");
+    let sample = sample_path();
+    assert!(info_events(&sample)
+        .iter()
+        .any(|e| e.0 == "Catc" && e.2 == "header"));
+    let r = run(&[
+        "events",
+        s(&sample),
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--label",
+        "Catch",
+        "--replace",
+        "-o",
+        s(&out),
+    ]);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    let events = info_events(&out);
+    assert_eq!(events.len(), 10);
+    assert!(events
+        .iter()
+        .all(|e| e.0 == "Catch" && e.1 == "General" && e.2 == "parameters"));
+    // Without --replace the file's own are kept: the 3 header and 3 parameter events, and the
+    // detected catch within 20 ms of a parameter one is left out with a warning.
+    let kept = dir.path("kept.c3d");
+    let r = run(&[
+        "events",
+        s(&sample),
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--label",
+        "Catch",
+        "--json",
+        "-o",
+        s(&kept),
+    ]);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    let doc: Json = serde_json::from_slice(&r.stdout).unwrap();
+    let codes: Vec<&str> = doc["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["code"].as_str().unwrap())
+        .collect();
+    let dup = codes.iter().filter(|c| **c == "kept-existing").count();
+    assert!(dup >= 1, "{codes:?}");
+    assert_eq!(info_events(&kept).len(), 6 + 10 - dup);
+}
+
+#[test]
+fn the_json_has_the_documented_fields() {
+    let sample = sample_path();
+    let doc = run_json(&[
+        "events",
+        s(&sample),
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--label",
+        "Catch",
+        "--json",
+    ]);
+    assert_eq!(doc["file"].as_str(), Some(s(&sample)));
+    let e = &doc["events"][0];
+    let mut keys: Vec<&str> = e.as_object().unwrap().keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    assert_eq!(
+        keys,
+        ["context", "detector", "frame", "label", "plate", "time_s"]
+    );
+    assert_eq!(
+        (e["detector"].as_str(), e["plate"].is_null()),
+        (Some("signal"), true)
+    );
+    assert_eq!(e["frame"].as_i64(), Some(105));
+    assert!(doc["warnings"].is_array());
+}
+
+#[test]
+fn outputs_are_refused_as_other_commands_refuse_them() {
+    let dir = TempDir::new("events-out");
+    let copy = dir.path("row.c3d");
+    std::fs::copy(sample_path(), &copy).unwrap();
+    let catch = ["-m", "LFIN", "-r", "ERGO", "--label", "Catch"];
+    let with = |extra: &[&str]| {
+        let mut a = vec!["events", s(&copy)];
+        a.extend_from_slice(&catch);
+        a.extend_from_slice(extra);
+        run(&a)
+    };
+    // OUT = FILE, even with --force.
+    let r = with(&["-o", s(&copy), "--force"]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(stderr(&r).contains("--in-place"), "{}", stderr(&r));
+    // An existing OUT needs --force.
+    let other = dir.path("other.c3d");
+    std::fs::write(&other, b"x").unwrap();
+    let r = with(&["-o", s(&other)]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(stderr(&r).contains("--force"), "{}", stderr(&r));
+    assert!(std::fs::read(&other).unwrap() == b"x");
+    assert_eq!(with(&["-o", s(&other), "--force"]).status.code(), Some(0));
+    // --in-place writes the file itself, through a rename.
+    let before = std::fs::read(&copy).unwrap();
+    let r = with(&["--in-place", "--replace"]);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    let after = std::fs::read(&copy).unwrap();
+    assert!(before != after);
+    let events = info_events(&copy);
+    assert_eq!(events.len(), 10);
+    assert!(events.iter().all(|e| e.0 == "Catch" && e.2 == "parameters"));
+    assert!(
+        std::fs::read_dir(&dir.0).unwrap().count() == 2,
+        "no temporary file is left"
+    );
+    // --replace alone writes nothing, and says so.
+    let r = run(&[
+        "events",
+        s(&copy),
+        "-m",
+        "LFIN",
+        "--label",
+        "Catch",
+        "--replace",
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    // --label is required with -m; gait options do not mix with -m.
+    assert_eq!(
+        run(&["events", s(&copy), "-m", "LFIN"]).status.code(),
+        Some(2)
+    );
+    let r = run(&[
+        "events",
+        s(&copy),
+        "-m",
+        "LFIN",
+        "--label",
+        "C",
+        "--from",
+        "plates",
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+}
+
+/// The sample with `n` extra events in its EVENT group, written with the Editor.
+fn with_events(dir: &TempDir, n: usize) -> PathBuf {
+    let data = std::fs::read(sample_path()).unwrap();
+    let f = C3dFile::parse(&data).unwrap();
+    let extra: Vec<NewEvent> = (0..n)
+        .map(|k| NewEvent::new("Mark", "", k as f64 * 0.09))
+        .collect();
+    let mut e = Editor::new(&f);
+    e.add_events(&extra).unwrap();
+    let path = dir.path(&format!("with-{n}.c3d"));
+    std::fs::write(&path, e.to_vec().unwrap()).unwrap();
+    path
+}
+
+#[test]
+fn more_than_255_events_are_refused_suggesting_frames() {
+    let dir = TempDir::new("events-255");
+    let full = with_events(&dir, 245);
+    let out = dir.path("out.c3d");
+    let r = run(&[
+        "events",
+        s(&full),
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--label",
+        "Catch",
+        "--finish",
+        "Finish",
+        "-o",
+        s(&out),
+    ]);
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    let err = stderr(&r);
+    assert!(err.contains("--frames") && err.contains("255"), "{err}");
+    assert!(!out.exists());
+    // The table is still printed.
+    assert!(String::from_utf8_lossy(&r.stdout).contains("Finish"));
+}
+
+/// EVENT groups that are not as they should be, made with the Editor from the sample.
+fn mutants() -> Vec<(String, Vec<u8>)> {
+    let data = std::fs::read(sample_path()).unwrap();
+    let f = C3dFile::parse(&data).unwrap();
+    let cases: Vec<(&str, &str, Value)> = vec![
+        ("USED", "used-huge", Value::int16(i16::MAX)),
+        ("USED", "used-negative", Value::int16(-3)),
+        ("USED", "used-float", Value::float(1e9)),
+        ("TIMES", "times-1d", Value::floats(vec![1.0, 2.0])),
+        (
+            "TIMES",
+            "times-nan",
+            Value::floats(vec![f32::NAN, f32::INFINITY, 0.0, 1.0]),
+        ),
+        (
+            "TIMES",
+            "times-empty",
+            Value::Float {
+                dims: vec![2, 0],
+                data: vec![],
+            },
+        ),
+        (
+            "TIMES",
+            "times-3xn",
+            Value::Float {
+                dims: vec![3, 2],
+                data: vec![0.0; 6],
+            },
+        ),
+        ("TIMES", "times-char", Value::string("12")),
+        ("LABELS", "labels-int", Value::int16s(vec![1, 2, 3])),
+        ("LABELS", "labels-short", Value::strings(&["A"], 0)),
+        (
+            "CONTEXTS",
+            "contexts-long",
+            Value::strings(&["x".repeat(255)], 0),
+        ),
+        ("ICON_IDS", "icons-char", Value::string("zz")),
+        (
+            "GENERIC_FLAGS",
+            "flags-3d",
+            Value::Byte {
+                dims: vec![1, 1, 3],
+                data: vec![9; 3],
+            },
+        ),
+    ];
+    let mut out = Vec::new();
+    for (name, tag, value) in cases {
+        let mut e = Editor::new(&f);
+        e.set_parameter("EVENT", name, value).unwrap();
+        out.push((tag.to_string(), e.to_vec().unwrap()));
+    }
+    out
+}
+
+#[test]
+fn event_mutants_give_no_panic_and_no_hang() {
+    let dir = TempDir::new("events-mutants");
+    let started = std::time::Instant::now();
+    for (tag, bytes) in mutants() {
+        let path = dir.path(&format!("{tag}.c3d"));
+        std::fs::write(&path, &bytes).unwrap();
+        let out = dir.path(&format!("{tag}-out.c3d"));
+        for replace in [false, true] {
+            let mut a = vec![
+                "events",
+                s(&path),
+                "-m",
+                "LFIN",
+                "-r",
+                "ERGO",
+                "--label",
+                "Catch",
+            ];
+            a.extend(["-o", s(&out), "--force"]);
+            if replace {
+                a.push("--replace");
+            }
+            let r = run(&a);
+            let code = r.status.code();
+            assert!(
+                matches!(code, Some(0 | 2)),
+                "{tag}: {code:?} {}",
+                stderr(&r)
+            );
+            if code == Some(0) {
+                let back = std::fs::read(&out).unwrap();
+                C3dFile::parse(&back).unwrap_or_else(|e| panic!("{tag}: {e}"));
+                let cut = run(&[
+                    "cut",
+                    s(&out),
+                    "--at-events",
+                    "Catch",
+                    "--context",
+                    "General",
+                    "--no-files",
+                ]);
+                assert!(matches!(cut.status.code(), Some(0..=2)), "{tag}");
+            }
+            // The gait mode, which needs foot markers the sample lacks.
+            let r = run(&["events", s(&path)]);
+            assert!(
+                matches!(r.status.code(), Some(1 | 2)),
+                "{tag}: {}",
+                stderr(&r)
+            );
+        }
+    }
+    assert!(
+        started.elapsed().as_secs() < 60,
+        "took {:?}",
+        started.elapsed()
+    );
+}
