@@ -412,3 +412,75 @@ fn event_mutants_give_no_panic_and_no_hang() {
         started.elapsed()
     );
 }
+
+/// The texts of an SVG document, trimmed.
+fn svg_texts(svg: &str) -> Vec<String> {
+    let doc = roxmltree::Document::parse(svg).expect("valid SVG");
+    doc.root_element()
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.text().unwrap_or_default().trim().to_string())
+        .collect()
+}
+
+#[test]
+fn the_plot_marks_each_event_where_the_report_says() {
+    let dir = TempDir::new("events-plot");
+    let written = dir.path("row.c3d");
+    let sample = sample_path();
+    let r = run(&[
+        "events",
+        s(&sample),
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--label",
+        "Catch",
+        "--finish",
+        "Finish",
+        "--replace",
+        "-o",
+        s(&written),
+    ]);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    let plot = dir.path("row.svg");
+    let r = run(&[
+        "cut",
+        s(&written),
+        "-m",
+        "LFIN",
+        "-r",
+        "ERGO",
+        "--no-files",
+        "--plot",
+        s(&plot),
+    ]);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    let report = String::from_utf8_lossy(&r.stdout).into_owned();
+    // `  events: … General Finish at 38.6% (37.6–39.0%, 9 of 9 phases)`
+    let line = report
+        .lines()
+        .find(|l| l.trim_start().starts_with("events:"))
+        .expect("events line");
+    let after = line.split("General Finish at ").nth(1).expect("the finish");
+    let median: f64 = after.split('%').next().unwrap().parse().unwrap();
+    assert!((30.0..45.0).contains(&median), "{line}");
+    let range = after
+        .split('(')
+        .nth(1)
+        .unwrap()
+        .split('%')
+        .next()
+        .unwrap()
+        .to_string();
+    let texts = svg_texts(&std::fs::read_to_string(&plot).unwrap());
+    assert!(
+        texts.contains(&format!("General Finish {median:.1} %")),
+        "{texts:?}"
+    );
+    assert!(
+        texts.contains(&format!("range {range} %, 9 of 9")),
+        "{texts:?}"
+    );
+}

@@ -231,9 +231,16 @@ fn tick_labels_are_plain() {
     );
 }
 
-/// The sample with its frames renumbered from `first` (the header's first and last frame).
+/// The sample with its frames renumbered from `first` (the header's first and last frame),
+/// without its Catch events: event times count from the start of the capture, so renumbering
+/// moves them to other frames, and the plot marks them where they then fall (issue 23).
 fn renumbered(first: u16) -> Vec<u8> {
-    let mut bytes = std::fs::read(SAMPLE).expect("sample");
+    let sample = std::fs::read(SAMPLE).expect("sample");
+    let f = c3d::C3dFile::parse(&sample).expect("parses");
+    let mut edit = c3d::Editor::new(&f);
+    edit.replace_event_labels(&["Catch"]).expect("no events");
+    let mut bytes = edit.to_vec().expect("written");
+    assert!(c3d::C3dFile::parse(&bytes).expect("parses").events().is_empty());
     let frames = {
         let f = c3d::C3dFile::parse(&bytes).expect("parses");
         f.frame_count() as u16

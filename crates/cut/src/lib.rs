@@ -17,7 +17,7 @@ mod write;
 
 pub use error::CutError;
 pub use job::{cut, CutOptions, FrameWindow};
-pub use report::{BoundaryRow, CutReport, CutWarning, PhaseRow, Totals};
+pub use report::{BoundaryRow, CutReport, CutWarning, EventSpread, PhaseRow, Totals};
 pub use signal::{Signal, SignalSpec};
 pub use write::PhaseFiles;
 

@@ -213,6 +213,49 @@ impl CutReport {
         }
         names
     }
+
+    /// Where each event found inside the phases falls ([`CutReport::event_names`], in that
+    /// order): over the phases that hold it, the median of its percent (each phase's own
+    /// median, [`PhaseRow::median_percent`]), the lowest and highest, and how many phases hold
+    /// it. The report's `events:` line and the plot's normalised panel say these.
+    pub fn event_spread(&self) -> Vec<EventSpread> {
+        self.event_names()
+            .into_iter()
+            .filter_map(|name| {
+                let mut percents: Vec<f64> = self
+                    .phases
+                    .iter()
+                    .filter_map(|p| p.median_percent(&name))
+                    .collect();
+                percents.sort_by(f64::total_cmp);
+                let (low, high) = (*percents.first()?, *percents.last()?);
+                let phases = percents.len();
+                let median = motion_phases::stats::median(&mut percents)?;
+                Some(EventSpread {
+                    name,
+                    median,
+                    low,
+                    high,
+                    phases,
+                })
+            })
+            .collect()
+    }
+}
+
+/// Where one event falls in the phases, in percent of phase ([`CutReport::event_spread`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventSpread {
+    /// The event's name, `Left Foot Off`.
+    pub name: String,
+    /// The median over the phases that hold it.
+    pub median: f64,
+    /// The lowest.
+    pub low: f64,
+    /// The highest.
+    pub high: f64,
+    /// How many phases hold it.
+    pub phases: usize,
 }
 
 impl PhaseRow {

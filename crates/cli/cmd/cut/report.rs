@@ -41,7 +41,7 @@ pub(super) fn write_text(out: &mut dyn Write, report: &CutReport) -> Result<(), 
     }
     let marks = event_columns(report);
     write_phase_table(out, &report.phases, &marks)?;
-    write_event_summary(out, &report.phases, &marks)?;
+    write_event_summary(out, report)?;
     if let Some(comparison) = &report.comparison {
         write_comparison(out, comparison, &report.units)?;
     }
@@ -162,26 +162,20 @@ fn write_phase_table(
 /// The line under the table that sums up the event columns: for each event, the median over
 /// the phases of its percent, the range, and how many phases hold it
 /// (`  events: Left Foot Off at 61.9% (61.6–63.2%, 10 of 10 phases)`). Nothing without events.
-fn write_event_summary(
-    out: &mut dyn Write,
-    phases: &[PhaseRow],
-    marks: &[(String, usize)],
-) -> Result<(), CliError> {
-    let items: Vec<String> = marks
+fn write_event_summary(out: &mut dyn Write, report: &CutReport) -> Result<(), CliError> {
+    let items: Vec<String> = report
+        .event_spread()
         .iter()
-        .filter_map(|(name, _)| {
-            let mut percents: Vec<f64> = phases
-                .iter()
-                .filter_map(|p| p.median_percent(name))
-                .collect();
-            percents.sort_by(f64::total_cmp);
-            let (lo, hi) = (*percents.first()?, *percents.last()?);
-            let n = percents.len();
-            let median = c3d_cut::motion_phases::stats::median(&mut percents)?;
-            Some(format!(
-                "{name} at {median:.1}% ({lo:.1}–{hi:.1}%, {n} of {})",
-                numbers::count(phases.len(), "phase", "phases")
-            ))
+        .map(|e| {
+            format!(
+                "{} at {:.1}% ({:.1}–{:.1}%, {} of {})",
+                e.name,
+                e.median,
+                e.low,
+                e.high,
+                e.phases,
+                numbers::count(report.phases.len(), "phase", "phases")
+            )
         })
         .collect();
     if !items.is_empty() {

@@ -137,6 +137,9 @@ pub(crate) struct PlotInput<'a> {
     pub(crate) curves: &'a [motion_phases::PhaseComparison],
     pub(crate) mean: &'a [f64],
     pub(crate) sd: &'a [f64],
+    /// The other events inside the phases, where they fall in percent
+    /// ([`crate::CutReport::event_spread`]).
+    pub(crate) events: Vec<crate::EventSpread>,
 }
 
 type DrawResult<T> = Result<T, Box<dyn std::error::Error>>;
@@ -223,6 +226,7 @@ impl crate::CutReport {
             curves: comparison.map(|c| c.phases.as_slice()).unwrap_or_default(),
             mean: comparison.map(|c| c.mean.as_slice()).unwrap_or_default(),
             sd: comparison.map(|c| c.sd.as_slice()).unwrap_or_default(),
+            events: self.event_spread(),
         };
         render(&input, format).map_err(PlotError::Draw)
     }

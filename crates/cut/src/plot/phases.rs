@@ -1,5 +1,6 @@
 //! The lower panel: every phase resampled to 0–100 %, overlaid, with the mean ± SD band and
-//! the outliers drawn apart in their own colour and named in the legend.
+//! the outliers drawn apart in their own colour and named in the legend; each other event the
+//! phases hold (a gait cycle's foot off) is a band over its range with a line at its median.
 
 use plotters::prelude::*;
 
@@ -48,9 +49,80 @@ pub(super) fn panel(area: &Area<'_>, input: &PlotInput<'_>) -> DrawResult<Legend
         ((0.0, 100.0), (lo, hi)),
         ("% of phase", &y_label(input.units)),
     )?;
+    draw_event_bands(&mut chart, input, (lo, hi))?;
     draw_sd_band(&mut chart, input, &mut entries)?;
     draw_curves(&mut chart, input, &outliers, &mut entries)?;
+    draw_event_lines(&mut chart, input, (lo, hi), &mut entries)?;
     Ok(entries)
+}
+
+/// The events' colours, in the order the report names them (then again).
+const EVENT_COLOURS: [RGBColor; 5] = [
+    RGBColor(0x2C, 0xA0, 0x2C),
+    RGBColor(0x94, 0x67, 0xBD),
+    RGBColor(0x8C, 0x56, 0x4B),
+    RGBColor(0xE3, 0x77, 0xC2),
+    RGBColor(0x17, 0xBE, 0xCF),
+];
+
+/// Event `k`'s colour.
+fn event_colour(k: usize) -> RGBColor {
+    EVENT_COLOURS[k % EVENT_COLOURS.len()]
+}
+
+/// Each event's range over the phases, a faint band behind the curves (at least a pixel wide
+/// in percent, so an event always at the same percent still shows).
+fn draw_event_bands(
+    chart: &mut Chart<'_, '_>,
+    input: &PlotInput<'_>,
+    (lo, hi): (f64, f64),
+) -> DrawResult<()> {
+    for (k, e) in input.events.iter().enumerate() {
+        let (a, b) = (e.low.clamp(0.0, 100.0), e.high.clamp(0.0, 100.0));
+        let (a, b) = if b - a < 0.2 {
+            (a - 0.1, b + 0.1)
+        } else {
+            (a, b)
+        };
+        let fill = event_colour(k).mix(0.15).filled();
+        chart.draw_series([Rectangle::new([(a, lo), (b, hi)], fill)])?;
+    }
+    Ok(())
+}
+
+/// Each event's median, a dashed line over the curves, named in the legend with its median
+/// and range as the report's `events:` line gives them.
+fn draw_event_lines(
+    chart: &mut Chart<'_, '_>,
+    input: &PlotInput<'_>,
+    (lo, hi): (f64, f64),
+    entries: &mut Legend,
+) -> DrawResult<()> {
+    for (k, e) in input.events.iter().enumerate() {
+        let colour = event_colour(k);
+        let x = e.median.clamp(0.0, 100.0);
+        chart.draw_series(DashedLineSeries::new(
+            [(x, lo), (x, hi)],
+            6,
+            4,
+            colour.stroke_width(2),
+        ))?;
+        entries.push((
+            Mark::Line(colour.to_rgba(), 2),
+            format!("{} {:.1} %", e.name, e.median),
+        ));
+        entries.push((
+            Mark::Fill(colour.mix(0.15).to_rgba()),
+            format!(
+                "range {:.1}–{:.1} %, {} of {}",
+                e.low,
+                e.high,
+                e.phases,
+                input.phases.len()
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Sample `k` of `n`'s place along a normalised phase, in percent.
