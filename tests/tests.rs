@@ -10,6 +10,7 @@ mod cut_lib;
 mod edit;
 mod encodings;
 mod forces_corpus;
+mod gait_events;
 mod golden;
 mod numbering;
 mod phases_corpus;

@@ -24,6 +24,19 @@ pub enum CutError {
         #[source]
         source: c3d::WriteError,
     },
+    /// Gait events need each foot's heel and toe and the pelvis, and one is missing (the
+    /// message names it, the names tried, and the flag that names it by hand).
+    #[error("{missing}")]
+    NoFootMarkers {
+        /// What is missing, with the flag to pass.
+        missing: String,
+    },
+    /// `--from plates` on a file without a usable force plate.
+    #[error("no force plates: {reason}")]
+    NoPlates {
+        /// Why, with the flag to pass.
+        reason: String,
+    },
     /// The frames cropped out of the file did not read back as a C3D file.
     #[error(transparent)]
     Read(#[from] c3d::ReadError),

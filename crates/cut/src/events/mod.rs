@@ -1,6 +1,8 @@
 //! Event selection (`--at-events`): the file's own events (header and EVENT group) as phase
 //! boundaries, chosen by label and context; and the events inside each phase.
 
+pub mod detect;
+
 use serde::Serialize;
 
 use crate::error::CutError;

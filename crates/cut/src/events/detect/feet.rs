@@ -1,0 +1,180 @@
+//! The feet and the pelvis as the detector sees them: positions in metres, the vertical axis
+//! found from the data, the frames the detection covers and their times.
+
+use super::roles::{self, Roles};
+use super::GaitOptions;
+use crate::error::CutError;
+
+/// A position, in metres.
+pub(crate) type V3 = [f64; 3];
+
+/// The frames the detection covers: file frame indices `start..end` (0-based).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Window {
+    /// The first frame index.
+    pub start: usize,
+    /// One past the last.
+    pub end: usize,
+    /// The file's first frame number.
+    pub first_frame: i64,
+    /// The point rate.
+    pub rate: f64,
+    /// The file's clock.
+    pub clock: c3d::Clock,
+}
+
+impl Window {
+    /// The whole file, or the frames `frames` (numbered as in the file) of it.
+    pub fn new(
+        file: &c3d::C3dFile<'_>,
+        frames: Option<&std::ops::RangeInclusive<i64>>,
+    ) -> Result<Window, CutError> {
+        let rate = file.rate();
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(CutError::Rate { rate });
+        }
+        let (f0, n) = (file.first_frame(), file.frame_count());
+        let (start, end) = match frames {
+            None => (0, n),
+            Some(r) => {
+                let a = (r.start() - f0).clamp(0, n as i64) as usize;
+                let b = (r.end() - f0 + 1).clamp(0, n as i64) as usize;
+                (a, b.max(a))
+            }
+        };
+        Ok(Window {
+            start,
+            end,
+            first_frame: f0,
+            rate,
+            clock: file.clock(),
+        })
+    }
+
+    /// The time (file clock) of frame index `index` plus `fraction` of a frame.
+    pub fn time(&self, index: f64) -> f64 {
+        let whole = index.floor();
+        self.clock.time(self.first_frame + whole as i64) + (index - whole) / self.rate
+    }
+
+    /// The frame index (fractional) at time `t`.
+    pub fn index(&self, t: f64) -> f64 {
+        (t - self.clock.time(self.first_frame)) * self.rate
+    }
+}
+
+/// One foot's markers, frame by frame over the window (`None` where invalid).
+#[derive(Debug, Clone)]
+pub(crate) struct FootTrack {
+    /// The heel.
+    pub heel: Vec<Option<V3>>,
+    /// The toe.
+    pub toe: Vec<Option<V3>>,
+}
+
+/// The markers the detector uses, in metres, over the window.
+#[derive(Debug, Clone)]
+pub(crate) struct Feet {
+    /// The window they cover (index 0 here is frame index `window.start` of the file).
+    pub window: Window,
+    /// Left and right.
+    pub feet: [FootTrack; 2],
+    /// The pelvis (the mean of its markers, where all are valid).
+    pub pelvis: Vec<Option<V3>>,
+    /// The vertical axis (0, 1 or 2) and its sign (+1 when up is +axis).
+    pub up: (usize, f64),
+}
+
+/// Metres per POINT:UNITS unit.
+pub(crate) fn metres(units: &str) -> f64 {
+    match units.trim().to_ascii_lowercase().as_str() {
+        "m" => 1.0,
+        "cm" => 0.01,
+        "dm" => 0.1,
+        "in" | "inch" | "inches" => 0.0254,
+        _ => 0.001,
+    }
+}
+
+impl Feet {
+    /// Finds the markers ([`roles::find`]) and reads them over the window.
+    pub fn load(
+        file: &c3d::C3dFile<'_>,
+        options: &GaitOptions,
+        window: &Window,
+    ) -> Result<Feet, CutError> {
+        let Roles { feet, pelvis } = roles::find(file, options)?;
+        let mut points: Vec<usize> = feet.iter().flat_map(|f| [f.heel, f.toe]).collect();
+        points.extend(&pelvis);
+        let scale = metres(&file.point_info().units);
+        let tracks: Vec<Vec<Option<V3>>> = file
+            .trajectories(&points)
+            .into_iter()
+            .map(|t| {
+                t.get(window.start..window.end)
+                    .unwrap_or(&[])
+                    .iter()
+                    .map(|p| p.map(|v| v.map(|c| f64::from(c) * scale)))
+                    .collect()
+            })
+            .collect();
+        let n = window.end - window.start;
+        let pelvis: Vec<Option<V3>> = (0..n)
+            .map(|i| {
+                let all: Option<Vec<V3>> = tracks[4..].iter().map(|t| t[i]).collect();
+                all.map(|v| mean(&v))
+            })
+            .collect();
+        let feet = [0, 1].map(|s| FootTrack {
+            heel: tracks[2 * s].clone(),
+            toe: tracks[2 * s + 1].clone(),
+        });
+        let up = up_axis(&pelvis, &feet);
+        Ok(Feet {
+            window: *window,
+            feet,
+            pelvis,
+            up,
+        })
+    }
+
+    /// The two horizontal axes.
+    pub fn horizontal(&self) -> [usize; 2] {
+        match self.up.0 {
+            0 => [1, 2],
+            1 => [0, 2],
+            _ => [0, 1],
+        }
+    }
+}
+
+/// The mean of some positions.
+pub(crate) fn mean(v: &[V3]) -> V3 {
+    let n = v.len().max(1) as f64;
+    let mut m = [0.0; 3];
+    for p in v {
+        for k in 0..3 {
+            m[k] += p[k] / n;
+        }
+    }
+    m
+}
+
+/// The vertical axis: the one along which the pelvis is farthest from the heels, on average
+/// (about 0.9 m above them in any lab frame); its sign points from the heels to the pelvis.
+fn up_axis(pelvis: &[Option<V3>], feet: &[FootTrack; 2]) -> (usize, f64) {
+    let mut sum = [0.0; 3];
+    for (i, p) in pelvis.iter().enumerate() {
+        for foot in feet {
+            if let (Some(p), Some(h)) = (p, foot.heel[i]) {
+                for k in 0..3 {
+                    sum[k] += p[k] - h[k];
+                }
+            }
+        }
+    }
+    let axis = (0..3)
+        .max_by(|&a, &b| sum[a].abs().total_cmp(&sum[b].abs()))
+        .unwrap_or(2);
+    (axis, if sum[axis] < 0.0 { -1.0 } else { 1.0 })
+}

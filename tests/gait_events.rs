@@ -1,0 +1,666 @@
+//! The gait-event detector (`c3d_cut::events::detect`) on the corpus: against the force
+//! plates' clean contacts (the plates' events reproduce each contact's threshold crossings;
+//! the markers' events are measured against them, beside Zeni's, and must meet the issue's
+//! bars), and against the events the labs marked (`auto` finds each, and adds none the lab
+//! left out). The tables are printed (`cargo test --test integration gait -- --nocapture`);
+//! the README's accuracy table is this test's output.
+//!
+//! See: issue 23, "Must show".
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use c3d::forces::{self, CopThreshold, ForceOptions};
+use c3d_cut::events::detect::{
+    gait, DetectedEvent, Detector, GaitOptions, Source, FOOT_OFF, FOOT_STRIKE, HEEL_NAMES,
+    PELVIS_NAMES, PELVIS_PAIRS, TOE_NAMES,
+};
+
+use crate::util::{corpus_files, require_corpus};
+
+/// The plate threshold (N), the detector's default.
+const THRESHOLD: f64 = 20.0;
+/// A contact whose peak |F| is below this is glancing (N).
+const GLANCING_N: f64 = 200.0;
+/// A contact longer than this × the file's median merges two stances.
+const MERGED: f64 = 1.2;
+/// The plate's corners are grown by this for "the foot is on the plate at onset".
+const GROW: f64 = 0.05;
+/// A marker or Zeni event farther than this (s) from the contact's is missing.
+const MATCH_S: f64 = 0.25;
+/// Contacts shorter than this (s, the file's median) are running.
+const RUNNING_CONTACT_S: f64 = 0.4;
+
+/// A position, in the file's units.
+type V3 = [f64; 3];
+
+/// One marker's positions, frame by frame.
+type Track = Vec<Option<V3>>;
+
+/// One threshold contact on a plate, found by the test itself.
+#[derive(Debug, Clone)]
+struct Contact {
+    plate: usize,
+    /// First sample at or over the threshold, and the first below it after.
+    on: usize,
+    off: usize,
+    peak: f64,
+    /// The sample rate, the time of sample 0 on the file's clock.
+    rate: f64,
+    t0: f64,
+    /// Left 0, right 1: the heel nearest the COP just after onset.
+    side: Option<usize>,
+    /// Why it is left out, if it is.
+    out: Option<String>,
+}
+
+impl Contact {
+    fn time(&self, sample: usize) -> f64 {
+        self.t0 + sample as f64 / self.rate
+    }
+}
+
+/// Which gait a file is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Gait {
+    Walking,
+    Running,
+}
+
+/// The markers the test reads: heels, toes, ankles (for the onset check), pelvis.
+struct Markers {
+    heel: [Track; 2],
+    toe: [Track; 2],
+    ankle: [Option<Track>; 2],
+    pelvis: Track,
+    up: usize,
+}
+
+fn track(file: &c3d::C3dFile<'_>, i: usize) -> Track {
+    file.trajectory(i)
+        .into_iter()
+        .map(|p| p.map(|v| v.map(f64::from)))
+        .collect()
+}
+
+fn first_named(file: &c3d::C3dFile<'_>, names: &[String]) -> Option<Track> {
+    names
+        .iter()
+        .filter_map(|n| file.point_index(n))
+        .map(|i| track(file, i))
+        .find(|t| t.iter().any(Option::is_some))
+}
+
+fn both_sides(file: &c3d::C3dFile<'_>, names: &[&str]) -> Option<[Track; 2]> {
+    let left: Vec<String> = names.iter().map(|n| n.to_string()).collect();
+    let right: Vec<String> = names.iter().map(|n| format!("R{}", &n[1..])).collect();
+    Some([first_named(file, &left)?, first_named(file, &right)?])
+}
+
+/// The markers, by the detector's names (the ankle by Plug-in Gait's, Codamotion's, the
+/// malleolus and Qualisys's names).
+fn markers(file: &c3d::C3dFile<'_>) -> Option<Markers> {
+    let heel = both_sides(file, &HEEL_NAMES)?;
+    let toe = both_sides(file, &TOE_NAMES)?;
+    let ankle_names = ["LANK", "L.Ankle", "LLMAL", "L_FAL", "LLM"];
+    let ankle = [0, 1].map(|s| {
+        let names: Vec<String> = ankle_names
+            .iter()
+            .map(|n| {
+                if s == 0 {
+                    n.to_string()
+                } else {
+                    format!("R{}", &n[1..])
+                }
+            })
+            .collect();
+        first_named(file, &names)
+    });
+    let single: Vec<String> = PELVIS_NAMES.iter().map(|n| n.to_string()).collect();
+    let pelvis = first_named(file, &single).or_else(|| {
+        PELVIS_PAIRS.iter().find_map(|[l, r]| {
+            let (a, b) = (
+                first_named(file, &[l.to_string()])?,
+                first_named(file, &[r.to_string()])?,
+            );
+            Some(
+                a.iter()
+                    .zip(&b)
+                    .map(|(a, b)| {
+                        let (a, b) = ((*a)?, (*b)?);
+                        Some([0, 1, 2].map(|k| (a[k] + b[k]) / 2.0))
+                    })
+                    .collect(),
+            )
+        })
+    })?;
+    let mut sum = [0.0; 3];
+    for (p, h) in pelvis.iter().zip(&heel[0]) {
+        if let (Some(p), Some(h)) = (p, h) {
+            (0..3).for_each(|k| sum[k] += p[k] - h[k]);
+        }
+    }
+    let up = (0..3).max_by(|&a, &b| sum[a].abs().total_cmp(&sum[b].abs()))?;
+    Some(Markers {
+        heel,
+        toe,
+        ankle,
+        pelvis,
+        up,
+    })
+}
+
+fn horizontal(up: usize) -> [usize; 2] {
+    match up {
+        0 => [1, 2],
+        1 => [0, 2],
+        _ => [0, 1],
+    }
+}
+
+/// Whether `p` lies in the quadrilateral `corners` grown by `grow` about its centre.
+fn inside(corners: &[V3; 4], up: usize, p: V3, grow: f64) -> bool {
+    let [a0, a1] = horizontal(up);
+    let c: Vec<[f64; 2]> = corners.iter().map(|c| [c[a0], c[a1]]).collect();
+    let m = [0, 1].map(|k| c.iter().map(|v| v[k]).sum::<f64>() / 4.0);
+    let g: Vec<[f64; 2]> = c
+        .iter()
+        .map(|v| [0, 1].map(|k| m[k] + (v[k] - m[k]) * (1.0 + grow)))
+        .collect();
+    let q = [p[a0], p[a1]];
+    let s: Vec<f64> = (0..4)
+        .map(|i| {
+            let (a, b) = (g[i], g[(i + 1) % 4]);
+            (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0])
+        })
+        .collect();
+    s.iter().all(|&v| v >= 0.0) || s.iter().all(|&v| v <= 0.0)
+}
+
+/// |F| per sample.
+fn norm(f: &V3) -> f64 {
+    (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt()
+}
+
+/// The test's own baseline: the plate's mean force where it is unloaded, that is farther
+/// than 50 ms from every sample over the threshold, those found against a first guess (the
+/// median force of the fifth of the samples with the smallest |F|).
+fn baseline(force: &[V3], rate: f64) -> V3 {
+    let mut by: Vec<&V3> = force.iter().filter(|f| norm(f).is_finite()).collect();
+    by.sort_by(|a, b| norm(a).total_cmp(&norm(b)));
+    by.truncate((by.len() / 5).max(1));
+    let guess = [0, 1, 2].map(|k| {
+        let mut v: Vec<f64> = by.iter().map(|f| f[k]).collect();
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(0.0)
+    });
+    let margin = (0.050 * rate).ceil() as i64;
+    let over: Vec<i64> = (0..force.len())
+        .filter(|&i| norm(&sub(force[i], guess)) >= THRESHOLD)
+        .map(|i| i as i64)
+        .collect();
+    let (mut sum, mut n) = ([0.0; 3], 0.0);
+    let mut k = 0;
+    for (i, f) in force.iter().enumerate() {
+        let i = i as i64;
+        while k < over.len() && over[k] < i - margin {
+            k += 1;
+        }
+        let near = k < over.len() && (over[k] - i).abs() <= margin;
+        if !near && norm(f).is_finite() {
+            (0..3).for_each(|c| sum[c] += f[c]);
+            n += 1.0;
+        }
+    }
+    if n < 10.0 {
+        return guess;
+    }
+    sum.map(|v| v / n)
+}
+
+fn sub(a: V3, b: V3) -> V3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// Every contact of every plate (|F − baseline| at or over the threshold for 80 ms or more,
+/// both ends inside the record), with the reasons to leave each out.
+fn contacts(file: &c3d::C3dFile<'_>, m: &Markers) -> Vec<Contact> {
+    let options = ForceOptions {
+        cop_threshold: CopThreshold::Newtons(THRESHOLD),
+        ..ForceOptions::default()
+    };
+    let Ok(f) = forces::compute(file, &options) else {
+        return Vec::new();
+    };
+    let t0 = file
+        .clock()
+        .sample_time(f.first_frame, 0, f.samples_per_frame, f.rate);
+    let mut out = Vec::new();
+    for p in &f.plates {
+        let b = baseline(&p.force, f.rate);
+        let mag: Vec<f64> = p.force.iter().map(|v| norm(&sub(*v, b))).collect();
+        let mut i = 0;
+        while i < mag.len() {
+            if mag[i] < THRESHOLD {
+                i += 1;
+                continue;
+            }
+            let a = i;
+            while i < mag.len() && mag[i] >= THRESHOLD {
+                i += 1;
+            }
+            if a == 0 || i == mag.len() || ((i - a) as f64) < 0.080 * f.rate {
+                continue;
+            }
+            let peak = mag[a..i].iter().copied().fold(0.0, f64::max);
+            let side = side(&p.cop[a..i], file, m, t0 + a as f64 / f.rate, f.rate);
+            out.push(Contact {
+                plate: p.plate.number,
+                on: a,
+                off: i,
+                peak,
+                rate: f.rate,
+                t0,
+                side,
+                out: None,
+            });
+        }
+        let corners = p.plate.corners;
+        for c in out.iter_mut().filter(|c| c.plate == p.plate.number) {
+            c.out = on_plate(c, file, m, &corners);
+        }
+    }
+    let mut d: Vec<f64> = out.iter().map(|c| (c.off - c.on) as f64 / c.rate).collect();
+    d.sort_by(f64::total_cmp);
+    let median = d.get(d.len() / 2).copied().unwrap_or(0.0);
+    for c in &mut out {
+        let dur = (c.off - c.on) as f64 / c.rate;
+        if c.peak < GLANCING_N {
+            c.out = Some(format!("glancing (peak {:.0} N)", c.peak));
+        } else if dur > MERGED * median {
+            c.out = Some(format!(
+                "merged ({:.0} ms > 1.2 × median {:.0} ms)",
+                dur * 1e3,
+                median * 1e3
+            ));
+        }
+    }
+    out
+}
+
+/// The frame index of time `t`.
+fn frame_index(file: &c3d::C3dFile<'_>, t: f64) -> usize {
+    let clock = file.clock();
+    (clock.frame(t) - file.first_frame()).max(0) as usize
+}
+
+/// The side whose heel is nearest the COP (its mean over the contact's first fifth), at the
+/// middle of that fifth.
+fn side(
+    cop: &[Option<V3>],
+    file: &c3d::C3dFile<'_>,
+    m: &Markers,
+    t_on: f64,
+    rate: f64,
+) -> Option<usize> {
+    let fifth = (cop.len() / 5).max(1);
+    let early: Vec<V3> = cop.iter().take(fifth).flatten().copied().collect();
+    if early.is_empty() {
+        return None;
+    }
+    let c = [0, 1, 2].map(|k| early.iter().map(|p| p[k]).sum::<f64>() / early.len() as f64);
+    let f = frame_index(file, t_on + fifth as f64 / 2.0 / rate);
+    let [a0, a1] = horizontal(m.up);
+    let d = |s: usize| {
+        let h = m.heel[s].get(f).copied().flatten()?;
+        Some((h[a0] - c[a0]).hypot(h[a1] - c[a1]))
+    };
+    match (d(0), d(1)) {
+        (Some(l), Some(r)) => Some(usize::from(r < l)),
+        (Some(_), None) => Some(0),
+        (None, Some(_)) => Some(1),
+        _ => None,
+    }
+}
+
+/// Why the foot is not on the plate at onset: the heel (else the ankle) outside the corners
+/// grown by 5 %, or neither tracked.
+fn on_plate(
+    c: &Contact,
+    file: &c3d::C3dFile<'_>,
+    m: &Markers,
+    corners: &[V3; 4],
+) -> Option<String> {
+    let Some(s) = c.side else {
+        return Some("no foot near the COP".into());
+    };
+    let f = frame_index(file, c.time(c.on));
+    let heel = m.heel[s].get(f).copied().flatten();
+    let ankle = m.ankle[s]
+        .as_ref()
+        .and_then(|a| a.get(f).copied().flatten());
+    match heel.or(ankle) {
+        None => Some("heel and ankle not tracked at onset".into()),
+        Some(p) if !inside(corners, m.up, p, GROW) => Some("heel off the plate at onset".into()),
+        Some(_) => None,
+    }
+}
+
+/// Zeni et al. (2008) at frames: strikes at the heel's forward extremes against the pelvis,
+/// offs at the toe's backward ones. Forward is the pelvis's travel along the axis it travels
+/// most (over ground) or, on a treadmill, the way the heel moves while high.
+fn zeni(file: &c3d::C3dFile<'_>, m: &Markers, s: usize) -> (Vec<f64>, Vec<f64>) {
+    let [a0, a1] = horizontal(m.up);
+    let n = m.pelvis.len();
+    let range = |k: usize| {
+        let v: Vec<f64> = m.pelvis.iter().flatten().map(|p| p[k]).collect();
+        v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            - v.iter().copied().fold(f64::INFINITY, f64::min)
+    };
+    let rel = |t: &Track, i: usize, k: usize| Some(t[i]?[k] - m.pelvis[i]?[k]);
+    // The pelvis travels less than half a metre: a treadmill.
+    let treadmill = range(a0).max(range(a1)) * metres_per_unit(file) < 0.5;
+    let ax = if treadmill {
+        let spread = |k: usize| {
+            let v: Vec<f64> = (0..n).filter_map(|i| rel(&m.heel[s], i, k)).collect();
+            v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - v.iter().copied().fold(f64::INFINITY, f64::min)
+        };
+        if spread(a0) >= spread(a1) {
+            a0
+        } else {
+            a1
+        }
+    } else if range(a0) >= range(a1) {
+        a0
+    } else {
+        a1
+    };
+    let mut swing = 0.0;
+    for j in 1..n {
+        if let (Some(x0), Some(x1), Some(h)) = (
+            rel(&m.heel[s], j - 1, ax),
+            rel(&m.heel[s], j, ax),
+            m.heel[s][j],
+        ) {
+            swing += (x1 - x0) * h[m.up];
+        }
+    }
+    let up_sign = if swing < 0.0 { -1.0 } else { 1.0 };
+    let sign: Vec<f64> = (0..n)
+        .map(|i| {
+            if treadmill {
+                return up_sign;
+            }
+            let (a, b) = (i.saturating_sub(25), (i + 25).min(n - 1));
+            match (m.pelvis[a], m.pelvis[b]) {
+                (Some(p), Some(q)) if q[ax] < p[ax] => -1.0,
+                _ => 1.0,
+            }
+        })
+        .collect();
+    let sig = |t: &Track, neg: f64| -> Vec<Option<f64>> {
+        (0..n)
+            .map(|i| rel(t, i, ax).map(|v| neg * v * sign[i]))
+            .collect()
+    };
+    let peaks = |x: &[Option<f64>]| -> Vec<f64> {
+        (1..n.saturating_sub(1))
+            .filter(|&i| match (x[i - 1], x[i], x[i + 1]) {
+                (Some(a), Some(b), Some(c)) => b > a && b >= c,
+                _ => false,
+            })
+            .map(|i| file.clock().time(file.first_frame() + i as i64))
+            .collect()
+    };
+    (peaks(&sig(&m.heel[s], 1.0)), peaks(&sig(&m.toe[s], -1.0)))
+}
+
+fn metres_per_unit(file: &c3d::C3dFile<'_>) -> f64 {
+    match file.point_info().units.trim() {
+        "m" => 1.0,
+        "cm" => 0.01,
+        _ => 0.001,
+    }
+}
+
+/// The signed error (s) of the nearest of `times` to `truth`, within [`MATCH_S`].
+fn nearest(times: &[f64], truth: f64) -> Option<f64> {
+    times
+        .iter()
+        .map(|t| t - truth)
+        .filter(|e| e.abs() <= MATCH_S)
+        .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+}
+
+fn times(events: &[DetectedEvent], label: &str, side: usize) -> Vec<f64> {
+    let context = ["Left", "Right"][side];
+    events
+        .iter()
+        .filter(|e| e.label == label && e.context == context)
+        .map(|e| e.time_s)
+        .collect()
+}
+
+/// Errors (s) of one method at one event; a missed event is `None`.
+#[derive(Default, Clone)]
+struct Errors(Vec<Option<f64>>);
+
+impl Errors {
+    fn mean_abs_ms(&self) -> f64 {
+        let found: Vec<f64> = self.0.iter().flatten().map(|e| e.abs() * 1e3).collect();
+        found.iter().sum::<f64>() / found.len().max(1) as f64
+    }
+    fn mean_ms(&self) -> f64 {
+        let found: Vec<f64> = self.0.iter().flatten().map(|e| e * 1e3).collect();
+        found.iter().sum::<f64>() / found.len().max(1) as f64
+    }
+    /// The share of the contacts (missed ones count against) within 20 ms.
+    fn within_20(&self) -> f64 {
+        let ok = self.0.iter().flatten().filter(|e| e.abs() <= 0.020).count();
+        100.0 * ok as f64 / self.0.len().max(1) as f64
+    }
+    fn cell(&self) -> String {
+        let missed = self.0.iter().filter(|e| e.is_none()).count();
+        let miss = if missed > 0 {
+            format!(", {missed} missed")
+        } else {
+            String::new()
+        };
+        format!(
+            "{:5.1} ms ({:+5.1}) {:3.0} %{miss}",
+            self.mean_abs_ms(),
+            self.mean_ms(),
+            self.within_20()
+        )
+    }
+}
+
+/// One file's results: [markers strike, markers off, Zeni strike, Zeni off].
+#[derive(Default, Clone)]
+struct Row([Errors; 4]);
+
+/// The plates' events against one clean contact: the strike and the off within one analog
+/// sample of the crossing; `Err` says how not.
+fn check_plate(c: &Contact, plate_events: &[DetectedEvent]) -> Result<(), String> {
+    let sample = 1.0 / c.rate + 1e-9;
+    let context = c.side.map_or("", |s| ["Left", "Right"][s]);
+    for (label, truth) in [(FOOT_STRIKE, c.time(c.on)), (FOOT_OFF, c.time(c.off))] {
+        let best = plate_events
+            .iter()
+            .filter(|e| {
+                e.label == label && e.plate == Some(c.plate) && e.detector == Detector::Plate
+            })
+            .min_by(|a, b| {
+                (a.time_s - truth)
+                    .abs()
+                    .total_cmp(&(b.time_s - truth).abs())
+            });
+        match best {
+            Some(e) if (e.time_s - truth).abs() > sample => {
+                return Err(format!(
+                    "{label} {:+.2} ms from the crossing",
+                    (e.time_s - truth) * 1e3
+                ))
+            }
+            Some(e) if e.context != context => {
+                return Err(format!(
+                    "{label} on the {:?} side, the COP says {context:?}",
+                    e.context
+                ))
+            }
+            Some(_) => {}
+            None => return Err(format!("no {label} from plate {}", c.plate)),
+        }
+    }
+    Ok(())
+}
+
+/// One file: its clean contacts checked against the plates' events, and the markers' and
+/// Zeni's errors on them. `None` when it has no plates or no foot markers.
+fn measure(path: &Path, report: &mut Vec<String>) -> Option<(Gait, Row, Vec<String>)> {
+    let data = c3d::FileData::open(path).ok()?;
+    let file = data.parse().ok()?;
+    let m = markers(&file)?;
+    let all = contacts(&file, &m);
+    if all.is_empty() {
+        return None;
+    }
+    let name = path.file_name()?.to_string_lossy().to_string();
+    let run = |source| {
+        gait(
+            &file,
+            &GaitOptions {
+                source,
+                ..GaitOptions::default()
+            },
+        )
+    };
+    let plates = run(Source::Plates).expect("plates detect").events;
+    let marked = run(Source::Markers).expect("markers detect").events;
+    let mut d: Vec<f64> = all.iter().map(|c| (c.off - c.on) as f64 / c.rate).collect();
+    d.sort_by(f64::total_cmp);
+    let gait_kind = if d[d.len() / 2] < RUNNING_CONTACT_S {
+        Gait::Running
+    } else {
+        Gait::Walking
+    };
+    let zeni_events = [zeni(&file, &m, 0), zeni(&file, &m, 1)];
+    let (mut row, mut failures) = (Row::default(), Vec::new());
+    for c in &all {
+        let at = format!("{name} plate {} at {:.3} s", c.plate, c.time(c.on));
+        if let Some(why) = &c.out {
+            report.push(format!("  left out: {at}: {why}"));
+            continue;
+        }
+        if let Err(e) = check_plate(c, &plates) {
+            failures.push(format!("{at}: --from plates: {e}"));
+        }
+        let s = c.side.expect("a clean contact has a side");
+        let (on, off) = (c.time(c.on), c.time(c.off));
+        let hs = nearest(&times(&marked, FOOT_STRIKE, s), on);
+        let to = nearest(&times(&marked, FOOT_OFF, s), off);
+        if hs.is_none() || to.is_none() {
+            report.push(format!(
+                "  missed by the markers: {at}: strike {hs:?}, off {to:?}"
+            ));
+        }
+        row.0[0].0.push(hs);
+        row.0[1].0.push(to);
+        row.0[2].0.push(nearest(&zeni_events[s].0, on));
+        row.0[3].0.push(nearest(&zeni_events[s].1, off));
+    }
+    report.push(format!(
+        "{name:<48} {:<7} {:>2} | {} | {} | {} | {}",
+        format!("{gait_kind:?}"),
+        row.0[0].0.len(),
+        row.0[0].cell(),
+        row.0[1].cell(),
+        row.0[2].cell(),
+        row.0[3].cell()
+    ));
+    Some((gait_kind, row, failures))
+}
+
+/// Against the plates: `--from plates` reproduces every clean contact; `--from markers` meets
+/// the bars, pooled for walking and for running, and beats Zeni's on the same contacts.
+#[test]
+fn gait_events_against_the_plates() {
+    require_corpus!();
+    let mut report = vec![format!(
+        "{:<48} {:<7} {:>2} | {:^30} | {:^30} | {:^30} | {:^30}",
+        "file",
+        "gait",
+        "n",
+        "markers strike: |e| (e) ≤20ms",
+        "markers off",
+        "Zeni strike",
+        "Zeni off"
+    )];
+    let mut pooled: BTreeMap<Gait, Row> = BTreeMap::new();
+    let mut failures = Vec::new();
+    let mut files = 0;
+    for path in corpus_files() {
+        let Some((g, row, f)) = measure(&path, &mut report) else {
+            continue;
+        };
+        files += 1;
+        failures.extend(f);
+        let p = pooled.entry(g).or_default();
+        for k in 0..4 {
+            p.0[k].0.extend(row.0[k].0.iter().copied());
+        }
+    }
+    report.push("pooled:".into());
+    for (g, row) in &pooled {
+        report.push(format!(
+            "  {:<53} {:>2} | {} | {} | {} | {}",
+            format!("{g:?}"),
+            row.0[0].0.len(),
+            row.0[0].cell(),
+            row.0[1].cell(),
+            row.0[2].cell(),
+            row.0[3].cell()
+        ));
+    }
+    println!("{}", report.join("\n"));
+    assert!(
+        files >= 10,
+        "only {files} corpus files with plates and foot markers"
+    );
+    assert!(
+        failures.is_empty(),
+        "--from plates:\n{}",
+        failures.join("\n")
+    );
+    // The bars: (gait, event, mean |error| ms at most, % within 20 ms at least).
+    let bars = [
+        (Gait::Walking, 0, 15.0, 80.0),
+        (Gait::Walking, 1, 15.0, 80.0),
+        (Gait::Running, 0, 10.0, 95.0),
+        (Gait::Running, 1, 15.0, 90.0),
+    ];
+    for (g, k, mean, within) in bars {
+        let e = &pooled
+            .get(&g)
+            .unwrap_or_else(|| panic!("no {g:?} contacts"))
+            .0[k];
+        let what = format!("{g:?} {}", ["strike", "off"][k]);
+        assert!(
+            e.mean_abs_ms() <= mean,
+            "{what}: mean |error| {:.1} ms > {mean}",
+            e.mean_abs_ms()
+        );
+        assert!(
+            e.within_20() >= within,
+            "{what}: {:.0} % within 20 ms < {within}",
+            e.within_20()
+        );
+        let z = &pooled[&g].0[k + 2];
+        assert!(
+            e.mean_abs_ms() < z.mean_abs_ms(),
+            "{what}: not better than Zeni's {:.1} ms",
+            z.mean_abs_ms()
+        );
+    }
+}
