@@ -11,6 +11,8 @@ mod edit;
 mod encodings;
 mod events_cli;
 mod events_write;
+mod forces_corpus;
+mod gait_events;
 mod golden;
 mod numbering;
 mod phases_corpus;

@@ -1,15 +1,15 @@
 //! Event selection (`--at-events`): the file's own events (header and EVENT group) as phase
 //! boundaries, chosen by label and context; and the events inside each phase.
 
-use serde::Serialize;
-
-use crate::error::CutError;
-
 pub mod detect;
 mod from_cut;
 pub mod write;
 
+use serde::Serialize;
+
+use crate::error::CutError;
 use crate::numbers;
+
 pub use from_cut::{from_cut, GENERAL};
 
 /// The events a cut used, as reported.
