@@ -484,3 +484,119 @@ fn the_plot_marks_each_event_where_the_report_says() {
         "{texts:?}"
     );
 }
+
+/// The written Vicon walking trial (lab events replaced by ours) is cut at its Left strikes:
+/// the boundaries are those strikes' frames.
+#[test]
+fn the_cut_at_the_written_left_strikes_has_them_as_boundaries() {
+    crate::util::require_corpus!();
+    let dir = TempDir::new("events-gait");
+    let input = crate::util::corpus_file("c3dorg-s00-Vicon-pyCGM2_CGM24_Walking01.c3d");
+    let out = dir.path("walk.c3d");
+    let r = run(&["events", s(&input), "--replace", "--json", "-o", s(&out)]);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    let doc: Json = serde_json::from_slice(&r.stdout).unwrap();
+    let events = doc["events"].as_array().unwrap();
+    let count = |f: &dyn Fn(&Json) -> bool| events.iter().filter(|e| f(e)).count();
+    let (strikes, offs) = (
+        count(&|e| e["label"] == "Foot Strike"),
+        count(&|e| e["label"] == "Foot Off"),
+    );
+    let (plates, markers) = (
+        count(&|e| e["detector"] == "plate"),
+        count(&|e| e["detector"] == "markers"),
+    );
+    assert!(plates > 0 && markers > 0, "{events:?}");
+    let line = format!(
+        "{}: {} events written ({strikes} Foot Strike, {offs} Foot Off; {plates} from plates, {markers} from markers)",
+        out.display(),
+        events.len()
+    );
+    assert!(stderr(&r).contains(&line), "{}\nwanted {line}", stderr(&r));
+    let mut left: Vec<u64> = events
+        .iter()
+        .filter(|e| e["label"] == "Foot Strike" && e["context"] == "Left")
+        .map(|e| e["frame"].as_u64().unwrap())
+        .collect();
+    left.dedup();
+    assert!(left.len() >= 3, "{left:?}");
+    let cut = run_json(&[
+        "cut",
+        s(&out),
+        "--at-events",
+        "Left Foot Strike",
+        "--no-files",
+        "--json",
+    ]);
+    assert_eq!(boundary_frames(&cut), left);
+    // Every lab Foot Strike / Foot Off went (--replace), ours read back; the lab's other
+    // events (its General Left-FP) stay.
+    let back = info_events(&out);
+    let gait: Vec<_> = back.iter().filter(|e| e.0.starts_with("Foot ")).collect();
+    assert_eq!(gait.len(), events.len());
+    assert!(gait.iter().all(|e| e.2 == "parameters"));
+    assert!(back.iter().any(|e| e.0 == "Left-FP"), "{back:?}");
+}
+
+/// On every corpus file where detection finds events, the written file keeps every byte
+/// outside the EVENT group, the header's event block, the block count, header word 9 and
+/// POINT:DATA_START.
+#[test]
+fn written_corpus_files_keep_their_other_bytes() {
+    crate::util::require_corpus!();
+    let dir = TempDir::new("events-corpus");
+    let mut written = 0;
+    for path in crate::util::corpus_files() {
+        let out = dir.path("out.c3d");
+        let r = run(&["events", s(&path), "-o", s(&out), "--force"]);
+        let name = path.display().to_string();
+        match r.status.code() {
+            Some(0) => {}
+            // Nothing found, or no foot markers / no plates: one line, nothing written.
+            Some(1 | 2) => {
+                let err = stderr(&r);
+                assert!(!err.contains("written"), "{name}: {err}");
+                continue;
+            }
+            other => panic!("{name}: exit {other:?}"),
+        }
+        let data = std::fs::read(&path).unwrap();
+        let bytes = std::fs::read(&out).unwrap();
+        let (f, g) = (
+            C3dFile::parse(&data).unwrap(),
+            C3dFile::parse(&bytes).unwrap(),
+        );
+        crate::events_write::check_unchanged(&name, &data, &f, &bytes, &g);
+        assert!(g.events().len() > f.events().len(), "{name}");
+        written += 1;
+    }
+    eprintln!("events written into {written} corpus files");
+    assert!(written >= 30, "{written}");
+}
+
+#[test]
+fn missing_markers_or_plates_are_one_line_and_exit_2() {
+    let sample = sample_path();
+    let r = run(&["events", s(&sample)]);
+    assert_eq!(r.status.code(), Some(2));
+    let err = stderr(&r);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("--heel"), "{err}");
+    let r = run(&["events", s(&sample), "--from", "plates"]);
+    assert_eq!(r.status.code(), Some(2));
+    let err = stderr(&r);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("--from markers"), "{err}");
+}
+
+#[test]
+fn nothing_found_is_exit_1_and_writes_nothing() {
+    crate::util::require_corpus!();
+    let dir = TempDir::new("events-none");
+    let input = crate::util::corpus_file("biobuddy-right_knee_functional.c3d");
+    let out = dir.path("out.c3d");
+    let r = run(&["events", s(&input), "-o", s(&out)]);
+    assert_eq!(r.status.code(), Some(1), "{}", stderr(&r));
+    assert!(stderr(&r).contains("no events found"));
+    assert!(!out.exists());
+}

@@ -59,7 +59,13 @@ fn three_events(f: &C3dFile<'_>) -> Vec<NewEvent> {
 }
 
 /// Checks the bytes `out` keeps of `data` (see the module's doc).
-fn check_unchanged(name: &str, data: &[u8], f: &C3dFile<'_>, out: &[u8], g: &C3dFile<'_>) {
+pub(crate) fn check_unchanged(
+    name: &str,
+    data: &[u8],
+    f: &C3dFile<'_>,
+    out: &[u8],
+    g: &C3dFile<'_>,
+) {
     for at in 0..spec::HEADER_SIZE {
         if !header_may_change(at) {
             assert_eq!(out[at], data[at], "{name}: header byte {at} changed");

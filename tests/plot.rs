@@ -240,7 +240,10 @@ fn renumbered(first: u16) -> Vec<u8> {
     let mut edit = c3d::Editor::new(&f);
     edit.replace_event_labels(&["Catch"]).expect("no events");
     let mut bytes = edit.to_vec().expect("written");
-    assert!(c3d::C3dFile::parse(&bytes).expect("parses").events().is_empty());
+    assert!(c3d::C3dFile::parse(&bytes)
+        .expect("parses")
+        .events()
+        .is_empty());
     let frames = {
         let f = c3d::C3dFile::parse(&bytes).expect("parses");
         f.frame_count() as u16
