@@ -93,6 +93,9 @@ json.dump({"source": sys.argv[1], "events": doc["events"]}, sys.stdout)' \
 write_events rowing "$root/samples/rowing.c3d" -m LFIN -r ERGO --label Stroke --finish Finish
 write_events vicon-walking "$corpus/c3dorg-s00-Vicon-pyCGM2_CGM24_Walking01.c3d" \
     -m LHEE --signal z --label "Heel Low" --finish "Heel High"
+# Gait events, from the plates and the markers, into files without events of their own.
+write_events opensim-walking2 "$corpus/opensim-walking2.c3d"
+write_events mac-gait "$corpus/btkdata-MAC_Gait.c3d"
 
 # Then every corpus file a peer reader reads, in the six encodings and cropped (--corpus).
 # numpy's thread pools only cost time on files this small.
