@@ -4,6 +4,7 @@
 
 mod cutting;
 mod error;
+mod events;
 mod file;
 mod lookup;
 mod output;
@@ -233,6 +234,8 @@ fn _c3dcut(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(crop, m)?)?;
     m.add_function(wrap_pyfunction!(convert, m)?)?;
     m.add_function(wrap_pyfunction!(cut, m)?)?;
+    m.add_function(wrap_pyfunction!(events::events, m)?)?;
+    m.add_function(wrap_pyfunction!(events::write_events, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -15,6 +15,8 @@ PUBLIC = [
     c3dcut.crop,
     c3dcut.convert,
     c3dcut.cut,
+    c3dcut.events,
+    c3dcut.write_events,
     c3dcut.C3dFile,
     c3dcut.C3dFile.points,
     c3dcut.C3dFile.residuals,

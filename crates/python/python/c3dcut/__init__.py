@@ -13,5 +13,7 @@ several files at once. ``crop`` and ``convert`` write files byte for byte where 
 """
 
 from ._c3dcut import C3dError, C3dFile, __version__, convert, crop, cut, open
+from ._c3dcut import events, write_events
 
 __all__ = ["C3dError", "C3dFile", "__version__", "convert", "crop", "cut", "open"]
+__all__ += ["events", "write_events"]

@@ -120,3 +120,37 @@ def cut(
 ) -> Dict[str, Any]:
     """The report ``c3dcut cut PATH --json`` prints, as a dict; phase files only into
     ``out_dir``."""
+
+class DetectedEvent(TypedDict):
+    label: str  # "Foot Strike" or "Foot Off"
+    context: str  # "Left", "Right", or "" when a plate's foot is unknown
+    time_s: float
+    frame: int
+    detector: str  # "plate", "markers" (or "signal")
+    plate: Optional[int]
+
+#: ``(left, right)`` or ``{"L": left, "R": right}``.
+Sides = Union[Tuple[str, str], Dict[str, str]]
+
+def events(
+    path: StrPath,
+    *,
+    detector: str = "auto",
+    threshold: float = 20.0,
+    heel: Optional[Sides] = None,
+    toe: Optional[Sides] = None,
+    pelvis: Optional[Names] = None,
+    frames: Optional[FrameRange] = None,
+) -> List[DetectedEvent]:
+    """The gait events ``c3dcut events PATH --json`` lists, in time order."""
+
+def write_events(
+    path: StrPath,
+    out: StrPath,
+    events: Optional[Sequence[Dict[str, Any]]] = None,
+    *,
+    replace: bool = False,
+    force: bool = False,
+) -> List[DetectedEvent]:
+    """Writes ``path`` with ``events`` (detected when ``None``) added to its EVENT group to
+    ``out``; returns the events written."""
