@@ -99,6 +99,9 @@ pub fn compute(file: &C3dFile<'_>, options: &ForceOptions) -> Result<Forces, For
         .into_iter()
         .map(|p| p.finish(options.cop_threshold))
         .collect();
+    for w in &mut warnings {
+        w.offset = named_offset(file, &w.message);
+    }
     let first = i64::try_from(window.start).unwrap_or(i64::MAX);
     Ok(Forces {
         rate: analog.rate,
@@ -117,6 +120,17 @@ fn warning(message: String) -> Warning {
         message,
         offset: None,
     }
+}
+
+/// The byte offset of the data of the first FORCE_PLATFORM parameter a message names, when
+/// the file has it: where a reader of the warning should look.
+fn named_offset(file: &C3dFile<'_>, message: &str) -> Option<u64> {
+    let (_, rest) = message.split_once("FORCE_PLATFORM:")?;
+    let end = rest
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .unwrap_or(rest.len());
+    let p = file.parameters().get("FORCE_PLATFORM", &rest[..end])?;
+    Some(p.data_offset as u64)
 }
 
 /// The plates asked for (all when `wanted` is `None`), each bad one a warning when it is left

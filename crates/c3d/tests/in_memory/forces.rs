@@ -330,6 +330,15 @@ fn a_bad_plate_is_a_warning_and_the_others_are_computed() {
         "{}",
         out.warnings[0]
     );
+    let channel = file
+        .parameters()
+        .get("FORCE_PLATFORM", "CHANNEL")
+        .expect("CHANNEL");
+    assert_eq!(
+        out.warnings[0].offset,
+        Some(channel.data_offset as u64),
+        "points at CHANNEL"
+    );
     let only = |plates: Vec<usize>| {
         forces::compute(
             &file,
