@@ -24,6 +24,18 @@ const CHANNELS: usize = 16;
 /// Analog samples per frame.
 const SAMPLES: usize = 10;
 
+/// Uniform noise in [−0.5, 0.5) from a xorshift generator seeded with `seed`: the same trial
+/// every run.
+fn noise(seed: u64) -> impl FnMut() -> f64 {
+    let mut rng = seed;
+    move || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+}
+
 /// Builds the trial model with `frames` frames (the benches use it too, through `#[path]`).
 pub fn trial(frames: usize) -> C3d {
     let rate = 100.0f32;
@@ -32,13 +44,7 @@ pub fn trial(frames: usize) -> C3d {
     // after the last (the paper's method needs a crossing on each side of a catch).
     let period = 203.8;
     let drive = 0.38;
-    let mut rng = 0x9e37_79b9_7f4a_7c15u64;
-    let mut noise = move || {
-        rng ^= rng << 13;
-        rng ^= rng >> 7;
-        rng ^= rng << 17;
-        (rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut noise = noise(0x9e37_79b9_7f4a_7c15);
     let mut m = C3d::new(rate);
     m.frame_count = frames;
     m.point_scale = 0.1;
@@ -138,13 +144,7 @@ fn plate_corners(k: usize) -> [f32; 12] {
 pub fn add_plates(m: &mut C3d) {
     use c3d::model::Value;
     let channels = m.analog_labels.len();
-    let mut rng = 0x2545_f491_4f6c_dd1du64;
-    let mut noise = move || {
-        rng ^= rng << 13;
-        rng ^= rng >> 7;
-        rng ^= rng << 17;
-        (rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut noise = noise(0x2545_f491_4f6c_dd1d);
     let samples = m.analog_data.len() / channels;
     for i in 0..samples {
         // The drive's phase, from FORCE (channel 0): 0 at rest, 1 at its 900 N peak.
