@@ -12,6 +12,7 @@ mod encodings;
 mod events_cli;
 mod events_write;
 mod forces_corpus;
+mod forces_mutants;
 mod gait_events;
 mod golden;
 mod numbering;

@@ -5,7 +5,7 @@ use std::ops::Range;
 
 use crate::error::{Warning, WarningCode};
 use crate::forces::math::{self, Local, PlateFrame, V3};
-use crate::forces::options::{ForceError, ForceOptions};
+use crate::forces::options::{ForceError, ForceOptions, MAX_OUTPUT_BYTES};
 use crate::forces::plate::{cop_polynomial, ForcePlate};
 use crate::read::file::C3dFile;
 
@@ -70,6 +70,7 @@ pub fn compute(file: &C3dFile<'_>, options: &ForceOptions) -> Result<Forces, For
     let window = window(file, options)?;
     let analog = file.analog_info();
     let spf = analog.samples_per_frame;
+    check_size(selected.len(), window.len().saturating_mul(spf))?;
     let mut plates: Vec<Computing> = selected
         .into_iter()
         .filter_map(|p| {
@@ -98,6 +99,9 @@ pub fn compute(file: &C3dFile<'_>, options: &ForceOptions) -> Result<Forces, For
         .into_iter()
         .map(|p| p.finish(options.cop_threshold))
         .collect();
+    for w in &mut warnings {
+        w.offset = named_offset(file, &w.message);
+    }
     let first = i64::try_from(window.start).unwrap_or(i64::MAX);
     Ok(Forces {
         rate: analog.rate,
@@ -116,6 +120,17 @@ fn warning(message: String) -> Warning {
         message,
         offset: None,
     }
+}
+
+/// The byte offset of the data of the first FORCE_PLATFORM parameter a message names, when
+/// the file has it: where a reader of the warning should look.
+fn named_offset(file: &C3dFile<'_>, message: &str) -> Option<u64> {
+    let (_, rest) = message.split_once("FORCE_PLATFORM:")?;
+    let end = rest
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .unwrap_or(rest.len());
+    let p = file.parameters().get("FORCE_PLATFORM", &rest[..end])?;
+    Some(p.data_offset as u64)
 }
 
 /// The plates asked for (all when `wanted` is `None`), each bad one a warning when it is left
@@ -155,17 +170,36 @@ fn select(
             chosen
         }
     };
-    let reasons: Vec<String> = chosen
+    let bad: Vec<(usize, &String)> = chosen
         .iter()
-        .filter_map(|p| p.error.as_ref().map(|e| format!("plate {}: {e}", p.number)))
+        .filter_map(|p| p.error.as_ref().map(|e| (p.number, e)))
         .collect();
-    if reasons.len() == chosen.len() {
+    if bad.len() == chosen.len() {
+        let reasons = bad.iter().map(|(n, e)| format!("plate {n}: {e}")).collect();
         return Err(ForceError::NoGoodPlate { reasons });
     }
-    for reason in reasons {
-        warnings.push(warning(format!("force plate {reason}; it is left out")));
+    for (n, e) in bad {
+        warnings.push(warning(format!("force plate {n}: {e}; it is left out")));
     }
     Ok(chosen.into_iter().filter(|p| p.error.is_none()).collect())
+}
+
+/// Refuses a computation whose values would pass [`MAX_OUTPUT_BYTES`].
+fn check_size(plates: usize, samples: usize) -> Result<(), ForceError> {
+    // Force, moment, COP and free moment per sample.
+    let per_sample = (2 * std::mem::size_of::<V3>() + 2 * std::mem::size_of::<Option<V3>>()) as u64;
+    let bytes = (plates as u64)
+        .saturating_mul(samples as u64)
+        .saturating_mul(per_sample);
+    if bytes > MAX_OUTPUT_BYTES {
+        return Err(ForceError::TooLarge {
+            plates,
+            samples,
+            bytes,
+            limit: MAX_OUTPUT_BYTES,
+        });
+    }
+    Ok(())
 }
 
 /// The frame indices of the window asked for.
