@@ -6,7 +6,9 @@
 #   benches/compare.sh [ROUNDS]
 #
 # Builds the release binary and the big trial (examples/make_trial.rs: 65,000 frames of 90
-# markers and 16 analog channels, 135 MB, 318 strokes) into target/bench/, then times each pair
+# markers and 16 analog channels, 135 MB, 318 strokes) and the gait trial (`make_trial --gait`:
+# an hour of treadmill walking at 200 Hz, 720,000 frames, 2 force plates at 1000 Hz, 253 MB)
+# into target/bench/, then times each pair
 # in rounds: one hyperfine run per round with the two commands one after the other (in
 # alternating order), so both see the same machine; one warm-up round, then ROUNDS counted
 # ones (default 11). It prints
@@ -43,7 +45,10 @@ big=$dir/trial.c3d
 small=$dir/trial1k.c3d
 [ -f "$big" ] || target/release/examples/make_trial "$big"
 [ -f "$small" ] || target/release/examples/make_trial "$small" 1000
-cat "$big" "$small" >/dev/null # into the page cache
+# An hour of treadmill walking at 200 Hz (720,000 frames, 2 plates) for `events`.
+gait=$dir/gait.c3d
+[ -f "$gait" ] || target/release/examples/make_trial --gait "$gait"
+cat "$big" "$small" "$gait" >/dev/null # into the page cache
 
 cut_args="--marker HAND --reference POST --method paper"
 times=$dir/times.tsv
@@ -83,6 +88,10 @@ pair "cut --method paper (318 phase files) | cp" "$rounds" "$clean" \
 pair "export (points CSV) | cp" "$rounds" "$clean" \
     "$bin export $big -o $out/points.csv" "cp $big $out/copy.c3d"
 pair "info | cp" "$rounds" "$clean" "$bin info $big" "cp $big $out/copy.c3d"
+# Gait events from the plates and the markers of an hour's walk (issue 23: under 1 s, median
+# of 5).
+pair "events --json, an hour at 200 Hz | cp" 5 "$clean" \
+    "$bin events $gait --json" "cp $gait $out/copy.c3d"
 # Milliseconds each, where one round is mostly noise: five times the rounds.
 pair "info, 135 MB | info, 1,000 frames" "$((5 * rounds))" "$clean" "$bin info $big" "$bin info $small"
 

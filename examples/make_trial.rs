@@ -2,7 +2,7 @@
 //! 100 Hz) of 90 markers plus 16 analog channels at 10 samples per frame, Intel float32,
 //! about 135 MB, holding 318 rowing strokes.
 //!
-//! `cargo run --release --example make_trial [-- [--plates] OUT [FRAMES]]`; OUT defaults to
+//! `cargo run --release --example make_trial [-- [--plates | --gait] OUT [FRAMES]]`; OUT defaults to
 //! `target/trial.c3d`, FRAMES to 65000 (`benches/compare.sh` also writes a 1,000-frame one for
 //! the `info` comparison). The file is generated, never committed.
 //!
@@ -10,6 +10,11 @@
 //! (FORCE_PLATFORM: two 464 × 508 mm plates side by side, corners as Vicon writes them), whose
 //! channels then hold the rower's feet pushing on the stretcher through each drive, as a plate
 //! measures it: Fx Fy Fz Mx My Mz about the sensor, 40 mm under the surface.
+//!
+//! `--gait` writes another trial instead ([`gait_trial`]): an hour of treadmill walking at
+//! 200 Hz (FRAMES defaults to 720,000, past 65535: POINT:LONG_FRAMES), heel, toe and pelvis
+//! markers, and the split-belt treadmill's two belts as type-2 plates at 1000 Hz, one per foot,
+//! with the double-hump load of walking (`benches/compare.sh` times `events --json` on it).
 //!
 //! Marker `HAND` moves towards the static `POST` at each catch and away at each finish, once
 //! every 2.038 s (318 strokes in 65,000 frames); the other 88 markers (`M02`…`M89`) wander
@@ -137,12 +142,28 @@ fn plate_corners(k: usize) -> [f32; 12] {
     ]
 }
 
+/// A plate's six channels (Fx Fy Fz Mx My Mz about the sensor 40 mm below the surface, in
+/// the plate frame of [`plate_corners`]: x, −y, −z) for `force` (lab frame, `z` the load
+/// pressing on the plate) at `cop` (lab x, y from the plate's centre) with free moment `tz`.
+fn six_channels(force: [f64; 3], cop: [f64; 2], tz: f64) -> [f64; 6] {
+    let f = [force[0], -force[1], -force[2]];
+    let r = [cop[0], -cop[1]];
+    let mz = r[0] * f[1] - r[1] * f[0] + tz;
+    [
+        f[0],
+        f[1],
+        f[2],
+        r[1] * f[2] + 40.0 * f[1],
+        -r[0] * f[2] - 40.0 * f[0],
+        mz,
+    ]
+}
+
 /// Describes channels `CH01`…`CH12` of a [`trial`] as two type-2 force plates and fills them:
 /// each foot pushes with the stroke's drive (400 N at rest, up to 900 N), its COP sliding
 /// along the plate, with a little noise, written as the plate's six channels about a sensor
 /// 40 mm below the surface (FORCE_PLATFORM:ORIGIN (0, 0, 40)).
 pub fn add_plates(m: &mut C3d) {
-    use c3d::model::Value;
     let channels = m.analog_labels.len();
     let mut noise = noise(0x2545_f491_4f6c_dd1d);
     let samples = m.analog_data.len() / channels;
@@ -154,28 +175,26 @@ pub fn add_plates(m: &mut C3d) {
             // Lab frame: forward and down on the plate; the COP from heel towards toe.
             let force = [-60.0 * drive, 8.0 * (k as f64 - 0.5), push];
             let cop = [-120.0 + 240.0 * drive, 30.0 * (k as f64 - 0.5)];
-            // Plate frame (x, −y, −z), then the moment about the sensor 40 mm below.
-            let f = [force[0], -force[1], -force[2]];
-            let r = [cop[0], -cop[1]];
-            let mz = r[0] * f[1] - r[1] * f[0] + 300.0 * drive;
-            let m6 = [
-                f[0],
-                f[1],
-                f[2],
-                r[1] * f[2] + 40.0 * f[1],
-                -r[0] * f[2] - 40.0 * f[0],
-                mz,
-            ];
+            let m6 = six_channels(force, cop, 300.0 * drive);
             for (c, v) in m6.into_iter().enumerate() {
                 let at = i * channels + PLATE_CHANNELS + 6 * k + c;
                 m.analog_data[at] = (v + 2.0 * noise()) as f32;
             }
         }
     }
+    let corners = [plate_corners(0), plate_corners(1)].concat();
+    describe_plates(m, corners, PLATE_CHANNELS);
+}
+
+/// FORCE_PLATFORM for two type-2 plates with these `corners` (3 × 4 × 2) on channels
+/// `first + 1 …` (1-based, six each), the sensor 40 mm below the surface, the baseline over
+/// frames 1–10.
+fn describe_plates(m: &mut C3d, corners: Vec<f32>, first: usize) {
+    use c3d::model::Value;
     let set = |m: &mut C3d, name: &str, v: Value| m.set_parameter("FORCE_PLATFORM", name, v);
     set(m, "USED", Value::int16(2));
     set(m, "TYPE", Value::int16s(vec![2, 2]));
-    let channel = (PLATE_CHANNELS as i16 + 1..PLATE_CHANNELS as i16 + 13).collect();
+    let channel = (first as i16 + 1..first as i16 + 13).collect();
     set(
         m,
         "CHANNEL",
@@ -184,7 +203,6 @@ pub fn add_plates(m: &mut C3d) {
             data: channel,
         },
     );
-    let corners = [plate_corners(0), plate_corners(1)].concat();
     set(
         m,
         "CORNERS",
@@ -205,16 +223,161 @@ pub fn add_plates(m: &mut C3d) {
     set(m, "ZERO", Value::int16s(vec![1, 10]));
 }
 
+/// The frames of the gait trial: an hour at 200 Hz, past 65535 (POINT:LONG_FRAMES).
+pub const GAIT_FRAMES: usize = 720_000;
+/// The gait trial's frame rate.
+const GAIT_RATE: f64 = 200.0;
+/// Its analog samples per frame (the plates at 1000 Hz).
+const GAIT_SAMPLES: usize = 5;
+/// The treadmill's belt speed (mm/s), the stride's duration (s) and the stance's share of it.
+const BELT: f64 = 1200.0;
+const STRIDE: f64 = 1.1;
+const STANCE: f64 = 0.6;
+/// The walker's weight (N).
+const WEIGHT: f64 = 750.0;
+
+/// The heel and toe of a foot `phase` (0–1) into its stride, from its strike, on a treadmill
+/// moving at [`BELT`] towards −x: in stance the foot goes back with the belt, the heel
+/// lifting in the second half; in swing it comes forward and up. Lab mm, `y` the foot's side.
+fn foot(phase: f64, y: f64) -> ([f64; 3], [f64; 3]) {
+    use std::f64::consts::PI;
+    let back = BELT * STANCE * STRIDE;
+    let strike_x = 0.45 * back;
+    if phase < STANCE {
+        let s = phase / STANCE;
+        let x = strike_x - back * s;
+        let lift = if s > 0.55 {
+            90.0 * ((s - 0.55) / 0.45).powi(2)
+        } else {
+            0.0
+        };
+        let toe_z = 25.0 + if s > 0.9 { 30.0 * (s - 0.9) / 0.1 } else { 0.0 };
+        ([x, y, 45.0 + lift], [x + 190.0, y, toe_z])
+    } else {
+        let s = (phase - STANCE) / (1.0 - STANCE);
+        let x = strike_x - back + back * (0.5 - 0.5 * (PI * s).cos());
+        let z = 45.0 + 135.0 * (PI * s).sin() * (1.0 - s).max(0.0).sqrt();
+        ([x, y, z], [x + 190.0, y, 25.0 + 100.0 * (PI * s).sin()])
+    }
+}
+
+/// The load of a foot `phase` into its stride on its plate: the force (lab frame, `z` pressing
+/// down: the double hump of walking, braking then pushing off), the COP (lab x, y from the
+/// plate's centre, heel to toe) and the free moment; `None` in swing.
+fn load(
+    phase: f64,
+    heel: [f64; 3],
+    toe: [f64; 3],
+    centre_y: f64,
+) -> Option<([f64; 3], [f64; 2], f64)> {
+    use std::f64::consts::PI;
+    if phase >= STANCE {
+        return None;
+    }
+    let s = phase / STANCE;
+    let fz = WEIGHT * (1.05 * (PI * s).sin() + 0.25 * (3.0 * PI * s).sin());
+    let fx = -0.18 * WEIGHT * (2.0 * PI * s).sin();
+    let fy = 0.04 * WEIGHT * (PI * s).sin() * centre_y.signum();
+    let cop_x = heel[0] + (toe[0] + 40.0 - heel[0]) * s;
+    Some((
+        [fx, fy, fz.max(0.0)],
+        [cop_x, heel[1] - centre_y],
+        2000.0 * (2.0 * PI * s).sin(),
+    ))
+}
+
+/// The treadmill's two belts as plates, 1800 × 250 mm, left at +y and right at −y, corners
+/// in the order of [`plate_corners`].
+fn belt_corners(k: usize) -> [f32; 12] {
+    let (y0, y1) = if k == 0 {
+        (20.0, 270.0)
+    } else {
+        (-270.0, -20.0)
+    };
+    [
+        900.0, y0, 0.0, -900.0, y0, 0.0, -900.0, y1, 0.0, 900.0, y1, 0.0,
+    ]
+}
+
+/// An hour of treadmill walking at 200 Hz ([`GAIT_FRAMES`] frames, or `frames`): heels
+/// (`LHEE`, `RHEE`), toes (`LTOE`, `RTOE`) and pelvis (`SACR`, `LPSI`, `RPSI`), and an
+/// instrumented split-belt treadmill, each belt a type-2 plate (channels `Fx1`…`Mz2` at
+/// 1000 Hz) that one foot strikes every [`STRIDE`] s, with the double-hump load of walking, a
+/// 3 N unloaded offset and a little noise. The right foot strikes half a stride after the left.
+pub fn gait_trial(frames: usize) -> C3d {
+    let mut m = C3d::new(GAIT_RATE as f32);
+    m.frame_count = frames;
+    m.point_labels = ["LHEE", "LTOE", "RHEE", "RTOE", "SACR", "LPSI", "RPSI"]
+        .map(String::from)
+        .to_vec();
+    m.point_descriptions = vec![String::new(); 7];
+    m.analog_labels = (1..=2)
+        .flat_map(|k| ["Fx", "Fy", "Fz", "Mx", "My", "Mz"].map(|c| format!("{c}{k}")))
+        .collect();
+    m.analog_descriptions = vec![String::new(); 12];
+    m.analog_samples_per_frame = GAIT_SAMPLES;
+    m.analog_scales = vec![1.0; 12];
+    m.analog_offsets = vec![0; 12];
+    let mut noise = noise(0x5851_f42d_4c95_7f2d);
+    let mut points = Vec::with_capacity(frames * 7);
+    let mut analog = Vec::with_capacity(frames * 12 * GAIT_SAMPLES);
+    let side = [(0.0, 120.0, 145.0), (0.5, -120.0, -145.0)];
+    let mark = |p: [f64; 3], n: &mut dyn FnMut() -> f64| Point {
+        x: (p[0] + 0.5 * n()) as f32,
+        y: (p[1] + 0.5 * n()) as f32,
+        z: (p[2] + 0.5 * n()) as f32,
+        residual: 0.4,
+        cameras: 0b0111,
+    };
+    for i in 0..frames {
+        let t = i as f64 / GAIT_RATE;
+        for &(lag, y, _) in &side {
+            let (heel, toe) = foot((t / STRIDE + 1.0 - lag).fract(), y);
+            points.push(mark(heel, &mut noise));
+            points.push(mark(toe, &mut noise));
+        }
+        let sway = 10.0 * (2.0 * std::f64::consts::PI * 2.0 * t / STRIDE).sin();
+        for (dy, dz) in [(0.0, 0.0), (60.0, 20.0), (-60.0, 20.0)] {
+            points.push(mark([-120.0, dy, 1000.0 + dz + sway], &mut noise));
+        }
+        for sub in 0..GAIT_SAMPLES {
+            let ts = t + sub as f64 / (GAIT_RATE * GAIT_SAMPLES as f64);
+            for &(lag, y, centre_y) in &side {
+                let phase = (ts / STRIDE + 1.0 - lag).fract();
+                let (heel, toe) = foot(phase, y);
+                let six = load(phase, heel, toe, centre_y)
+                    .map_or([0.0; 6], |(f, cop, tz)| six_channels(f, cop, tz));
+                analog.extend(six.map(|v| (v + 3.0 + noise()) as f32));
+            }
+        }
+    }
+    m.point_data = points;
+    m.analog_data = analog;
+    m.set_parameter("POINT", "UNITS", c3d::model::Value::string("mm"));
+    m.set_parameter(
+        "ANALOG",
+        "UNITS",
+        c3d::model::Value::strings(&[["N"; 3], ["Nmm"; 3]].concat().repeat(2), 0),
+    );
+    describe_plates(&mut m, [belt_corners(0), belt_corners(1)].concat(), 0);
+    m
+}
+
 #[allow(dead_code)]
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let all: Vec<String> = std::env::args().skip(1).collect();
     let plates = all.iter().any(|a| a == "--plates");
-    let mut args = all.into_iter().filter(|a| a != "--plates");
+    let gait = all.iter().any(|a| a == "--gait");
+    let mut args = all.into_iter().filter(|a| a != "--plates" && a != "--gait");
     let out = args.next().unwrap_or_else(|| "target/trial.c3d".into());
     let frames = match args.next() {
         Some(n) => n.parse()?,
+        None if gait => GAIT_FRAMES,
         None => 65_000,
     };
+    if gait {
+        return write_gait(&out, frames);
+    }
     let mut model = trial(frames);
     if plates {
         add_plates(&mut model);
@@ -229,5 +392,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::io::Write::flush(&mut w)?;
     let described = if plates { ", 2 force plates" } else { "" };
     eprintln!("wrote {out} ({frames} frames{described})");
+    Ok(())
+}
+
+/// `--gait`: writes [`gait_trial`] to `out`.
+fn write_gait(out: &str, frames: usize) -> Result<(), Box<dyn std::error::Error>> {
+    let model = gait_trial(frames);
+    let mut w = std::io::BufWriter::new(std::fs::File::create(out)?);
+    c3d::write::to_writer(
+        &mut w,
+        &model,
+        &WriteOptions::new(Processor::Intel, Storage::Float32),
+    )?;
+    std::io::Write::flush(&mut w)?;
+    eprintln!("wrote {out} ({frames} frames of treadmill walking at 200 Hz, 2 force plates)");
     Ok(())
 }
