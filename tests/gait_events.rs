@@ -516,6 +516,45 @@ fn check_plate(c: &Contact, plate_events: &[DetectedEvent]) -> Result<(), String
     Ok(())
 }
 
+/// A clean contact that `--from plates` refused (a `plate-both-feet` or `plate-partial-foot`
+/// warning names it and no plate event has its strike): `Ok` with the warning when the lab's
+/// own events show the other foot on the plate (the lab's off for this side comes more than
+/// 40 ms before the plate unloads: the plate carried the other foot after this one left),
+/// `Err` otherwise. `None` when the detector did not refuse it.
+fn refused(
+    c: &Contact,
+    warnings: &[c3d_cut::CutWarning],
+    plate_events: &[DetectedEvent],
+    lab: &[LabEvent],
+) -> Option<Result<String, String>> {
+    let named = format!("plate {}, contact at {:.3} s", c.plate, c.time(c.on));
+    let w = warnings
+        .iter()
+        .find(|w| w.code.starts_with("plate-") && w.message.starts_with(&named))?;
+    let struck = plate_events
+        .iter()
+        .any(|e| e.plate == Some(c.plate) && (e.time_s - c.time(c.on)).abs() < 0.01);
+    if struck {
+        return None;
+    }
+    let side = c.side?;
+    let off = c.time(c.off);
+    let lab_off = lab
+        .iter()
+        .filter(|e| e.side == side && !e.strike && (e.time_s - off).abs() < 0.3)
+        .map(|e| e.time_s)
+        .min_by(|a, b| (a - off).abs().total_cmp(&(b - off).abs()));
+    Some(match lab_off {
+        Some(t) if off - t > 0.040 => Ok(format!(
+            "{} — the lab's {} Foot Off is {:.0} ms before the plate unloads",
+            w.message,
+            ["Left", "Right"][side],
+            (off - t) * 1e3
+        )),
+        _ => Err(w.message.clone()),
+    })
+}
+
 /// One file: its clean contacts checked against the plates' events, and the markers' and
 /// Zeni's errors on them. `None` when it has no plates or no foot markers.
 fn measure(path: &Path, report: &mut Vec<String>) -> Option<(Gait, Row, Vec<String>)> {
@@ -536,7 +575,9 @@ fn measure(path: &Path, report: &mut Vec<String>) -> Option<(Gait, Row, Vec<Stri
             },
         )
     };
-    let plates = run(Source::Plates).expect("plates detect").events;
+    let plates_found = run(Source::Plates).expect("plates detect");
+    let lab = lab_events(&file);
+    let plates = plates_found.events;
     let marked = run(Source::Markers).expect("markers detect").events;
     let mut d: Vec<f64> = all.iter().map(|c| (c.off - c.on) as f64 / c.rate).collect();
     d.sort_by(f64::total_cmp);
@@ -553,8 +594,14 @@ fn measure(path: &Path, report: &mut Vec<String>) -> Option<(Gait, Row, Vec<Stri
             report.push(format!("  left out: {at}: {why}"));
             continue;
         }
-        if let Err(e) = check_plate(c, &plates) {
-            failures.push(format!("{at}: --from plates: {e}"));
+        match refused(c, &plates_found.warnings, &plates, &lab) {
+            Some(Ok(why)) => report.push(format!("  refused by --from plates: {at}: {why}")),
+            Some(Err(why)) => failures.push(format!("{at}: --from plates refused it: {why}")),
+            None => {
+                if let Err(e) = check_plate(c, &plates) {
+                    failures.push(format!("{at}: --from plates: {e}"));
+                }
+            }
         }
         let s = c.side.expect("a clean contact has a side");
         let (on, off) = (c.time(c.on), c.time(c.off));
@@ -663,4 +710,50 @@ fn gait_events_against_the_plates() {
             z.mean_abs_ms()
         );
     }
+}
+
+/// One of the lab's gait events.
+#[derive(Debug, Clone, Copy)]
+struct LabEvent {
+    side: usize,
+    strike: bool,
+    time_s: f64,
+}
+
+/// The lab's gait events: the EVENT group's Foot Strike / Foot Off (any case) with context
+/// Left or Right, and the labels LHS, RHS, LTO, RTO (header or EVENT group), each once.
+fn lab_events(file: &c3d::C3dFile<'_>) -> Vec<LabEvent> {
+    let mut out: Vec<LabEvent> = Vec::new();
+    for e in file.events() {
+        let (label, context) = (
+            e.label.trim().to_ascii_lowercase(),
+            e.context.trim().to_ascii_lowercase(),
+        );
+        let parsed = match (label.as_str(), context.as_str()) {
+            ("foot strike", "left") => Some((0, true)),
+            ("foot strike", "right") => Some((1, true)),
+            ("foot off", "left") => Some((0, false)),
+            ("foot off", "right") => Some((1, false)),
+            ("lhs", _) => Some((0, true)),
+            ("rhs", _) => Some((1, true)),
+            ("lto", _) => Some((0, false)),
+            ("rto", _) => Some((1, false)),
+            _ => None,
+        };
+        let Some((side, strike)) = parsed else {
+            continue;
+        };
+        let twin = out
+            .iter()
+            .any(|o| o.side == side && o.strike == strike && (o.time_s - e.time_s).abs() < 0.002);
+        if !twin {
+            out.push(LabEvent {
+                side,
+                strike,
+                time_s: e.time_s,
+            });
+        }
+    }
+    out.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    out
 }

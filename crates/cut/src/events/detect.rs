@@ -168,15 +168,12 @@ pub fn gait(file: &c3d::C3dFile<'_>, options: &GaitOptions) -> Result<Detection,
     };
     let stance = feet.as_ref().map(markers::detect);
     let mut found = Vec::new();
-    let mut covered = Vec::new();
     if let Some(contacts) = &contacts {
-        let judged = plates::judge(contacts, feet.as_ref(), stance.as_ref(), &mut warnings);
-        found.extend(judged.events);
-        covered = judged.covered;
+        found = plates::judge(contacts, feet.as_ref(), stance.as_ref(), &mut warnings);
     }
     if options.source != Source::Plates {
         if let Some(stance) = &stance {
-            let kept = merge_markers(&stance.events, &found, &covered);
+            let kept = merge_markers(&stance.events, &found);
             found.extend(kept);
             warnings.extend(stance.warnings.iter().cloned());
         }
@@ -193,8 +190,8 @@ fn named_by_hand(options: &GaitOptions) -> bool {
 }
 
 /// The marker events that no plate event stands for: those within [`SAME_EVENT_S`] of a plate
-/// event of the same side and label, or inside a plate contact that gave events, are dropped.
-fn merge_markers(markers: &[Found], plate: &[Found], covered: &[(f64, f64, usize)]) -> Vec<Found> {
+/// event of the same side and label are dropped.
+fn merge_markers(markers: &[Found], plate: &[Found]) -> Vec<Found> {
     markers
         .iter()
         .filter(|m| {
@@ -202,8 +199,6 @@ fn merge_markers(markers: &[Found], plate: &[Found], covered: &[(f64, f64, usize
                 p.strike == m.strike
                     && p.side == m.side
                     && (p.time_s - m.time_s).abs() <= SAME_EVENT_S
-            }) && !covered.iter().any(|&(a, b, side)| {
-                Some(side) == m.side && m.time_s > a - SAME_EVENT_S && m.time_s < b + SAME_EVENT_S
             })
         })
         .copied()

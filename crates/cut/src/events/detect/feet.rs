@@ -138,6 +138,19 @@ impl Feet {
         })
     }
 
+    /// Height along the up axis.
+    pub fn height(&self, p: V3) -> f64 {
+        self.up.1 * p[self.up.0]
+    }
+
+    /// A marker's ground level: its height's 5th percentile over the window (`-inf` when it
+    /// is never tracked).
+    pub fn ground(&self, track: &[Option<V3>]) -> f64 {
+        let mut h: Vec<f64> = track.iter().flatten().map(|&p| self.height(p)).collect();
+        h.sort_by(f64::total_cmp);
+        h.get(h.len() / 20).copied().unwrap_or(f64::NEG_INFINITY)
+    }
+
     /// The two horizontal axes.
     pub fn horizontal(&self) -> [usize; 2] {
         match self.up.0 {

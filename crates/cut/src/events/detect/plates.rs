@@ -20,9 +20,13 @@ const MAX_BASELINE_N: f64 = 100.0;
 const EARLY: f64 = 0.2;
 /// A foot farther than this (m) from the COP is not the one on the plate.
 const SIDE_MAX_M: f64 = 0.15;
+/// A contact longer than this × the file's median contact merges two stances.
+const MERGED: f64 = 1.2;
+/// A marker within this (m) of its lowest height is down on the ground.
+const LOW_M: f64 = 0.020;
 /// The plate's corners grown by this fraction for the foot-on-plate checks.
 const GROW: f64 = 0.05;
-/// The other foot's stance must overlap the contact this long (s) to be on the plate too.
+/// The other foot must stand on the plate this long (s) during the contact to be on it too.
 const OVERLAP_S: f64 = 0.040;
 
 /// One plate's signal, in seconds and metres.
@@ -62,15 +66,6 @@ pub(crate) struct Contacts {
     pub plates: Vec<Plate>,
     /// Every contact, plate by plate.
     pub contacts: Vec<Contact>,
-}
-
-/// The plate events kept, and the spans (start, end, side) of the contacts that gave them.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct Judged {
-    /// Strike and off of each contact kept.
-    pub events: Vec<Found>,
-    /// The contacts that gave events, for the markers' merge.
-    pub covered: Vec<(f64, f64, usize)>,
 }
 
 /// The file's plates and their contacts; `Err` with why there are none.
@@ -266,9 +261,10 @@ pub(crate) fn judge(
     feet: Option<&Feet>,
     stance: Option<&Stance>,
     warnings: &mut Vec<CutWarning>,
-) -> Judged {
-    let mut out = Judged::default();
+) -> Vec<Found> {
+    let mut out = Vec::new();
     let mut unsided = 0;
+    let typical = typical(&found.contacts);
     for c in &found.contacts {
         let plate = &found.plates[c.plate];
         let side = match feet {
@@ -290,7 +286,8 @@ pub(crate) fn judge(
             },
         };
         if let (Some(feet), Some(s)) = (feet, side) {
-            if let Some(w) = refuse(plate, c, feet, s, stance) {
+            let merged = merged(plate, c, typical);
+            if let Some(w) = merged.or_else(|| refuse(plate, c, feet, s, stance)) {
                 warnings.push(w);
                 continue;
             }
@@ -302,12 +299,8 @@ pub(crate) fn judge(
             side,
             plate: Some(plate.number),
         };
-        out.events.extend(c.on.map(|t| event(t, true)));
-        out.events.extend(c.off.map(|t| event(t, false)));
-        if let Some(s) = side {
-            let span = |x: usize| plate.t0 + x as f64 / plate.rate;
-            out.covered.push((span(c.samples.0), span(c.samples.1), s));
-        }
+        out.extend(c.on.map(|t| event(t, true)));
+        out.extend(c.off.map(|t| event(t, false)));
     }
     if unsided > 0 {
         warnings.push(warning(
@@ -319,6 +312,37 @@ pub(crate) fn judge(
         ));
     }
     out
+}
+
+/// The median length (s) of the contacts seen whole, when there are at least three.
+fn typical(contacts: &[Contact]) -> Option<f64> {
+    let mut d: Vec<f64> = contacts
+        .iter()
+        .filter_map(|c| Some(c.off? - c.on?))
+        .collect();
+    d.sort_by(f64::total_cmp);
+    (d.len() >= 3).then(|| d[d.len() / 2])
+}
+
+/// A contact much longer than the file's typical one ([`MERGED`] × the median) holds two
+/// stances: the other foot stepped on the plate before this one left (a split-belt
+/// treadmill's cross-over step).
+fn merged(plate: &Plate, c: &Contact, typical: Option<f64>) -> Option<CutWarning> {
+    let (on, off, typical) = (c.on?, c.off?, typical?);
+    (off - on > MERGED * typical).then(|| {
+        warning(
+            "plate-both-feet",
+            format!(
+                "plate {}, contact at {}: it lasts {:.0} ms, more than {MERGED} × the file's \
+                 median contact ({:.0} ms): both feet were on the plate; the markers give its \
+                 events",
+                plate.number,
+                when(plate, c),
+                (off - on) * 1e3,
+                typical * 1e3
+            ),
+        )
+    })
 }
 
 /// `1.234 s`: when a contact starts.
@@ -412,8 +436,8 @@ pub(crate) fn inside(corners: &[V3; 4], axes: [usize; 2], p: V3, grow: f64) -> b
 }
 
 /// Why the contact gives no plate event, if it does not: the other foot on the plate too
-/// (its stance overlaps the contact by [`OVERLAP_S`], the middle of its heel and toe inside
-/// the corners then), or
+/// (in its stance, during the contact, its heel or toe inside the corners grown by [`GROW`] and down on the
+/// ground, within [`LOW_M`] of that marker's lowest, for [`OVERLAP_S`] or more), or
 /// the foot only partly on it (the heel at the strike or the toe at the off outside the
 /// corners grown by [`GROW`]).
 fn refuse(
@@ -430,14 +454,24 @@ fn refuse(
         plate.t0 + b as f64 / plate.rate,
     );
     let other = &feet.feet[1 - s];
+    let ground = [&other.heel, &other.toe].map(|t| feet.ground(t));
     let both = stance.is_some_and(|st| {
         st.stances[1 - s].iter().any(|&(x, y)| {
             let (lo, hi) = (x.max(ta), y.min(tb));
-            let mid = feet.window.index((lo + hi) / 2.0) - feet.window.start as f64;
-            let midfoot = at(&other.heel, mid)
-                .zip(at(&other.toe, mid))
-                .map(|(h, t)| super::feet::mean(&[h, t]));
-            hi - lo >= OVERLAP_S && midfoot.is_some_and(|p| inside(&plate.corners, axes, p, 0.0))
+            let frame = |t: f64| feet.window.index(t) - feet.window.start as f64;
+            let (fa, fb) = (
+                frame(lo).ceil().max(0.0) as usize,
+                frame(hi).floor().max(0.0) as usize,
+            );
+            let standing = |f: usize| {
+                [&other.heel, &other.toe].iter().zip(ground).any(|(t, g)| {
+                    at(t, f as f64).is_some_and(|p| {
+                        feet.height(p) <= g + LOW_M && inside(&plate.corners, axes, p, GROW)
+                    })
+                })
+            };
+            hi > lo
+                && (fa..=fb).filter(|&f| standing(f)).count() as f64 / feet.window.rate >= OVERLAP_S
         })
     });
     let sides = ["left", "right"];
