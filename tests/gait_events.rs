@@ -757,3 +757,140 @@ fn lab_events(file: &c3d::C3dFile<'_>) -> Vec<LabEvent> {
     out.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
     out
 }
+
+/// A lab event the detector may miss, with why (checked from the data by [`landed_before`]).
+struct Excused {
+    file: &'static str,
+    side: usize,
+    strike: bool,
+    time_s: f64,
+    why: &'static str,
+}
+
+/// The lab events `auto` may miss or place more than 60 ms away.
+const EXCUSED: [Excused; 1] = [Excused {
+    file: "c3dorg-s00-Vicon-pyCGM2_CGM24_Walking01.c3d",
+    side: 1,
+    strike: true,
+    time_s: 3.33,
+    why: "no plate under the right foot; its heel has landed before the lab's strike: \
+          at the lab's time it is already still (speed under a quarter of its mean)",
+}];
+
+/// Whether the side's heel is already still at `t`: its speed (central differences over
+/// ±1 frame) under a quarter of its mean speed over the file.
+fn landed_before(file: &c3d::C3dFile<'_>, m: &Markers, side: usize, t: f64) -> bool {
+    let heel = &m.heel[side];
+    let speed = |i: usize| -> Option<f64> {
+        let (a, b) = (
+            heel.get(i.checked_sub(1)?)?.as_ref()?,
+            heel.get(i + 1)?.as_ref()?,
+        );
+        Some((0..3).map(|k| (b[k] - a[k]).powi(2)).sum::<f64>().sqrt() * file.rate() / 2.0)
+    };
+    let all: Vec<f64> = (0..heel.len()).filter_map(speed).collect();
+    let mean = all.iter().sum::<f64>() / all.len().max(1) as f64;
+    speed(frame_index(file, t)).is_some_and(|v| v < 0.25 * mean)
+}
+
+/// Against the labs: on every corpus file with lab events and foot markers, `auto` finds each
+/// lab event within 60 ms with its side and label, and adds none between a side's first and
+/// last lab event that the lab did not mark; the exceptions are [`EXCUSED`], each checked.
+#[test]
+fn gait_events_against_the_labs() {
+    require_corpus!();
+    let (mut report, mut failures, mut files) = (Vec::new(), Vec::new(), 0);
+    for path in corpus_files() {
+        let data = c3d::FileData::open(&path).expect("open");
+        let Ok(file) = data.parse() else { continue };
+        let lab = lab_events(&file);
+        let Some(m) = markers(&file) else { continue };
+        if lab.is_empty() {
+            continue;
+        }
+        let name = path
+            .file_name()
+            .expect("name")
+            .to_string_lossy()
+            .to_string();
+        let found = gait(&file, &GaitOptions::default())
+            .expect("auto detects")
+            .events;
+        files += 1;
+        let label = |strike| if strike { FOOT_STRIKE } else { FOOT_OFF };
+        let context = |s: usize| ["Left", "Right"][s];
+        let (mut worst, mut excused) = (0.0f64, 0);
+        for e in &lab {
+            let best = found
+                .iter()
+                .filter(|d| d.label == label(e.strike) && d.context == context(e.side))
+                .map(|d| d.time_s - e.time_s)
+                .min_by(|a, b| a.abs().total_cmp(&b.abs()));
+            let what = format!(
+                "{name}: lab {} {} at {:.3} s",
+                context(e.side),
+                label(e.strike),
+                e.time_s
+            );
+            match best {
+                Some(err) if err.abs() <= 0.060 => worst = worst.max(err.abs()),
+                _ => match EXCUSED.iter().find(|x| {
+                    x.file == name
+                        && x.side == e.side
+                        && x.strike == e.strike
+                        && (x.time_s - e.time_s).abs() < 0.002
+                }) {
+                    Some(x) if landed_before(&file, &m, x.side, x.time_s) => {
+                        excused += 1;
+                        report.push(format!("  excused: {what} (nearest {best:?}): {}", x.why));
+                    }
+                    _ => failures.push(format!("{what}: nearest detected {best:?}")),
+                },
+            }
+        }
+        for d in &found {
+            let Some(side) = ["Left", "Right"].iter().position(|c| *c == d.context) else {
+                continue;
+            };
+            let own: Vec<&LabEvent> = lab.iter().filter(|e| e.side == side).collect();
+            let (Some(first), Some(last)) = (own.first(), own.last()) else {
+                continue;
+            };
+            let marked = own
+                .iter()
+                .any(|e| label(e.strike) == d.label && (e.time_s - d.time_s).abs() <= 0.060);
+            let excuse = EXCUSED.iter().any(|x| {
+                x.file == name
+                    && x.side == side
+                    && label(x.strike) == d.label
+                    && (x.time_s - d.time_s).abs() <= 0.1
+            });
+            if d.time_s >= first.time_s - 0.060
+                && d.time_s <= last.time_s + 0.060
+                && !marked
+                && !excuse
+            {
+                failures.push(format!(
+                    "{name}: {} {} at {:.3} s ({:?}) is not the lab's",
+                    d.context, d.label, d.time_s, d.detector
+                ));
+            }
+        }
+        report.push(format!(
+            "{name:<48} {:>2} lab events, all found within {:.0} ms{}",
+            lab.len(),
+            worst * 1e3,
+            if excused > 0 {
+                format!(" ({excused} excused)")
+            } else {
+                String::new()
+            }
+        ));
+    }
+    println!("{}", report.join("\n"));
+    assert!(
+        files >= 5,
+        "only {files} corpus files with lab events and foot markers"
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
