@@ -617,6 +617,10 @@ fn measure(path: &Path, report: &mut Vec<String>) -> Option<(Gait, Row, Vec<Stri
         row.0[2].0.push(nearest(&zeni_events[s].0, on));
         row.0[3].0.push(nearest(&zeni_events[s].1, off));
     }
+    if row.0[0].0.is_empty() {
+        report.push(format!("{name:<48} no clean contacts"));
+        return Some((gait_kind, row, failures));
+    }
     report.push(format!(
         "{name:<48} {:<7} {:>2} | {} | {} | {} | {}",
         format!("{gait_kind:?}"),
