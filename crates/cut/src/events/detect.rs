@@ -28,6 +28,8 @@ mod feet;
 mod markers;
 mod plates;
 mod roles;
+#[cfg(test)]
+mod tests;
 
 use serde::Serialize;
 
