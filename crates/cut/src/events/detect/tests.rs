@@ -63,7 +63,7 @@ fn trial(g: &Gait) -> (Vec<u8>, Vec<Truth>) {
     let turn = g.turn_at.unwrap_or(f64::INFINITY);
     // Walking back: positions mirror about the turn's forward position.
     let forward = |x: f64, t: f64, at_turn: f64| if t < turn { x } else { 2.0 * at_turn - x };
-    let mut tracks: Vec<Vec<Option<[f32; 3]>>> = vec![Vec::with_capacity(n); 5];
+    let mut tracks: Vec<Vec<Option<[f32; 3]>>> = (0..5).map(|_| Vec::with_capacity(n)).collect();
     for i in 0..n {
         let t = i as f64 / RATE;
         for (side, offset) in [(0usize, 0.0), (1, 0.5)] {
