@@ -516,6 +516,45 @@ fn check_plate(c: &Contact, plate_events: &[DetectedEvent]) -> Result<(), String
     Ok(())
 }
 
+/// A clean contact that `--from plates` refused (a `plate-both-feet` or `plate-partial-foot`
+/// warning names it and no plate event has its strike): `Ok` with the warning when the lab's
+/// own events show the other foot on the plate (the lab's off for this side comes more than
+/// 40 ms before the plate unloads: the plate carried the other foot after this one left),
+/// `Err` otherwise. `None` when the detector did not refuse it.
+fn refused(
+    c: &Contact,
+    warnings: &[c3d_cut::CutWarning],
+    plate_events: &[DetectedEvent],
+    lab: &[LabEvent],
+) -> Option<Result<String, String>> {
+    let named = format!("plate {}, contact at {:.3} s", c.plate, c.time(c.on));
+    let w = warnings
+        .iter()
+        .find(|w| w.code.starts_with("plate-") && w.message.starts_with(&named))?;
+    let struck = plate_events
+        .iter()
+        .any(|e| e.plate == Some(c.plate) && (e.time_s - c.time(c.on)).abs() < 0.01);
+    if struck {
+        return None;
+    }
+    let side = c.side?;
+    let off = c.time(c.off);
+    let lab_off = lab
+        .iter()
+        .filter(|e| e.side == side && !e.strike && (e.time_s - off).abs() < 0.3)
+        .map(|e| e.time_s)
+        .min_by(|a, b| (a - off).abs().total_cmp(&(b - off).abs()));
+    Some(match lab_off {
+        Some(t) if off - t > 0.040 => Ok(format!(
+            "{} — the lab's {} Foot Off is {:.0} ms before the plate unloads",
+            w.message,
+            ["Left", "Right"][side],
+            (off - t) * 1e3
+        )),
+        _ => Err(w.message.clone()),
+    })
+}
+
 /// One file: its clean contacts checked against the plates' events, and the markers' and
 /// Zeni's errors on them. `None` when it has no plates or no foot markers.
 fn measure(path: &Path, report: &mut Vec<String>) -> Option<(Gait, Row, Vec<String>)> {
@@ -536,7 +575,9 @@ fn measure(path: &Path, report: &mut Vec<String>) -> Option<(Gait, Row, Vec<Stri
             },
         )
     };
-    let plates = run(Source::Plates).expect("plates detect").events;
+    let plates_found = run(Source::Plates).expect("plates detect");
+    let lab = lab_events(&file);
+    let plates = plates_found.events;
     let marked = run(Source::Markers).expect("markers detect").events;
     let mut d: Vec<f64> = all.iter().map(|c| (c.off - c.on) as f64 / c.rate).collect();
     d.sort_by(f64::total_cmp);
@@ -553,8 +594,14 @@ fn measure(path: &Path, report: &mut Vec<String>) -> Option<(Gait, Row, Vec<Stri
             report.push(format!("  left out: {at}: {why}"));
             continue;
         }
-        if let Err(e) = check_plate(c, &plates) {
-            failures.push(format!("{at}: --from plates: {e}"));
+        match refused(c, &plates_found.warnings, &plates, &lab) {
+            Some(Ok(why)) => report.push(format!("  refused by --from plates: {at}: {why}")),
+            Some(Err(why)) => failures.push(format!("{at}: --from plates refused it: {why}")),
+            None => {
+                if let Err(e) = check_plate(c, &plates) {
+                    failures.push(format!("{at}: --from plates: {e}"));
+                }
+            }
         }
         let s = c.side.expect("a clean contact has a side");
         let (on, off) = (c.time(c.on), c.time(c.off));
@@ -569,6 +616,10 @@ fn measure(path: &Path, report: &mut Vec<String>) -> Option<(Gait, Row, Vec<Stri
         row.0[1].0.push(to);
         row.0[2].0.push(nearest(&zeni_events[s].0, on));
         row.0[3].0.push(nearest(&zeni_events[s].1, off));
+    }
+    if row.0[0].0.is_empty() {
+        report.push(format!("{name:<48} no clean contacts"));
+        return Some((gait_kind, row, failures));
     }
     report.push(format!(
         "{name:<48} {:<7} {:>2} | {} | {} | {} | {}",
@@ -663,4 +714,187 @@ fn gait_events_against_the_plates() {
             z.mean_abs_ms()
         );
     }
+}
+
+/// One of the lab's gait events.
+#[derive(Debug, Clone, Copy)]
+struct LabEvent {
+    side: usize,
+    strike: bool,
+    time_s: f64,
+}
+
+/// The lab's gait events: the EVENT group's Foot Strike / Foot Off (any case) with context
+/// Left or Right, and the labels LHS, RHS, LTO, RTO (header or EVENT group), each once.
+fn lab_events(file: &c3d::C3dFile<'_>) -> Vec<LabEvent> {
+    let mut out: Vec<LabEvent> = Vec::new();
+    for e in file.events() {
+        let (label, context) = (
+            e.label.trim().to_ascii_lowercase(),
+            e.context.trim().to_ascii_lowercase(),
+        );
+        let parsed = match (label.as_str(), context.as_str()) {
+            ("foot strike", "left") => Some((0, true)),
+            ("foot strike", "right") => Some((1, true)),
+            ("foot off", "left") => Some((0, false)),
+            ("foot off", "right") => Some((1, false)),
+            ("lhs", _) => Some((0, true)),
+            ("rhs", _) => Some((1, true)),
+            ("lto", _) => Some((0, false)),
+            ("rto", _) => Some((1, false)),
+            _ => None,
+        };
+        let Some((side, strike)) = parsed else {
+            continue;
+        };
+        let twin = out
+            .iter()
+            .any(|o| o.side == side && o.strike == strike && (o.time_s - e.time_s).abs() < 0.002);
+        if !twin {
+            out.push(LabEvent {
+                side,
+                strike,
+                time_s: e.time_s,
+            });
+        }
+    }
+    out.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    out
+}
+
+/// A lab event the detector may miss, with why (checked from the data by [`landed_before`]).
+struct Excused {
+    file: &'static str,
+    side: usize,
+    strike: bool,
+    time_s: f64,
+    why: &'static str,
+}
+
+/// The lab events `auto` may miss or place more than 60 ms away.
+const EXCUSED: [Excused; 1] = [Excused {
+    file: "c3dorg-s00-Vicon-pyCGM2_CGM24_Walking01.c3d",
+    side: 1,
+    strike: true,
+    time_s: 3.33,
+    why: "no plate under the right foot; its heel has landed before the lab's strike: \
+          at the lab's time it is already still (speed under a quarter of its mean)",
+}];
+
+/// Whether the side's heel is already still at `t`: its speed (central differences over
+/// ±1 frame) under a quarter of its mean speed over the file.
+fn landed_before(file: &c3d::C3dFile<'_>, m: &Markers, side: usize, t: f64) -> bool {
+    let heel = &m.heel[side];
+    let speed = |i: usize| -> Option<f64> {
+        let (a, b) = (
+            heel.get(i.checked_sub(1)?)?.as_ref()?,
+            heel.get(i + 1)?.as_ref()?,
+        );
+        Some((0..3).map(|k| (b[k] - a[k]).powi(2)).sum::<f64>().sqrt() * file.rate() / 2.0)
+    };
+    let all: Vec<f64> = (0..heel.len()).filter_map(speed).collect();
+    let mean = all.iter().sum::<f64>() / all.len().max(1) as f64;
+    speed(frame_index(file, t)).is_some_and(|v| v < 0.25 * mean)
+}
+
+/// Against the labs: on every corpus file with lab events and foot markers, `auto` finds each
+/// lab event within 60 ms with its side and label, and adds none between a side's first and
+/// last lab event that the lab did not mark; the exceptions are [`EXCUSED`], each checked.
+#[test]
+fn gait_events_against_the_labs() {
+    require_corpus!();
+    let (mut report, mut failures, mut files) = (Vec::new(), Vec::new(), 0);
+    for path in corpus_files() {
+        let data = c3d::FileData::open(&path).expect("open");
+        let Ok(file) = data.parse() else { continue };
+        let lab = lab_events(&file);
+        let Some(m) = markers(&file) else { continue };
+        if lab.is_empty() {
+            continue;
+        }
+        let name = path
+            .file_name()
+            .expect("name")
+            .to_string_lossy()
+            .to_string();
+        let found = gait(&file, &GaitOptions::default())
+            .expect("auto detects")
+            .events;
+        files += 1;
+        let label = |strike| if strike { FOOT_STRIKE } else { FOOT_OFF };
+        let context = |s: usize| ["Left", "Right"][s];
+        let (mut worst, mut excused) = (0.0f64, 0);
+        for e in &lab {
+            let best = found
+                .iter()
+                .filter(|d| d.label == label(e.strike) && d.context == context(e.side))
+                .map(|d| d.time_s - e.time_s)
+                .min_by(|a, b| a.abs().total_cmp(&b.abs()));
+            let what = format!(
+                "{name}: lab {} {} at {:.3} s",
+                context(e.side),
+                label(e.strike),
+                e.time_s
+            );
+            match best {
+                Some(err) if err.abs() <= 0.060 => worst = worst.max(err.abs()),
+                _ => match EXCUSED.iter().find(|x| {
+                    x.file == name
+                        && x.side == e.side
+                        && x.strike == e.strike
+                        && (x.time_s - e.time_s).abs() < 0.002
+                }) {
+                    Some(x) if landed_before(&file, &m, x.side, x.time_s) => {
+                        excused += 1;
+                        report.push(format!("  excused: {what} (nearest {best:?}): {}", x.why));
+                    }
+                    _ => failures.push(format!("{what}: nearest detected {best:?}")),
+                },
+            }
+        }
+        for d in &found {
+            let Some(side) = ["Left", "Right"].iter().position(|c| *c == d.context) else {
+                continue;
+            };
+            let own: Vec<&LabEvent> = lab.iter().filter(|e| e.side == side).collect();
+            let (Some(first), Some(last)) = (own.first(), own.last()) else {
+                continue;
+            };
+            let marked = own
+                .iter()
+                .any(|e| label(e.strike) == d.label && (e.time_s - d.time_s).abs() <= 0.060);
+            let excuse = EXCUSED.iter().any(|x| {
+                x.file == name
+                    && x.side == side
+                    && label(x.strike) == d.label
+                    && (x.time_s - d.time_s).abs() <= 0.1
+            });
+            if d.time_s >= first.time_s - 0.060
+                && d.time_s <= last.time_s + 0.060
+                && !marked
+                && !excuse
+            {
+                failures.push(format!(
+                    "{name}: {} {} at {:.3} s ({:?}) is not the lab's",
+                    d.context, d.label, d.time_s, d.detector
+                ));
+            }
+        }
+        report.push(format!(
+            "{name:<48} {:>2} lab events, all found within {:.0} ms{}",
+            lab.len(),
+            worst * 1e3,
+            if excused > 0 {
+                format!(" ({excused} excused)")
+            } else {
+                String::new()
+            }
+        ));
+    }
+    println!("{}", report.join("\n"));
+    assert!(
+        files >= 5,
+        "only {files} corpus files with lab events and foot markers"
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
