@@ -6,7 +6,9 @@
 #   benches/compare.sh [ROUNDS]
 #
 # Builds the release binary and the big trial (examples/make_trial.rs: 65,000 frames of 90
-# markers and 16 analog channels, 135 MB, 318 strokes) into target/bench/, then times each pair
+# markers and 16 analog channels, 135 MB, 318 strokes) and the gait trial (`make_trial --gait`:
+# an hour of treadmill walking at 200 Hz, 720,000 frames, 2 force plates at 1000 Hz, 253 MB)
+# into target/bench/, then times each pair
 # in rounds: one hyperfine run per round with the two commands one after the other (in
 # alternating order), so both see the same machine; one warm-up round, then ROUNDS counted
 # ones (default 11). It prints
@@ -46,7 +48,10 @@ small=$dir/trial1k.c3d
 # The same trial with 12 of its 16 channels described as two type-2 force plates.
 plates=$dir/trial-plates.c3d
 [ -f "$plates" ] || target/release/examples/make_trial --plates "$plates"
-cat "$big" "$small" "$plates" >/dev/null # into the page cache
+# An hour of treadmill walking at 200 Hz (720,000 frames, 2 plates) for `events`.
+gait=$dir/gait.c3d
+[ -f "$gait" ] || target/release/examples/make_trial --gait "$gait"
+cat "$big" "$small" "$plates" "$gait" >/dev/null # into the page cache
 
 cut_args="--marker HAND --reference POST --method paper"
 times=$dir/times.tsv
@@ -90,6 +95,10 @@ pair "info | cp" "$rounds" "$clean" "$bin info $big" "cp $big $out/copy.c3d"
 # values) against the 16 scaled channels they come from (650,000 rows of 16).
 pair "export --forces (2 plates) | export --analog" "$rounds" "$clean" \
     "$bin export $plates --forces -o $out/forces.csv" "$bin export $plates --analog -o $out/analog.csv"
+# Gait events from the plates and the markers of an hour's walk (issue 23: under 1 s, median
+# of 5).
+pair "events --json, an hour at 200 Hz | cp" 5 "$clean" \
+    "$bin events $gait --json" "cp $gait $out/copy.c3d"
 # Milliseconds each, where one round is mostly noise: five times the rounds.
 pair "info, 135 MB | info, 1,000 frames" "$((5 * rounds))" "$clean" "$bin info $big" "$bin info $small"
 

@@ -27,10 +27,52 @@ const KEYWORDS: &[(&str, &str)] = &[
     ("--output", "out_dir="),
     ("--processor", "processor="),
     ("--storage", "storage="),
+    ("--threshold", "threshold="),
+    ("--replace", "replace=True"),
 ];
 
-/// `message` with "use --force" said as "pass force=True" and every `--option` replaced by
-/// its keyword argument (an unknown one by its name in snake case).
+/// How a value given in the CLI's form is given in Python's.
+type Say = fn(&str) -> String;
+
+/// The options whose value the messages show in the CLI's form (`--heel L=A,R=B`,
+/// `--from markers`, `--pelvis A[,B]`), and how Python gives that value.
+const VALUED: &[(&str, &str, Say)] = &[
+    ("--heel", "heel", sides),
+    ("--toe", "toe", sides),
+    ("--pelvis", "pelvis", names),
+    ("--from", "detector", quoted),
+];
+
+/// `L=A,R=B` as Python's `{"L": "A", "R": "B"}`.
+fn sides(value: &str) -> String {
+    let pairs: Vec<String> = value
+        .split(',')
+        .map(|pair| match pair.split_once('=') {
+            Some((side, name)) => format!("{side:?}: {name:?}"),
+            None => format!("{pair:?}"),
+        })
+        .collect();
+    format!("{{{}}}", pairs.join(", "))
+}
+
+/// `A[,B]` (or `A,B`) as Python's `["A", "B"]`.
+fn names(value: &str) -> String {
+    let names: Vec<String> = value
+        .split([',', '[', ']'])
+        .filter(|n| !n.is_empty())
+        .map(|n| format!("{n:?}"))
+        .collect();
+    format!("[{}]", names.join(", "))
+}
+
+/// A word as a Python string: `markers` as `"markers"`.
+fn quoted(value: &str) -> String {
+    format!("{value:?}")
+}
+
+/// `message` with "use --force" said as "pass force=True", an option shown with its value
+/// (`--from markers`) as the keyword argument with that value (`detector="markers"`), and
+/// every other `--option` as its keyword (an unknown one by its name in snake case).
 pub fn python(message: &str) -> String {
     let message = message.replace("use --force", "pass force=True");
     let mut out = String::with_capacity(message.len());
@@ -42,15 +84,29 @@ pub fn python(message: &str) -> String {
             .find(|c: char| !(c.is_ascii_alphanumeric() || c == '-'))
             .map_or(flag.len(), |n| n + 2);
         let (option, after) = flag.split_at(end);
-        if option.len() > 2 && option.as_bytes()[2].is_ascii_alphabetic() {
-            match KEYWORDS.iter().find(|(cli, _)| *cli == option) {
-                Some((_, keyword)) => out.push_str(keyword),
-                None => out.push_str(&option[2..].replace('-', "_")),
-            }
-        } else {
-            out.push_str(option);
-        }
         rest = after;
+        if option.len() <= 2 || !option.as_bytes()[2].is_ascii_alphabetic() {
+            out.push_str(option);
+            continue;
+        }
+        if let Some((_, keyword, say)) = VALUED.iter().find(|(cli, _, _)| *cli == option) {
+            let value = after.strip_prefix(' ').unwrap_or_default();
+            let len = value
+                .find(|c: char| c.is_whitespace() || c == ')' || c == ';')
+                .unwrap_or(value.len());
+            let token = value[..len].trim_end_matches([',', '.']);
+            if !token.is_empty() && !token.starts_with('-') {
+                out.push_str(&format!("{keyword}={}", say(token)));
+                rest = &after[1 + token.len()..];
+                continue;
+            }
+            out.push_str(&format!("{keyword}="));
+            continue;
+        }
+        match KEYWORDS.iter().find(|(cli, _)| *cli == option) {
+            Some((_, keyword)) => out.push_str(keyword),
+            None => out.push_str(&option[2..].replace('-', "_")),
+        }
     }
     out.push_str(rest);
     out

@@ -16,6 +16,8 @@ PUBLIC = [
     c3dcut.convert,
     c3dcut.cut,
     c3dcut.summary_rows,
+    c3dcut.events,
+    c3dcut.write_events,
     c3dcut.C3dFile,
     c3dcut.C3dFile.close,
     c3dcut.C3dFile.analog_units,

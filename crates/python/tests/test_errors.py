@@ -159,6 +159,13 @@ def error_paths(sample, tmp_path, walk):
         (ValueError, lambda: c3dcut.cut(walk, "LHEE", signal="y", at_events="Foot Strike")),
         (ValueError, lambda: c3dcut.cut(walk, at_events="Left Foot Strike", context="Right")),
         (TypeError, lambda: c3dcut.summary_rows(5)),
+        (ValueError, lambda: c3dcut.events(S)),
+        (ValueError, lambda: c3dcut.events(S, detector="plates")),
+        (ValueError, lambda: c3dcut.events(S, detector="fast")),
+        (ValueError, lambda: c3dcut.events(S, threshold=-1.0)),
+        (ValueError, lambda: c3dcut.events(walk, heel=("LHEEL", "RHEEL"))),
+        (ValueError, lambda: c3dcut.events(walk, pelvis="NOPE", detector="markers")),
+        (FileExistsError, lambda: c3dcut.write_events(S, exists, [{"label": "Catch", "time_s": 1.0}])),
     ]
 
 
@@ -177,6 +184,8 @@ def test_no_message_names_a_cli_option(sample, tmp_path, corpus):
 
 def test_the_errors_name_the_keywords(sample, tmp_path, corpus):
     walk = corpus / WALK
+    with pytest.raises(ValueError, match=r'name them with heel=\{"L": "NAME", "R": "NAME"\}$'):
+        c3dcut.events(sample)
     with pytest.raises(ValueError, match=r'^.*: the "Foot Strike" events have 2 contexts: Right ×11, Left ×11; choose one: context="Right", or at_events="Right Foot Strike"$'):
         c3dcut.cut(walk, "LHEE", signal="y", at_events="Foot Strike")
     with pytest.raises(ValueError, match=r'at_events="Left Foot Strike" names the context "Left", but context="Right"$'):

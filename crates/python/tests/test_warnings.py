@@ -96,3 +96,16 @@ def test_the_cut_report_starts_with_the_read_warnings(truncated):
 def test_a_whole_file_emits_nothing(sample):
     _, seen = caught(lambda: (c3dcut.open(sample), c3dcut.cut(sample, "LFIN", "ERGO")))
     assert seen == []
+
+
+def test_events_emit_the_files_warnings_too(truncated, tmp_path):
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        with pytest.raises(ValueError, match="no left heel marker"):
+            c3dcut.events(truncated)
+    assert [(type(w.message), w.message.code) for w in seen] == [(c3dcut.C3dWarning, "frame-count")]
+    _, seen = caught(
+        lambda: c3dcut.write_events(truncated, tmp_path / "marked.c3d", [{"label": "Catch", "time_s": 0.1}])
+    )
+    assert [w.message.code for w in seen][:1] == ["frame-count"]
+    assert all(isinstance(w.message, c3dcut.C3dWarning) for w in seen)

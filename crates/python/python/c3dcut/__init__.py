@@ -23,8 +23,10 @@ from ._c3dcut import (
     convert,
     crop,
     cut,
+    events,
     open,
     summary_rows,
+    write_events,
 )
 from ._types import (
     AtEvents,
@@ -32,6 +34,7 @@ from ._types import (
     ComparedPhase,
     Comparison,
     CutResult,
+    DetectedEvent,
     Event,
     FileEvent,
     FileWarning,
@@ -55,6 +58,7 @@ __all__ = [
     "ComparedPhase",
     "Comparison",
     "CutResult",
+    "DetectedEvent",
     "Event",
     "FileEvent",
     "FileWarning",
@@ -72,6 +76,8 @@ __all__ = [
     "convert",
     "crop",
     "cut",
+    "events",
     "open",
     "summary_rows",
+    "write_events",
 ]

@@ -13,6 +13,7 @@ from ._types import Boundary as Boundary
 from ._types import ComparedPhase as ComparedPhase
 from ._types import Comparison as Comparison
 from ._types import CutResult as CutResult
+from ._types import DetectedEvent as DetectedEvent
 from ._types import Event as Event
 from ._types import FileEvent as FileEvent
 from ._types import FileWarning as FileWarning
@@ -36,6 +37,7 @@ __all__ = [
     "ComparedPhase",
     "Comparison",
     "CutResult",
+    "DetectedEvent",
     "Event",
     "FileEvent",
     "FileWarning",
@@ -53,8 +55,10 @@ __all__ = [
     "convert",
     "crop",
     "cut",
+    "events",
     "open",
     "summary_rows",
+    "write_events",
 ]
 
 _StrPath = Union[str, "os.PathLike[str]"]
@@ -247,3 +251,29 @@ def cut(
 
 def summary_rows(result: Union[CutResult, List[CutResult]]) -> List[SummaryRow]:
     """The rows of ``c3dcut cut --summary`` for one result or a list of them."""
+
+#: ``(left, right)`` or ``{"L": left, "R": right}``.
+_Sides = Union[Tuple[str, str], Dict[str, str]]
+
+def events(
+    path: _StrPath,
+    *,
+    detector: str = "auto",
+    threshold: float = 20.0,
+    heel: Optional[_Sides] = None,
+    toe: Optional[_Sides] = None,
+    pelvis: Optional[Union[str, Sequence[str]]] = None,
+    frames: Optional[FrameRange] = None,
+) -> List[DetectedEvent]:
+    """The gait events ``c3dcut events PATH --json`` lists, in time order."""
+
+def write_events(
+    path: _StrPath,
+    out: _StrPath,
+    events: Optional[Sequence[Dict[str, Any]]] = None,
+    *,
+    replace: bool = False,
+    force: bool = False,
+) -> List[DetectedEvent]:
+    """Writes ``path`` with ``events`` (detected when ``None``) added to its EVENT group to
+    ``out``; returns the events written."""

@@ -29,6 +29,18 @@ class Event(FileEvent):
     tests cannot check an alias of a ``TypedDict``.)"""
 
 
+class DetectedEvent(TypedDict):
+    """A gait event found by ``c3dcut.events`` (or written by ``write_events``), its time on
+    the file's clock (it may fall between frames; ``frame`` is the nearest)."""
+
+    label: str  # "Foot Strike" or "Foot Off" (or the label asked for)
+    context: str  # "Left", "Right", or "" when a plate's foot is unknown
+    time_s: float
+    frame: int
+    detector: str  # "plate", "markers" (or "signal")
+    plate: Optional[int]
+
+
 class FileWarning(TypedDict):
     """What was off in a file but could be read (``C3dFile.warnings``, a cut's
     ``warnings``): a stable ``code``, the ``message`` and the byte ``offset`` (or ``None``)."""
