@@ -13,7 +13,7 @@ use std::process::Output;
 use serde::Deserialize;
 use serde_json::Value;
 
-use crate::util::{close, corpus_file, corpus_files, run, spawn, TempDir};
+use crate::util::{close, corpus_file, corpus_files, dir_names, run, spawn, TempDir};
 
 /// Intel int16, 450 frames at 50 Hz, 26 points, 16 analog channels × 4 samples, 3 header events.
 const EB015PI: &str = "c3dorg-s01-Eb015pi.c3d";
@@ -121,16 +121,6 @@ fn checked_ok(args: &[&str], o: Output) -> Output {
         stderr(&o)
     );
     o
-}
-
-/// The names in a directory, sorted.
-fn dir_names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .expect("readable dir")
-        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 /// The first 700 bytes of the bundled sample: the header and a cut parameter section.

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use c3d_cut::{c3d, cut, CutError, CutOptions, FrameWindow, PhaseFileOptions};
 
-use crate::util::{run, run_json, TempDir};
+use crate::util::{dir_names, run, run_json, TempDir};
 
 const SAMPLE: &str = "samples/rowing.c3d";
 
@@ -153,16 +153,6 @@ fn option_errors_name_the_options_and_the_closest_labels() {
     assert_eq!(e.to_string(), "--signal distance needs --reference");
 }
 
-/// The entries of `dir`, sorted.
-fn entries(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .expect("reads")
-        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
-
 #[test]
 fn a_cut_into_a_new_folder_renames_it_into_place_once_and_leaves_no_temp_folder() {
     let dir = TempDir::new("cut-lib-new-folder");
@@ -178,9 +168,13 @@ fn a_cut_into_a_new_folder_renames_it_into_place_once_and_leaves_no_temp_folder(
         };
         report.write_phases(&file, &out, &how).expect("written");
         let parent = out.parent().expect("a parent");
-        assert_eq!(entries(parent), ["phases"], "{name}: no hidden folder left");
+        assert_eq!(
+            dir_names(parent),
+            ["phases"],
+            "{name}: no hidden folder left"
+        );
         let want: Vec<String> = (1..=9).map(|k| format!("rowing_phase{k:02}.c3d")).collect();
-        assert_eq!(entries(&out), want, "{name}");
+        assert_eq!(dir_names(&out), want, "{name}");
         for p in &report.phases {
             let path = p.file.as_deref().expect("written");
             assert!(Path::new(path).starts_with(&out), "{path}");
@@ -212,11 +206,11 @@ fn a_cut_into_an_existing_folder_writes_file_by_file() {
         .write_phases(&file, &out, &PhaseFileOptions::named("rowing"))
         .expect("written");
     assert_eq!(std::fs::metadata(&out).expect("stat").ino(), inode);
-    let names = entries(&out);
+    let names = dir_names(&out);
     assert_eq!(names.len(), 10, "{names:?}");
     assert!(names.iter().all(|n| !n.starts_with('.')), "{names:?}");
     assert_eq!(std::fs::read(out.join("notes.txt")).expect("kept"), b"mine");
-    assert_eq!(entries(&dir.0), ["phases"]);
+    assert_eq!(dir_names(&dir.0), ["phases"]);
 }
 
 /// A crashed cut's hidden folder (`.<name>.<pid>.tmp/`) holds `.c3d` files: a batch over the

@@ -11,7 +11,7 @@ use crate::numbers;
 pub struct EventsUsed {
     /// The label asked for.
     pub label: String,
-    /// The context asked for, if any.
+    /// The context asked for; `None`: every context (then the label has at most one).
     pub context: Option<String>,
     /// The boundary frames, numbered as in the file (the frame `info` reports for each event),
     /// sorted, each once, within the file's frames.
@@ -21,7 +21,7 @@ pub struct EventsUsed {
     /// Matching events that fell on a frame already taken (the same event in the header and
     /// in the EVENT group).
     pub duplicates: usize,
-    /// Why there are no phases: fewer than two matching events, and what the file has.
+    /// Fewer than two matching events: why there are no phases, and what the file has.
     #[serde(skip)]
     pub problem: Option<String>,
 }
