@@ -227,8 +227,8 @@ pub struct CutArgs {
     /// leaving out the `<stem>_phases` folders this command writes).
     #[arg(required = true, value_name = "DIR_OR_FILES")]
     pub files: Vec<PathBuf>,
-    /// The moving marker (case and a `Subject:` prefix are forgiven; a bare name that two
-    /// subjects share is an error).
+    /// The moving marker (case and a `Subject:` prefix are forgiven; a name that matches
+    /// several labels, two subjects' or one held twice, is an error listing their positions).
     #[arg(long, short = 'm', value_name = "LABEL")]
     pub marker: Option<String>,
     /// The reference marker, e.g. on the ergometer post.
