@@ -205,7 +205,7 @@ pub fn matching(labels: &[String], name: &str, subjects: &[String]) -> Vec<usize
     })
 }
 
-/// Up to five labels close to `name`, the closest first: a prefix either way (distance 0),
+/// Up to five labels close to `name`, the closest first, each once: a prefix either way (distance 0),
 /// else an OSA distance (an adjacent swap costs one edit, as do an insertion, a deletion and
 /// a substitution) of at most a third of the name's length (at least 1), on the lowercased
 /// label and on its bare part after a `Subject:` prefix.
@@ -237,7 +237,17 @@ pub fn closest<'l>(name: &str, labels: &'l [String]) -> Vec<&'l str> {
         })
         .collect();
     scored.sort_unstable();
-    scored.into_iter().take(5).map(|(_, _, l)| l).collect()
+    // A label the file holds twice is suggested once.
+    let mut out: Vec<&str> = Vec::new();
+    for (_, _, label) in scored {
+        if out.len() == 5 {
+            break;
+        }
+        if !out.contains(&label) {
+            out.push(label);
+        }
+    }
+    out
 }
 
 /// The optimal string alignment distance between two strings, by characters: the fewest
@@ -316,6 +326,9 @@ mod tests {
         assert_eq!(closest("Force.Fz1", &l), Vec::<&str>::new());
         assert_eq!(closest("Fz", &l), vec!["Fz1", "Fz2", "Fz3", "Fz4", "Fz5"]);
         assert_eq!(closest("Fz7", &l), vec!["Fz1", "Fz2", "Fz3", "Fz4", "Fz5"]);
+        let twice = labels(&["RKNE", "LKNE", "RKNE", "LKNE"]);
+        assert_eq!(closest("RKEN", &twice), vec!["RKNE"]);
+        assert_eq!(closest("Zed:KNE", &twice), vec!["RKNE", "LKNE"]);
     }
 
     #[test]
