@@ -1,6 +1,7 @@
 //! Any bytes: the reader, under tight limits, returns an error or a file on which every group,
-//! parameter, frame, point, analog sample, trajectory, channel and event accessor works
-//! without panicking, and the bulk and one-at-a-time views agree (`c3d_fuzz::parse`).
+//! parameter, frame, point, analog sample, trajectory, channel and event accessor, and the
+//! force plates' computation, works without panicking, and the bulk and one-at-a-time views
+//! agree (`c3d_fuzz::parse`).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;

@@ -80,7 +80,31 @@ pub fn parse(data: &[u8]) -> Outcome {
         let _ = format!("{w} {}", w.code.as_str());
     }
     let _ = format!("{:?} {:?}", f.rotation(), f.header());
+    walk_forces(&f);
     Outcome::Checked
+}
+
+/// The force plates: each listed, and computed (with the baseline too) to values for every
+/// sample read, or a one-line error.
+fn walk_forces(f: &C3dFile<'_>) {
+    for p in f.force_plates() {
+        let _ = format!("{p:?}");
+    }
+    let samples = f.frame_count() * f.analog_info().samples_per_frame;
+    for baseline in [false, true] {
+        let options = c3d::forces::ForceOptions {
+            baseline,
+            ..c3d::forces::ForceOptions::default()
+        };
+        match c3d::forces::compute(f, &options) {
+            Ok(out) => {
+                for p in &out.plates {
+                    assert_eq!(p.force.len(), samples, "one force per sample");
+                }
+            }
+            Err(e) => assert!(!e.to_string().contains('\n'), "one line: {e}"),
+        }
+    }
 }
 
 /// Every group and parameter accessor, with the invariants of the borrowed records.

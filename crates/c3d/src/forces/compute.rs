@@ -85,7 +85,13 @@ pub fn compute(file: &C3dFile<'_>, options: &ForceOptions) -> Result<Forces, For
         }
     }
     let mut values = vec![0.0; analog.channels * spf];
-    for frame in file.frames() {
+    // No plate, no pass (a damaged file can claim millions of frames that hold nothing).
+    let frames = if plates.is_empty() {
+        0
+    } else {
+        file.frame_count()
+    };
+    for frame in file.frames().take(frames) {
         let n = frame.analog_into(&mut values);
         values[n..].fill(f64::NAN);
         let keep = window.contains(&frame.index());
