@@ -33,6 +33,12 @@ fn physics_only(name: &str) -> Option<&'static str> {
              signed offsets, while our analog values agree with py-c3d's (tests/corpus.rs); read \
              that way, our plates equal ezc3d's (s17_read_as_ezc3d_reads_it_gives_ezc3ds_values)"
         }
+        "c3dorg-s28-dynamic.C3D" => {
+            "type 1, and no ANALOG:RATE: ezc3d 1.7.2 reads no analog samples from it (its header \
+             analog size 0, rate 0), so its plate has no values, and the reference holds the \
+             extraction's error on that empty array; we take the rate as point rate × samples \
+             per frame (header word 10), as our reader does for every file without ANALOG:RATE"
+        }
         _ => return None,
     })
 }
