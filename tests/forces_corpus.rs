@@ -37,7 +37,7 @@ fn physics_only(name: &str) -> Option<&'static str> {
             "type 1, and no ANALOG:RATE: ezc3d 1.7.2 reads no analog samples from it (its header \
              analog size 0, rate 0), so its plate has no values, and the reference holds the \
              extraction's error on that empty array; we take the rate as point rate × samples \
-             per frame (header word 10), as our reader does for every file without ANALOG:RATE"
+             per frame, as our reader does for every file without ANALOG:RATE"
         }
         _ => return None,
     })
