@@ -241,7 +241,9 @@ fn zero_frames(file: &C3dFile<'_>, warnings: &mut Vec<Warning>) -> Range<usize> 
             let (f0, f1) = (file.first_frame(), file.last_frame());
             if a == 0 && b == 0 {
                 "FORCE_PLATFORM:ZERO is [0, 0]".to_string()
-            } else if file.frame_count() == 0 || a > b || a < f0 || b > f1 {
+            } else if a > b {
+                format!("FORCE_PLATFORM:ZERO [{a}, {b}] is not a frame range")
+            } else if file.frame_count() == 0 || a < f0 || b > f1 {
                 format!("FORCE_PLATFORM:ZERO [{a}, {b}] is not within the file's frames {f0}..{f1}")
             } else {
                 return (a - f0) as usize..(b - f0) as usize + 1;

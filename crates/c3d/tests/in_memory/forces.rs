@@ -272,6 +272,7 @@ fn the_baseline_is_the_mean_over_zero_or_the_first_ten_frames() {
         (None, "missing"),
         (Some([0, 0]), "[0, 0]"),
         (Some([35, 45]), "not within"),
+        (Some([1, 0]), "not a frame range"),
     ] {
         let data = bytes(&two_plates(drift, zero));
         let file = C3dFile::parse(&data).expect("parses");
