@@ -356,7 +356,42 @@ fn seed_files() -> Vec<(String, Vec<u8>)> {
     let m = seed_model(2, true, 0);
     let bytes = to_vec(&m, &WriteOptions::new(Processor::Intel, Storage::Float32)).expect("writes");
     out.push(("points-only-intel-float32.c3d".into(), bytes));
+    out.push(("plates-intel-float32.c3d".into(), plates_seed()));
     out
+}
+
+/// Two frames of one point, and six analog channels described as one type-2 force plate
+/// (FORCE_PLATFORM: USED, TYPE, CHANNEL, CORNERS, ORIGIN, ZERO), loaded in the second frame:
+/// the fuzzers' way into `c3d::forces`.
+fn plates_seed() -> Vec<u8> {
+    use c3d::model::Value;
+    let mut m = seed_model(2, true, 0);
+    m.analog_labels = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+        .map(String::from)
+        .to_vec();
+    m.analog_descriptions = vec![String::new(); 6];
+    m.analog_scales = vec![1.0; 6];
+    m.analog_offsets = vec![0; 6];
+    let unloaded = [0.5, -0.5, 1.0, 10.0, -10.0, 0.0];
+    let loaded = [12.0, -30.0, -700.0, 14000.0, 35000.0, 900.0];
+    m.analog_data = [unloaded, unloaded, loaded, loaded].concat();
+    let mut set = |name: &str, v: Value| m.set_parameter("FORCE_PLATFORM", name, v);
+    set("USED", Value::int16(1));
+    set("TYPE", Value::int16s(vec![2]));
+    set("CHANNEL", Value::int16s(vec![1, 2, 3, 4, 5, 6]));
+    let corners = vec![
+        464.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 508.0, 0.0, 464.0, 508.0, 0.0,
+    ];
+    set(
+        "CORNERS",
+        Value::Float {
+            dims: vec![3, 4, 1],
+            data: corners,
+        },
+    );
+    set("ORIGIN", Value::floats(vec![0.0, 0.0, 40.0]));
+    set("ZERO", Value::int16s(vec![1, 1]));
+    to_vec(&m, &WriteOptions::new(Processor::Intel, Storage::Float32)).expect("writes")
 }
 
 /// Seeds of the shapes whose sizes no data backs (`tests/bounded.rs` runs the CLI on them):
