@@ -342,28 +342,30 @@ impl Computing {
         for (k, (&c, b)) in self.channels.iter().zip(&self.baseline).enumerate() {
             ch[k] = sample.get(c).copied().unwrap_or(f64::NAN) - b;
         }
+        let six = [ch[0], ch[1], ch[2], ch[3], ch[4], ch[5]];
+        if !keep {
+            // Outside the window only |F| counts, for the threshold's peak (a rotation keeps
+            // it, so the plate frame's force serves, computed as below).
+            let force = match &self.kind {
+                Kind::One => [ch[0], ch[1], ch[2]],
+                Kind::Six(cal) => math::six_channel_force(&six, cal.as_ref()),
+                Kind::Kistler(_) => math::kistler_force(&ch),
+            };
+            self.peak = self.peak.max(math::norm(force));
+            return;
+        }
         let local: Local = match &self.kind {
-            Kind::One => math::type1(&[ch[0], ch[1], ch[2], ch[3], ch[4], ch[5]]),
-            Kind::Six(cal) => math::six_channel(
-                &[ch[0], ch[1], ch[2], ch[3], ch[4], ch[5]],
-                cal.as_ref(),
-                self.origin,
-            ),
+            Kind::One => math::type1(&six),
+            Kind::Six(cal) => math::six_channel(&six, cal.as_ref(), self.origin),
             Kind::Kistler(poly) => math::kistler(&ch, self.origin, poly.as_ref()),
         };
-        let force = self.frame.to_lab(local.force);
-        let magnitude = math::norm(force);
-        if magnitude > self.peak {
-            self.peak = magnitude;
-        }
-        if keep {
-            let out = &mut self.out;
-            out.force.push(force);
-            out.moment.push(self.frame.to_lab(local.moment));
-            let cop = math::add(self.frame.to_lab(local.cop), self.plate.centre);
-            out.cop.push(Some(cop));
-            out.free_moment.push(Some(self.frame.to_lab(local.free)));
-        }
+        self.peak = self.peak.max(math::norm(local.force));
+        let out = &mut self.out;
+        out.force.push(self.frame.to_lab(local.force));
+        out.moment.push(self.frame.to_lab(local.moment));
+        let cop = math::add(self.frame.to_lab(local.cop), self.plate.centre);
+        out.cop.push(Some(cop));
+        out.free_moment.push(Some(self.frame.to_lab(local.free)));
     }
 
     /// The values, with the COP and free moment taken out below the threshold (or where

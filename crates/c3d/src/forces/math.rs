@@ -109,19 +109,32 @@ fn on_surface(force: V3, moment: V3) -> Local {
 /// Types 2 and 4: Fx Fy Fz Mx My Mz about the sensor (type 4 through its calibration matrix
 /// first), the moment moved to the surface centre by ORIGIN.
 pub fn six_channel(ch: &[f64; 6], cal: Option<&[[f64; 6]; 6]>, origin: V3) -> Local {
-    let data = match cal {
-        Some(m) => {
-            let mut out = [0.0; 6];
-            for (o, row) in out.iter_mut().zip(m) {
-                *o = row.iter().zip(ch).map(|(a, b)| a * b).sum();
-            }
-            out
-        }
-        None => *ch,
+    let force = six_channel_force(ch, cal);
+    let moment = match cal {
+        Some(m) => [dot6(&m[3], ch), dot6(&m[4], ch), dot6(&m[5], ch)],
+        None => [ch[3], ch[4], ch[5]],
     };
-    let force = [data[0], data[1], data[2]];
-    let moment = add([data[3], data[4], data[5]], cross(force, origin));
+    let moment = add(moment, cross(force, origin));
     on_surface(force, moment)
+}
+
+/// The plate-frame force alone of types 2 and 4 (what the threshold's peak needs outside a
+/// window of frames), computed as [`six_channel`] computes it.
+pub fn six_channel_force(ch: &[f64; 6], cal: Option<&[[f64; 6]; 6]>) -> V3 {
+    match cal {
+        Some(m) => [dot6(&m[0], ch), dot6(&m[1], ch), dot6(&m[2], ch)],
+        None => [ch[0], ch[1], ch[2]],
+    }
+}
+
+/// A calibration matrix's row times the channels.
+fn dot6(row: &[f64; 6], ch: &[f64; 6]) -> f64 {
+    row.iter().zip(ch).map(|(a, b)| a * b).sum()
+}
+
+/// The plate-frame force alone of type 3, computed as [`kistler`] computes it.
+pub fn kistler_force(ch: &[f64; 8]) -> V3 {
+    [ch[0] + ch[1], ch[2] + ch[3], ch[4] + ch[5] + ch[6] + ch[7]]
 }
 
 /// Type 3 (Kistler): fx12 fx34 fy14 fy23 fz1 fz2 fz3 fz4, with ORIGIN's a and b the sensors'
@@ -130,7 +143,7 @@ pub fn six_channel(ch: &[f64; 6], cal: Option<&[[f64; 6]; 6]>, origin: V3) -> Lo
 /// the free moment then being what the moment leaves at the corrected COP.
 pub fn kistler(ch: &[f64; 8], origin: V3, poly: Option<&[f64; 12]>) -> Local {
     let [a, b, dz] = origin;
-    let force = [ch[0] + ch[1], ch[2] + ch[3], ch[4] + ch[5] + ch[6] + ch[7]];
+    let force = kistler_force(ch);
     let moment = [
         b * (ch[4] + ch[5] - ch[6] - ch[7]),
         a * (ch[5] + ch[6] - ch[4] - ch[7]),
