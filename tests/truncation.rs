@@ -29,7 +29,7 @@ fn exercise(data: &[u8]) {
 
 /// Computes the plates of a (possibly cut) file, with and without the baseline: each gives
 /// values for every sample read, or a one-line error, never a panic.
-pub fn exercise_plates(f: &c3d::C3dFile<'_>) {
+fn exercise_plates(f: &c3d::C3dFile<'_>) {
     let samples = f.frame_count() * f.analog_info().samples_per_frame;
     for baseline in [false, true] {
         let options = c3d::forces::ForceOptions {
