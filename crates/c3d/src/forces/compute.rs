@@ -78,6 +78,13 @@ pub fn compute(file: &C3dFile<'_>, options: &ForceOptions) -> Result<Forces, For
             Computing::new(p, poly)
         })
         .collect();
+    let kept = window.len() * spf;
+    for p in &mut plates {
+        p.out.force.reserve_exact(kept);
+        p.out.moment.reserve_exact(kept);
+        p.out.cop.reserve_exact(kept);
+        p.out.free_moment.reserve_exact(kept);
+    }
     if options.baseline && !plates.is_empty() {
         let zero = zero_frames(file, &mut warnings);
         for p in &mut plates {
