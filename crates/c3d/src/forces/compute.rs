@@ -78,6 +78,13 @@ pub fn compute(file: &C3dFile<'_>, options: &ForceOptions) -> Result<Forces, For
             Computing::new(p, poly)
         })
         .collect();
+    let kept = window.len() * spf;
+    for p in &mut plates {
+        p.out.force.reserve_exact(kept);
+        p.out.moment.reserve_exact(kept);
+        p.out.cop.reserve_exact(kept);
+        p.out.free_moment.reserve_exact(kept);
+    }
     if options.baseline && !plates.is_empty() {
         let zero = zero_frames(file, &mut warnings);
         for p in &mut plates {
@@ -85,7 +92,13 @@ pub fn compute(file: &C3dFile<'_>, options: &ForceOptions) -> Result<Forces, For
         }
     }
     let mut values = vec![0.0; analog.channels * spf];
-    for frame in file.frames() {
+    // No plate, no pass (a damaged file can claim millions of frames that hold nothing).
+    let frames = if plates.is_empty() {
+        0
+    } else {
+        file.frame_count()
+    };
+    for frame in file.frames().take(frames) {
         let n = frame.analog_into(&mut values);
         values[n..].fill(f64::NAN);
         let keep = window.contains(&frame.index());
@@ -235,7 +248,9 @@ fn zero_frames(file: &C3dFile<'_>, warnings: &mut Vec<Warning>) -> Range<usize> 
             let (f0, f1) = (file.first_frame(), file.last_frame());
             if a == 0 && b == 0 {
                 "FORCE_PLATFORM:ZERO is [0, 0]".to_string()
-            } else if file.frame_count() == 0 || a > b || a < f0 || b > f1 {
+            } else if a > b {
+                format!("FORCE_PLATFORM:ZERO [{a}, {b}] is not a frame range")
+            } else if file.frame_count() == 0 || a < f0 || b > f1 {
                 format!("FORCE_PLATFORM:ZERO [{a}, {b}] is not within the file's frames {f0}..{f1}")
             } else {
                 return (a - f0) as usize..(b - f0) as usize + 1;
@@ -334,28 +349,30 @@ impl Computing {
         for (k, (&c, b)) in self.channels.iter().zip(&self.baseline).enumerate() {
             ch[k] = sample.get(c).copied().unwrap_or(f64::NAN) - b;
         }
+        let six = [ch[0], ch[1], ch[2], ch[3], ch[4], ch[5]];
+        if !keep {
+            // Outside the window only |F| counts, for the threshold's peak (a rotation keeps
+            // it, so the plate frame's force serves, computed as below).
+            let force = match &self.kind {
+                Kind::One => [ch[0], ch[1], ch[2]],
+                Kind::Six(cal) => math::six_channel_force(&six, cal.as_ref()),
+                Kind::Kistler(_) => math::kistler_force(&ch),
+            };
+            self.peak = self.peak.max(math::norm(force));
+            return;
+        }
         let local: Local = match &self.kind {
-            Kind::One => math::type1(&[ch[0], ch[1], ch[2], ch[3], ch[4], ch[5]]),
-            Kind::Six(cal) => math::six_channel(
-                &[ch[0], ch[1], ch[2], ch[3], ch[4], ch[5]],
-                cal.as_ref(),
-                self.origin,
-            ),
+            Kind::One => math::type1(&six),
+            Kind::Six(cal) => math::six_channel(&six, cal.as_ref(), self.origin),
             Kind::Kistler(poly) => math::kistler(&ch, self.origin, poly.as_ref()),
         };
-        let force = self.frame.to_lab(local.force);
-        let magnitude = math::norm(force);
-        if magnitude > self.peak {
-            self.peak = magnitude;
-        }
-        if keep {
-            let out = &mut self.out;
-            out.force.push(force);
-            out.moment.push(self.frame.to_lab(local.moment));
-            let cop = math::add(self.frame.to_lab(local.cop), self.plate.centre);
-            out.cop.push(Some(cop));
-            out.free_moment.push(Some(self.frame.to_lab(local.free)));
-        }
+        self.peak = self.peak.max(math::norm(local.force));
+        let out = &mut self.out;
+        out.force.push(self.frame.to_lab(local.force));
+        out.moment.push(self.frame.to_lab(local.moment));
+        let cop = math::add(self.frame.to_lab(local.cop), self.plate.centre);
+        out.cop.push(Some(cop));
+        out.free_moment.push(Some(self.frame.to_lab(local.free)));
     }
 
     /// The values, with the COP and free moment taken out below the threshold (or where
