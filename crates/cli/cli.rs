@@ -14,6 +14,7 @@ Examples:
   c3dcut export trial.c3d --markers LFIN,RFIN -o hands.csv
   c3dcut export trial.c3d --analog --json              analog channels as JSON Lines
   c3dcut export trial.c3d --frames 120..480            frames 120 to 480 only
+  c3dcut export walk.c3d --mot --y-up -o grf.mot       force plates for OpenSim
   c3dcut crop trial.c3d --frames 120..480 -o part.c3d
   c3dcut convert old_dec.c3d --processor intel --storage float32 -o new.c3d
 
@@ -66,9 +67,15 @@ pub enum Command {
         after_help = "Examples:\n  c3dcut params trial.c3d\n  c3dcut params trial.c3d --group ANALOG --json"
     )]
     Params(ParamsArgs),
-    /// Export 3-D points (default) or analog channels as CSV or JSON Lines.
+    /// Export 3-D points (default), analog channels or force plates as CSV or JSON Lines, or
+    /// markers and plates as OpenSim's TRC and MOT files.
+    ///
+    /// `--forces`: each plate's force (N), moment about its centre (N × POINT:UNITS), centre
+    /// of pressure (POINT:UNITS) and free moment at every analog sample, in the lab frame.
+    /// `--trc`: the markers for OpenSim. `--mot`: the plates for OpenSim's ExternalLoads
+    /// (the force at the COP with the free moment, in metres and N·m).
     #[command(
-        after_help = "Examples:\n  c3dcut export trial.c3d > points.csv\n  c3dcut export trial.c3d --markers LFIN,RFIN --residuals -o hands.csv\n  c3dcut export trial.c3d --analog --json | head"
+        after_help = "Examples:\n  c3dcut export trial.c3d > points.csv\n  c3dcut export trial.c3d --markers LFIN,RFIN --residuals -o hands.csv\n  c3dcut export trial.c3d --analog --json | head\n  c3dcut export walk.c3d --forces --plates 1,2 -o forces.csv\n  c3dcut export walk.c3d --trc --y-up -o walk.trc\n  c3dcut export walk.c3d --mot --y-up -o walk_grf.mot"
     )]
     Export(ExportArgs),
     /// Keep frames A..B (numbered as in the file, inclusive), copying their raw records.

@@ -1,4 +1,5 @@
-//! `c3dcut export`: points or analog channels as CSV or JSON Lines.
+//! `c3dcut export`: points or analog channels as CSV or JSON Lines (here), force plates
+//! (`forces`), and OpenSim's TRC (`trc`) and MOT (`mot`) files.
 
 use std::io::Write;
 
