@@ -55,6 +55,7 @@ pub struct ForcePlate {
 
 #[pymethods]
 impl ForcePlate {
+    /// `<ForcePlate 1 type 2 channels [1, 2, 3, 4, 5, 6], 9992 samples>`.
     fn __repr__(&self, py: Python<'_>) -> String {
         format!(
             "<ForcePlate {} type {} channels {:?}, {} samples>",
