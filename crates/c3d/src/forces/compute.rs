@@ -85,7 +85,13 @@ pub fn compute(file: &C3dFile<'_>, options: &ForceOptions) -> Result<Forces, For
         }
     }
     let mut values = vec![0.0; analog.channels * spf];
-    for frame in file.frames() {
+    // No plate, no pass (a damaged file can claim millions of frames that hold nothing).
+    let frames = if plates.is_empty() {
+        0
+    } else {
+        file.frame_count()
+    };
+    for frame in file.frames().take(frames) {
         let n = frame.analog_into(&mut values);
         values[n..].fill(f64::NAN);
         let keep = window.contains(&frame.index());
@@ -99,6 +105,9 @@ pub fn compute(file: &C3dFile<'_>, options: &ForceOptions) -> Result<Forces, For
         .into_iter()
         .map(|p| p.finish(options.cop_threshold))
         .collect();
+    for w in &mut warnings {
+        w.offset = named_offset(file, &w.message);
+    }
     let first = i64::try_from(window.start).unwrap_or(i64::MAX);
     Ok(Forces {
         rate: analog.rate,
@@ -117,6 +126,17 @@ fn warning(message: String) -> Warning {
         message,
         offset: None,
     }
+}
+
+/// The byte offset of the data of the first FORCE_PLATFORM parameter a message names, when
+/// the file has it: where a reader of the warning should look.
+fn named_offset(file: &C3dFile<'_>, message: &str) -> Option<u64> {
+    let (_, rest) = message.split_once("FORCE_PLATFORM:")?;
+    let end = rest
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .unwrap_or(rest.len());
+    let p = file.parameters().get("FORCE_PLATFORM", &rest[..end])?;
+    Some(p.data_offset as u64)
 }
 
 /// The plates asked for (all when `wanted` is `None`), each bad one a warning when it is left
@@ -221,7 +241,9 @@ fn zero_frames(file: &C3dFile<'_>, warnings: &mut Vec<Warning>) -> Range<usize> 
             let (f0, f1) = (file.first_frame(), file.last_frame());
             if a == 0 && b == 0 {
                 "FORCE_PLATFORM:ZERO is [0, 0]".to_string()
-            } else if file.frame_count() == 0 || a > b || a < f0 || b > f1 {
+            } else if a > b {
+                format!("FORCE_PLATFORM:ZERO [{a}, {b}] is not a frame range")
+            } else if file.frame_count() == 0 || a < f0 || b > f1 {
                 format!("FORCE_PLATFORM:ZERO [{a}, {b}] is not within the file's frames {f0}..{f1}")
             } else {
                 return (a - f0) as usize..(b - f0) as usize + 1;

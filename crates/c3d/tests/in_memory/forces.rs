@@ -272,6 +272,7 @@ fn the_baseline_is_the_mean_over_zero_or_the_first_ten_frames() {
         (None, "missing"),
         (Some([0, 0]), "[0, 0]"),
         (Some([35, 45]), "not within"),
+        (Some([1, 0]), "not a frame range"),
     ] {
         let data = bytes(&two_plates(drift, zero));
         let file = C3dFile::parse(&data).expect("parses");
@@ -329,6 +330,15 @@ fn a_bad_plate_is_a_warning_and_the_others_are_computed() {
             .starts_with("force plate 2: FORCE_PLATFORM:CHANNEL"),
         "{}",
         out.warnings[0]
+    );
+    let channel = file
+        .parameters()
+        .get("FORCE_PLATFORM", "CHANNEL")
+        .expect("CHANNEL");
+    assert_eq!(
+        out.warnings[0].offset,
+        Some(channel.data_offset as u64),
+        "points at CHANNEL"
     );
     let only = |plates: Vec<usize>| {
         forces::compute(
