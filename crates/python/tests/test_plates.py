@@ -106,3 +106,21 @@ def test_the_librarys_warnings_are_python_warnings(walk):
     # walking2's FORCE_PLATFORM:ZERO is [1, 0]: the baseline falls back to the first frames.
     with pytest.warns(UserWarning, match="ZERO"):
         walk.force_plates(baseline=True)
+
+
+def test_the_readmes_force_plate_example_prints_what_it_shows(corpus, tmp_path):
+    import re
+    import shutil
+    import sys
+
+    from conftest import REPO
+
+    section = (REPO / "README.md").read_text().split("## Force plates and OpenSim", 1)[1]
+    section = section.split("\n## ", 1)[0]
+    code, shown = re.findall(r"```python\n(.*?)```\n\n```text\n(.*?)```", section, re.S)[0]
+    shutil.copy(corpus / WALK, tmp_path / "walk.c3d")
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=tmp_path, check=True, capture_output=True, text=True
+    )
+    assert out.stdout == shown
+    assert "ZERO" in out.stderr, "the baseline's fallback is a warning"
