@@ -468,7 +468,7 @@ fn forces_json_lines() {
     assert_eq!(
         lines[0],
         serde_json::json!({"type": "forces_header", "plates": [1, 2], "rate": 400.0,
-            "samples_per_frame": 4, "units": "mm"})
+            "samples_per_frame": 4, "units": "mm", "warnings": []})
     );
     assert_eq!(lines.len(), 1 + 80);
     let mut nulls = 0;
@@ -536,6 +536,24 @@ fn a_bad_plate_is_a_warning_and_the_others_are_written() {
     let info: serde_json::Value = serde_json::from_str(&info).expect("JSON");
     assert!(info["force_plates"][1]["error"].is_string(), "{info}");
     assert!(info["force_plates"][0]["error"].is_null(), "{info}");
+    let listing = text(&run_code(&["info", s(&f)], 0).stdout);
+    assert!(
+        listing.contains(
+            "channels 7,8,9,10,11,13  600.0 × 400.0 mm  centre (900.0, 200.0, 0)  error: "
+        ),
+        "{listing}"
+    );
+    let o = run_code(&["export", s(&f), "--forces", "--json"], 0);
+    let header: serde_json::Value =
+        serde_json::from_str(text(&o.stdout).lines().next().expect("header")).expect("JSON");
+    assert_eq!(header["plates"], serde_json::json!([1]));
+    assert_eq!(header["warnings"][0]["code"], "force-plate", "{header}");
+    assert!(
+        header["warnings"][0]["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("CHANNEL")),
+        "{header}"
+    );
     let o = run_code(&["export", s(&f), "--forces", "--plates", "1,2"], 2);
     assert_eq!(text(&o.stderr).lines().count(), 1, "{}", text(&o.stderr));
     let all_bad = PlateSpec {

@@ -27,54 +27,36 @@ pub(super) fn run(
     let path = args.file.as_path();
     let forces = compute(file, args, path, err)?;
     let scale = if args.format.mot {
-        Some(super::mot::metres_per_unit(file, path, forces.as_ref())?)
+        Some(super::mot::metres_per_unit(path, &forces)?)
     } else {
         None
     };
     let mut sink = sink(out, args.output.as_deref(), args.force, &[path])?;
     let w = sink.writer();
-    match (forces.as_ref(), scale) {
-        (Some(forces), Some(scale)) => {
+    match scale {
+        Some(scale) => {
             let options = super::mot::MotOptions {
                 name: &super::output_name(args, "mot"),
                 metres_per_unit: scale,
                 y_up: args.y_up,
             };
-            super::mot::write(file, forces, &options, w)?;
+            super::mot::write(file, &forces, &options, w)?;
         }
-        (forces, _) if args.format.json => json(file, forces, w)?,
-        (forces, _) => csv(file, forces, w)?,
+        None if args.format.json => json(file, &forces, w)?,
+        None => csv(file, &forces, w)?,
     }
     sink.finish()?;
     Ok(0)
 }
 
-/// The plates' values over the frames asked for, their warnings printed; `None` (with a
-/// warning) for a file with no plates and no `--plates` list, which `--mot` refuses.
+/// The plates' values over the frames asked for, their warnings printed (a file with no
+/// plates has none and a warning; `--mot` refuses it).
 fn compute(
     file: &c3d::C3dFile<'_>,
     args: &ExportArgs,
     path: &Path,
     err: &mut dyn Write,
-) -> Result<Option<Forces>, CliError> {
-    if file.force_plates().is_empty() && args.plates.is_empty() {
-        if args.format.mot {
-            return Err(CliError::msg(format!(
-                "{}: the file has no force plates (FORCE_PLATFORM:USED is 0 or missing): \
-                 no MOT to write",
-                path.display()
-            )));
-        }
-        diag(
-            err,
-            format_args!(
-                "{}: warning: the file has no force plates (FORCE_PLATFORM:USED is 0 or \
-                 missing): no plate columns, no rows",
-                path.display()
-            ),
-        );
-        return Ok(None);
-    }
+) -> Result<Forces, CliError> {
     let frames = match args.frames {
         Some(range) => {
             let only = super::frame_indices(file, range, path)?;
@@ -91,10 +73,17 @@ fn compute(
     };
     let forces = c3d::forces::compute(file, &options)
         .map_err(|e| CliError::msg(format!("{}: {e}", path.display())))?;
+    if args.format.mot && forces.plates.is_empty() {
+        return Err(CliError::msg(format!(
+            "{}: the file has no force plates (FORCE_PLATFORM:USED is 0 or missing): no MOT \
+             to write",
+            path.display()
+        )));
+    }
     for w in &forces.warnings {
         diag(err, format_args!("{}: warning: {w}", path.display()));
     }
-    Ok(Some(forces))
+    Ok(forces)
 }
 
 /// The number of samples each plate has (all have the same).
@@ -114,12 +103,8 @@ pub(super) fn sample_at(file: &c3d::C3dFile<'_>, forces: &Forces, i: usize) -> (
 }
 
 /// The CSV: `frame,sample,time`, then `FPn_Fx … FPn_Tz` for each plate.
-fn csv(
-    file: &c3d::C3dFile<'_>,
-    forces: Option<&Forces>,
-    w: &mut dyn Write,
-) -> Result<(), CliError> {
-    let plates = forces.map_or(&[][..], |f| &f.plates);
+fn csv(file: &c3d::C3dFile<'_>, forces: &Forces, w: &mut dyn Write) -> Result<(), CliError> {
+    let plates = &forces.plates;
     let mut header = vec!["frame".to_string(), "sample".into(), "time".into()];
     for p in plates {
         let n = p.plate.number;
@@ -128,9 +113,6 @@ fn csv(
         }
     }
     csv_header(w, &header)?;
-    let Some(forces) = forces else {
-        return Ok(());
-    };
     let mut row = Rows::new();
     for i in 0..sample_count(forces) {
         let (frame, sample, time) = sample_at(file, forces, i);
@@ -163,7 +145,8 @@ fn csv(
     Ok(())
 }
 
-/// The JSON Lines header: the plates written, the analog rate, POINT:UNITS.
+/// The JSON Lines header: the plates written, the analog rate, POINT:UNITS, and the
+/// plates' warnings (`force-plate` for each bad plate …) as `info --json` gives warnings.
 #[derive(serde::Serialize)]
 #[serde(tag = "type", rename = "forces_header")]
 struct Header<'a> {
@@ -171,6 +154,7 @@ struct Header<'a> {
     rate: f64,
     samples_per_frame: usize,
     units: &'a str,
+    warnings: Vec<crate::cmd::info::WarningInfo>,
 }
 
 /// One sample line's schema; the lines are written by hand ([`sample_json`]), and the tests
@@ -197,26 +181,20 @@ struct PlateSample {
 }
 
 /// JSON Lines: the header, then one line per sample.
-fn json(
-    file: &c3d::C3dFile<'_>,
-    forces: Option<&Forces>,
-    w: &mut dyn Write,
-) -> Result<(), CliError> {
+fn json(file: &c3d::C3dFile<'_>, forces: &Forces, w: &mut dyn Write) -> Result<(), CliError> {
     let header = Header {
-        plates: forces.map_or_else(Vec::new, |f| {
-            f.plates.iter().map(|p| p.plate.number).collect()
-        }),
-        rate: forces.map_or(file.analog_info().rate, |f| f.rate),
-        samples_per_frame: forces.map_or(file.analog_info().samples_per_frame, |f| {
-            f.samples_per_frame
-        }),
-        units: forces.map_or(&file.point_info().units, |f| &f.units),
+        plates: forces.plates.iter().map(|p| p.plate.number).collect(),
+        rate: forces.rate,
+        samples_per_frame: forces.samples_per_frame,
+        units: &forces.units,
+        warnings: forces
+            .warnings
+            .iter()
+            .map(crate::cmd::info::WarningInfo::of_file)
+            .collect(),
     };
     serde_json::to_writer(&mut *w, &header)?;
     w.write_all(b"\n")?;
-    let Some(forces) = forces else {
-        return Ok(());
-    };
     let mut row = Rows::new();
     for i in 0..sample_count(forces) {
         let (frame, sample, time) = sample_at(file, forces, i);

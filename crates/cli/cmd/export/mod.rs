@@ -120,7 +120,7 @@ pub(crate) fn mot_file(
     let name = file_name(how.target);
     let options = mot::MotOptions {
         name: &name,
-        metres_per_unit: mot::metres_per_unit(file, how.input, Some(&forces))?,
+        metres_per_unit: mot::metres_per_unit(how.input, &forces)?,
         y_up: false,
     };
     let mut out = crate::output::AtomicFile::create(how.target, how.force, &[how.input])?;

@@ -37,12 +37,8 @@ pub(super) struct MotOptions<'a> {
 
 /// Metres per POINT:UNITS: mm, cm and m (or those words spelt out) convert; any other unit is
 /// an error that names it, since OpenSim needs metres and a guess would scale every COP.
-pub(super) fn metres_per_unit(
-    file: &c3d::C3dFile<'_>,
-    path: &Path,
-    forces: Option<&Forces>,
-) -> Result<f64, CliError> {
-    let units = forces.map_or(file.point_info().units.as_str(), |f| f.units.as_str());
+pub(super) fn metres_per_unit(path: &Path, forces: &Forces) -> Result<f64, CliError> {
+    let units = forces.units.as_str();
     let scale = match units.trim().to_ascii_lowercase().as_str() {
         "mm" | "millimeter" | "millimeters" | "millimetre" | "millimetres" => 1e-3,
         "cm" | "centimeter" | "centimeters" | "centimetre" | "centimetres" => 1e-2,
