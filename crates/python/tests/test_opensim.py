@@ -14,6 +14,9 @@ opensim = pytest.importorskip(
     "opensim", reason="OpenSim's Python package is not installed (pip install opensim==4.6)"
 )
 
+# OpenSim logs to ./opensim.log unless told not to: no file left in the checkout.
+opensim.Logger.removeFileSink()
+
 WALK = "opensim-walking2.c3d"
 
 
