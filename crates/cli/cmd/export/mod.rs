@@ -1,4 +1,5 @@
-//! `c3dcut export`: points or analog channels as CSV or JSON Lines.
+//! `c3dcut export`: points or analog channels as CSV or JSON Lines (here), force plates
+//! (`forces`), and OpenSim's TRC (`trc`) and MOT (`mot`) files.
 
 use std::io::Write;
 
@@ -119,7 +120,7 @@ pub(crate) fn mot_file(
     let name = file_name(how.target);
     let options = mot::MotOptions {
         name: &name,
-        metres_per_unit: mot::metres_per_unit(file, how.input, Some(&forces))?,
+        metres_per_unit: mot::metres_per_unit(how.input, &forces)?,
         y_up: false,
     };
     let mut out = crate::output::AtomicFile::create(how.target, how.force, &[how.input])?;
