@@ -364,27 +364,27 @@ fn belt(feet: &Feet, heel: &[Vec<f64>; 3], vh: &[Vec<f64>; 3]) -> [f64; 3] {
 }
 
 /// The interior local extremes of `x` (maxima; minima of `-x` through `sign`) that stand out:
-/// the highest within ±0.15 s and at least a quarter of the signal's range above the lowest
-/// within ±0.4 s. Fractional positions are not needed: they only anchor the search.
+/// the highest within ±0.15 s and at least a quarter of the signal's range (5th to 95th
+/// percentile) above the lowest within ±0.4 s. Fractional positions are not needed: they only anchor the search.
 fn extremes(x: &[f64], sign: f64, rate: f64) -> Vec<usize> {
     let n = x.len();
     let y: Vec<f64> = x.iter().map(|v| sign * v).collect();
-    let (lo, hi) = y
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
-            (l.min(v), h.max(v))
-        });
+    // The signal's range, robust to a glitch: from its 5th to its 95th percentile.
+    let mut sorted = y.clone();
+    sorted.sort_by(f64::total_cmp);
+    let (lo, hi) = (sorted[n / 20], sorted[n - 1 - n / 20]);
     let (near, far) = ((0.15 * rate) as usize, (0.4 * rate) as usize);
     (1..n.saturating_sub(1))
+        .filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1])
         .filter(|&i| {
             let a = i.saturating_sub(near);
             let b = (i + near + 1).min(n);
+            y[i..b].iter().all(|&v| v <= y[i]) && y[a..i].iter().all(|&v| v < y[i])
+        })
+        .filter(|&i| {
             let (fa, fb) = (i.saturating_sub(far), (i + far + 1).min(n));
             let lowest = y[fa..fb].iter().copied().fold(f64::INFINITY, f64::min);
-            y[i] > y[i - 1]
-                && y[i..b].iter().all(|&v| v <= y[i])
-                && y[a..i].iter().all(|&v| v < y[i])
-                && y[i] - lowest >= 0.25 * (hi - lo)
+            y[i] - lowest >= 0.25 * (hi - lo)
         })
         .collect()
 }
