@@ -296,9 +296,9 @@ fn more_than_255_events_are_refused_suggesting_frames() {
     assert!(String::from_utf8_lossy(&r.stdout).contains("Finish"));
 }
 
-/// EVENT groups that are not as they should be, made with the Editor from the sample.
-fn mutants() -> Vec<(String, Vec<u8>)> {
-    let data = std::fs::read(sample_path()).unwrap();
+/// EVENT groups that are not as they should be, made with the Editor from the file at `path`.
+fn mutants(path: &Path) -> Vec<(String, Vec<u8>)> {
+    let data = std::fs::read(path).unwrap();
     let f = C3dFile::parse(&data).unwrap();
     let cases: Vec<(&str, &str, Value)> = vec![
         ("USED", "used-huge", Value::int16(i16::MAX)),
@@ -357,7 +357,7 @@ fn mutants() -> Vec<(String, Vec<u8>)> {
 fn event_mutants_give_no_panic_and_no_hang() {
     let dir = TempDir::new("events-mutants");
     let started = std::time::Instant::now();
-    for (tag, bytes) in mutants() {
+    for (tag, bytes) in mutants(&sample_path()) {
         let path = dir.path(&format!("{tag}.c3d"));
         std::fs::write(&path, &bytes).unwrap();
         let out = dir.path(&format!("{tag}-out.c3d"));
