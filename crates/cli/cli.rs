@@ -120,9 +120,10 @@ Examples:
   c3dcut events row.c3d -m LFIN -r ERGO --label Catch --finish Finish -o row_events.c3d
       each stroke's catch and finish as events
 
-Markers tried by default (the first match wins; any `Subject:` prefix is forgiven): the heel
-LHEE, LCAL, L.Heel, L.Heel.Bottom, L_FCC; the toe LTOE, LMT2, L.MT1, L_FM1 (R… likewise); the
-pelvis SACR, VSAC, else the mean of LPSI/RPSI (L_IPS/R_IPS).
+Markers tried by default (the first match wins; any `Subject:` prefix is forgiven; the right
+side's start with R): the heel LHEE, LCAL, L.Heel, L.Heel.Bottom, L_FCC, L_HEEL, LHEEL; the toe
+LTOE, LMT2, L.MT1, L_FM1, LMT1, L.MT2, L.Toe, L_TOE; the pelvis SACR, VSAC, SACRUM, S1, else the
+mean of LPSI+RPSI, LPSIS+RPSIS, L.PSIS+R.PSIS or L_IPS+R_IPS.
 
 Exit status: 0 events found (and written); 1 none found; 2 an error: a missing marker or,
 with --from plates, no force plate (the message names the flag to pass), more than 255 events
@@ -603,6 +604,16 @@ mod tests {
         );
         assert!(parse_range("20..10").is_err());
         assert!(parse_range("ten").is_err());
+    }
+
+    #[test]
+    fn the_events_help_lists_the_names_the_detector_tries() {
+        use c3d_cut::events::detect::{HEEL_NAMES, PELVIS_NAMES, PELVIS_PAIRS, TOE_NAMES};
+        let pairs = PELVIS_PAIRS.map(|[l, r]| format!("{l}+{r}"));
+        let names = HEEL_NAMES.iter().chain(&TOE_NAMES).chain(&PELVIS_NAMES);
+        for name in names.map(|n| n.to_string()).chain(pairs) {
+            assert!(EVENTS_AFTER_HELP.contains(&name), "{name}");
+        }
     }
 
     #[test]
