@@ -382,29 +382,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if plates {
         add_plates(&mut model);
     }
-    let file = std::fs::File::create(&out)?;
-    let mut w = std::io::BufWriter::new(file);
-    c3d::write::to_writer(
-        &mut w,
-        &model,
-        &WriteOptions::new(Processor::Intel, Storage::Float32),
-    )?;
-    std::io::Write::flush(&mut w)?;
+    save(&out, &model)?;
     let described = if plates { ", 2 force plates" } else { "" };
     eprintln!("wrote {out} ({frames} frames{described})");
     Ok(())
 }
 
-/// `--gait`: writes [`gait_trial`] to `out`.
-fn write_gait(out: &str, frames: usize) -> Result<(), Box<dyn std::error::Error>> {
-    let model = gait_trial(frames);
+/// Writes `model` to `out` as Intel float32.
+fn save(out: &str, model: &C3d) -> Result<(), Box<dyn std::error::Error>> {
     let mut w = std::io::BufWriter::new(std::fs::File::create(out)?);
     c3d::write::to_writer(
         &mut w,
-        &model,
+        model,
         &WriteOptions::new(Processor::Intel, Storage::Float32),
     )?;
     std::io::Write::flush(&mut w)?;
+    Ok(())
+}
+
+/// `--gait`: writes [`gait_trial`] to `out`.
+fn write_gait(out: &str, frames: usize) -> Result<(), Box<dyn std::error::Error>> {
+    save(out, &gait_trial(frames))?;
     eprintln!("wrote {out} ({frames} frames of treadmill walking at 200 Hz, 2 force plates)");
     Ok(())
 }

@@ -37,10 +37,9 @@ fn info_events(path: &Path) -> Vec<(String, String, String, i64)> {
         .collect()
 }
 
-#[test]
-fn the_written_catches_cut_the_same_frames() {
-    let dir = TempDir::new("events-catch");
-    let out = dir.path("row.c3d");
+/// The sample with its strokes' catches and finishes written by `events -m LFIN -r ERGO
+/// --label Catch --finish Finish --replace`, into `out`; the run's output.
+fn write_catches(out: &Path) -> std::process::Output {
     let sample = sample_path();
     let r = run(&[
         "events",
@@ -55,9 +54,18 @@ fn the_written_catches_cut_the_same_frames() {
         "Finish",
         "--replace",
         "-o",
-        s(&out),
+        s(out),
     ]);
     assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    r
+}
+
+#[test]
+fn the_written_catches_cut_the_same_frames() {
+    let dir = TempDir::new("events-catch");
+    let out = dir.path("row.c3d");
+    let sample = sample_path();
+    let r = write_catches(&out);
     let err = stderr(&r);
     assert!(
         err.contains(&format!(
@@ -427,23 +435,7 @@ fn svg_texts(svg: &str) -> Vec<String> {
 fn the_plot_marks_each_event_where_the_report_says() {
     let dir = TempDir::new("events-plot");
     let written = dir.path("row.c3d");
-    let sample = sample_path();
-    let r = run(&[
-        "events",
-        s(&sample),
-        "-m",
-        "LFIN",
-        "-r",
-        "ERGO",
-        "--label",
-        "Catch",
-        "--finish",
-        "Finish",
-        "--replace",
-        "-o",
-        s(&written),
-    ]);
-    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    write_catches(&written);
     let plot = dir.path("row.svg");
     let r = run(&[
         "cut",
