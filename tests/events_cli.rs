@@ -355,9 +355,12 @@ fn mutants(path: &Path) -> Vec<(String, Vec<u8>)> {
     let mut out = Vec::new();
     for (name, tag, value) in cases {
         let mut e = Editor::new(&f);
-        e.set_parameter("EVENT", name, value).unwrap();
-        out.push((tag.to_string(), e.to_vec().unwrap()));
+        // A value the file's encoding cannot hold (a NaN in a DEC file) makes no mutant.
+        if e.set_parameter("EVENT", name, value).is_ok() {
+            out.push((tag.to_string(), e.to_vec().unwrap()));
+        }
     }
+    assert!(out.len() >= 10, "{} mutants", out.len());
     out
 }
 
@@ -419,6 +422,37 @@ fn event_mutants_give_no_panic_and_no_hang() {
         "took {:?}",
         started.elapsed()
     );
+}
+
+/// The same mutants of a gait file with plates and foot markers: detection, kept-existing
+/// against the damaged group, and writing over it.
+#[test]
+fn event_mutants_of_a_gait_file_give_no_panic() {
+    crate::util::require_corpus!();
+    let dir = TempDir::new("events-gait-mutants");
+    let source = crate::util::corpus_file("btkdata-MAC_Gait.c3d");
+    let mut written = 0;
+    for (tag, bytes) in mutants(&source) {
+        let path = dir.path(&format!("{tag}.c3d"));
+        std::fs::write(&path, &bytes).unwrap();
+        let out = dir.path("out.c3d");
+        for extra in [&[][..], &["--replace"][..]] {
+            let mut a = vec!["events", s(&path), "-o", s(&out), "--force"];
+            a.extend_from_slice(extra);
+            let r = run(&a);
+            assert!(
+                matches!(r.status.code(), Some(0 | 2)),
+                "{tag}: {}",
+                stderr(&r)
+            );
+            if r.status.code() == Some(0) {
+                let back = std::fs::read(&out).unwrap();
+                C3dFile::parse(&back).unwrap_or_else(|e| panic!("{tag}: {e}"));
+                written += 1;
+            }
+        }
+    }
+    assert!(written > 0);
 }
 
 /// The texts of an SVG document, trimmed.
