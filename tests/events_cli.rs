@@ -37,10 +37,9 @@ fn info_events(path: &Path) -> Vec<(String, String, String, i64)> {
         .collect()
 }
 
-#[test]
-fn the_written_catches_cut_the_same_frames() {
-    let dir = TempDir::new("events-catch");
-    let out = dir.path("row.c3d");
+/// The sample with its strokes' catches and finishes written by `events -m LFIN -r ERGO
+/// --label Catch --finish Finish --replace`, into `out`; the run's output.
+fn write_catches(out: &Path) -> std::process::Output {
     let sample = sample_path();
     let r = run(&[
         "events",
@@ -55,9 +54,18 @@ fn the_written_catches_cut_the_same_frames() {
         "Finish",
         "--replace",
         "-o",
-        s(&out),
+        s(out),
     ]);
     assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    r
+}
+
+#[test]
+fn the_written_catches_cut_the_same_frames() {
+    let dir = TempDir::new("events-catch");
+    let out = dir.path("row.c3d");
+    let sample = sample_path();
+    let r = write_catches(&out);
     let err = stderr(&r);
     assert!(
         err.contains(&format!(
@@ -296,9 +304,9 @@ fn more_than_255_events_are_refused_suggesting_frames() {
     assert!(String::from_utf8_lossy(&r.stdout).contains("Finish"));
 }
 
-/// EVENT groups that are not as they should be, made with the Editor from the sample.
-fn mutants() -> Vec<(String, Vec<u8>)> {
-    let data = std::fs::read(sample_path()).unwrap();
+/// EVENT groups that are not as they should be, made with the Editor from the file at `path`.
+fn mutants(path: &Path) -> Vec<(String, Vec<u8>)> {
+    let data = std::fs::read(path).unwrap();
     let f = C3dFile::parse(&data).unwrap();
     let cases: Vec<(&str, &str, Value)> = vec![
         ("USED", "used-huge", Value::int16(i16::MAX)),
@@ -347,9 +355,12 @@ fn mutants() -> Vec<(String, Vec<u8>)> {
     let mut out = Vec::new();
     for (name, tag, value) in cases {
         let mut e = Editor::new(&f);
-        e.set_parameter("EVENT", name, value).unwrap();
-        out.push((tag.to_string(), e.to_vec().unwrap()));
+        // A value the file's encoding cannot hold (a NaN in a DEC file) makes no mutant.
+        if e.set_parameter("EVENT", name, value).is_ok() {
+            out.push((tag.to_string(), e.to_vec().unwrap()));
+        }
     }
+    assert!(out.len() >= 10, "{} mutants", out.len());
     out
 }
 
@@ -357,7 +368,7 @@ fn mutants() -> Vec<(String, Vec<u8>)> {
 fn event_mutants_give_no_panic_and_no_hang() {
     let dir = TempDir::new("events-mutants");
     let started = std::time::Instant::now();
-    for (tag, bytes) in mutants() {
+    for (tag, bytes) in mutants(&sample_path()) {
         let path = dir.path(&format!("{tag}.c3d"));
         std::fs::write(&path, &bytes).unwrap();
         let out = dir.path(&format!("{tag}-out.c3d"));
@@ -413,6 +424,37 @@ fn event_mutants_give_no_panic_and_no_hang() {
     );
 }
 
+/// The same mutants of a gait file with plates and foot markers: detection, kept-existing
+/// against the damaged group, and writing over it.
+#[test]
+fn event_mutants_of_a_gait_file_give_no_panic() {
+    crate::util::require_corpus!();
+    let dir = TempDir::new("events-gait-mutants");
+    let source = crate::util::corpus_file("btkdata-MAC_Gait.c3d");
+    let mut written = 0;
+    for (tag, bytes) in mutants(&source) {
+        let path = dir.path(&format!("{tag}.c3d"));
+        std::fs::write(&path, &bytes).unwrap();
+        let out = dir.path("out.c3d");
+        for extra in [&[][..], &["--replace"][..]] {
+            let mut a = vec!["events", s(&path), "-o", s(&out), "--force"];
+            a.extend_from_slice(extra);
+            let r = run(&a);
+            assert!(
+                matches!(r.status.code(), Some(0 | 2)),
+                "{tag}: {}",
+                stderr(&r)
+            );
+            if r.status.code() == Some(0) {
+                let back = std::fs::read(&out).unwrap();
+                C3dFile::parse(&back).unwrap_or_else(|e| panic!("{tag}: {e}"));
+                written += 1;
+            }
+        }
+    }
+    assert!(written > 0);
+}
+
 /// The texts of an SVG document, trimmed.
 fn svg_texts(svg: &str) -> Vec<String> {
     let doc = roxmltree::Document::parse(svg).expect("valid SVG");
@@ -427,23 +469,7 @@ fn svg_texts(svg: &str) -> Vec<String> {
 fn the_plot_marks_each_event_where_the_report_says() {
     let dir = TempDir::new("events-plot");
     let written = dir.path("row.c3d");
-    let sample = sample_path();
-    let r = run(&[
-        "events",
-        s(&sample),
-        "-m",
-        "LFIN",
-        "-r",
-        "ERGO",
-        "--label",
-        "Catch",
-        "--finish",
-        "Finish",
-        "--replace",
-        "-o",
-        s(&written),
-    ]);
-    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    write_catches(&written);
     let plot = dir.path("row.svg");
     let r = run(&[
         "cut",
