@@ -194,14 +194,16 @@ fn named_by_hand(options: &GaitOptions) -> bool {
 /// The marker events that no plate event stands for: those within [`SAME_EVENT_S`] of a plate
 /// event of the same side and label are dropped.
 fn merge_markers(markers: &[Found], plate: &[Found]) -> Vec<Found> {
+    let mut plate: Vec<&Found> = plate.iter().collect();
+    plate.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
     markers
         .iter()
         .filter(|m| {
-            !plate.iter().any(|p| {
-                p.strike == m.strike
-                    && p.side == m.side
-                    && (p.time_s - m.time_s).abs() <= SAME_EVENT_S
-            })
+            let from = plate.partition_point(|p| p.time_s < m.time_s - SAME_EVENT_S);
+            !plate[from..]
+                .iter()
+                .take_while(|p| p.time_s <= m.time_s + SAME_EVENT_S)
+                .any(|p| p.strike == m.strike && p.side == m.side)
         })
         .copied()
         .collect()

@@ -83,6 +83,9 @@ pub(crate) struct Feet {
     pub pelvis: Vec<Option<V3>>,
     /// The vertical axis (0, 1 or 2) and its sign (+1 when up is +axis).
     pub up: (usize, f64),
+    /// Each side's heel and toe ground level: the marker's height's 5th percentile over the
+    /// window (`-inf` when it is never tracked).
+    pub ground: [[f64; 2]; 2],
 }
 
 /// Metres per POINT:UNITS unit.
@@ -130,25 +133,19 @@ impl Feet {
             toe: tracks[2 * s + 1].clone(),
         });
         let up = up_axis(&pelvis, &feet);
+        let ground = [0, 1].map(|s| [&feet[s].heel, &feet[s].toe].map(|t| ground(t, up)));
         Ok(Feet {
             window: *window,
             feet,
             pelvis,
             up,
+            ground,
         })
     }
 
     /// Height along the up axis.
     pub fn height(&self, p: V3) -> f64 {
         self.up.1 * p[self.up.0]
-    }
-
-    /// A marker's ground level: its height's 5th percentile over the window (`-inf` when it
-    /// is never tracked).
-    pub fn ground(&self, track: &[Option<V3>]) -> f64 {
-        let mut h: Vec<f64> = track.iter().flatten().map(|&p| self.height(p)).collect();
-        h.sort_by(f64::total_cmp);
-        h.get(h.len() / 20).copied().unwrap_or(f64::NEG_INFINITY)
     }
 
     /// The two horizontal axes.
@@ -171,6 +168,22 @@ pub(crate) fn mean(v: &[V3]) -> V3 {
         }
     }
     m
+}
+
+/// A marker's height's 5th percentile over the window (`-inf` when it is never tracked).
+fn ground(track: &[Option<V3>], up: (usize, f64)) -> f64 {
+    let mut h: Vec<f64> = track.iter().flatten().map(|p| up.1 * p[up.0]).collect();
+    quantile(&mut h, 0.05).unwrap_or(f64::NEG_INFINITY)
+}
+
+/// The `q`-quantile of `v` (the element of rank ⌊q × (n − 1)⌋, reordering `v` in linear
+/// time); `None` when `v` is empty.
+pub(crate) fn quantile(v: &mut [f64], q: f64) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    let k = ((v.len() - 1) as f64 * q.clamp(0.0, 1.0)) as usize;
+    Some(*v.select_nth_unstable_by(k, f64::total_cmp).1)
 }
 
 /// The vertical axis: the one along which the pelvis is farthest from the heels, on average

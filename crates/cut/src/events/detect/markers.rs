@@ -25,7 +25,7 @@
 
 use motion_phases::filter::Butterworth;
 
-use super::feet::{Feet, V3};
+use super::feet::{quantile, Feet, V3};
 use super::Found;
 use crate::report::CutWarning;
 
@@ -124,7 +124,7 @@ pub(crate) fn detect(feet: &Feet) -> Stance {
             to.iter().map(|&x| time(x)).collect(),
         );
         for &t in &hs_t {
-            if let Some(&off) = to_t.iter().find(|&&o| o > t) {
+            if let Some(&off) = to_t.get(to_t.partition_point(|&o| o <= t)) {
                 out.stances[*side].push((t, off));
             }
         }
@@ -139,6 +139,9 @@ pub(crate) fn detect(feet: &Feet) -> Stance {
         out.events.extend(hs_t.iter().map(event(true)));
         out.events.extend(to_t.iter().map(event(false)));
     }
+    for st in &mut out.stances {
+        st.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
     out
 }
 
@@ -148,7 +151,8 @@ fn classify(stretches: &[(usize, Stretch)], strikes: &[Vec<f64>], offs: &[Vec<f6
     let mut duty = Vec::new();
     for (hs, to) in strikes.iter().zip(offs) {
         for w in hs.windows(2) {
-            if let Some(&o) = to.iter().find(|&&o| o > w[0] && o < w[1]) {
+            let next = to.get(to.partition_point(|&o| o <= w[0]));
+            if let Some(&o) = next.filter(|&&o| o < w[1]) {
                 duty.push((o - w[0]) / (w[1] - w[0]));
             }
         }
@@ -298,8 +302,7 @@ fn direction(
     };
     let (v0, v1) = (smooth(&vp[h0]), smooth(&vp[h1]));
     let mut speeds: Vec<f64> = (0..n).map(|i| v0[i].hypot(v1[i])).collect();
-    speeds.sort_by(f64::total_cmp);
-    if speeds[n / 2] >= TREADMILL_SPEED {
+    if quantile(&mut speeds, 0.5).unwrap_or(0.0) >= TREADMILL_SPEED {
         let dir = (0..n)
             .map(|i| {
                 let s = v0[i].hypot(v1[i]).max(1e-9);
@@ -348,17 +351,14 @@ fn swing_axis(feet: &Feet, heel: &[Vec<f64>; 3], pelvis: &[Vec<f64>; 3]) -> [f64
 /// its lowest fifth.
 fn belt(feet: &Feet, heel: &[Vec<f64>; 3], vh: &[Vec<f64>; 3]) -> [f64; 3] {
     let height: Vec<f64> = heel[feet.up.0].iter().map(|z| feet.up.1 * z).collect();
-    let mut sorted = height.clone();
-    sorted.sort_by(f64::total_cmp);
-    let low = sorted[sorted.len() / 5];
+    let low = quantile(&mut height.clone(), 0.2).unwrap_or(f64::INFINITY);
     let mut out = [0.0; 3];
     for k in feet.horizontal() {
         let mut v: Vec<f64> = (0..height.len())
             .filter(|&i| height[i] <= low)
             .map(|i| vh[k][i])
             .collect();
-        v.sort_by(f64::total_cmp);
-        out[k] = v.get(v.len() / 2).copied().unwrap_or(0.0);
+        out[k] = quantile(&mut v, 0.5).unwrap_or(0.0);
     }
     out
 }
@@ -371,8 +371,8 @@ fn extremes(x: &[f64], sign: f64, rate: f64) -> Vec<usize> {
     let y: Vec<f64> = x.iter().map(|v| sign * v).collect();
     // The signal's range, robust to a glitch: from its 5th to its 95th percentile.
     let mut sorted = y.clone();
-    sorted.sort_by(f64::total_cmp);
-    let (lo, hi) = (sorted[n / 20], sorted[n - 1 - n / 20]);
+    let lo = quantile(&mut sorted, 0.05).unwrap_or(0.0);
+    let hi = quantile(&mut sorted, 0.95).unwrap_or(0.0);
     let (near, far) = ((0.15 * rate) as usize, (0.4 * rate) as usize);
     (1..n.saturating_sub(1))
         .filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1])

@@ -89,24 +89,26 @@ pub(crate) fn contacts(
     let scale = super::feet::metres(&forces.units);
     let clock = file.clock();
     let t0 = clock.sample_time(forces.first_frame, 0, forces.samples_per_frame, forces.rate);
+    let (rate, threshold) = (forces.rate, options.threshold_n);
     let plates: Vec<Plate> = forces
         .plates
-        .iter()
+        .into_iter()
         .map(|p| {
-            let (magnitude, w) =
-                magnitude(&p.force, forces.rate, options.threshold_n, p.plate.number);
+            let (magnitude, w) = magnitude(&p.force, rate, threshold, p.plate.number);
             warnings.extend(w);
+            // The COPs are taken over, not copied: an hour of two plates at 1000 Hz is
+            // 230 MB of them.
+            let mut cop = p.cop;
+            for c in cop.iter_mut().flatten() {
+                *c = c.map(|x| x * scale);
+            }
             Plate {
                 number: p.plate.number,
                 corners: p.plate.corners.map(|c| c.map(|v| v * scale)),
                 magnitude,
-                cop: p
-                    .cop
-                    .iter()
-                    .map(|c| c.map(|v| v.map(|x| x * scale)))
-                    .collect(),
+                cop,
                 t0,
-                rate: forces.rate,
+                rate,
             }
         })
         .collect();
@@ -454,25 +456,33 @@ fn refuse(
         plate.t0 + b as f64 / plate.rate,
     );
     let other = &feet.feet[1 - s];
-    let ground = [&other.heel, &other.toe].map(|t| feet.ground(t));
+    let ground = feet.ground[1 - s];
     let both = stance.is_some_and(|st| {
-        st.stances[1 - s].iter().any(|&(x, y)| {
-            let (lo, hi) = (x.max(ta), y.min(tb));
-            let frame = |t: f64| feet.window.index(t) - feet.window.start as f64;
-            let (fa, fb) = (
-                frame(lo).ceil().max(0.0) as usize,
-                frame(hi).floor().max(0.0) as usize,
-            );
-            let standing = |f: usize| {
-                [&other.heel, &other.toe].iter().zip(ground).any(|(t, g)| {
-                    at(t, f as f64).is_some_and(|p| {
-                        feet.height(p) <= g + LOW_M && inside(&plate.corners, axes, p, GROW)
+        // The other side's stances are in time order: only those that end after this
+        // contact's start and start before its end can overlap it.
+        let theirs = &st.stances[1 - s];
+        let first = theirs.partition_point(|&(_, y)| y < ta);
+        theirs[first..]
+            .iter()
+            .take_while(|&&(x, _)| x < tb)
+            .any(|&(x, y)| {
+                let (lo, hi) = (x.max(ta), y.min(tb));
+                let frame = |t: f64| feet.window.index(t) - feet.window.start as f64;
+                let (fa, fb) = (
+                    frame(lo).ceil().max(0.0) as usize,
+                    frame(hi).floor().max(0.0) as usize,
+                );
+                let standing = |f: usize| {
+                    [&other.heel, &other.toe].iter().zip(ground).any(|(t, g)| {
+                        at(t, f as f64).is_some_and(|p| {
+                            feet.height(p) <= g + LOW_M && inside(&plate.corners, axes, p, GROW)
+                        })
                     })
-                })
-            };
-            hi > lo
-                && (fa..=fb).filter(|&f| standing(f)).count() as f64 / feet.window.rate >= OVERLAP_S
-        })
+                };
+                hi > lo
+                    && (fa..=fb).filter(|&f| standing(f)).count() as f64 / feet.window.rate
+                        >= OVERLAP_S
+            })
     });
     let sides = ["left", "right"];
     if both {
