@@ -176,6 +176,26 @@ fn a_treadmill_walk_and_run() {
     };
     let (bytes, truth) = trial(&walk);
     check(&bytes, &truth, 0.040, 0.9, (0.5, 9.5), f64::INFINITY);
+    // --frames 301..700: only events inside those frames (3.0 s to 7.0 s), the same ones.
+    let file = C3dFile::parse(&bytes).expect("parses");
+    let all = gait(&file, &GaitOptions::default())
+        .expect("detects")
+        .events;
+    let part = GaitOptions {
+        frames: Some(301..=700),
+        ..GaitOptions::default()
+    };
+    let some = gait(&file, &part).expect("detects").events;
+    assert!(
+        !some.is_empty() && some.iter().all(|e| (301..=700).contains(&e.frame)),
+        "{some:?}"
+    );
+    for e in &some {
+        let same = all.iter().any(|a| {
+            a.label == e.label && a.context == e.context && (a.time_s - e.time_s).abs() < 0.01
+        });
+        assert!(same, "{e:?} is not found in the whole file");
+    }
     let run = Gait {
         stride: 0.7,
         duty: 0.35,
