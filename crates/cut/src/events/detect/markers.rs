@@ -12,7 +12,8 @@
 //!    median horizontal velocity while it is low;
 //! 4. each stride is found as Zeni et al. (2008) find it: the heel's forward extreme against
 //!    the pelvis (strike) and the toe's backward extreme (off);
-//! 5. the strike is where the heel's speed over the ground falls below `STRIKE_K` × the gait's
+//! 5. the strike is where the foot's speed over the ground (the lower of the heel's and the
+//!    toe's: a forefoot strike is timed by its toe) falls below `STRIKE_K` × the gait's
 //!    speed (the heel's mean speed over the ground), after the heel's extreme — Ghoussayni et
 //!    al. (2004) and O'Connor et al. (2007) time contact from the foot's velocity; scaling the
 //!    threshold by the speed makes one rule serve walking and running;
@@ -399,11 +400,20 @@ fn crossing(x: &[f64], j: usize, level: f64) -> f64 {
     }
 }
 
-/// The strikes (fractional indices into the stretch): the first fall of the heel's speed
-/// through the threshold after each forward extreme of the heel.
+/// The strikes (fractional indices into the stretch): the first fall of the foot's speed
+/// (the lower of the heel's and the toe's) through the threshold after each forward extreme
+/// of the heel.
 fn strikes(s: &Stretch) -> Vec<f64> {
     let level = STRIKE_K * s.speed;
-    let x = &s.heel_speed;
+    // The foot lands with whichever of its heel and forefoot comes down first: a forefoot
+    // strike's heel keeps moving after the contact, its toe does not.
+    let x: Vec<f64> = s
+        .heel_speed
+        .iter()
+        .zip(&s.toe_speed)
+        .map(|(h, t)| h.min(*t))
+        .collect();
+    let x = &x;
     let r = s.rate;
     extremes(&s.heel_ahead, 1.0, r)
         .into_iter()
