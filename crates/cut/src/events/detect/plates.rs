@@ -79,12 +79,22 @@ pub(crate) fn contacts(
         cop_threshold: CopThreshold::Newtons(options.threshold_n),
         ..ForceOptions::default()
     };
-    let forces = forces::compute(file, &asked).map_err(|e| e.to_string())?;
-    for w in &forces.warnings {
-        warnings.push(warning(w.code.as_str(), w.message.clone()));
-    }
+    let forces = match forces::compute(file, &asked) {
+        Ok(f) => f,
+        Err(e) => {
+            // Plates the file describes but that cannot be computed: said, not silent.
+            warnings.push(warning(
+                "force-plate",
+                format!("the force plates are not used: {e}"),
+            ));
+            return Err(e.to_string());
+        }
+    };
     if forces.plates.is_empty() {
         return Err("the file has no force plates (FORCE_PLATFORM:USED is 0)".into());
+    }
+    for w in &forces.warnings {
+        warnings.push(warning(w.code.as_str(), w.message.clone()));
     }
     let scale = super::feet::metres(&forces.units);
     let clock = file.clock();

@@ -115,7 +115,9 @@ fn check(bytes: &[u8], truth: &[Truth], tolerance: f64, share: f64, span: (f64, 
         source: Source::Markers,
         ..GaitOptions::default()
     };
-    let found = gait(&file, &options).expect("detects").events;
+    let detection = gait(&file, &options).expect("detects");
+    assert!(detection.warnings.is_empty(), "{:?}", detection.warnings);
+    let found = detection.events;
     let clock = file.clock();
     let t0 = clock.time(file.first_frame());
     let near = |e: &super::DetectedEvent, t: &Truth| {
@@ -178,9 +180,10 @@ fn a_treadmill_walk_and_run() {
     check(&bytes, &truth, 0.040, 0.9, (0.5, 9.5), f64::INFINITY);
     // --frames 301..700: only events inside those frames (3.0 s to 7.0 s), the same ones.
     let file = C3dFile::parse(&bytes).expect("parses");
-    let all = gait(&file, &GaitOptions::default())
-        .expect("detects")
-        .events;
+    let auto = gait(&file, &GaitOptions::default()).expect("detects");
+    // No FORCE_PLATFORM: auto is the markers, with nothing to say about plates.
+    assert!(auto.warnings.is_empty(), "{:?}", auto.warnings);
+    let all = auto.events;
     let part = GaitOptions {
         frames: Some(301..=700),
         ..GaitOptions::default()
