@@ -14,13 +14,14 @@
 //!    the pelvis (strike) and the toe's backward extreme (off);
 //! 5. the strike is where the foot's speed over the ground (the lower of the heel's and the
 //!    toe's: a forefoot strike is timed by its toe) falls below `STRIKE_K` × the gait's
-//!    speed (the heel's mean speed over the ground), after the heel's extreme — Ghoussayni et
-//!    al. (2004) and O'Connor et al. (2007) time contact from the foot's velocity; scaling the
-//!    threshold by the speed makes one rule serve walking and running;
+//!    speed (the heel's mean speed over the ground over the stride centred there), after
+//!    the heel's extreme — Ghoussayni et al. (2004) and O'Connor et al. (2007) time contact
+//!    from the foot's velocity; scaling the threshold by the speed makes one rule serve
+//!    walking and running;
 //! 6. the off is where the toe's speed rises through `OFF_K_WALK` × the speed in walking, or
 //!    `OFF_K_RUN` × in running, before the toe's backward extreme. Walking and running are
-//!    told apart by the duty factor (stance over stride: above 0.5 walking, with double
-//!    support; below, running, with flight), measured from the running rule's events.
+//!    told apart by the duty factor (stance over stride: walking has double support, running
+//!    flight), measured from the running rule's events against `RUNNING_DUTY`.
 //!
 //! Events fall between frames: each is the linear interpolation of the threshold crossing.
 
@@ -89,7 +90,8 @@ struct Stretch {
     /// Zeni's signals: heel and toe forward of the pelvis (m).
     heel_ahead: Vec<f64>,
     toe_ahead: Vec<f64>,
-    /// The gait's speed: the heel's mean speed over the ground.
+    /// The heel's mean speed over the ground over the whole stretch (the gait's speed where
+    /// no stride is found, and for telling a run from a walk without one).
     speed: f64,
     /// The frame rate.
     rate: f64,
@@ -404,7 +406,6 @@ fn crossing(x: &[f64], j: usize, level: f64) -> f64 {
 /// (the lower of the heel's and the toe's) through the threshold after each forward extreme
 /// of the heel.
 fn strikes(s: &Stretch) -> Vec<f64> {
-    let level = STRIKE_K * s.speed;
     // The foot lands with whichever of its heel and forefoot comes down first: a forefoot
     // strike's heel keeps moving after the contact, its toe does not.
     let x: Vec<f64> = s
@@ -413,16 +414,49 @@ fn strikes(s: &Stretch) -> Vec<f64> {
         .zip(&s.toe_speed)
         .map(|(h, t)| h.min(*t))
         .collect();
-    let x = &x;
     let r = s.rate;
-    extremes(&s.heel_ahead, 1.0, r)
-        .into_iter()
-        .filter_map(|p| {
+    let anchors = extremes(&s.heel_ahead, 1.0, r);
+    let speed = local_speeds(s, &anchors);
+    anchors
+        .iter()
+        .zip(speed)
+        .filter_map(|(&p, v)| {
+            let level = STRIKE_K * v;
             let a = p.saturating_sub((STRIKE_BEFORE_S * r) as usize).max(1);
             let b = (p + (STRIKE_AFTER_S * r) as usize).min(x.len() - 1);
             (a..=b)
                 .find(|&j| x[j - 1] >= level && x[j] < level)
-                .map(|j| crossing(x, j, level))
+                .map(|j| crossing(&x, j, level))
+        })
+        .collect()
+}
+
+/// The gait's speed at each anchor: the heel's mean speed over the ground over one stride
+/// centred on it (the anchors' median spacing), so that a rest or a change of pace elsewhere
+/// in the stretch does not move the thresholds; the stretch's mean without two anchors.
+fn local_speeds(s: &Stretch, anchors: &[usize]) -> Vec<f64> {
+    let mut gaps: Vec<f64> = anchors.windows(2).map(|w| (w[1] - w[0]) as f64).collect();
+    let Some(stride) = quantile(&mut gaps, 0.5) else {
+        return vec![s.speed; anchors.len()];
+    };
+    let n = s.heel_speed.len();
+    let mut sum = Vec::with_capacity(n + 1);
+    sum.push(0.0);
+    for v in &s.heel_speed {
+        sum.push(sum.last().copied().unwrap_or(0.0) + v);
+    }
+    let half = (stride / 2.0) as usize;
+    anchors
+        .iter()
+        .map(|&p| {
+            // A whole stride inside the stretch, shifted in from its ends.
+            let a = p.saturating_sub(half).min(n.saturating_sub(2 * half));
+            let b = (a + 2 * half).min(n);
+            if b > a {
+                (sum[b] - sum[a]) / (b - a) as f64
+            } else {
+                s.speed
+            }
         })
         .collect()
 }
@@ -430,12 +464,15 @@ fn strikes(s: &Stretch) -> Vec<f64> {
 /// The offs: the last rise of the toe's speed through `k` × the speed before each backward
 /// extreme of the toe (the window ends shortly after it).
 fn offs(s: &Stretch, k: f64) -> Vec<f64> {
-    let level = k * s.speed;
     let x = &s.toe_speed;
     let r = s.rate;
-    extremes(&s.toe_ahead, -1.0, r)
-        .into_iter()
-        .filter_map(|q| {
+    let anchors = extremes(&s.toe_ahead, -1.0, r);
+    let speed = local_speeds(s, &anchors);
+    anchors
+        .iter()
+        .zip(speed)
+        .filter_map(|(&q, v)| {
+            let level = k * v;
             let a = q.saturating_sub((OFF_BEFORE_S * r) as usize).max(1);
             let b = (q + (OFF_AFTER_S * r) as usize).min(x.len() - 1);
             (a..=b)
