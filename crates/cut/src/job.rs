@@ -4,7 +4,7 @@ use motion_phases::{Config, RobustOptions, Segmentation};
 
 use crate::compare;
 use crate::error::CutError;
-use crate::events::{self, EventsUsed};
+use crate::events::recorded::{self, EventsUsed};
 use crate::report::{BoundaryRow, CutReport, CutWarning, PhaseRow, Totals};
 use crate::signal::{Sampling, Signal, SignalSpec};
 
@@ -268,12 +268,12 @@ fn cut_placed(
     let comparison = (!cuts.is_empty())
         .then(|| compare::build(values, &stats, &durations))
         .transpose()?;
-    let timeline = events::timeline(file);
+    let timeline = recorded::timeline(file);
     let phases: Vec<PhaseRow> = cuts
         .iter()
         .map(|cut| {
             let mut row = phase_row(cut, comparison.as_ref(), sampling, first);
-            row.events = events::within(&timeline, row.start_frame, row.end_frame);
+            row.events = recorded::within(&timeline, row.start_frame, row.end_frame);
             row
         })
         .collect();
@@ -345,7 +345,7 @@ fn cuts_at_events(
     sampling: Sampling,
 ) -> Result<Found, CutError> {
     let first = file.first_frame();
-    let used = events::select(file, label, options.context.as_deref())?;
+    let used = recorded::select(file, label, options.context.as_deref())?;
     let warnings = used
         .problem
         .clone()

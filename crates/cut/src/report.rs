@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use motion_phases::{Boundary, Comparison, PhaseFlag};
 
-use crate::events::{EventsUsed, PhaseEvent};
+use crate::events::recorded::{EventsUsed, PhaseEvent};
 use crate::signal::Signal;
 
 /// What a cut found in one file. Serialised with serde it is exactly the object `c3dcut cut

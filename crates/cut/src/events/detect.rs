@@ -25,7 +25,9 @@
 //! ```
 
 mod feet;
+mod found;
 mod markers;
+mod options;
 mod plates;
 mod roles;
 #[cfg(test)]
@@ -36,50 +38,10 @@ use serde::Serialize;
 use crate::error::CutError;
 use crate::report::CutWarning;
 
+use found::Found;
+
+pub use options::{GaitOptions, Source};
 pub use roles::{HEEL_NAMES, PELVIS_NAMES, PELVIS_PAIRS, TOE_NAMES};
-
-/// Where the events come from (`--from`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Source {
-    /// The plates' contacts from the plates, every other event from the markers.
-    #[default]
-    Auto,
-    /// The force plates only.
-    Plates,
-    /// The foot markers only.
-    Markers,
-}
-
-/// What to detect from, and how.
-#[derive(Debug, Clone, PartialEq)]
-pub struct GaitOptions {
-    /// Plates, markers or both.
-    pub source: Source,
-    /// The plate threshold in newtons (on |F|, baseline removed): a contact starts where the
-    /// force rises through it and ends where it falls back.
-    pub threshold_n: f64,
-    /// The heel markers `[left, right]`, instead of the names tried ([`HEEL_NAMES`]).
-    pub heel: Option<[String; 2]>,
-    /// The toe markers `[left, right]`, instead of [`TOE_NAMES`].
-    pub toe: Option<[String; 2]>,
-    /// The pelvis markers, averaged, instead of [`PELVIS_NAMES`] / [`PELVIS_PAIRS`].
-    pub pelvis: Option<Vec<String>>,
-    /// Only these frames (numbered as in the file), as `export --frames`.
-    pub frames: Option<std::ops::RangeInclusive<i64>>,
-}
-
-impl Default for GaitOptions {
-    fn default() -> Self {
-        GaitOptions {
-            source: Source::Auto,
-            threshold_n: 20.0,
-            heel: None,
-            toe: None,
-            pelvis: None,
-            frames: None,
-        }
-    }
-}
 
 /// Which detector found an event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -127,20 +89,6 @@ pub const FOOT_OFF: &str = "Foot Off";
 /// A marker event this close (seconds) to a plate event of the same side and label is the
 /// same event: the plate's is kept.
 const SAME_EVENT_S: f64 = 0.060;
-
-/// An event before it gets its frame: the label is strike or off, the side is
-/// `Some(Left)`, `Some(Right)` or unknown.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Found {
-    /// Seconds on the file's clock.
-    pub time_s: f64,
-    /// A strike (true) or an off.
-    pub strike: bool,
-    /// `Some(0)` left, `Some(1)` right, `None` unknown.
-    pub side: Option<usize>,
-    /// The plate number for a plate event.
-    pub plate: Option<usize>,
-}
 
 /// Detects the gait events of `file`: see the [module](self) docs.
 ///
@@ -233,13 +181,4 @@ fn finish(file: &c3d::C3dFile<'_>, mut found: Vec<Found>) -> Vec<DetectedEvent> 
             plate: f.plate,
         })
         .collect()
-}
-
-/// A warning of the detection.
-pub(crate) fn warning(code: &str, message: String) -> CutWarning {
-    CutWarning {
-        code: code.to_string(),
-        message,
-        offset: None,
-    }
 }

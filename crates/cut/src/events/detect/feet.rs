@@ -1,8 +1,8 @@
 //! The feet and the pelvis as the detector sees them: positions in metres, the vertical axis
 //! found from the data, the frames the detection covers and their times.
 
+use super::options::GaitOptions;
 use super::roles::{self, Roles};
-use super::GaitOptions;
 use crate::error::CutError;
 
 /// A position, in metres.

@@ -28,7 +28,7 @@
 use motion_phases::filter::Butterworth;
 
 use super::feet::{quantile, Feet, V3};
-use super::Found;
+use super::found::Found;
 use crate::report::CutWarning;
 
 /// The low-pass cutoff for the positions (Hz).

@@ -4,8 +4,9 @@
 use c3d::forces::{self, CopThreshold, ForceOptions};
 
 use super::feet::{Feet, V3};
+use super::found::{warning, Found};
 use super::markers::Stance;
-use super::{warning, Found, GaitOptions};
+use super::options::GaitOptions;
 use crate::report::CutWarning;
 
 /// The shortest contact (s): shorter ones are taps or noise.

@@ -120,7 +120,7 @@ fn pelvis(file: &c3d::C3dFile<'_>, given: Option<&Vec<String>>) -> Result<Vec<us
 /// The detector's markers in `file`, as `options` names them or as found.
 pub(crate) fn find(
     file: &c3d::C3dFile<'_>,
-    options: &super::GaitOptions,
+    options: &super::options::GaitOptions,
 ) -> Result<Roles, CutError> {
     let heel = sides(file, options.heel.as_ref(), &HEEL_NAMES, "heel", "--heel")?;
     let toe = sides(file, options.toe.as_ref(), &TOE_NAMES, "toe", "--toe")?;
