@@ -119,6 +119,7 @@ pub fn force_plates(
         frames,
         baseline,
         cop_threshold,
+        ..ForceOptions::default()
     };
     let forces = py
         .detach(|| c3d::forces::compute(file, &options))

@@ -4,8 +4,9 @@
 use std::ops::Range;
 
 use crate::error::{Warning, WarningCode};
-use crate::forces::math::{self, Local, PlateFrame, V3};
+use crate::forces::math::V3;
 use crate::forces::options::{ForceError, ForceOptions, MAX_OUTPUT_BYTES};
+use crate::forces::pass::{self, Plan};
 use crate::forces::plate::{cop_polynomial, ForcePlate};
 use crate::read::file::C3dFile;
 
@@ -40,13 +41,16 @@ pub struct PlateForces {
     pub plate: ForcePlate,
     /// The force on the plate, in N.
     pub force: Vec<[f64; 3]>,
-    /// The moment about [`ForcePlate::centre`], in N × POINT:UNITS.
+    /// The moment about [`ForcePlate::centre`], in N × POINT:UNITS (empty when
+    /// [`Outputs::moment`](crate::forces::Outputs::moment) is off).
     pub moment: Vec<[f64; 3]>,
-    /// The centre of pressure, in POINT:UNITS; `None` below the COP threshold.
+    /// The centre of pressure, in POINT:UNITS; `None` below the COP threshold (empty when
+    /// [`Outputs::cop`](crate::forces::Outputs::cop) is off).
     pub cop: Vec<Option<[f64; 3]>>,
     /// The free moment: the torque at the COP about the plate's normal, as a vector, in
     /// N × POINT:UNITS; `None` below the COP threshold. Moment = (COP − centre) × force +
-    /// free moment.
+    /// free moment. Empty when [`Outputs::free_moment`](crate::forces::Outputs::free_moment)
+    /// is off.
     pub free_moment: Vec<Option<[f64; 3]>>,
 }
 
@@ -71,46 +75,36 @@ pub fn compute(file: &C3dFile<'_>, options: &ForceOptions) -> Result<Forces, For
     let analog = file.analog_info();
     let spf = analog.samples_per_frame;
     check_size(selected.len(), window.len().saturating_mul(spf))?;
-    let mut plates: Vec<Computing> = selected
+    let mut plans: Vec<Plan> = selected
         .into_iter()
         .filter_map(|p| {
             let poly = cop_polynomial(file.parameters(), p.number - 1);
-            Computing::new(p, poly)
+            Plan::new(p, poly)
         })
         .collect();
-    let kept = window.len() * spf;
-    for p in &mut plates {
-        p.out.force.reserve_exact(kept);
-        p.out.moment.reserve_exact(kept);
-        p.out.cop.reserve_exact(kept);
-        p.out.free_moment.reserve_exact(kept);
-    }
-    if options.baseline && !plates.is_empty() {
+    if options.baseline && !plans.is_empty() {
         let zero = zero_frames(file, &mut warnings);
-        for p in &mut plates {
+        for p in &mut plans {
             p.baseline = baseline(file, &p.channels, zero.clone());
         }
     }
-    let mut values = vec![0.0; analog.channels * spf];
-    // No plate, no pass (a damaged file can claim millions of frames that hold nothing).
-    let frames = if plates.is_empty() {
-        0
-    } else {
-        file.frame_count()
-    };
-    for frame in file.frames().take(frames) {
-        let n = frame.analog_into(&mut values);
-        values[n..].fill(f64::NAN);
-        let keep = window.contains(&frame.index());
-        for p in &mut plates {
-            for sample in values.chunks_exact(analog.channels.max(1)).take(spf) {
-                p.push(sample, keep);
-            }
-        }
-    }
-    let plates = plates
+    let values = pass::run(
+        file,
+        &plans,
+        window.clone(),
+        options.outputs,
+        options.cop_threshold,
+    );
+    let plates = plans
         .into_iter()
-        .map(|p| p.finish(options.cop_threshold))
+        .zip(values)
+        .map(|(plan, v)| PlateForces {
+            plate: plan.plate,
+            force: v.force,
+            moment: v.moment,
+            cop: v.cop,
+            free_moment: v.free_moment,
+        })
         .collect();
     for w in &mut warnings {
         w.offset = named_offset(file, &w.message);
@@ -281,114 +275,4 @@ fn baseline(file: &C3dFile<'_>, channels: &[usize], frames: Range<usize>) -> Vec
     sums.iter()
         .map(|&(sum, n)| if n == 0 { 0.0 } else { sum / n as f64 })
         .collect()
-}
-
-/// How a plate's channels become its plate-frame values.
-#[derive(Clone, Copy, Debug)]
-enum Kind {
-    /// Type 1: Fx Fy Fz Px Py Tz.
-    One,
-    /// Type 2 (no matrix) or 4 (its CAL_MATRIX).
-    Six(Option<[[f64; 6]; 6]>),
-    /// Type 3, Kistler, with its FPCOPPOLY COP correction when the file has one.
-    Kistler(Option<[f64; 12]>),
-}
-
-/// A plate being computed: what it needs, and its values so far.
-struct Computing {
-    plate: ForcePlate,
-    kind: Kind,
-    /// 0-based analog channels.
-    channels: Vec<usize>,
-    /// Subtracted from each channel.
-    baseline: Vec<f64>,
-    frame: PlateFrame,
-    origin: V3,
-    peak: f64,
-    out: PlateForces,
-}
-
-impl Computing {
-    /// Ready to compute a good plate; `None` for one that [`ForcePlate::error`] rules out.
-    fn new(plate: ForcePlate, cop_poly: Option<[f64; 12]>) -> Option<Computing> {
-        let needed = ForcePlate::channels_needed(plate.plate_type)?;
-        let kind = match plate.plate_type {
-            1 => Kind::One,
-            3 => Kind::Kistler(cop_poly),
-            4 => Kind::Six(Some(plate.cal_matrix?)),
-            _ => Kind::Six(None),
-        };
-        let channels: Vec<usize> = plate
-            .channels
-            .get(..needed)?
-            .iter()
-            .map(|&c| usize::try_from(c - 1).ok())
-            .collect::<Option<_>>()?;
-        Some(Computing {
-            kind,
-            baseline: vec![0.0; channels.len()],
-            channels,
-            frame: PlateFrame::new(&plate.corners)?,
-            origin: math::sensor_origin(plate.origin),
-            peak: 0.0,
-            out: PlateForces {
-                plate: plate.clone(),
-                force: Vec::new(),
-                moment: Vec::new(),
-                cop: Vec::new(),
-                free_moment: Vec::new(),
-            },
-            plate,
-        })
-    }
-
-    /// One analog sample (all channels): its |F| counts towards the peak; its values are
-    /// kept when it is in the window.
-    fn push(&mut self, sample: &[f64], keep: bool) {
-        let mut ch = [0.0; 8];
-        for (k, (&c, b)) in self.channels.iter().zip(&self.baseline).enumerate() {
-            ch[k] = sample.get(c).copied().unwrap_or(f64::NAN) - b;
-        }
-        let six = [ch[0], ch[1], ch[2], ch[3], ch[4], ch[5]];
-        if !keep {
-            // Outside the window only |F| counts, for the threshold's peak (a rotation keeps
-            // it, so the plate frame's force serves, computed as below).
-            let force = match &self.kind {
-                Kind::One => [ch[0], ch[1], ch[2]],
-                Kind::Six(cal) => math::six_channel_force(&six, cal.as_ref()),
-                Kind::Kistler(_) => math::kistler_force(&ch),
-            };
-            self.peak = self.peak.max(math::norm(force));
-            return;
-        }
-        let local: Local = match &self.kind {
-            Kind::One => math::type1(&six),
-            Kind::Six(cal) => math::six_channel(&six, cal.as_ref(), self.origin),
-            Kind::Kistler(poly) => math::kistler(&ch, self.origin, poly.as_ref()),
-        };
-        self.peak = self.peak.max(math::norm(local.force));
-        let out = &mut self.out;
-        out.force.push(self.frame.to_lab(local.force));
-        out.moment.push(self.frame.to_lab(local.moment));
-        let cop = math::add(self.frame.to_lab(local.cop), self.plate.centre);
-        out.cop.push(Some(cop));
-        out.free_moment.push(Some(self.frame.to_lab(local.free)));
-    }
-
-    /// The values, with the COP and free moment taken out below the threshold (or where
-    /// they are not finite).
-    fn finish(mut self, threshold: crate::forces::options::CopThreshold) -> PlateForces {
-        let limit = threshold.newtons(self.peak);
-        let out = &mut self.out;
-        for ((force, cop), free) in out.force.iter().zip(&mut out.cop).zip(&mut out.free_moment) {
-            let finite = |v: &Option<V3>| v.is_some_and(|v| v.iter().all(|x| x.is_finite()));
-            let magnitude = math::norm(*force);
-            let defined = magnitude >= limit && magnitude > 0.0 && finite(cop) && finite(free);
-            if !defined {
-                *cop = None;
-                *free = None;
-            }
-        }
-        self.out
-    }
 }

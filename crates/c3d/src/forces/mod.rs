@@ -25,8 +25,9 @@
 mod compute;
 mod math;
 mod options;
+mod pass;
 mod plate;
 
 pub use compute::{compute, Forces, PlateForces, FALLBACK_ZERO_FRAMES};
-pub use options::{CopThreshold, ForceError, ForceOptions, MAX_OUTPUT_BYTES};
+pub use options::{CopThreshold, ForceError, ForceOptions, Outputs, MAX_OUTPUT_BYTES};
 pub use plate::{ForcePlate, MAX_PLATES};

@@ -77,8 +77,8 @@ impl fmt::Display for CopThreshold {
     }
 }
 
-/// What to compute: which plates, which frames, whether to subtract the baseline, and the
-/// COP threshold.
+/// What to compute: which plates, which frames, whether to subtract the baseline, the COP
+/// threshold, and which values.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct ForceOptions {
     /// The file's plate numbers (1-based, as FORCE_PLATFORM numbers them); `None` for all.
@@ -91,6 +91,51 @@ pub struct ForceOptions {
     pub baseline: bool,
     /// Below this |F| the COP and free moment are `None`.
     pub cop_threshold: CopThreshold,
+    /// Which values to compute beside the force: all by default.
+    pub outputs: Outputs,
+}
+
+/// Which per-sample values [`compute`](crate::forces::compute()) fills beside the force (which
+/// it always does). One left out is an empty vector: a caller that needs only the force and
+/// the COP (the gait-event detector) saves the memory and the time of the rest. The values
+/// computed are the same whichever are asked for.
+///
+/// ```
+/// use c3d::forces::{ForceOptions, Outputs};
+/// assert_eq!(ForceOptions::default().outputs, Outputs::ALL);
+/// let options = ForceOptions { outputs: Outputs::FORCE_AND_COP, ..ForceOptions::default() };
+/// assert!(options.outputs.cop && !options.outputs.moment);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Outputs {
+    /// [`PlateForces::moment`](crate::forces::PlateForces::moment).
+    pub moment: bool,
+    /// [`PlateForces::cop`](crate::forces::PlateForces::cop).
+    pub cop: bool,
+    /// [`PlateForces::free_moment`](crate::forces::PlateForces::free_moment).
+    pub free_moment: bool,
+}
+
+impl Outputs {
+    /// Every value: force, moment, COP and free moment.
+    pub const ALL: Outputs = Outputs {
+        moment: true,
+        cop: true,
+        free_moment: true,
+    };
+    /// The force and the COP only.
+    pub const FORCE_AND_COP: Outputs = Outputs {
+        moment: false,
+        cop: true,
+        free_moment: false,
+    };
+}
+
+impl Default for Outputs {
+    /// [`Outputs::ALL`].
+    fn default() -> Outputs {
+        Outputs::ALL
+    }
 }
 
 /// The most memory [`compute`](crate::forces::compute()) fills with values (4 GiB): a real

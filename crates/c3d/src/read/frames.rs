@@ -276,19 +276,40 @@ impl Decoder {
                 let d = self.d;
                 let word = d.storage.word_size();
                 let words = self.frame.get(d.point_bytes()..).unwrap_or(&[]);
-                let mut n = 0;
-                let total = d.channels * d.samples_per_frame;
-                for (i, (o, b)) in self
-                    .out
-                    .iter_mut()
-                    .zip(words.chunks_exact(word).take(total))
-                    .enumerate()
-                {
-                    let c = i % d.channels;
-                    *o = (d.analog_raw::<E>(b) - d.offsets[c]) * d.gains[c];
-                    n += 1;
+                let total = (d.channels * d.samples_per_frame)
+                    .min(self.out.len())
+                    .min(words.len() / word);
+                // Sample by sample, each channel with its own offset and gain; the storage
+                // is matched once per frame, not once per value.
+                let rows = self.out[..total]
+                    .chunks_mut(d.channels)
+                    .zip(words[..total * word].chunks(d.channels * word));
+                let scales = d.offsets.iter().zip(&d.gains);
+                match (d.storage, d.unsigned) {
+                    (Storage::Float32, _) => {
+                        for (out, bytes) in rows {
+                            let words = bytes.chunks_exact(4).zip(scales.clone());
+                            for (o, (b, (offset, gain))) in out.iter_mut().zip(words) {
+                                let raw = E::f32([b[0], b[1], b[2], b[3]]);
+                                *o = (f64::from(raw) - offset) * gain;
+                            }
+                        }
+                    }
+                    (Storage::Int16, unsigned) => {
+                        for (out, bytes) in rows {
+                            let words = bytes.chunks_exact(2).zip(scales.clone());
+                            for (o, (b, (offset, gain))) in out.iter_mut().zip(words) {
+                                let raw = if unsigned {
+                                    f64::from(E::u16([b[0], b[1]]))
+                                } else {
+                                    f64::from(E::i16([b[0], b[1]]))
+                                };
+                                *o = (raw - offset) * gain;
+                            }
+                        }
+                    }
                 }
-                n
+                total
             }
         }
         if self.channels == 0 {

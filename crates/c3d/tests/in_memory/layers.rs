@@ -27,6 +27,7 @@ const ORDER: &[&str] = &[
     "forces/math.rs",
     "forces/options.rs",
     "forces/plate.rs",
+    "forces/pass.rs",
     "forces/compute.rs",
     "forces/mod.rs",
     "model.rs",

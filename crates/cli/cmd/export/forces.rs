@@ -70,6 +70,7 @@ fn compute(
         frames,
         baseline: args.baseline,
         cop_threshold: args.cop_threshold,
+        ..ForceOptions::default()
     };
     let forces = c3d::forces::compute(file, &options)
         .map_err(|e| CliError::msg(format!("{}: {e}", path.display())))?;
