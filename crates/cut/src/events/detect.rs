@@ -98,11 +98,33 @@ const SAME_EVENT_S: f64 = 0.060;
 /// [`CutError::NoPlates`] under `Source::Plates` when the file has no usable plate; and the
 /// errors of a bad `frames` window.
 pub fn gait(file: &c3d::C3dFile<'_>, options: &GaitOptions) -> Result<Detection, CutError> {
-    let mut warnings = Vec::new();
     let window = feet::Window::new(file, options.frames.as_ref())?;
-    let contacts = match options.source {
-        Source::Markers => Err(String::new()),
-        _ => plates::contacts(file, options, &mut warnings),
+    let plates = || -> (Result<plates::Contacts, String>, Vec<CutWarning>) {
+        let mut warnings = Vec::new();
+        let contacts = match options.source {
+            Source::Markers => Err(String::new()),
+            _ => plates::contacts(file, options, &mut warnings),
+        };
+        (contacts, warnings)
+    };
+    let markers = || {
+        let feet = feet::Feet::load(file, options, &window);
+        let stance = feet.as_ref().ok().map(markers::detect);
+        (feet, stance)
+    };
+    // The plates and the markers are independent until their events merge: on two cores,
+    // each gets one.
+    let ((contacts, mut warnings), (feet, stance)) = if threaded() {
+        std::thread::scope(|scope| {
+            let from_plates = scope.spawn(plates);
+            let from_markers = markers();
+            let from_plates = from_plates
+                .join()
+                .unwrap_or_else(|e| std::panic::resume_unwind(e));
+            (from_plates, from_markers)
+        })
+    } else {
+        (plates(), markers())
     };
     if let (Source::Plates, Err(reason)) = (options.source, &contacts) {
         return Err(CutError::NoPlates {
@@ -110,13 +132,12 @@ pub fn gait(file: &c3d::C3dFile<'_>, options: &GaitOptions) -> Result<Detection,
         });
     }
     let contacts = contacts.ok();
-    let feet = match feet::Feet::load(file, options, &window) {
+    let feet = match feet {
         Ok(f) => Some(f),
         // Markers named by hand must exist; found ones are only needed without plates.
         Err(e) if contacts.is_none() || named_by_hand(options) => return Err(e),
         Err(_) => None,
     };
-    let stance = feet.as_ref().map(markers::detect);
     let mut found = Vec::new();
     if let Some(contacts) = &contacts {
         found = plates::judge(contacts, feet.as_ref(), stance.as_ref(), &mut warnings);
@@ -132,6 +153,15 @@ pub fn gait(file: &c3d::C3dFile<'_>, options: &GaitOptions) -> Result<Detection,
         events: finish(file, found),
         warnings,
     })
+}
+
+/// Whether to detect from the plates and the markers at once: unless `$C3DCUT_THREADS` is 1
+/// (for callers that run a pool of their own), as for the force plates' own threads.
+fn threaded() -> bool {
+    std::env::var("C3DCUT_THREADS")
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        .is_none_or(|n| n > 1)
 }
 
 /// Whether the user named any marker (`--heel`, `--toe`, `--pelvis`).

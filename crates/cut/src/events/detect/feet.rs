@@ -160,7 +160,13 @@ impl Feet {
 
 /// The mean of some positions.
 pub(crate) fn mean(v: &[V3]) -> V3 {
-    let n = v.len().max(1) as f64;
+    mean_of(v.iter(), v.len())
+}
+
+/// The mean of the `count` vectors `v` yields, summed as [`mean`] sums them (each divided by
+/// the count first), for those not worth collecting first.
+pub(crate) fn mean_of<'a>(v: impl Iterator<Item = &'a V3>, count: usize) -> V3 {
+    let n = count.max(1) as f64;
     let mut m = [0.0; 3];
     for p in v {
         for k in 0..3 {

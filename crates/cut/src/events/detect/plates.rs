@@ -1,7 +1,7 @@
 //! Gait events from the force plates: each contact's threshold crossings, the foot over its
 //! centre of pressure, and the checks that make a contact one foot's whole stance.
 
-use c3d::forces::{self, CopThreshold, ForceOptions};
+use c3d::forces::{self, CopThreshold, ForceOptions, Outputs};
 
 use super::feet::{Feet, V3};
 use super::found::{warning, Found};
@@ -39,8 +39,10 @@ pub(crate) struct Plate {
     pub corners: [V3; 4],
     /// |F| with the baseline removed, per analog sample.
     pub magnitude: Vec<f64>,
-    /// The COP (metres), per analog sample.
+    /// The COP, per analog sample, in POINT:UNITS: times [`Plate::scale`] in metres.
     pub cop: Vec<Option<V3>>,
+    /// Metres per POINT:UNITS.
+    pub scale: f64,
     /// The time of sample 0 on the file's clock, and the analog rate.
     pub t0: f64,
     /// Samples per second.
@@ -78,6 +80,8 @@ pub(crate) fn contacts(
     let asked = ForceOptions {
         frames: options.frames.clone(),
         cop_threshold: CopThreshold::Newtons(options.threshold_n),
+        // The moments are not needed: an hour of two plates at 1000 Hz is 170 MB of each.
+        outputs: Outputs::FORCE_AND_COP,
         ..ForceOptions::default()
     };
     let forces = match forces::compute(file, &asked) {
@@ -107,17 +111,14 @@ pub(crate) fn contacts(
         .map(|p| {
             let (magnitude, w) = magnitude(&p.force, rate, threshold, p.plate.number);
             warnings.extend(w);
-            // The COPs are taken over, not copied: an hour of two plates at 1000 Hz is
-            // 230 MB of them.
-            let mut cop = p.cop;
-            for c in cop.iter_mut().flatten() {
-                *c = c.map(|x| x * scale);
-            }
+            // The COPs are taken over, not copied (an hour of two plates at 1000 Hz is
+            // 230 MB of them), and scaled to metres where they are used.
             Plate {
                 number: p.plate.number,
                 corners: p.plate.corners.map(|c| c.map(|v| v * scale)),
                 magnitude,
-                cop,
+                cop: p.cop,
+                scale,
                 t0,
                 rate,
             }
@@ -157,28 +158,40 @@ fn magnitude(
         );
         return (minus(force, [0.0; 3]), Some(w));
     }
-    let loaded: Vec<bool> = minus(force, first)
-        .iter()
-        .map(|&m| m >= threshold)
-        .collect();
-    let margin = (UNLOADED_MARGIN_S * rate).ceil() as usize;
-    let mut near = vec![false; loaded.len()];
-    for (i, _) in loaded.iter().enumerate().filter(|(_, &l)| l) {
-        let (a, b) = (i.saturating_sub(margin), (i + margin + 1).min(near.len()));
-        near[a..b].iter_mut().for_each(|x| *x = true);
-    }
-    let unloaded: Vec<V3> = force
-        .iter()
-        .zip(&near)
-        .filter(|(f, &n)| !n && f.iter().all(|v| v.is_finite()))
-        .map(|(f, _)| *f)
-        .collect();
-    let b = if unloaded.len() >= (force.len() / 10).max(10) {
-        super::feet::mean(&unloaded)
+    let near = near_load(
+        &minus(force, first),
+        threshold,
+        (UNLOADED_MARGIN_S * rate).ceil() as usize,
+    );
+    let unloaded = |(f, &n): &(&V3, &bool)| !n && f.iter().all(|v| v.is_finite());
+    let count = force.iter().zip(&near).filter(unloaded).count();
+    let b = if count >= (force.len() / 10).max(10) {
+        let samples = force.iter().zip(&near).filter(unloaded).map(|(f, _)| f);
+        super::feet::mean_of(samples, count)
     } else {
         first
     };
     (minus(force, b), None)
+}
+
+/// Whether each sample is within `margin` samples of one at or over `threshold`: each
+/// stretch over it grown by the margin on both sides, in one pass.
+fn near_load(magnitude: &[f64], threshold: f64, margin: usize) -> Vec<bool> {
+    let n = magnitude.len();
+    let mut near = vec![false; n];
+    let mut i = 0;
+    while i < n {
+        if magnitude[i] < threshold {
+            i += 1;
+            continue;
+        }
+        let a = i;
+        while i < n && magnitude[i] >= threshold {
+            i += 1;
+        }
+        near[a.saturating_sub(margin)..(i + margin).min(n)].fill(true);
+    }
+    near
 }
 
 /// |f − b| per sample (0 where the force is not a number).
@@ -384,7 +397,7 @@ fn side(plate: &Plate, c: &Contact, feet: &Feet) -> Option<usize> {
     let cops: Vec<V3> = plate.cop[a..early.min(b)]
         .iter()
         .flatten()
-        .copied()
+        .map(|c| c.map(|x| x * plate.scale))
         .collect();
     if cops.is_empty() {
         return None;
