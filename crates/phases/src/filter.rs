@@ -27,6 +27,31 @@ impl Section {
             *v = y;
         }
     }
+
+    /// [`Section::run`] over several series of the same length at once: each series' values
+    /// are those of its own run, but the independent recurrences interleave, so the
+    /// processor overlaps them instead of waiting on one. Series of unequal lengths are run
+    /// one by one.
+    fn run_each<const N: usize>(&self, xs: &mut [Vec<f64>; N]) {
+        let n = xs.first().map_or(0, Vec::len);
+        if n == 0 || xs.iter().any(|x| x.len() != n) {
+            xs.iter_mut().for_each(|x| self.run(x));
+            return;
+        }
+        let mut z2: [f64; N] = std::array::from_fn(|k| (self.b2 - self.a2) * xs[k][0]);
+        let mut z1: [f64; N] = std::array::from_fn(|k| (self.b1 - self.a1) * xs[k][0] + z2[k]);
+        // Sample i of every series, then sample i + 1: indexing both ways is the point.
+        #[allow(clippy::needless_range_loop)]
+        for i in 0..n {
+            for k in 0..N {
+                let input = xs[k][i];
+                let y = self.b0 * input + z1[k];
+                z1[k] = self.b1 * input - self.a1 * y + z2[k];
+                z2[k] = self.b2 * input - self.a2 * y;
+                xs[k][i] = y;
+            }
+        }
+    }
 }
 
 /// A Butterworth low-pass of a given order as cascaded sections, designed by
@@ -102,6 +127,38 @@ impl Butterworth {
         ext.reverse();
         ext.into_iter().skip(pad).take(n).collect()
     }
+
+    /// [`Butterworth::filtfilt`] of each of `xs` (of one length, as a marker's three
+    /// coordinates are), with the same values, the series filtered together: a recursive
+    /// filter waits on its last output, and interleaving independent series fills that wait.
+    pub fn filtfilt_each<const N: usize>(&self, xs: [&[f64]; N]) -> [Vec<f64>; N] {
+        let n = xs.first().map_or(0, |x| x.len());
+        if n < 2 || xs.iter().any(|x| x.len() != n) {
+            return xs.map(|x| self.filtfilt(x));
+        }
+        let pad = self.pad.min(n - 1);
+        let mut ext: [Vec<f64>; N] = xs.map(|x| {
+            let (first, last) = (x[0], x[n - 1]);
+            let mut e = Vec::with_capacity(n + 2 * pad);
+            e.extend(x.iter().skip(1).take(pad).rev().map(|v| 2.0 * first - v));
+            e.extend_from_slice(x);
+            e.extend(x.iter().rev().skip(1).take(pad).map(|v| 2.0 * last - v));
+            e
+        });
+        for s in &self.sections {
+            s.run_each(&mut ext);
+        }
+        ext.iter_mut().for_each(|e| e.reverse());
+        for s in &self.sections {
+            s.run_each(&mut ext);
+        }
+        ext.map(|mut e| {
+            e.reverse();
+            e.drain(..pad);
+            e.truncate(n);
+            e
+        })
+    }
 }
 
 #[cfg(test)]
@@ -118,6 +175,20 @@ mod tests {
         // Ignore the ends; the middle is the steady state.
         let mid = &x[x.len() / 4..3 * x.len() / 4];
         mid.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+    }
+
+    #[test]
+    fn filtering_together_gives_each_series_its_own_values() {
+        for order in 1..=5 {
+            let f = Butterworth::lowpass(order, 6.0, 200.0).unwrap();
+            let (a, b, c) = (sine(1.3, 200.0, 900), sine(7.0, 200.0, 900), vec![2.5; 900]);
+            let together = f.filtfilt_each([&a[..], &b[..], &c[..]]);
+            assert_eq!(together, [f.filtfilt(&a), f.filtfilt(&b), f.filtfilt(&c)]);
+            let short = f.filtfilt_each([&a[..1], &b[..1]]);
+            assert_eq!(short, [f.filtfilt(&a[..1]), f.filtfilt(&b[..1])]);
+            let uneven = f.filtfilt_each([&a[..], &b[..10]]);
+            assert_eq!(uneven, [f.filtfilt(&a), f.filtfilt(&b[..10])]);
+        }
     }
 
     #[test]

@@ -227,10 +227,11 @@ fn column(track: &[Option<V3>], a: usize, b: usize, k: usize) -> Vec<f64> {
 /// A track over `a..b` as three low-passed columns.
 fn smooth(track: &[Option<V3>], a: usize, b: usize, rate: f64) -> [Vec<f64>; 3] {
     let filter = Butterworth::lowpass(2, CUTOFF_HZ.min(0.4 * rate), rate);
-    [0, 1, 2].map(|k| {
-        let x = column(track, a, b, k);
-        filter.as_ref().map_or(x.clone(), |f| f.filtfilt(&x))
-    })
+    let x = [0, 1, 2].map(|k| column(track, a, b, k));
+    match filter {
+        Some(f) => f.filtfilt_each([&x[0][..], &x[1][..], &x[2][..]]),
+        None => x,
+    }
 }
 
 /// The derivative (central differences) times `rate`.
@@ -299,11 +300,10 @@ fn direction(
     let rate = feet.window.rate;
     let [h0, h1] = feet.horizontal();
     let n = heel[0].len();
-    let smooth = |x: &[f64]| match Butterworth::lowpass(2, DIRECTION_HZ, rate) {
-        Some(f) => f.filtfilt(x),
-        None => x.to_vec(),
+    let [v0, v1] = match Butterworth::lowpass(2, DIRECTION_HZ, rate) {
+        Some(f) => f.filtfilt_each([&vp[h0][..], &vp[h1][..]]),
+        None => [vp[h0].clone(), vp[h1].clone()],
     };
-    let (v0, v1) = (smooth(&vp[h0]), smooth(&vp[h1]));
     let mut speeds: Vec<f64> = (0..n).map(|i| v0[i].hypot(v1[i])).collect();
     if quantile(&mut speeds, 0.5).unwrap_or(0.0) >= TREADMILL_SPEED {
         let dir = (0..n)
