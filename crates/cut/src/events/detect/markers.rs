@@ -12,20 +12,22 @@
 //!    median horizontal velocity while it is low;
 //! 4. each stride is found as Zeni et al. (2008) find it: the heel's forward extreme against
 //!    the pelvis (strike) and the toe's backward extreme (off);
-//! 5. the strike is where the heel's speed over the ground falls below `STRIKE_K` × the gait's
-//!    speed (the heel's mean speed over the ground), after the heel's extreme — Ghoussayni et
-//!    al. (2004) and O'Connor et al. (2007) time contact from the foot's velocity; scaling the
-//!    threshold by the speed makes one rule serve walking and running;
+//! 5. the strike is where the foot's speed over the ground (the lower of the heel's and the
+//!    toe's: a forefoot strike is timed by its toe) falls below `STRIKE_K` × the gait's
+//!    speed (the heel's mean speed over the ground over the stride centred there), after
+//!    the heel's extreme — Ghoussayni et al. (2004) and O'Connor et al. (2007) time contact
+//!    from the foot's velocity; scaling the threshold by the speed makes one rule serve
+//!    walking and running;
 //! 6. the off is where the toe's speed rises through `OFF_K_WALK` × the speed in walking, or
 //!    `OFF_K_RUN` × in running, before the toe's backward extreme. Walking and running are
-//!    told apart by the duty factor (stance over stride: above 0.5 walking, with double
-//!    support; below, running, with flight), measured from the running rule's events.
+//!    told apart by the duty factor (stance over stride: walking has double support, running
+//!    flight), measured from the running rule's events against `RUNNING_DUTY`.
 //!
 //! Events fall between frames: each is the linear interpolation of the threshold crossing.
 
 use motion_phases::filter::Butterworth;
 
-use super::feet::{Feet, V3};
+use super::feet::{quantile, Feet, V3};
 use super::Found;
 use crate::report::CutWarning;
 
@@ -88,7 +90,8 @@ struct Stretch {
     /// Zeni's signals: heel and toe forward of the pelvis (m).
     heel_ahead: Vec<f64>,
     toe_ahead: Vec<f64>,
-    /// The gait's speed: the heel's mean speed over the ground.
+    /// The heel's mean speed over the ground over the whole stretch (the gait's speed where
+    /// no stride is found, and for telling a run from a walk without one).
     speed: f64,
     /// The frame rate.
     rate: f64,
@@ -124,7 +127,7 @@ pub(crate) fn detect(feet: &Feet) -> Stance {
             to.iter().map(|&x| time(x)).collect(),
         );
         for &t in &hs_t {
-            if let Some(&off) = to_t.iter().find(|&&o| o > t) {
+            if let Some(&off) = to_t.get(to_t.partition_point(|&o| o <= t)) {
                 out.stances[*side].push((t, off));
             }
         }
@@ -139,6 +142,9 @@ pub(crate) fn detect(feet: &Feet) -> Stance {
         out.events.extend(hs_t.iter().map(event(true)));
         out.events.extend(to_t.iter().map(event(false)));
     }
+    for st in &mut out.stances {
+        st.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
     out
 }
 
@@ -148,7 +154,8 @@ fn classify(stretches: &[(usize, Stretch)], strikes: &[Vec<f64>], offs: &[Vec<f6
     let mut duty = Vec::new();
     for (hs, to) in strikes.iter().zip(offs) {
         for w in hs.windows(2) {
-            if let Some(&o) = to.iter().find(|&&o| o > w[0] && o < w[1]) {
+            let next = to.get(to.partition_point(|&o| o <= w[0]));
+            if let Some(&o) = next.filter(|&&o| o < w[1]) {
                 duty.push((o - w[0]) / (w[1] - w[0]));
             }
         }
@@ -298,8 +305,7 @@ fn direction(
     };
     let (v0, v1) = (smooth(&vp[h0]), smooth(&vp[h1]));
     let mut speeds: Vec<f64> = (0..n).map(|i| v0[i].hypot(v1[i])).collect();
-    speeds.sort_by(f64::total_cmp);
-    if speeds[n / 2] >= TREADMILL_SPEED {
+    if quantile(&mut speeds, 0.5).unwrap_or(0.0) >= TREADMILL_SPEED {
         let dir = (0..n)
             .map(|i| {
                 let s = v0[i].hypot(v1[i]).max(1e-9);
@@ -348,43 +354,40 @@ fn swing_axis(feet: &Feet, heel: &[Vec<f64>; 3], pelvis: &[Vec<f64>; 3]) -> [f64
 /// its lowest fifth.
 fn belt(feet: &Feet, heel: &[Vec<f64>; 3], vh: &[Vec<f64>; 3]) -> [f64; 3] {
     let height: Vec<f64> = heel[feet.up.0].iter().map(|z| feet.up.1 * z).collect();
-    let mut sorted = height.clone();
-    sorted.sort_by(f64::total_cmp);
-    let low = sorted[sorted.len() / 5];
+    let low = quantile(&mut height.clone(), 0.2).unwrap_or(f64::INFINITY);
     let mut out = [0.0; 3];
     for k in feet.horizontal() {
         let mut v: Vec<f64> = (0..height.len())
             .filter(|&i| height[i] <= low)
             .map(|i| vh[k][i])
             .collect();
-        v.sort_by(f64::total_cmp);
-        out[k] = v.get(v.len() / 2).copied().unwrap_or(0.0);
+        out[k] = quantile(&mut v, 0.5).unwrap_or(0.0);
     }
     out
 }
 
 /// The interior local extremes of `x` (maxima; minima of `-x` through `sign`) that stand out:
-/// the highest within ±0.15 s and at least a quarter of the signal's range above the lowest
-/// within ±0.4 s. Fractional positions are not needed: they only anchor the search.
+/// the highest within ±0.15 s and at least a quarter of the signal's range (5th to 95th
+/// percentile) above the lowest within ±0.4 s. Fractional positions are not needed: they only anchor the search.
 fn extremes(x: &[f64], sign: f64, rate: f64) -> Vec<usize> {
     let n = x.len();
     let y: Vec<f64> = x.iter().map(|v| sign * v).collect();
-    let (lo, hi) = y
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
-            (l.min(v), h.max(v))
-        });
+    // The signal's range, robust to a glitch: from its 5th to its 95th percentile.
+    let mut sorted = y.clone();
+    let lo = quantile(&mut sorted, 0.05).unwrap_or(0.0);
+    let hi = quantile(&mut sorted, 0.95).unwrap_or(0.0);
     let (near, far) = ((0.15 * rate) as usize, (0.4 * rate) as usize);
     (1..n.saturating_sub(1))
+        .filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1])
         .filter(|&i| {
             let a = i.saturating_sub(near);
             let b = (i + near + 1).min(n);
+            y[i..b].iter().all(|&v| v <= y[i]) && y[a..i].iter().all(|&v| v < y[i])
+        })
+        .filter(|&i| {
             let (fa, fb) = (i.saturating_sub(far), (i + far + 1).min(n));
             let lowest = y[fa..fb].iter().copied().fold(f64::INFINITY, f64::min);
-            y[i] > y[i - 1]
-                && y[i..b].iter().all(|&v| v <= y[i])
-                && y[a..i].iter().all(|&v| v < y[i])
-                && y[i] - lowest >= 0.25 * (hi - lo)
+            y[i] - lowest >= 0.25 * (hi - lo)
         })
         .collect()
 }
@@ -399,20 +402,61 @@ fn crossing(x: &[f64], j: usize, level: f64) -> f64 {
     }
 }
 
-/// The strikes (fractional indices into the stretch): the first fall of the heel's speed
-/// through the threshold after each forward extreme of the heel.
+/// The strikes (fractional indices into the stretch): the first fall of the foot's speed
+/// (the lower of the heel's and the toe's) through the threshold after each forward extreme
+/// of the heel.
 fn strikes(s: &Stretch) -> Vec<f64> {
-    let level = STRIKE_K * s.speed;
-    let x = &s.heel_speed;
+    // The foot lands with whichever of its heel and forefoot comes down first: a forefoot
+    // strike's heel keeps moving after the contact, its toe does not.
+    let x: Vec<f64> = s
+        .heel_speed
+        .iter()
+        .zip(&s.toe_speed)
+        .map(|(h, t)| h.min(*t))
+        .collect();
     let r = s.rate;
-    extremes(&s.heel_ahead, 1.0, r)
-        .into_iter()
-        .filter_map(|p| {
+    let anchors = extremes(&s.heel_ahead, 1.0, r);
+    let speed = local_speeds(s, &anchors);
+    anchors
+        .iter()
+        .zip(speed)
+        .filter_map(|(&p, v)| {
+            let level = STRIKE_K * v;
             let a = p.saturating_sub((STRIKE_BEFORE_S * r) as usize).max(1);
             let b = (p + (STRIKE_AFTER_S * r) as usize).min(x.len() - 1);
             (a..=b)
                 .find(|&j| x[j - 1] >= level && x[j] < level)
-                .map(|j| crossing(x, j, level))
+                .map(|j| crossing(&x, j, level))
+        })
+        .collect()
+}
+
+/// The gait's speed at each anchor: the heel's mean speed over the ground over one stride
+/// centred on it (the anchors' median spacing), so that a rest or a change of pace elsewhere
+/// in the stretch does not move the thresholds; the stretch's mean without two anchors.
+fn local_speeds(s: &Stretch, anchors: &[usize]) -> Vec<f64> {
+    let mut gaps: Vec<f64> = anchors.windows(2).map(|w| (w[1] - w[0]) as f64).collect();
+    let Some(stride) = quantile(&mut gaps, 0.5) else {
+        return vec![s.speed; anchors.len()];
+    };
+    let n = s.heel_speed.len();
+    let mut sum = Vec::with_capacity(n + 1);
+    sum.push(0.0);
+    for v in &s.heel_speed {
+        sum.push(sum.last().copied().unwrap_or(0.0) + v);
+    }
+    let half = (stride / 2.0) as usize;
+    anchors
+        .iter()
+        .map(|&p| {
+            // A whole stride inside the stretch, shifted in from its ends.
+            let a = p.saturating_sub(half).min(n.saturating_sub(2 * half));
+            let b = (a + 2 * half).min(n);
+            if b > a {
+                (sum[b] - sum[a]) / (b - a) as f64
+            } else {
+                s.speed
+            }
         })
         .collect()
 }
@@ -420,12 +464,15 @@ fn strikes(s: &Stretch) -> Vec<f64> {
 /// The offs: the last rise of the toe's speed through `k` × the speed before each backward
 /// extreme of the toe (the window ends shortly after it).
 fn offs(s: &Stretch, k: f64) -> Vec<f64> {
-    let level = k * s.speed;
     let x = &s.toe_speed;
     let r = s.rate;
-    extremes(&s.toe_ahead, -1.0, r)
-        .into_iter()
-        .filter_map(|q| {
+    let anchors = extremes(&s.toe_ahead, -1.0, r);
+    let speed = local_speeds(s, &anchors);
+    anchors
+        .iter()
+        .zip(speed)
+        .filter_map(|(&q, v)| {
+            let level = k * v;
             let a = q.saturating_sub((OFF_BEFORE_S * r) as usize).max(1);
             let b = (q + (OFF_AFTER_S * r) as usize).min(x.len() - 1);
             (a..=b)

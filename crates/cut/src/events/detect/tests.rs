@@ -115,7 +115,9 @@ fn check(bytes: &[u8], truth: &[Truth], tolerance: f64, share: f64, span: (f64, 
         source: Source::Markers,
         ..GaitOptions::default()
     };
-    let found = gait(&file, &options).expect("detects").events;
+    let detection = gait(&file, &options).expect("detects");
+    assert!(detection.warnings.is_empty(), "{:?}", detection.warnings);
+    let found = detection.events;
     let clock = file.clock();
     let t0 = clock.time(file.first_frame());
     let near = |e: &super::DetectedEvent, t: &Truth| {
@@ -176,6 +178,27 @@ fn a_treadmill_walk_and_run() {
     };
     let (bytes, truth) = trial(&walk);
     check(&bytes, &truth, 0.040, 0.9, (0.5, 9.5), f64::INFINITY);
+    // --frames 301..700: only events inside those frames (3.0 s to 7.0 s), the same ones.
+    let file = C3dFile::parse(&bytes).expect("parses");
+    let auto = gait(&file, &GaitOptions::default()).expect("detects");
+    // No FORCE_PLATFORM: auto is the markers, with nothing to say about plates.
+    assert!(auto.warnings.is_empty(), "{:?}", auto.warnings);
+    let all = auto.events;
+    let part = GaitOptions {
+        frames: Some(301..=700),
+        ..GaitOptions::default()
+    };
+    let some = gait(&file, &part).expect("detects").events;
+    assert!(
+        !some.is_empty() && some.iter().all(|e| (301..=700).contains(&e.frame)),
+        "{some:?}"
+    );
+    for e in &some {
+        let same = all.iter().any(|a| {
+            a.label == e.label && a.context == e.context && (a.time_s - e.time_s).abs() < 0.01
+        });
+        assert!(same, "{e:?} is not found in the whole file");
+    }
     let run = Gait {
         stride: 0.7,
         duty: 0.35,
