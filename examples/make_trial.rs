@@ -256,8 +256,10 @@ fn foot(phase: f64, y: f64) -> ([f64; 3], [f64; 3]) {
     } else {
         let s = (phase - STANCE) / (1.0 - STANCE);
         let x = strike_x - back + back * (0.5 - 0.5 * (PI * s).cos());
-        let z = 45.0 + 135.0 * (PI * s).sin() * (1.0 - s).max(0.0).sqrt();
-        ([x, y, z], [x + 190.0, y, 25.0 + 100.0 * (PI * s).sin()])
+        // From where the stance left them (heel 135 mm, toe 55 mm) up and down to the strike.
+        let z = 45.0 + 90.0 * (1.0 - s).powi(2) + 60.0 * (PI * s).sin();
+        let toe_z = 25.0 + 30.0 * (1.0 - s) + 80.0 * (PI * s).sin();
+        ([x, y, z], [x + 190.0, y, toe_z])
     }
 }
 
