@@ -767,7 +767,7 @@ fn mot_layout_units_and_y_up() {
 #[test]
 fn mot_refuses_other_units() {
     let dir = TempDir::new("mot-inches");
-    for units in ["in", "", "mete"] {
+    for units in ["in", "", "deg"] {
         let spec = PlateSpec {
             units,
             ..PlateSpec::default()
@@ -782,6 +782,26 @@ fn mot_refuses_other_units() {
         // The CSV export has no conversion to make: it works.
         run_code(&["export", s(&f), "--forces"], 0);
     }
+}
+
+/// A unit spelt out and cut to UNITS' 4 characters (`mete`, as c3d.org's FP1 sample stores
+/// metres) is that unit: the MOT of a trial in `mete` equals the one in `m`.
+#[test]
+fn mot_reads_a_unit_cut_short() {
+    let dir = TempDir::new("mot-mete");
+    let mot_of = |units: &'static str| {
+        let spec = PlateSpec {
+            units,
+            ..PlateSpec::default()
+        };
+        let f = plate_trial(&dir, &format!("{units}.c3d"), &spec);
+        let out = dir.path(&format!("{units}.mot"));
+        run_code(&["export", s(&f), "--mot", "-o", s(&out)], 0);
+        let text = std::fs::read_to_string(&out).expect("the MOT");
+        // Past the first line (the file's name) the two files are the same.
+        text.lines().skip(1).map(str::to_string).collect::<Vec<_>>()
+    };
+    assert_eq!(mot_of("mete"), mot_of("m"));
 }
 
 /// `cut --trc --mot`: beside each phase file its TRC and MOT, equal to `export --trc` /

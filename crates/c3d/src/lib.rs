@@ -93,7 +93,7 @@ pub use read::events::{Clock, Event, EventSource};
 pub use read::file::C3dFile;
 pub use read::frames::{Frame, Frames, Point};
 pub use read::header::{Header, HeaderEvent};
-pub use read::layout::{AnalogInfo, Layout, PointInfo, RotationInfo};
+pub use read::layout::{metres_per_unit, AnalogInfo, Layout, PointInfo, RotationInfo};
 pub use read::open::FileData;
 pub use read::params::{DataType, Group, Parameter, Parameters};
 pub use write::edit::Editor;

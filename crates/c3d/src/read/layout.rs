@@ -53,6 +53,50 @@ pub struct PointInfo {
     pub units: String,
 }
 
+impl PointInfo {
+    /// Metres per unit of [`units`](PointInfo::units), when it names a length: see
+    /// [`metres_per_unit`].
+    pub fn metres_per_unit(&self) -> Option<f64> {
+        metres_per_unit(&self.units)
+    }
+}
+
+/// Metres per unit of a POINT:UNITS value: `mm`, `cm`, `dm`, `m` and `in`, or those words
+/// spelt out (metre or meter, singular or plural, any case). A spelt-out word cut short is
+/// read too, down to 3 letters: writers size UNITS to 4 characters, so `"meters"` is stored as
+/// `mete`. `None` for anything else (an empty unit included), so that a caller that needs a
+/// length says so rather than guessing a scale for every coordinate.
+///
+/// ```
+/// assert_eq!(c3d::metres_per_unit("mm"), Some(0.001));
+/// assert_eq!(c3d::metres_per_unit("mete"), Some(1.0));
+/// assert_eq!(c3d::metres_per_unit("deg"), None);
+/// ```
+pub fn metres_per_unit(units: &str) -> Option<f64> {
+    const WORDS: [(&str, f64); 9] = [
+        ("millimetres", 1e-3),
+        ("millimeters", 1e-3),
+        ("centimetres", 1e-2),
+        ("centimeters", 1e-2),
+        ("decimetres", 1e-1),
+        ("decimeters", 1e-1),
+        ("metres", 1.0),
+        ("meters", 1.0),
+        ("inches", 0.0254),
+    ];
+    let unit = units.trim().to_ascii_lowercase();
+    match unit.as_str() {
+        "mm" => return Some(1e-3),
+        "cm" => return Some(1e-2),
+        "dm" => return Some(1e-1),
+        "m" => return Some(1.0),
+        "in" | "inch" => return Some(0.0254),
+        _ => {}
+    }
+    let cut_short = |word: &str| unit.len() >= 3 && word.starts_with(unit.as_str());
+    WORDS.iter().find(|(w, _)| cut_short(w)).map(|&(_, m)| m)
+}
+
 /// What the analog channels are and how to scale them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AnalogInfo {

@@ -35,22 +35,19 @@ pub(super) struct MotOptions<'a> {
     pub y_up: bool,
 }
 
-/// Metres per POINT:UNITS: mm, cm and m (or those words spelt out) convert; any other unit is
-/// an error that names it, since OpenSim needs metres and a guess would scale every COP.
+/// Metres per POINT:UNITS: mm, cm and m, or those words spelt out, whole or cut short as
+/// 4-character UNITS store them (`mete`; [`c3d::metres_per_unit`] reads them); any other unit
+/// is an error that names it, since OpenSim needs metres and a guess would scale every COP.
 pub(super) fn metres_per_unit(path: &Path, forces: &Forces) -> Result<f64, CliError> {
+    const CONVERTED: [f64; 3] = [1e-3, 1e-2, 1.0];
     let units = forces.units.as_str();
-    let scale = match units.trim().to_ascii_lowercase().as_str() {
-        "mm" | "millimeter" | "millimeters" | "millimetre" | "millimetres" => 1e-3,
-        "cm" | "centimeter" | "centimeters" | "centimetre" | "centimetres" => 1e-2,
-        "m" | "meter" | "meters" | "metre" | "metres" => 1.0,
-        _ => {
-            return Err(CliError::msg(format!(
-                "{}: POINT:UNITS is {units:?}: --mot converts mm, cm and m to metres, not that",
-                path.display()
-            )))
-        }
-    };
-    Ok(scale)
+    match c3d::metres_per_unit(units) {
+        Some(scale) if CONVERTED.contains(&scale) => Ok(scale),
+        _ => Err(CliError::msg(format!(
+            "{}: POINT:UNITS is {units:?}: --mot converts mm, cm and m to metres, not that",
+            path.display()
+        ))),
+    }
 }
 
 /// Writes the header and one row per analog sample.

@@ -88,15 +88,10 @@ pub(crate) struct Feet {
     pub ground: [[f64; 2]; 2],
 }
 
-/// Metres per POINT:UNITS unit.
+/// Metres per POINT:UNITS unit ([`c3d::metres_per_unit`]); a unit that names no length is
+/// taken as mm, the unit of most files.
 pub(crate) fn metres(units: &str) -> f64 {
-    match units.trim().to_ascii_lowercase().as_str() {
-        "m" => 1.0,
-        "cm" => 0.01,
-        "dm" => 0.1,
-        "in" | "inch" | "inches" => 0.0254,
-        _ => 0.001,
-    }
+    c3d::metres_per_unit(units).unwrap_or(0.001)
 }
 
 impl Feet {
