@@ -27,6 +27,7 @@
 
 use motion_phases::filter::Butterworth;
 
+use super::ends;
 use super::feet::{quantile, Feet, V3};
 use super::found::Found;
 use crate::report::CutWarning;
@@ -36,13 +37,13 @@ const CUTOFF_HZ: f64 = 6.0;
 /// The smoothing of the pelvis's velocity for the walking direction (Hz).
 const DIRECTION_HZ: f64 = 1.0;
 /// Gaps in a marker up to this long (s) are bridged linearly.
-const MAX_GAP_S: f64 = 0.1;
+pub(super) const MAX_GAP_S: f64 = 0.1;
 /// A tracked stretch shorter than this (s) gives no events.
-const MIN_RUN_S: f64 = 0.5;
+pub(super) const MIN_RUN_S: f64 = 0.5;
 /// The pelvis's median horizontal speed (m/s) under which the subject is on a treadmill.
 const TREADMILL_SPEED: f64 = 0.25;
 /// Strike: the heel's ground speed falls below this fraction of the gait's speed.
-const STRIKE_K: f64 = 0.4;
+pub(super) const STRIKE_K: f64 = 0.4;
 /// Off in walking: the toe's ground speed rises through this fraction of the gait's speed.
 const OFF_K_WALK: f64 = 1.0;
 /// Off in running.
@@ -95,13 +96,15 @@ struct Stretch {
     speed: f64,
     /// The frame rate.
     rate: f64,
+    /// The ground's velocity (m/s): zero over ground, the belt's on a treadmill.
+    ground: [f64; 3],
 }
 
 /// The marker events of both feet.
 pub(crate) fn detect(feet: &Feet) -> Stance {
     let stretches: Vec<(usize, Stretch)> = (0..2)
         .flat_map(|side| {
-            runs(feet, side)
+            runs(feet, side, true)
                 .into_iter()
                 .filter_map(move |(a, b)| stretch(feet, side, a, b).map(|s| (side, s)))
         })
@@ -114,28 +117,37 @@ pub(crate) fn detect(feet: &Feet) -> Stance {
     } else {
         OFF_K_WALK
     };
+    let mut times: [[Vec<f64>; 2]; 2] = Default::default();
+    let mut grounds: [Vec<(usize, usize, [f64; 3])>; 2] = Default::default();
+    for ((side, s), hs) in stretches.iter().zip(&strikes) {
+        let time = |x: f64| feet.window.time((feet.window.start + s.start) as f64 + x);
+        times[*side][0].extend(hs.iter().map(|&x| time(x)));
+        times[*side][1].extend(offs(s, k).iter().map(|&x| time(x)));
+        grounds[*side].push((s.start, s.start + s.heel_speed.len(), s.ground));
+    }
+    let stride = stride_time(&times, gait);
     let mut out = Stance {
         events: Vec::new(),
         stances: [Vec::new(), Vec::new()],
         warnings: Vec::new(),
     };
-    for ((side, s), hs) in stretches.iter().zip(&strikes) {
-        let to = offs(s, k);
-        let time = |x: f64| feet.window.time((feet.window.start + s.start) as f64 + x);
-        let (hs_t, to_t): (Vec<f64>, Vec<f64>) = (
-            hs.iter().map(|&x| time(x)).collect(),
-            to.iter().map(|&x| time(x)).collect(),
-        );
-        for &t in &hs_t {
+    for (side, [hs_t, to_t]) in times.iter_mut().enumerate() {
+        let rule = ends::Rule {
+            off_k: k,
+            stride,
+            grounds: &grounds[side],
+        };
+        ends::extend(feet, side, &rule, hs_t, to_t);
+        for &t in hs_t.iter() {
             if let Some(&off) = to_t.get(to_t.partition_point(|&o| o <= t)) {
-                out.stances[*side].push((t, off));
+                out.stances[side].push((t, off));
             }
         }
         let event = |strike| {
             move |&t: &f64| Found {
                 time_s: t,
                 strike,
-                side: Some(*side),
+                side: Some(side),
                 plate: None,
             }
         };
@@ -146,6 +158,23 @@ pub(crate) fn detect(feet: &Feet) -> Stance {
         st.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
     out
+}
+
+/// The stride time (s): the median spacing of each side's strikes, pooled; without two
+/// strikes on a side, a typical stride of the gait.
+fn stride_time(times: &[[Vec<f64>; 2]; 2], gait: Gait) -> f64 {
+    let mut gaps: Vec<f64> = times
+        .iter()
+        .flat_map(|[hs, _]| {
+            let mut hs = hs.clone();
+            hs.sort_by(f64::total_cmp);
+            hs.windows(2).map(|w| w[1] - w[0]).collect::<Vec<_>>()
+        })
+        .collect();
+    quantile(&mut gaps, 0.5).unwrap_or(match gait {
+        Gait::Walking => 1.1,
+        Gait::Running => 0.7,
+    })
 }
 
 /// The duty factor's verdict: the median over strides of stance ÷ stride, from the strikes
@@ -172,13 +201,15 @@ fn classify(stretches: &[(usize, Stretch)], strikes: &[Vec<f64>], offs: &[Vec<f6
     }
 }
 
-/// The stretches (window frame indices `a..b`) where the side's heel and toe and the pelvis
-/// are tracked, short gaps bridged.
-fn runs(feet: &Feet, side: usize) -> Vec<(usize, usize)> {
+/// The stretches (window frame indices `a..b`) where the side's heel and toe and (with
+/// `pelvis`) the pelvis are tracked, short gaps bridged.
+pub(super) fn runs(feet: &Feet, side: usize, pelvis: bool) -> Vec<(usize, usize)> {
     let foot = &feet.feet[side];
     let n = feet.pelvis.len();
     let ok: Vec<bool> = (0..n)
-        .map(|i| foot.heel[i].is_some() && foot.toe[i].is_some() && feet.pelvis[i].is_some())
+        .map(|i| {
+            foot.heel[i].is_some() && foot.toe[i].is_some() && (!pelvis || feet.pelvis[i].is_some())
+        })
         .collect();
     let max_gap = (MAX_GAP_S * feet.window.rate).round() as usize;
     let min_run = ((MIN_RUN_S * feet.window.rate).ceil() as usize).max(8);
@@ -225,7 +256,7 @@ fn column(track: &[Option<V3>], a: usize, b: usize, k: usize) -> Vec<f64> {
 }
 
 /// A track over `a..b` as three low-passed columns.
-fn smooth(track: &[Option<V3>], a: usize, b: usize, rate: f64) -> [Vec<f64>; 3] {
+pub(super) fn smooth(track: &[Option<V3>], a: usize, b: usize, rate: f64) -> [Vec<f64>; 3] {
     let filter = Butterworth::lowpass(2, CUTOFF_HZ.min(0.4 * rate), rate);
     [0, 1, 2].map(|k| {
         let x = column(track, a, b, k);
@@ -234,7 +265,7 @@ fn smooth(track: &[Option<V3>], a: usize, b: usize, rate: f64) -> [Vec<f64>; 3] 
 }
 
 /// The derivative (central differences) times `rate`.
-fn derivative(x: &[f64], rate: f64) -> Vec<f64> {
+pub(super) fn derivative(x: &[f64], rate: f64) -> Vec<f64> {
     let n = x.len();
     (0..n)
         .map(|i| {
@@ -285,6 +316,7 @@ fn stretch(feet: &Feet, side: usize, a: usize, b: usize) -> Option<Stretch> {
         toe_speed,
         speed,
         rate,
+        ground,
     })
 }
 
@@ -393,7 +425,7 @@ fn extremes(x: &[f64], sign: f64, rate: f64) -> Vec<usize> {
 }
 
 /// Where `x` crosses `level` between samples `j - 1` and `j`, as a fractional index.
-fn crossing(x: &[f64], j: usize, level: f64) -> f64 {
+pub(super) fn crossing(x: &[f64], j: usize, level: f64) -> f64 {
     let (a, b) = (x[j - 1], x[j]);
     if (b - a).abs() < 1e-12 {
         j as f64
