@@ -19,7 +19,7 @@
 //! events before the side's first event found by the stride rules, or after its last, are
 //! added, and none within [`SAME_S`] of one of the same label.
 
-use super::feet::Feet;
+use super::feet::{quantile, Feet};
 use super::markers::{crossing, derivative, runs, smooth, STRIKE_K};
 
 /// A swing's foot speed peaks over this fraction of the gait's speed.
@@ -29,6 +29,8 @@ const MIN_SWING_S: f64 = 0.12;
 /// The foot is at rest (below the strike level) this long (s) after its strike, and before
 /// its off.
 const REST_S: f64 = 0.1;
+/// A final strike's heel is down when it is this close (m) to its height at rest.
+const LAND_M: f64 = 0.003;
 /// An event this close (s) to one of the same label found already is that one.
 const SAME_S: f64 = 0.25;
 
@@ -47,6 +49,8 @@ struct Foot {
     /// The heel's speed and the foot's (the lower of heel and toe) and the toe's (m/s).
     heel: Vec<f64>,
     foot: Vec<f64>,
+    /// The heel's height (m, low-passed).
+    height: Vec<f64>,
     toe: Vec<f64>,
     /// The frame rate.
     rate: f64,
@@ -119,9 +123,14 @@ fn foot(feet: &Feet, side: usize, a: usize, b: usize, rule: &Rule<'_>) -> Option
             .collect::<Vec<f64>>()
     };
     let heel = speed(&feet.feet[side].heel);
+    let height = smooth(&feet.feet[side].heel, a, b, rate)[feet.up.0]
+        .iter()
+        .map(|z| feet.up.1 * z)
+        .collect();
     let toe = speed(&feet.feet[side].toe);
     let foot = heel.iter().zip(&toe).map(|(h, t)| h.min(*t)).collect();
     Some(Foot {
+        height,
         heel,
         foot,
         toe,
@@ -173,10 +182,23 @@ impl Foot {
             }
             let land = (peak + 1..n).find(|&j| x[j - 1] >= low && x[j] < low);
             if let Some(j) = land.filter(|&j| still(j, j + rest, low)) {
-                out.push((crossing(x, j, low), true));
+                out.push((self.landed(peak, j, rest).unwrap_or(crossing(x, j, low)), true));
             }
         }
         out
+    }
+
+    /// Where the heel, coming down from the swing that peaks at `peak`, first gets within
+    /// [`LAND_M`] of its height over the rest that starts at `j` (`rest` frames long): the
+    /// strike, if it comes before the speed's fall at `j` (a final step's heel may come down
+    /// while still sliding forward).
+    fn landed(&self, peak: usize, j: usize, rest: usize) -> Option<f64> {
+        let h = &self.height;
+        let mut resting = h[j..(j + rest).min(h.len())].to_vec();
+        let level = quantile(&mut resting, 0.5)? + LAND_M;
+        (peak.max(1)..j)
+            .find(|&k| h[k - 1] > level && h[k] <= level)
+            .map(|k| crossing(h, k, level))
     }
 
     /// The off of the swing that rises at `up` and peaks at `peak`: the last rise of the toe's

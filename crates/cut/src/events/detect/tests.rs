@@ -24,6 +24,11 @@ struct Gait {
     treadmill: bool,
     /// Over ground: turn back after this many seconds.
     turn_at: Option<f64>,
+    /// Over ground: stand still until the first time (s), walk, and stand still again from the
+    /// second (both feet on the ground then).
+    walk: Option<(f64, f64)>,
+    /// The pelvis marker is tracked only from the first time (s) to the second.
+    pelvis_seen: Option<(f64, f64)>,
     /// Seconds.
     duration: f64,
 }
@@ -63,9 +68,12 @@ fn trial(g: &Gait) -> (Vec<u8>, Vec<Truth>) {
     let turn = g.turn_at.unwrap_or(f64::INFINITY);
     // Walking back: positions mirror about the turn's forward position.
     let forward = |x: f64, t: f64, at_turn: f64| if t < turn { x } else { 2.0 * at_turn - x };
+    // The walker's own clock: frozen while standing.
+    let (from, to) = g.walk.unwrap_or((0.0, f64::INFINITY));
+    let tau = |t: f64| (t - from).clamp(0.0, to - from);
     let mut tracks: Vec<Vec<Option<[f32; 3]>>> = (0..5).map(|_| Vec::with_capacity(n)).collect();
     for i in 0..n {
-        let t = i as f64 / RATE;
+        let t = tau(i as f64 / RATE);
         for (side, offset) in [(0usize, 0.0), (1, 0.5)] {
             let (x, h) = foot(g, t, offset);
             let (xt, _) = foot(g, turn.min(g.duration), offset);
@@ -79,7 +87,9 @@ fn trial(g: &Gait) -> (Vec<u8>, Vec<Truth>) {
         } else {
             g.speed * t.min(turn) - g.speed * (t - turn).max(0.0)
         };
-        tracks[4].push(Some(mm([pelvis, 0.0, 0.95])));
+        let (seen, lost) = g.pelvis_seen.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+        let clock = i as f64 / RATE;
+        tracks[4].push((seen..lost).contains(&clock).then(|| mm([pelvis, 0.0, 0.95])));
     }
     let mut m = C3d::new(RATE as f32);
     for (name, track) in ["LHEE", "LTOE", "RHEE", "RTOE", "SACR"].iter().zip(&tracks) {
@@ -95,6 +105,12 @@ fn trial(g: &Gait) -> (Vec<u8>, Vec<Truth>) {
             truth.push((strike + g.duty * g.stride, false, side));
             k += 1.0;
         }
+    }
+    // Standing before and after the walk: only the events while walking, on the file's clock
+    // (the walker's clock starts at a left strike onto a foot already at rest).
+    truth.retain(|t| t.0 > 1e-9 && t.0 < to - from);
+    for t in &mut truth {
+        t.0 += from;
     }
     let bytes = c3d::write::to_vec(&m, &WriteOptions::new(Processor::Intel, Storage::Float32))
         .expect("writes");
@@ -158,6 +174,8 @@ fn a_walk_there_and_back_over_ground() {
         speed: 1.3,
         treadmill: false,
         turn_at: Some(6.05),
+        walk: None,
+        pelvis_seen: None,
         duration: 12.0,
     };
     let (bytes, truth) = trial(&g);
@@ -174,6 +192,8 @@ fn a_treadmill_walk_and_run() {
         speed: 1.2,
         treadmill: true,
         turn_at: None,
+        walk: None,
+        pelvis_seen: None,
         duration: 10.0,
     };
     let (bytes, truth) = trial(&walk);
@@ -208,6 +228,33 @@ fn a_treadmill_walk_and_run() {
     let (bytes, truth) = trial(&run);
     // Running: the off's threshold is the low one, so it comes within ~15 ms.
     check(&bytes, &truth, 0.025, 0.9, (0.5, 9.5), f64::INFINITY);
+}
+
+#[test]
+fn a_walk_from_standing_to_standing() {
+    // Stand 1 s, walk 4.6 strides, stand again: the first off (the right foot leaves its rest
+    // 0.13 s into the walk) and the last strikes (the right foot comes to rest 0.11 s before
+    // the walker stops) are found with all the others, none while standing. With the pelvis
+    // tracked only in the middle of the walk (as in gaitwands, whose PSIS are lost 1 s before
+    // the subject stops), Zeni's extremes find no stride at the ends: the feet's own swings
+    // give their events.
+    let cases = [(1.1, 1.3, None), (1.25, 0.9, None), (1.1, 1.3, Some((2.0, 4.2)))];
+    for (stride, speed, pelvis_seen) in cases {
+        let g = Gait {
+            pelvis_seen,
+            stride,
+            duty: 0.62,
+            speed,
+            treadmill: false,
+            turn_at: None,
+            walk: Some((1.0, 1.0 + 4.6 * stride)),
+            duration: 1.0 + 4.6 * stride + 1.5,
+        };
+        let (bytes, truth) = trial(&g);
+        let first_off = truth.iter().filter(|t| !t.1).map(|t| t.0).fold(9.0, f64::min);
+        assert!((first_off - (1.0 + 0.12 * stride)).abs() < 1e-9, "{truth:?}");
+        check(&bytes, &truth, 0.040, 1.0, (0.0, g.duration), f64::INFINITY);
+    }
 }
 
 /// A file of `frames` frames at 100 Hz with one type-2 plate (464 × 508 mm, corners as Vicon
@@ -308,6 +355,8 @@ fn missing_markers_and_plates_are_one_line_errors() {
         speed: 1.2,
         treadmill: true,
         turn_at: None,
+        walk: None,
+        pelvis_seen: None,
         duration: 3.0,
     };
     let (bytes, _) = trial(&g);
