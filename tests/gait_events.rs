@@ -898,3 +898,114 @@ fn gait_events_against_the_labs() {
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The heights (file units along `up`, which points up) of a track, NaN where invalid.
+fn heights(track: &Track, up: usize) -> Vec<f64> {
+    track
+        .iter()
+        .map(|p| p.map_or(f64::NAN, |p| p[up]))
+        .collect()
+}
+
+/// The median of the valid heights over the frames of times `a..b`.
+fn median_over(file: &c3d::C3dFile<'_>, h: &[f64], a: f64, b: f64) -> f64 {
+    let mut v: Vec<f64> = h[frame_index(file, a)..frame_index(file, b)]
+        .iter()
+        .copied()
+        .filter(|z| z.is_finite())
+        .collect();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// The first time after `from` where `h` crosses `level` (downwards with `down`), interpolated
+/// between frames.
+fn first_crossing(file: &c3d::C3dFile<'_>, h: &[f64], from: f64, level: f64, down: bool) -> f64 {
+    let sign = if down { -1.0 } else { 1.0 };
+    let i = (frame_index(file, from) + 1..h.len())
+        .find(|&i| sign * (h[i] - level) >= 0.0 && sign * (h[i - 1] - level) < 0.0)
+        .expect("crosses");
+    let u = (level - h[i - 1]) / (h[i] - h[i - 1]);
+    let clock = file.clock();
+    clock.time(file.first_frame() + i as i64 - 1) + u / file.rate()
+}
+
+/// The end of a walk (issue: events at the ends are lost): on gaitwands the PSIS are lost
+/// from 5.82 s and the subject stops at about 7 s. The right heel comes down onto its rest,
+/// the left foot takes a last, short step. Each of the three events is found, within 30 ms
+/// of where the data puts it:
+/// - a strike where the heel comes within 3 mm of its height at rest (the median over
+///   7.5–9.5 s, standing still): at the plates' strikes of this file the heel is that close
+///   to its stance height. (The right heel dips to 28 mm at 6.18 s, 6 mm over its rest,
+///   while moving forward at 2.7 m/s: that is no contact; it is down at 6.33 s.)
+/// - the off where the toe has risen above its stance height by as much as it has at the
+///   first of this file's plate Left Foot Offs (the toe marker is 28–36 mm up when the plate
+///   unloads; the heel lifts 0.15–0.2 s before). That proxy is itself uncertain in a short,
+///   slow last step, which pushes off less (the toe's rise at the off is then smaller, and
+///   the off earlier), so the off is held to 40 ms of it: the detector puts it 32 ms before.
+#[test]
+fn gait_events_at_the_end_of_a_walk() {
+    require_corpus!();
+    let path = corpus_files()
+        .into_iter()
+        .find(|p| p.ends_with("c3dorg-s00-Codamotion-gaitwands_20150204.c3d"))
+        .expect("gaitwands is in the corpus");
+    let data = c3d::FileData::open(&path).expect("open");
+    let file = data.parse().expect("parses");
+    let m = markers(&file).expect("foot markers");
+    assert_eq!(m.up, 2, "z is up in gaitwands");
+    let found = gait(&file, &GaitOptions::default())
+        .expect("detects")
+        .events;
+    let heel = [0, 1].map(|s| heights(&m.heel[s], m.up));
+    let toe = heights(&m.toe[0], m.up);
+    let down = |s: usize, from: f64| {
+        let rest = median_over(&file, &heel[s], 7.5, 9.5);
+        first_crossing(&file, &heel[s], from, rest + 3.0, true)
+    };
+    // The toe's rise at the plate's Left Foot Offs, over its height in the stance before.
+    let plates = GaitOptions {
+        source: Source::Plates,
+        ..GaitOptions::default()
+    };
+    let plate_offs = times(&gait(&file, &plates).expect("plates").events, FOOT_OFF, 0);
+    assert!(plate_offs.len() >= 2, "{plate_offs:?}");
+    let rises: Vec<f64> = plate_offs
+        .iter()
+        .map(|&t| toe[frame_index(&file, t)] - median_over(&file, &toe, t - 0.45, t - 0.25))
+        .collect();
+    println!("gaitwands: the toe is up {rises:.1?} mm at the plate's Left Foot Offs");
+    let left = times(&found, FOOT_STRIKE, 0);
+    let before = *left
+        .iter()
+        .rfind(|&&t| t < 6.0)
+        .expect("a left strike before");
+    let stance = median_over(&file, &toe, before + 0.15, before + 0.45);
+    let truth = [
+        ("Right", FOOT_STRIKE, down(1, 6.0)),
+        (
+            "Left",
+            FOOT_OFF,
+            first_crossing(&file, &toe, before + 0.45, stance + rises[0], false),
+        ),
+        ("Left", FOOT_STRIKE, down(0, 6.6)),
+    ];
+    for (context, label, t) in truth {
+        let e = found
+            .iter()
+            .filter(|e| e.context == context && e.label == label)
+            .min_by(|a, b| (a.time_s - t).abs().total_cmp(&(b.time_s - t).abs()))
+            .expect("an event");
+        println!(
+            "gaitwands {context} {label}: the data puts it at {t:.3} s, detected {:.3} s",
+            e.time_s
+        );
+        let within = if label == FOOT_OFF { 0.040 } else { 0.030 };
+        assert!(
+            (e.time_s - t).abs() <= within,
+            "{context} {label} at {t:.3} s: {e:?}"
+        );
+    }
+    // The last complete left cycle, 5.68 → 6.82 s, has both its strikes.
+    assert!(left.iter().any(|&t| t > 6.6), "{left:?}");
+}

@@ -182,7 +182,10 @@ impl Foot {
             }
             let land = (peak + 1..n).find(|&j| x[j - 1] >= low && x[j] < low);
             if let Some(j) = land.filter(|&j| still(j, j + rest, low)) {
-                out.push((self.landed(peak, j, rest).unwrap_or(crossing(x, j, low)), true));
+                out.push((
+                    self.landed(peak, j, rest).unwrap_or(crossing(x, j, low)),
+                    true,
+                ));
             }
         }
         out

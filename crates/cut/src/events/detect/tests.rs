@@ -89,7 +89,11 @@ fn trial(g: &Gait) -> (Vec<u8>, Vec<Truth>) {
         };
         let (seen, lost) = g.pelvis_seen.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
         let clock = i as f64 / RATE;
-        tracks[4].push((seen..lost).contains(&clock).then(|| mm([pelvis, 0.0, 0.95])));
+        tracks[4].push(
+            (seen..lost)
+                .contains(&clock)
+                .then(|| mm([pelvis, 0.0, 0.95])),
+        );
     }
     let mut m = C3d::new(RATE as f32);
     for (name, track) in ["LHEE", "LTOE", "RHEE", "RTOE", "SACR"].iter().zip(&tracks) {
@@ -238,7 +242,11 @@ fn a_walk_from_standing_to_standing() {
     // tracked only in the middle of the walk (as in gaitwands, whose PSIS are lost 1 s before
     // the subject stops), Zeni's extremes find no stride at the ends: the feet's own swings
     // give their events.
-    let cases = [(1.1, 1.3, None), (1.25, 0.9, None), (1.1, 1.3, Some((2.0, 4.2)))];
+    let cases = [
+        (1.1, 1.3, None),
+        (1.25, 0.9, None),
+        (1.1, 1.3, Some((2.0, 4.2))),
+    ];
     for (stride, speed, pelvis_seen) in cases {
         let g = Gait {
             pelvis_seen,
@@ -251,8 +259,15 @@ fn a_walk_from_standing_to_standing() {
             duration: 1.0 + 4.6 * stride + 1.5,
         };
         let (bytes, truth) = trial(&g);
-        let first_off = truth.iter().filter(|t| !t.1).map(|t| t.0).fold(9.0, f64::min);
-        assert!((first_off - (1.0 + 0.12 * stride)).abs() < 1e-9, "{truth:?}");
+        let first_off = truth
+            .iter()
+            .filter(|t| !t.1)
+            .map(|t| t.0)
+            .fold(9.0, f64::min);
+        assert!(
+            (first_off - (1.0 + 0.12 * stride)).abs() < 1e-9,
+            "{truth:?}"
+        );
         check(&bytes, &truth, 0.040, 1.0, (0.0, g.duration), f64::INFINITY);
     }
 }
