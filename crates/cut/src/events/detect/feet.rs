@@ -86,6 +86,8 @@ pub(crate) struct Feet {
     /// Each side's heel and toe ground level: the marker's height's 5th percentile over the
     /// window (`-inf` when it is never tracked).
     pub ground: [[f64; 2]; 2],
+    /// No toe markers: each foot's toe track is its heel's, and no offs are detected.
+    pub heel_only: bool,
 }
 
 /// Metres per POINT:UNITS unit.
@@ -106,7 +108,11 @@ impl Feet {
         options: &GaitOptions,
         window: &Window,
     ) -> Result<Feet, CutError> {
-        let Roles { feet, pelvis } = roles::find(file, options)?;
+        let Roles {
+            feet,
+            pelvis,
+            heel_only,
+        } = roles::find(file, options)?;
         let mut points: Vec<usize> = feet.iter().flat_map(|f| [f.heel, f.toe]).collect();
         points.extend(&pelvis);
         let scale = metres(&file.point_info().units);
@@ -140,6 +146,7 @@ impl Feet {
             pelvis,
             up,
             ground,
+            heel_only,
         })
     }
 

@@ -29,7 +29,7 @@ use motion_phases::filter::Butterworth;
 
 use super::ends;
 use super::feet::{quantile, Feet, V3};
-use super::found::Found;
+use super::found::{warning, Found};
 use crate::report::CutWarning;
 
 /// The low-pass cutoff for the positions (Hz).
@@ -138,6 +138,9 @@ pub(crate) fn detect(feet: &Feet) -> Stance {
             grounds: &grounds[side],
         };
         ends::extend(feet, side, &rule, hs_t, to_t);
+        if feet.heel_only {
+            to_t.clear();
+        }
         for &t in hs_t.iter() {
             if let Some(&off) = to_t.get(to_t.partition_point(|&o| o <= t)) {
                 out.stances[side].push((t, off));
@@ -156,6 +159,16 @@ pub(crate) fn detect(feet: &Feet) -> Stance {
     }
     for st in &mut out.stances {
         st.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    if feet.heel_only {
+        out.warnings.push(warning(
+            "no-toe",
+            format!(
+                "no toe markers (tried {}): the foot strikes come from the heels alone; \
+                 foot offs need toe markers (name them with --toe L=A,R=B)",
+                super::TOE_NAMES.join(", ")
+            ),
+        ));
     }
     out
 }

@@ -47,6 +47,8 @@ pub(crate) struct Roles {
     pub feet: [Foot; 2],
     /// Averaged into the pelvis.
     pub pelvis: Vec<usize>,
+    /// No toe markers were found: the toes are the heels, and only strikes are given.
+    pub heel_only: bool,
 }
 
 /// `L…` → `R…` for the right side's name.
@@ -123,9 +125,14 @@ pub(crate) fn find(
     options: &super::options::GaitOptions,
 ) -> Result<Roles, CutError> {
     let heel = sides(file, options.heel.as_ref(), &HEEL_NAMES, "heel", "--heel")?;
-    let toe = sides(file, options.toe.as_ref(), &TOE_NAMES, "toe", "--toe")?;
+    let toe = sides(file, options.toe.as_ref(), &TOE_NAMES, "toe", "--toe");
+    // Heels without toes still give the strikes (the heel's speed is the foot's); the
+    // toes must be there when named.
+    let heel_only = toe.is_err() && options.toe.is_none();
+    let toe = if heel_only { heel } else { toe? };
     let pelvis = pelvis(file, options.pelvis.as_ref())?;
     Ok(Roles {
+        heel_only,
         feet: [0, 1].map(|s| Foot {
             heel: heel[s],
             toe: toe[s],

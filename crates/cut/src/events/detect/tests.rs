@@ -29,6 +29,8 @@ struct Gait {
     walk: Option<(f64, f64)>,
     /// The pelvis marker is tracked only from the first time (s) to the second.
     pelvis_seen: Option<(f64, f64)>,
+    /// Whether the file has toe markers.
+    toes: bool,
     /// Seconds.
     duration: f64,
 }
@@ -97,7 +99,9 @@ fn trial(g: &Gait) -> (Vec<u8>, Vec<Truth>) {
     }
     let mut m = C3d::new(RATE as f32);
     for (name, track) in ["LHEE", "LTOE", "RHEE", "RTOE", "SACR"].iter().zip(&tracks) {
-        m.add_point(name, track);
+        if g.toes || !name.ends_with("TOE") {
+            m.add_point(name, track);
+        }
     }
     m.set_parameter("POINT", "UNITS", Value::string("mm"));
     let mut truth = Vec::new();
@@ -180,6 +184,7 @@ fn a_walk_there_and_back_over_ground() {
         turn_at: Some(6.05),
         walk: None,
         pelvis_seen: None,
+        toes: true,
         duration: 12.0,
     };
     let (bytes, truth) = trial(&g);
@@ -198,6 +203,7 @@ fn a_treadmill_walk_and_run() {
         turn_at: None,
         walk: None,
         pelvis_seen: None,
+        toes: true,
         duration: 10.0,
     };
     let (bytes, truth) = trial(&walk);
@@ -250,6 +256,7 @@ fn a_walk_from_standing_to_standing() {
     for (stride, speed, pelvis_seen) in cases {
         let g = Gait {
             pelvis_seen,
+            toes: true,
             stride,
             duty: 0.62,
             speed,
@@ -270,6 +277,54 @@ fn a_walk_from_standing_to_standing() {
         );
         check(&bytes, &truth, 0.040, 1.0, (0.0, g.duration), f64::INFINITY);
     }
+}
+
+#[test]
+fn heels_without_toes_give_the_strikes() {
+    let g = Gait {
+        stride: 1.1,
+        duty: 0.62,
+        speed: 1.3,
+        treadmill: false,
+        turn_at: None,
+        walk: Some((1.0, 6.06)),
+        pelvis_seen: None,
+        toes: false,
+        duration: 7.5,
+    };
+    let (bytes, truth) = trial(&g);
+    let file = C3dFile::parse(&bytes).expect("parses");
+    let found = gait(&file, &GaitOptions::default()).expect("heels are enough for strikes");
+    assert!(
+        found.warnings.iter().any(|w| w.code == "no-toe"
+            && w.message.contains("foot offs need toe markers")
+            && w.message.contains("--toe")),
+        "{:?}",
+        found.warnings
+    );
+    assert!(
+        found.events.iter().all(|e| e.label == FOOT_STRIKE),
+        "{found:?}"
+    );
+    let strikes: Vec<&Truth> = truth.iter().filter(|t| t.1).collect();
+    let t0 = file.clock().time(file.first_frame());
+    for t in &strikes {
+        let hit = found
+            .events
+            .iter()
+            .any(|e| e.context == ["Left", "Right"][t.2] && (e.time_s - t0 - t.0).abs() <= 0.040);
+        assert!(hit, "strike {t:?} not found in {:?}", found.events);
+    }
+    assert_eq!(found.events.len(), strikes.len(), "{:?}", found.events);
+    // Named toes must exist.
+    let named = GaitOptions {
+        toe: Some(["LTOE".into(), "RTOE".into()]),
+        ..GaitOptions::default()
+    };
+    assert!(matches!(
+        gait(&file, &named),
+        Err(CutError::NoFootMarkers { .. })
+    ));
 }
 
 /// A file of `frames` frames at 100 Hz with one type-2 plate (464 × 508 mm, corners as Vicon
@@ -372,6 +427,7 @@ fn missing_markers_and_plates_are_one_line_errors() {
         turn_at: None,
         walk: None,
         pelvis_seen: None,
+        toes: true,
         duration: 3.0,
     };
     let (bytes, _) = trial(&g);
