@@ -1009,3 +1009,63 @@ fn gait_events_at_the_end_of_a_walk() {
     // The last complete left cycle, 5.68 → 6.82 s, has both its strikes.
     assert!(left.iter().any(|&t| t > 6.6), "{left:?}");
 }
+
+/// Heels without toes (c3dorg-s00-MAC-Walk1: LHEE/RHEE and VSAC, lab codes LHS/RHS/LTO/RTO):
+/// `auto` finds each of the lab's strikes within 60 ms with its side, the plates' with their
+/// side too, adds no strike the lab did not mark, gives no offs from the markers (only the
+/// plates'), and says why (`no-toe`).
+#[test]
+fn gait_events_from_heels_without_toes() {
+    require_corpus!();
+    let path = corpus_files()
+        .into_iter()
+        .find(|p| p.ends_with("c3dorg-s00-MAC-Walk1.c3d"))
+        .expect("MAC-Walk1 is in the corpus");
+    let data = c3d::FileData::open(&path).expect("open");
+    let file = data.parse().expect("parses");
+    let found = gait(&file, &GaitOptions::default()).expect("detects");
+    assert!(
+        found.warnings.iter().any(|w| w.code == "no-toe"),
+        "{:?}",
+        found.warnings
+    );
+    // Cortex wrote the codes as the events' contexts here, with empty labels.
+    let lab: Vec<LabEvent> = file
+        .events()
+        .iter()
+        .filter_map(|e| {
+            let code = format!("{}{}", e.label.trim(), e.context.trim()).to_ascii_uppercase();
+            let side = ["LHS", "RHS"].iter().position(|c| *c == code)?;
+            Some(LabEvent {
+                side,
+                strike: true,
+                time_s: e.time_s,
+            })
+        })
+        .collect();
+    assert_eq!(lab.len(), 4, "{lab:?}");
+    let strikes: Vec<&DetectedEvent> = found
+        .events
+        .iter()
+        .filter(|e| e.label == FOOT_STRIKE)
+        .collect();
+    for e in &lab {
+        let side = ["Left", "Right"][e.side];
+        let err = strikes
+            .iter()
+            .filter(|d| d.context == side)
+            .map(|d| d.time_s - e.time_s)
+            .min_by(|a, b| a.abs().total_cmp(&b.abs()));
+        println!(
+            "MAC-Walk1: lab {side} strike at {:.3} s, detected {err:?} from it",
+            e.time_s
+        );
+        assert!(err.is_some_and(|d| d.abs() <= 0.060), "{e:?}: {err:?}");
+    }
+    assert_eq!(strikes.len(), lab.len(), "{strikes:?}");
+    let offs = found.events.iter().filter(|e| e.label == FOOT_OFF);
+    assert!(
+        offs.clone().all(|e| e.detector == Detector::Plate),
+        "{found:?}"
+    );
+}
