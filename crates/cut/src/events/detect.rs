@@ -96,8 +96,8 @@ const SAME_EVENT_S: f64 = 0.060;
 /// # Errors
 /// [`CutError::NoFootMarkers`] when the markers are needed (`Source::Markers`, or `Auto` on
 /// a file without usable plates) and a heel, toe or pelvis marker is missing;
-/// [`CutError::NoPlates`] under `Source::Plates` when the file has no usable plate; and the
-/// errors of a bad `frames` window.
+/// [`CutError::NoPlates`] under `Source::Plates` when the file has no usable plate; and
+/// [`CutError::Window`] when `frames` holds none of the file's frames.
 pub fn gait(file: &c3d::C3dFile<'_>, options: &GaitOptions) -> Result<Detection, CutError> {
     let mut warnings = Vec::new();
     let window = feet::Window::new(file, options.frames.as_ref())?;

@@ -24,7 +24,8 @@ pub(crate) struct Window {
 }
 
 impl Window {
-    /// The whole file, or the frames `frames` (numbered as in the file) of it.
+    /// The whole file, or the frames `frames` (numbered as in the file) of it;
+    /// [`CutError::Window`] when none of those frames is in the file.
     pub fn new(
         file: &c3d::C3dFile<'_>,
         frames: Option<&std::ops::RangeInclusive<i64>>,
@@ -39,7 +40,20 @@ impl Window {
             Some(r) => {
                 let a = (r.start() - f0).clamp(0, n as i64) as usize;
                 let b = (r.end() - f0 + 1).clamp(0, n as i64) as usize;
-                (a, b.max(a))
+                if b <= a {
+                    // No frame of the file is asked for: say so, whatever the source.
+                    return Err(CutError::Window {
+                        first: *r.start(),
+                        last: *r.end(),
+                        source: c3d::WriteError::FramesOutOfRange {
+                            first: *r.start(),
+                            last: *r.end(),
+                            file_first: f0,
+                            file_last: f0 + n as i64 - 1,
+                        },
+                    });
+                }
+                (a, b)
             }
         };
         Ok(Window {

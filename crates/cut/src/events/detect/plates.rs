@@ -76,7 +76,12 @@ pub(crate) fn contacts(
     warnings: &mut Vec<CutWarning>,
 ) -> Result<Contacts, String> {
     let asked = ForceOptions {
-        frames: options.frames.clone(),
+        // The window's frames that the file has (a window partly past the file's end is
+        // the part inside, as for the markers).
+        frames: options.frames.as_ref().map(|r| {
+            let (f0, f1) = (file.first_frame(), file.last_frame());
+            (*r.start()).max(f0)..=(*r.end()).min(f1)
+        }),
         cop_threshold: CopThreshold::Newtons(options.threshold_n),
         ..ForceOptions::default()
     };

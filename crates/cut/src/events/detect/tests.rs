@@ -442,6 +442,21 @@ fn missing_markers_and_plates_are_one_line_errors() {
         e.to_string().contains("--from markers") && !e.to_string().contains('\n'),
         "{e}"
     );
+    // Frames outside the file are named as such, whatever the source.
+    for source in [Source::Plates, Source::Auto, Source::Markers] {
+        let outside = GaitOptions {
+            source,
+            frames: Some(5000..=6000),
+            ..GaitOptions::default()
+        };
+        let e = gait(&file, &outside).expect_err("frames outside");
+        assert!(
+            matches!(e, CutError::Window { .. })
+                && e.to_string()
+                    .contains("not within the file's frames 1..300"),
+            "{e}"
+        );
+    }
     let named = GaitOptions {
         heel: Some(["LHEEL".into(), "RHEE".into()]),
         ..GaitOptions::default()
