@@ -170,13 +170,18 @@ impl Foot {
             }
             let peak = (up..i).max_by(|&a, &b| x[a].total_cmp(&x[b])).unwrap_or(up);
             let long = (i - up) as f64 >= MIN_SWING_S * self.rate;
-            if !(long && x[peak] > SWING_K * v) {
+            // A swing that the record's end cuts short may not have peaked yet: still
+            // speeding up at the end and past the off's level is enough; its own speed is
+            // not known, so the off's level is the gait's.
+            let cut = i == n && peak + 2 >= n && x[peak] > off_k * v;
+            if !(long && (x[peak] > SWING_K * v || cut)) {
                 continue;
             }
             let path = self.heel[up..i].iter().sum::<f64>() / stride;
+            let step = if cut { v } else { v.min(path) };
             let low = STRIKE_K * v;
             if up >= rest && still(up - rest, up, low) {
-                if let Some(j) = self.off(up, peak, off_k * v.min(path)) {
+                if let Some(j) = self.off(up, peak, off_k * step) {
                     out.push((j, false));
                 }
             }

@@ -50,6 +50,8 @@ const OFF_K_WALK: f64 = 1.0;
 const OFF_K_RUN: f64 = 0.4;
 /// A duty factor below this is running.
 const RUNNING_DUTY: f64 = 0.45;
+/// A strike's heel or toe is this close (m) to its ground level.
+const GROUND_M: f64 = 0.06;
 /// Over this gait speed (m/s) a trial without a whole stride is taken as running.
 const RUNNING_SPEED: f64 = 2.5;
 /// The strike is searched from this long (s) before the heel's extreme …
@@ -138,6 +140,7 @@ pub(crate) fn detect(feet: &Feet) -> Stance {
             grounds: &grounds[side],
         };
         ends::extend(feet, side, &rule, hs_t, to_t);
+        hs_t.retain(|&t| on_the_ground(feet, side, t));
         if feet.heel_only {
             to_t.clear();
         }
@@ -171,6 +174,24 @@ pub(crate) fn detect(feet: &Feet) -> Stance {
         ));
     }
     out
+}
+
+/// Whether the foot is on the ground at `t` (a strike's sanity check): its heel or its toe
+/// within [`GROUND_M`] of its ground level (the marker's 5th-percentile height); untracked
+/// markers do not say no. A strike timed in the air comes from a marker's edge (one coming
+/// into view in mid-swing), not from a landing.
+fn on_the_ground(feet: &Feet, side: usize, t: f64) -> bool {
+    let i = feet.window.index(t).round() as i64 - feet.window.start as i64;
+    let foot = &feet.feet[side];
+    let at = |track: &[Option<V3>]| usize::try_from(i).ok().and_then(|i| *track.get(i)?);
+    let (heel, toe) = (at(&foot.heel), at(&foot.toe));
+    if heel.is_none() && toe.is_none() {
+        return true;
+    }
+    [heel, toe]
+        .iter()
+        .zip(feet.ground[side])
+        .any(|(p, g)| p.is_some_and(|p| feet.height(p) - g < GROUND_M))
 }
 
 /// The stride time (s): the median spacing of each side's strikes, pooled; without two
