@@ -31,6 +31,7 @@ mod markers;
 mod options;
 mod plates;
 mod roles;
+mod signal;
 #[cfg(test)]
 mod tests;
 

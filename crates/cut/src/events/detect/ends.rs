@@ -20,7 +20,7 @@
 //! added, and none within [`SAME_S`] of one of the same label.
 
 use super::feet::{quantile, Feet};
-use super::markers::{crossing, derivative, runs, smooth, STRIKE_K};
+use super::signal::{crossing, derivative, runs, smooth, STRIKE_K};
 
 /// A swing's foot speed peaks over this fraction of the gait's speed.
 const SWING_K: f64 = 1.0;
