@@ -24,12 +24,14 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod ends;
 mod feet;
 mod found;
 mod markers;
 mod options;
 mod plates;
 mod roles;
+mod signal;
 #[cfg(test)]
 mod tests;
 
@@ -95,8 +97,8 @@ const SAME_EVENT_S: f64 = 0.060;
 /// # Errors
 /// [`CutError::NoFootMarkers`] when the markers are needed (`Source::Markers`, or `Auto` on
 /// a file without usable plates) and a heel, toe or pelvis marker is missing;
-/// [`CutError::NoPlates`] under `Source::Plates` when the file has no usable plate; and the
-/// errors of a bad `frames` window.
+/// [`CutError::NoPlates`] under `Source::Plates` when the file has no usable plate; and
+/// [`CutError::Window`] when `frames` holds none of the file's frames.
 pub fn gait(file: &c3d::C3dFile<'_>, options: &GaitOptions) -> Result<Detection, CutError> {
     let window = feet::Window::new(file, options.frames.as_ref())?;
     let plates = || -> (Result<plates::Contacts, String>, Vec<CutWarning>) {

@@ -24,7 +24,8 @@ pub(crate) struct Window {
 }
 
 impl Window {
-    /// The whole file, or the frames `frames` (numbered as in the file) of it.
+    /// The whole file, or the frames `frames` (numbered as in the file) of it;
+    /// [`CutError::Window`] when none of those frames is in the file.
     pub fn new(
         file: &c3d::C3dFile<'_>,
         frames: Option<&std::ops::RangeInclusive<i64>>,
@@ -39,7 +40,20 @@ impl Window {
             Some(r) => {
                 let a = (r.start() - f0).clamp(0, n as i64) as usize;
                 let b = (r.end() - f0 + 1).clamp(0, n as i64) as usize;
-                (a, b.max(a))
+                if b <= a {
+                    // No frame of the file is asked for: say so, whatever the source.
+                    return Err(CutError::Window {
+                        first: *r.start(),
+                        last: *r.end(),
+                        source: c3d::WriteError::FramesOutOfRange {
+                            first: *r.start(),
+                            last: *r.end(),
+                            file_first: f0,
+                            file_last: f0 + n as i64 - 1,
+                        },
+                    });
+                }
+                (a, b)
             }
         };
         Ok(Window {
@@ -86,6 +100,8 @@ pub(crate) struct Feet {
     /// Each side's heel and toe ground level: the marker's height's 5th percentile over the
     /// window (`-inf` when it is never tracked).
     pub ground: [[f64; 2]; 2],
+    /// No toe markers: each foot's toe track is its heel's, and no offs are detected.
+    pub heel_only: bool,
 }
 
 /// Metres per POINT:UNITS unit ([`c3d::metres_per_unit`]); a unit that names no length is
@@ -101,7 +117,11 @@ impl Feet {
         options: &GaitOptions,
         window: &Window,
     ) -> Result<Feet, CutError> {
-        let Roles { feet, pelvis } = roles::find(file, options)?;
+        let Roles {
+            feet,
+            pelvis,
+            heel_only,
+        } = roles::find(file, options)?;
         let mut points: Vec<usize> = feet.iter().flat_map(|f| [f.heel, f.toe]).collect();
         points.extend(&pelvis);
         let scale = metres(&file.point_info().units);
@@ -135,6 +155,7 @@ impl Feet {
             pelvis,
             up,
             ground,
+            heel_only,
         })
     }
 

@@ -27,28 +27,24 @@
 
 use motion_phases::filter::Butterworth;
 
+use super::ends;
 use super::feet::{quantile, Feet, V3};
-use super::found::Found;
+use super::found::{warning, Found};
+use super::signal::{crossing, derivative, runs, smooth, STRIKE_K};
 use crate::report::CutWarning;
 
-/// The low-pass cutoff for the positions (Hz).
-const CUTOFF_HZ: f64 = 6.0;
 /// The smoothing of the pelvis's velocity for the walking direction (Hz).
 const DIRECTION_HZ: f64 = 1.0;
-/// Gaps in a marker up to this long (s) are bridged linearly.
-const MAX_GAP_S: f64 = 0.1;
-/// A tracked stretch shorter than this (s) gives no events.
-const MIN_RUN_S: f64 = 0.5;
 /// The pelvis's median horizontal speed (m/s) under which the subject is on a treadmill.
 const TREADMILL_SPEED: f64 = 0.25;
-/// Strike: the heel's ground speed falls below this fraction of the gait's speed.
-const STRIKE_K: f64 = 0.4;
 /// Off in walking: the toe's ground speed rises through this fraction of the gait's speed.
 const OFF_K_WALK: f64 = 1.0;
 /// Off in running.
 const OFF_K_RUN: f64 = 0.4;
 /// A duty factor below this is running.
 const RUNNING_DUTY: f64 = 0.45;
+/// A strike's heel or toe is this close (m) to its ground level.
+const GROUND_M: f64 = 0.06;
 /// Over this gait speed (m/s) a trial without a whole stride is taken as running.
 const RUNNING_SPEED: f64 = 2.5;
 /// The strike is searched from this long (s) before the heel's extreme …
@@ -95,13 +91,15 @@ struct Stretch {
     speed: f64,
     /// The frame rate.
     rate: f64,
+    /// The ground's velocity (m/s): zero over ground, the belt's on a treadmill.
+    ground: [f64; 3],
 }
 
 /// The marker events of both feet.
 pub(crate) fn detect(feet: &Feet) -> Stance {
     let stretches: Vec<(usize, Stretch)> = (0..2)
         .flat_map(|side| {
-            runs(feet, side)
+            runs(feet, side, true)
                 .into_iter()
                 .filter_map(move |(a, b)| stretch(feet, side, a, b).map(|s| (side, s)))
         })
@@ -114,28 +112,41 @@ pub(crate) fn detect(feet: &Feet) -> Stance {
     } else {
         OFF_K_WALK
     };
+    let mut times: [[Vec<f64>; 2]; 2] = Default::default();
+    let mut grounds: [Vec<(usize, usize, [f64; 3])>; 2] = Default::default();
+    for ((side, s), hs) in stretches.iter().zip(&strikes) {
+        let time = |x: f64| feet.window.time((feet.window.start + s.start) as f64 + x);
+        times[*side][0].extend(hs.iter().map(|&x| time(x)));
+        times[*side][1].extend(offs(s, k).iter().map(|&x| time(x)));
+        grounds[*side].push((s.start, s.start + s.heel_speed.len(), s.ground));
+    }
+    let stride = stride_time(&times, gait);
     let mut out = Stance {
         events: Vec::new(),
         stances: [Vec::new(), Vec::new()],
         warnings: Vec::new(),
     };
-    for ((side, s), hs) in stretches.iter().zip(&strikes) {
-        let to = offs(s, k);
-        let time = |x: f64| feet.window.time((feet.window.start + s.start) as f64 + x);
-        let (hs_t, to_t): (Vec<f64>, Vec<f64>) = (
-            hs.iter().map(|&x| time(x)).collect(),
-            to.iter().map(|&x| time(x)).collect(),
-        );
-        for &t in &hs_t {
+    for (side, [hs_t, to_t]) in times.iter_mut().enumerate() {
+        let rule = ends::Rule {
+            off_k: k,
+            stride,
+            grounds: &grounds[side],
+        };
+        ends::extend(feet, side, &rule, hs_t, to_t);
+        hs_t.retain(|&t| on_the_ground(feet, side, t));
+        if feet.heel_only {
+            to_t.clear();
+        }
+        for &t in hs_t.iter() {
             if let Some(&off) = to_t.get(to_t.partition_point(|&o| o <= t)) {
-                out.stances[*side].push((t, off));
+                out.stances[side].push((t, off));
             }
         }
         let event = |strike| {
             move |&t: &f64| Found {
                 time_s: t,
                 strike,
-                side: Some(*side),
+                side: Some(side),
                 plate: None,
             }
         };
@@ -145,7 +156,52 @@ pub(crate) fn detect(feet: &Feet) -> Stance {
     for st in &mut out.stances {
         st.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
+    if feet.heel_only {
+        out.warnings.push(warning(
+            "no-toe",
+            format!(
+                "no toe markers (tried {}): the foot strikes come from the heels alone; \
+                 foot offs need toe markers (name them with --toe L=A,R=B)",
+                super::TOE_NAMES.join(", ")
+            ),
+        ));
+    }
     out
+}
+
+/// Whether the foot is on the ground at `t` (a strike's sanity check): its heel or its toe
+/// within [`GROUND_M`] of its ground level (the marker's 5th-percentile height); untracked
+/// markers do not say no. A strike timed in the air comes from a marker's edge (one coming
+/// into view in mid-swing), not from a landing.
+fn on_the_ground(feet: &Feet, side: usize, t: f64) -> bool {
+    let i = feet.window.index(t).round() as i64 - feet.window.start as i64;
+    let foot = &feet.feet[side];
+    let at = |track: &[Option<V3>]| usize::try_from(i).ok().and_then(|i| *track.get(i)?);
+    let (heel, toe) = (at(&foot.heel), at(&foot.toe));
+    if heel.is_none() && toe.is_none() {
+        return true;
+    }
+    [heel, toe]
+        .iter()
+        .zip(feet.ground[side])
+        .any(|(p, g)| p.is_some_and(|p| feet.height(p) - g < GROUND_M))
+}
+
+/// The stride time (s): the median spacing of each side's strikes, pooled; without two
+/// strikes on a side, a typical stride of the gait.
+fn stride_time(times: &[[Vec<f64>; 2]; 2], gait: Gait) -> f64 {
+    let mut gaps: Vec<f64> = times
+        .iter()
+        .flat_map(|[hs, _]| {
+            let mut hs = hs.clone();
+            hs.sort_by(f64::total_cmp);
+            hs.windows(2).map(|w| w[1] - w[0]).collect::<Vec<_>>()
+        })
+        .collect();
+    quantile(&mut gaps, 0.5).unwrap_or(match gait {
+        Gait::Walking => 1.1,
+        Gait::Running => 0.7,
+    })
 }
 
 /// The duty factor's verdict: the median over strides of stance ÷ stride, from the strikes
@@ -170,83 +226,6 @@ fn classify(stretches: &[(usize, Stretch)], strikes: &[Vec<f64>], offs: &[Vec<f6
     } else {
         Gait::Walking
     }
-}
-
-/// The stretches (window frame indices `a..b`) where the side's heel and toe and the pelvis
-/// are tracked, short gaps bridged.
-fn runs(feet: &Feet, side: usize) -> Vec<(usize, usize)> {
-    let foot = &feet.feet[side];
-    let n = feet.pelvis.len();
-    let ok: Vec<bool> = (0..n)
-        .map(|i| foot.heel[i].is_some() && foot.toe[i].is_some() && feet.pelvis[i].is_some())
-        .collect();
-    let max_gap = (MAX_GAP_S * feet.window.rate).round() as usize;
-    let min_run = ((MIN_RUN_S * feet.window.rate).ceil() as usize).max(8);
-    let mut out: Vec<(usize, usize)> = Vec::new();
-    let mut i = 0;
-    while i < n {
-        if !ok[i] {
-            i += 1;
-            continue;
-        }
-        let a = i;
-        while i < n && ok[i] {
-            i += 1;
-        }
-        match out.last_mut() {
-            Some(last) if a - last.1 <= max_gap => last.1 = i,
-            _ => out.push((a, i)),
-        }
-    }
-    out.retain(|(a, b)| b - a >= min_run);
-    out
-}
-
-/// One coordinate of a track over `a..b`, gaps filled linearly (the ends are tracked).
-fn column(track: &[Option<V3>], a: usize, b: usize, k: usize) -> Vec<f64> {
-    let mut out: Vec<f64> = track[a..b]
-        .iter()
-        .map(|p| p.map_or(f64::NAN, |v| v[k]))
-        .collect();
-    let mut last = 0;
-    for i in 1..out.len() {
-        if out[i].is_nan() {
-            continue;
-        }
-        if i - last > 1 {
-            let (x0, x1) = (out[last], out[i]);
-            for (j, v) in out.iter_mut().enumerate().take(i).skip(last + 1) {
-                *v = x0 + (x1 - x0) * (j - last) as f64 / (i - last) as f64;
-            }
-        }
-        last = i;
-    }
-    out
-}
-
-/// A track over `a..b` as three low-passed columns.
-fn smooth(track: &[Option<V3>], a: usize, b: usize, rate: f64) -> [Vec<f64>; 3] {
-    let filter = Butterworth::lowpass(2, CUTOFF_HZ.min(0.4 * rate), rate);
-    let x = [0, 1, 2].map(|k| column(track, a, b, k));
-    match filter {
-        Some(f) => f.filtfilt_each([&x[0][..], &x[1][..], &x[2][..]]),
-        None => x,
-    }
-}
-
-/// The derivative (central differences) times `rate`.
-fn derivative(x: &[f64], rate: f64) -> Vec<f64> {
-    let n = x.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-            if b > a {
-                (x[b] - x[a]) * rate / (b - a) as f64
-            } else {
-                0.0
-            }
-        })
-        .collect()
 }
 
 /// The rules' signals over one stretch; `None` when the foot hardly moves.
@@ -286,6 +265,7 @@ fn stretch(feet: &Feet, side: usize, a: usize, b: usize) -> Option<Stretch> {
         toe_speed,
         speed,
         rate,
+        ground,
     })
 }
 
@@ -390,16 +370,6 @@ fn extremes(x: &[f64], sign: f64, rate: f64) -> Vec<usize> {
             y[i] - lowest >= 0.25 * (hi - lo)
         })
         .collect()
-}
-
-/// Where `x` crosses `level` between samples `j - 1` and `j`, as a fractional index.
-fn crossing(x: &[f64], j: usize, level: f64) -> f64 {
-    let (a, b) = (x[j - 1], x[j]);
-    if (b - a).abs() < 1e-12 {
-        j as f64
-    } else {
-        (j - 1) as f64 + ((level - a) / (b - a)).clamp(0.0, 1.0)
-    }
 }
 
 /// The strikes (fractional indices into the stretch): the first fall of the foot's speed
