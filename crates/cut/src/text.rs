@@ -19,6 +19,25 @@ pub use crate::numbers::{count, decimals, fmt, mean_sd, noun, with_decimals, MIN
 use crate::report::PhaseRow;
 pub use crate::spec::{axis_name, plane_name};
 
+/// The columns of `c3dcut cut --summary` (one CSV row per phase of every file), in order:
+/// the CLI writes them and the Python package's `summary_rows` gives them, from this one list.
+pub const SUMMARY_COLUMNS: &[&str] = &[
+    "file",
+    "phase",
+    "start_frame",
+    "end_frame",
+    "frames",
+    "duration_s",
+    "max",
+    "min",
+    "mean",
+    "rate_per_min",
+    "rms_from_mean",
+    "outlier",
+    "flags",
+    "events",
+];
+
 /// The outlier rule in the words of the text report, from motion-phases' constants:
 /// `median + 3 × 1.4826 × MAD, at least 5% of the mean curve's range`.
 pub fn outlier_rule_words() -> String {

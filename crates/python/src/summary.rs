@@ -11,22 +11,7 @@ use c3d_cut::{text, PhaseRow};
 
 /// The columns of `cut --summary`, in order, and where a row's value comes from: the
 /// phase's key of that name, except `file` (the result's) and the two text cells.
-const COLUMNS: &[&str] = &[
-    "file",
-    "phase",
-    "start_frame",
-    "end_frame",
-    "frames",
-    "duration_s",
-    "max",
-    "min",
-    "mean",
-    "rate_per_min",
-    "rms_from_mean",
-    "outlier",
-    "flags",
-    "events",
-];
+const COLUMNS: &[&str] = text::SUMMARY_COLUMNS;
 
 /// `d[key]`, which must be there.
 fn item<'py>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<Bound<'py, PyAny>> {

@@ -292,22 +292,7 @@ const COLUMNS: &[Column] = &[
 ];
 
 /// The columns of `--summary`, in order.
-pub(super) const SUMMARY: &[&str] = &[
-    "file",
-    "phase",
-    "start_frame",
-    "end_frame",
-    "frames",
-    "duration_s",
-    "max",
-    "min",
-    "mean",
-    "rate_per_min",
-    "rms_from_mean",
-    "outlier",
-    "flags",
-    "events",
-];
+pub(super) const SUMMARY: &[&str] = c3d_cut::text::SUMMARY_COLUMNS;
 
 /// A value as a CSV cell: empty when there is none.
 fn cell<T: ToString>(v: Option<T>) -> String {
